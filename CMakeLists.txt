@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(enmpc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ENMPC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ENMPC_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+# Every dependency comes from a Debian package; nothing is downloaded.
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+# core: header-only, no heap, no exceptions, no I/O, no clock reads.
+add_library(enmpc_core INTERFACE)
+add_library(enmpc::core ALIAS enmpc_core)
+target_include_directories(enmpc_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(enmpc_core INTERFACE cxx_std_20)
+
+add_subdirectory(src/sim)
+add_subdirectory(apps/enmpc)
+
+if(ENMPC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ENMPC_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

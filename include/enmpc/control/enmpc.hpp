@@ -1,0 +1,294 @@
+#pragma once
+/// @file
+/// Enumerative nonlinear MPC of the LIM speed (Section III): every switch sequence over the
+/// control horizon is predicted with the forward-Euler model, scored by objective (13) and
+/// pruned by Algorithm 1; sequences breaking the flux or current limit are rejected.
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "enmpc/control/enmpc_params.hpp"
+#include "enmpc/inverter/switch_state.hpp"
+#include "enmpc/model/lim_dynamics.hpp"
+
+namespace enmpc {
+
+/// What the controller is given at instant k (Fig. 2).
+template <typename Scalar>
+struct EnmpcInput {
+  /// Measured primary currents and speed, estimated (or true) secondary flux.
+  LimState<Scalar> measured{};
+  /// Load force [N]; used only with LoadKnowledge::kMeasured.
+  Scalar load_force{};
+  /// Speed reference [m/s]: w[0] = w(k) and w[i] = w(k + Enmpc::reference_time(i)): the
+  /// instants that start and end each prediction step (from k+1 with a computation delay).
+  std::array<Scalar, kMaxPredictionSteps + 2> w{};
+};
+
+/// What the controller decided at instant k.
+template <typename Scalar>
+struct EnmpcDecision {
+  SwitchIndex switch_state = kZeroLow;                     ///< index into U (eq 10) to apply
+  std::array<SwitchIndex, kMaxControlHorizon> sequence{};  ///< optimal u(k..k+Nu-1)
+  Scalar cost = std::numeric_limits<Scalar>::infinity();   ///< J* of objective (13)
+  bool feasible = false;    ///< some sequence kept flux and current within limits
+  bool fault = false;       ///< the input or the settings were unusable; a safe state was returned
+  std::uint32_t nodes = 0;  ///< prediction steps (model evaluations) spent on this decision
+};
+
+template <typename Scalar>
+class Enmpc {
+ public:
+  Enmpc() = default;
+  explicit Enmpc(const EnmpcParams<Scalar>& params) { configure(params); }
+
+  /// Sets up the controller; with invalid settings it stays in a fault state in which every
+  /// step returns a zero vector with the fault flag raised.
+  EnmpcParamError configure(const EnmpcParams<Scalar>& params) {
+    params_ = params;
+    error_ = params.validate();
+    if (error_ != EnmpcParamError::kNone) return error_;
+    model_ = LimCoefficients<Scalar>::from(params.model);
+    voltages_ = voltage_table(params.vdc);
+    for (int j = 0; j < params.prediction_steps; ++j) {
+      step_length_[j] = params.Ts * Scalar(params.step_multiples[j]);
+      switch (params.integral_prediction) {
+        case IntegralPrediction::kScaledByStepLength:
+          integral_gain_[j] = params.K * Scalar(params.step_multiples[j]);
+          break;
+        case IntegralPrediction::kPerStep:
+          integral_gain_[j] = params.K;
+          break;
+        case IntegralPrediction::kFrozen:
+          integral_gain_[j] = Scalar(0);
+          break;
+      }
+    }
+    flux_max_sq_ = params.flux_max * params.flux_max;
+    current_max_sq_ = params.current_max * params.current_max;
+    reset();
+    return error_;
+  }
+
+  /// Back to the state at t = 0: E = 0, previous switch state `applied`.
+  void reset(SwitchIndex applied = kZeroLow) {
+    integral_error_ = Scalar(0);
+    applied_ = applied < kSwitchStateCount ? applied : kZeroLow;
+    pending_ = applied_;
+    infeasible_steps_ = 0;
+    fault_steps_ = 0;
+  }
+
+  /// Time of EnmpcInput::w[i] after t_k, in sampling periods.
+  constexpr int reference_time(int i) const {
+    const int delay = params_.computation_delay;
+    if (i <= delay) return i;
+    int periods = delay;
+    for (int j = 0; j < i - delay && j < params_.prediction_steps; ++j)
+      periods += params_.step_multiples[j];
+    return periods;
+  }
+  /// Number of entries of EnmpcInput::w the controller reads.
+  constexpr int reference_count() const {
+    return params_.prediction_steps + 1 + params_.computation_delay;
+  }
+
+  /// One sampling instant: decides the switch state and advances E by eq (14).
+  EnmpcDecision<Scalar> step(const EnmpcInput<Scalar>& input) {
+    EnmpcDecision<Scalar> decision;
+    if (error_ != EnmpcParamError::kNone || !input_is_finite(input)) {
+      return fault(decision);
+    }
+    LimState<Scalar> x = input.measured;
+    Scalar integral = integral_error_;
+    load_ = params_.load_knowledge == LoadKnowledge::kMeasured ? input.load_force : Scalar(0);
+    const Scalar w_now = input.w[0];
+    for (int j = 0; j <= params_.prediction_steps; ++j)
+      reference_[j] = params_.reference_preview ? input.w[j + params_.computation_delay] : w_now;
+
+    // With a one-period delay the state decided now acts from k+1: predict over the period
+    // still running under the state already committed (pending_).
+    SwitchIndex previous = applied_;
+    if (params_.computation_delay == 1) {
+      const LimState<Scalar> x_next =
+          euler_step(model_, x, voltages_[pending_], load_, params_.Ts);  // eqs 1-5
+      integral = integrate(integral, params_.K * (w_now - x.v));          // eq 14
+      x = x_next;
+      previous = pending_;
+    }
+
+    best_cost_ = std::numeric_limits<Scalar>::infinity();
+    nodes_ = 0;
+    // E-hat(k+1) = E(k) + K (w(k) - v(k)) involves no input: it starts every branch.
+    search(0, x, integral, Scalar(0), previous);
+    decision.nodes = nodes_;
+    if (best_cost_ < std::numeric_limits<Scalar>::infinity()) {
+      decision.feasible = true;
+      decision.cost = best_cost_;
+      decision.sequence = best_sequence_;
+    } else {
+      ++infeasible_steps_;
+      if (!least_violating(x, integral, previous, decision)) return fault(decision);
+    }
+    decision.switch_state = decision.sequence[0];
+
+    integral_error_ = integrate(integral_error_, params_.K * (w_now - input.measured.v));  // eq 14
+    if (params_.computation_delay == 1) {
+      applied_ = pending_;
+      pending_ = decision.switch_state;
+    } else {
+      applied_ = decision.switch_state;
+    }
+    return decision;
+  }
+
+  const EnmpcParams<Scalar>& params() const { return params_; }
+  EnmpcParamError error() const { return error_; }
+  Scalar integral_error() const { return integral_error_; }
+  /// Switch state the inverter holds over the coming period (the decision, or with a delay
+  /// the previous one).
+  SwitchIndex applied() const { return applied_; }
+  std::uint32_t infeasible_steps() const { return infeasible_steps_; }
+  std::uint32_t fault_steps() const { return fault_steps_; }
+
+ private:
+  /// Eq (14) with the paper's guard against wind-up: E saturates at +-integral_limit.
+  Scalar integrate(Scalar e, Scalar increment) const {
+    const Scalar next = e + increment;
+    const Scalar limit = params_.integral_limit;
+    return next > limit ? limit : (next < -limit ? -limit : next);
+  }
+
+  static bool input_is_finite(const EnmpcInput<Scalar>& input) {
+    if (!input.measured.is_finite() || !std::isfinite(input.load_force)) return false;
+    for (Scalar w : input.w)
+      if (!std::isfinite(w)) return false;
+    return true;
+  }
+
+  /// A safe answer: the zero vector reached with the fewest transitions; E is left as is.
+  EnmpcDecision<Scalar>& fault(EnmpcDecision<Scalar>& decision) {
+    ++fault_steps_;
+    const SwitchIndex from = applied_ < kSwitchStateCount ? applied_ : kZeroLow;
+    const SwitchIndex safe =
+        transitions(from, kZeroLow) <= transitions(from, kZeroHigh) ? kZeroLow : kZeroHigh;
+    decision.switch_state = safe;
+    decision.sequence.fill(safe);
+    decision.fault = true;
+    decision.feasible = false;
+    applied_ = safe;
+    pending_ = safe;
+    return decision;
+  }
+
+  bool violates(const LimState<Scalar>& x) const {
+    const Scalar flux_sq = x.lambda_alpha * x.lambda_alpha + x.lambda_beta * x.lambda_beta;
+    const Scalar current_sq = x.i_alpha * x.i_alpha + x.i_beta * x.i_beta;
+    // Written so that NaN counts as a violation.
+    return !(flux_sq <= flux_max_sq_) || !(current_sq <= current_max_sq_);
+  }
+
+  /// Depth-first form of Algorithm 1: a branch is cut once its partial cost exceeds the best
+  /// complete cost J_opt (step 5) or a predicted state breaks a limit (J := infinity).
+  void search(int j, const LimState<Scalar>& x, Scalar integral, Scalar cost,
+              SwitchIndex previous) {
+    if (j == params_.prediction_steps) {
+      if (cost < best_cost_) {  // step 6 (strict: ties keep the first sequence in U order)
+        best_cost_ = cost;
+        best_sequence_ = sequence_;
+      }
+      return;
+    }
+    const bool free_input = j < params_.control_horizon;
+    const int first = free_input ? 0 : previous;
+    const int last = free_input ? kSwitchStateCount : previous + 1;
+    // E-hat at the end of step j integrates the error at its start (eq 14, forward Euler).
+    const Scalar next_integral = integrate(integral, integral_gain_[j] * (reference_[j] - x.v));
+    for (int candidate = first; candidate < last; ++candidate) {
+      const auto u = static_cast<SwitchIndex>(candidate);
+      Scalar next_cost = cost;
+      if (free_input) next_cost += params_.P[j] * Scalar(kTransitionTable[previous][u]);
+      if (next_cost > best_cost_) continue;
+      const LimState<Scalar> next = euler_step(model_, x, voltages_[u], load_, step_length_[j]);
+      ++nodes_;
+      if (violates(next)) continue;
+      const Scalar speed_error = next.v - reference_[j + 1];
+      next_cost += params_.Q * speed_error * speed_error +
+                   params_.Pi * next_integral * next_integral;  // objective 13, step 4
+      if (next_cost > best_cost_) continue;                     // Algorithm 1, step 5
+      if (free_input) sequence_[j] = u;
+      search(j + 1, next, next_integral, next_cost, u);
+    }
+  }
+
+  /// No sequence is feasible: pick the one whose worst predicted state exceeds the limits
+  /// least (relative to each limit), then the cheapest. Returns false if none is finite.
+  bool least_violating(const LimState<Scalar>& x0, Scalar integral0, SwitchIndex previous,
+                       EnmpcDecision<Scalar>& decision) {
+    const int nu = params_.control_horizon;
+    int count = 1;
+    for (int j = 0; j < nu; ++j) count *= kSwitchStateCount;
+    Scalar best_violation = std::numeric_limits<Scalar>::infinity();
+    Scalar best_cost = std::numeric_limits<Scalar>::infinity();
+    bool found = false;
+    for (int index = 0; index < count; ++index) {
+      std::array<SwitchIndex, kMaxControlHorizon> sequence{};
+      for (int j = nu - 1, rest = index; j >= 0; --j, rest /= kSwitchStateCount)
+        sequence[j] = static_cast<SwitchIndex>(rest % kSwitchStateCount);
+      LimState<Scalar> x = x0;
+      Scalar integral = integral0;
+      Scalar cost = 0, violation = 0;
+      SwitchIndex prev = previous;
+      for (int j = 0; j < params_.prediction_steps; ++j) {
+        const SwitchIndex u = j < nu ? sequence[j] : prev;
+        if (j < nu) cost += params_.P[j] * Scalar(kTransitionTable[prev][u]);
+        integral = integrate(integral, integral_gain_[j] * (reference_[j] - x.v));
+        x = euler_step(model_, x, voltages_[u], load_, step_length_[j]);
+        ++decision.nodes;
+        const Scalar e = x.v - reference_[j + 1];
+        cost += params_.Q * e * e + params_.Pi * integral * integral;
+        const Scalar ratio = std::fmax(x.flux_magnitude() / params_.flux_max,
+                                       x.current_magnitude() / params_.current_max);
+        violation = std::fmax(violation, ratio);
+        prev = u;
+      }
+      if (!std::isfinite(violation) || !std::isfinite(cost)) continue;
+      if (violation < best_violation || (violation == best_violation && cost < best_cost)) {
+        best_violation = violation;
+        best_cost = cost;
+        decision.sequence = sequence;
+        found = true;
+      }
+    }
+    decision.cost = best_cost;
+    decision.feasible = false;
+    return found;
+  }
+
+  EnmpcParams<Scalar> params_{};
+  EnmpcParamError error_ = EnmpcParamError::kNone;
+  LimCoefficients<Scalar> model_{};
+  std::array<AlphaBeta<Scalar>, kSwitchStateCount> voltages_{};
+  std::array<Scalar, kMaxPredictionSteps> step_length_{};
+  std::array<Scalar, kMaxPredictionSteps> integral_gain_{};
+  Scalar flux_max_sq_{}, current_max_sq_{};
+
+  // Between steps.
+  Scalar integral_error_{};  ///< E(k) of eq (14)
+  SwitchIndex applied_ = kZeroLow;
+  SwitchIndex pending_ = kZeroLow;
+  std::uint32_t infeasible_steps_ = 0;
+  std::uint32_t fault_steps_ = 0;
+
+  // Scratch of one search.
+  std::array<Scalar, kMaxPredictionSteps + 1> reference_{};  ///< w over the prediction
+  Scalar load_{};
+  Scalar best_cost_{};
+  std::array<SwitchIndex, kMaxControlHorizon> sequence_{};
+  std::array<SwitchIndex, kMaxControlHorizon> best_sequence_{};
+  std::uint32_t nodes_ = 0;
+};
+
+}  // namespace enmpc

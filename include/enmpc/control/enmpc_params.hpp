@@ -1,0 +1,151 @@
+#pragma once
+/// @file
+/// Settings of the enumerative nonlinear MPC (objective 13, Algorithm 1, Section IV-A).
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "enmpc/model/lim_parameters.hpp"
+
+namespace enmpc {
+
+/// Largest control horizon Nu accepted. The search visits up to 8^Nu input sequences;
+/// 8^6 = 262,144 sequences is already ~10 ms of worst-case exhaustive work per step,
+/// a hundred sampling periods, so larger horizons have no real-time use.
+inline constexpr int kMaxControlHorizon = 6;
+/// Largest number of prediction steps N in a schedule.
+inline constexpr int kMaxPredictionSteps = 16;
+/// Largest length of one prediction step, in sampling periods.
+inline constexpr int kMaxStepMultiple = 100;
+
+/// How the integrated error E-hat is carried over a prediction step of n*Ts (the paper is
+/// silent for its 4Ts steps).
+enum class IntegralPrediction : std::uint8_t {
+  kScaledByStepLength,  ///< E += n*K*(w - v): E-hat keeps integrating at the Ts rate (default)
+  kPerStep,             ///< E += K*(w - v) once per prediction step, whatever its length
+  kFrozen,              ///< E-hat(k+j) = E(k+1) over the whole horizon
+};
+
+/// What the predictor knows of the load force F_L (Fig. 2 feeds the controller no load).
+enum class LoadKnowledge : std::uint8_t {
+  kNone,      ///< predicts with F_L = 0; the integral term (eq 14) absorbs the load (default)
+  kMeasured,  ///< predicts with the F_L passed in the controller input
+};
+
+/// Why a controller setting is impossible.
+enum class EnmpcParamError : std::uint8_t {
+  kNone,
+  kModel,                     ///< the prediction model is not a physical LIM (see ParameterError)
+  kNonPositiveVdc,            ///< Vdc <= 0 or not finite
+  kNonPositiveTs,             ///< Ts <= 0 or not finite
+  kControlHorizonRange,       ///< Nu outside 1..kMaxControlHorizon
+  kPredictionStepsRange,      ///< N outside Nu..kMaxPredictionSteps
+  kStepMultipleRange,         ///< a step length outside 1..kMaxStepMultiple periods
+  kNegativeWeight,            ///< Q, Pi, K or a P_j negative or not finite
+  kNonPositiveLimit,          ///< flux or current limit <= 0 or not finite
+  kNonPositiveIntegralLimit,  ///< |E| limit <= 0 or NaN
+  kDelayRange,                ///< computation delay not 0 or 1 period
+};
+
+constexpr const char* describe(EnmpcParamError error) {
+  switch (error) {
+    case EnmpcParamError::kNone:
+      return "valid";
+    case EnmpcParamError::kModel:
+      return "the controller's motor model is not physical";
+    case EnmpcParamError::kNonPositiveVdc:
+      return "Vdc must be a finite number > 0 V";
+    case EnmpcParamError::kNonPositiveTs:
+      return "Ts must be a finite number > 0 s";
+    case EnmpcParamError::kControlHorizonRange:
+      return "control horizon Nu must be in 1..6";
+    case EnmpcParamError::kPredictionStepsRange:
+      return "the prediction schedule must have between Nu and 16 steps";
+    case EnmpcParamError::kStepMultipleRange:
+      return "each prediction step must be 1..100 sampling periods long";
+    case EnmpcParamError::kNegativeWeight:
+      return "Q, Pi, K and P_j must be finite and >= 0";
+    case EnmpcParamError::kNonPositiveLimit:
+      return "flux and current limits must be finite and > 0";
+    case EnmpcParamError::kNonPositiveIntegralLimit:
+      return "the |E| limit must be > 0";
+    case EnmpcParamError::kDelayRange:
+      return "computation delay must be 0 or 1 period";
+  }
+  return "unknown";
+}
+
+/// Everything the ENMPC controller needs. Defaults are the paper's (Section IV-A).
+template <typename Scalar>
+struct EnmpcParams {
+  LimParameters<Scalar> model{};  ///< the controller's (nominal) motor model, Table 2
+  Scalar vdc = Scalar(400);       ///< DC-link voltage [V]; the paper gives none (docs/model.md)
+  Scalar Ts = Scalar(100e-6);     ///< sampling period [s] (Section IV-A)
+  int control_horizon = 1;        ///< Nu [-]; inputs are held after step Nu-1 (Section IV-A)
+  /// Lengths of the prediction steps in sampling periods; the paper's multi-rate choice is
+  /// Ts, Ts, 4Ts, 4Ts = 10 Ts covered by N = 4 steps (Section IV-A).
+  std::array<std::uint8_t, kMaxPredictionSteps> step_multiples{1, 1, 4, 4};
+  int prediction_steps = 4;  ///< N, the number of entries of step_multiples in use [-]
+  Scalar Q = Scalar(1e6);    ///< speed-error weight [1/(m/s)^2] (objective 13)
+  Scalar Pi = Scalar(500);   ///< integrated-error weight [-] (objective 13)
+  Scalar K = Scalar(150);    ///< integral gain [1/(m/s)] per period (eq 14)
+  /// Switching weights P_0..P_{Nu-1} (objective 13); the paper uses Pj = 1.
+  std::array<Scalar, kMaxControlHorizon> P{1, 1, 1, 1, 1, 1};
+  /// |E| beyond which eq (14) stops integrating (Section III); the paper gives no value.
+  Scalar integral_limit = Scalar(1000);
+  Scalar flux_max = Scalar(0.45);   ///< secondary-flux limit [Wb] (Section II-C)
+  Scalar current_max = Scalar(50);  ///< primary-current limit [A] (Section II-C)
+  IntegralPrediction integral_prediction = IntegralPrediction::kScaledByStepLength;
+  LoadKnowledge load_knowledge = LoadKnowledge::kNone;
+  bool reference_preview = true;  ///< use w(k+j) at each predicted instant, else hold w(k)
+  /// 0: the decision is applied at once (the paper's simulation); 1: it is applied one
+  /// period later and the controller first predicts over the period still running.
+  int computation_delay = 0;
+
+  /// Total prediction interval in sampling periods (10 for the paper's schedule).
+  constexpr int horizon_periods() const {
+    int total = 0;
+    for (int j = 0; j < prediction_steps; ++j) total += step_multiples[j];
+    return total;
+  }
+
+  EnmpcParamError validate() const {
+    const auto finite_nonneg = [](Scalar x) { return std::isfinite(x) && x >= 0; };
+    const auto finite_pos = [](Scalar x) { return std::isfinite(x) && x > 0; };
+    if (model.validate() != ParameterError::kNone) return EnmpcParamError::kModel;
+    if (!finite_pos(vdc)) return EnmpcParamError::kNonPositiveVdc;
+    if (!finite_pos(Ts)) return EnmpcParamError::kNonPositiveTs;
+    if (control_horizon < 1 || control_horizon > kMaxControlHorizon)
+      return EnmpcParamError::kControlHorizonRange;
+    if (prediction_steps < control_horizon || prediction_steps > kMaxPredictionSteps)
+      return EnmpcParamError::kPredictionStepsRange;
+    for (int j = 0; j < prediction_steps; ++j)
+      if (step_multiples[j] < 1 || step_multiples[j] > kMaxStepMultiple)
+        return EnmpcParamError::kStepMultipleRange;
+    if (!finite_nonneg(Q) || !finite_nonneg(Pi) || !finite_nonneg(K))
+      return EnmpcParamError::kNegativeWeight;
+    for (int j = 0; j < control_horizon; ++j)
+      if (!finite_nonneg(P[j])) return EnmpcParamError::kNegativeWeight;
+    if (!finite_pos(flux_max) || !finite_pos(current_max))
+      return EnmpcParamError::kNonPositiveLimit;
+    if (!(integral_limit > 0)) return EnmpcParamError::kNonPositiveIntegralLimit;
+    if (computation_delay < 0 || computation_delay > 1) return EnmpcParamError::kDelayRange;
+    return EnmpcParamError::kNone;
+  }
+};
+
+/// The default prediction schedule for a control horizon: the paper's (Ts, Ts, 4Ts, 4Ts) for
+/// Nu <= 2, and Nu steps of Ts followed by two steps of 4Ts for Nu > 2.
+template <typename Scalar>
+constexpr void set_default_schedule(EnmpcParams<Scalar>& p) {
+  p.step_multiples = {};
+  const int fine_steps = p.control_horizon <= 2 ? 2 : p.control_horizon;
+  int j = 0;
+  for (; j < fine_steps && j < kMaxPredictionSteps; ++j) p.step_multiples[j] = 1;
+  for (int coarse = 0; coarse < 2 && j < kMaxPredictionSteps; ++coarse, ++j)
+    p.step_multiples[j] = 4;
+  p.prediction_steps = j;
+}
+
+}  // namespace enmpc

@@ -1,0 +1,10 @@
+add_library(enmpc_sim STATIC
+  profiles.cpp
+  plant.cpp
+  scenario.cpp
+  simulation.cpp
+  metrics.cpp
+  writers.cpp)
+add_library(enmpc::sim ALIAS enmpc_sim)
+target_include_directories(enmpc_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(enmpc_sim PUBLIC enmpc::core fmt::fmt nlohmann_json::nlohmann_json)

@@ -1,0 +1,34 @@
+#include "scenario.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace enmpc::sim {
+
+long step_count(const Scenario& scenario) {
+  return std::lround(scenario.duration / scenario.controller.Ts);
+}
+
+std::string validate(const Scenario& s) {
+  if (ParameterError e = s.plant.validate(); e != ParameterError::kNone)
+    return fmt::format("plant parameters: {}", describe(e));
+  if (ParameterError e = s.controller.model.validate(); e != ParameterError::kNone)
+    return fmt::format("controller model parameters: {}", describe(e));
+  if (EnmpcParamError e = s.controller.validate(); e != EnmpcParamError::kNone)
+    return fmt::format("controller: {}", describe(e));
+  if (!std::isfinite(s.duration) || s.duration <= 0 || s.duration > 3600)
+    return "duration must be a finite number in (0, 3600] s";
+  if (step_count(s) < 1) return "duration must cover at least one sampling period";
+  if (s.plant_substeps < 1 || s.plant_substeps > 1000)
+    return "plant sub-steps per period must be in 1..1000";
+  if (std::string e = s.reference.check(); !e.empty()) return "speed reference: " + e;
+  if (std::string e = s.load.check(); !e.empty()) return "load profile: " + e;
+  if (!std::isfinite(s.settle_band) || s.settle_band <= 0)
+    return "settling band must be a finite number > 0 m/s";
+  if (!std::isfinite(s.settle_window) || s.settle_window < 0)
+    return "settling window must be a finite number >= 0 s";
+  return {};
+}
+
+}  // namespace enmpc::sim

@@ -1,0 +1,41 @@
+#pragma once
+// One experiment: plant, inverter, controller, reference, load, duration.
+
+#include <string>
+
+#include "enmpc/control/enmpc_params.hpp"
+#include "profiles.hpp"
+
+namespace enmpc::sim {
+
+// Where the controller's secondary flux comes from (Fig. 2 uses the estimator of eq 15).
+enum class FluxSource { kEstimated, kTrue };
+
+struct Scenario {
+  std::string name = "high-speed";
+  // The simulated motor: Table 2, changed only where an experiment says so (Rs +-50 %).
+  LimParameters<double> plant{};
+  // The controller, with its own nominal model; controller.vdc is also the inverter's Vdc [V].
+  EnmpcParams<double> controller{};
+  // 0 -> 2 m/s in 0.2 s, then hold (Fig. 3).
+  PiecewiseLinearProfile reference = ramp_then_hold(2.0, 0.2);
+  // 350 N stepping to 500 N at 0.5 s (Section V).
+  StepProfile load{350.0, {{0.5, 500.0}}};
+  double duration = 1.0;    // [s]
+  int plant_substeps = 10;  // RK4 sub-steps per sampling period (step <= Ts/10)
+  FluxSource flux_source = FluxSource::kEstimated;
+  // Settled: the speed error averaged over `settle_window` [s] stays within +-`settle_band`
+  // [m/s]. The 5 ms window removes the switching ripple of the speed, about +-0.015 m/s at
+  // every speed, which no band narrower than the ripple could otherwise tell from a transient
+  // (docs/metrics.md).
+  double settle_band = 0.003;
+  double settle_window = 5e-3;
+};
+
+// Empty if the scenario can run, else one sentence naming the setting and what is allowed.
+std::string validate(const Scenario& scenario);
+
+// Number of sampling periods simulated.
+long step_count(const Scenario& scenario);
+
+}  // namespace enmpc::sim

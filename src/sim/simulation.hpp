@@ -1,0 +1,42 @@
+#pragma once
+// The closed loop of Fig. 2: plant, inverter, flux estimator and ENMPC, sampled every Ts.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "enmpc/inverter/switch_state.hpp"
+#include "scenario.hpp"
+
+namespace enmpc::sim {
+
+// One control step k: plant state at t = k Ts, switch state applied over [t, t+Ts), load at t.
+struct TraceRow {
+  double t;                      // [s]
+  double w;                      // speed reference [m/s]
+  LimState<double> x;            // true plant state
+  AlphaBeta<double> lambda_est;  // flux given to the controller's estimator output [Wb]
+  SwitchVector u;                // applied leg positions
+  double F_e;                    // electromagnetic force [N] (eq 6)
+  double F_L;                    // load force [N]
+};
+
+struct SimulationResult {
+  std::vector<TraceRow> rows;
+  std::vector<std::int64_t> controller_ns;  // wall time of each controller step [ns]
+  long leg_transitions = 0;        // sum over the 3 legs of position changes (Table 1 count)
+  long state_changes = 0;          // periods whose switch state differs from the previous one
+  double peak_flux = 0.0;          // largest |lambda_r| at any plant sub-step [Wb]
+  double peak_current = 0.0;       // largest |i_s| at any plant sub-step [A]
+  long constraint_violations = 0;  // periods in which the plant exceeded a limit
+  long infeasible_steps = 0;       // controller steps with no sequence inside the limits
+  long fault_steps = 0;            // controller steps given unusable input
+  std::uint64_t nodes = 0;         // prediction steps spent by the controller in all
+  bool failed = false;             // the plant state became non-finite
+  std::string failure;             // why, with the time
+};
+
+// Runs a validated scenario (see validate()).
+SimulationResult simulate(const Scenario& scenario);
+
+}  // namespace enmpc::sim

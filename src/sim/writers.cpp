@@ -1,0 +1,139 @@
+#include "writers.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <system_error>
+
+#include <fmt/format.h>
+
+namespace enmpc::sim {
+namespace {
+
+const char* integral_prediction_name(IntegralPrediction mode) {
+  switch (mode) {
+    case IntegralPrediction::kScaledByStepLength:
+      return "scaled";
+    case IntegralPrediction::kPerStep:
+      return "per-step";
+    case IntegralPrediction::kFrozen:
+      return "frozen";
+  }
+  return "unknown";
+}
+
+nlohmann::json parameters_json(const LimParameters<double>& p) {
+  return {{"Rs", p.Rs}, {"Rr", p.Rr},         {"Ls", p.Ls},   {"Lr", p.Lr},
+          {"Lm", p.Lm}, {"h", p.h},           {"M", p.M},     {"D", p.D},
+          {"np", p.np}, {"sigma", p.sigma()}, {"Tr", p.Tr()}, {"kf", p.kf()}};
+}
+
+nlohmann::json breakpoints_json(const std::vector<Breakpoint>& points) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const Breakpoint& b : points) list.push_back({b.t, b.value});
+  return list;
+}
+
+}  // namespace
+
+std::string trace_csv(const SimulationResult& result) {
+  fmt::memory_buffer out;
+  fmt::format_to(std::back_inserter(out), "{}\n", kTraceHeader);
+  for (const TraceRow& r : result.rows) {
+    fmt::format_to(
+        std::back_inserter(out),
+        "{:.6f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{},{:.9g},{:.9g}\n",
+        r.t, r.w, r.x.v, r.x.i_alpha, r.x.i_beta, r.x.lambda_alpha, r.x.lambda_beta,
+        r.lambda_est.alpha, r.lambda_est.beta, r.u.u1, r.u.u2, r.u.u3, r.F_e, r.F_L);
+  }
+  return fmt::to_string(out);
+}
+
+nlohmann::json scenario_json(const Scenario& s) {
+  const EnmpcParams<double>& c = s.controller;
+  nlohmann::json steps = nlohmann::json::array();
+  for (int j = 0; j < c.prediction_steps; ++j) steps.push_back(c.step_multiples[j]);
+  nlohmann::json weights = nlohmann::json::array();
+  for (int j = 0; j < c.control_horizon; ++j) weights.push_back(c.P[j]);
+  return {
+      {"name", s.name},
+      {"plant", parameters_json(s.plant)},
+      {"vdc", c.vdc},
+      {"controller",
+       {{"type", "enmpc"},
+        {"Ts", c.Ts},
+        {"Nu", c.control_horizon},
+        {"prediction_step_periods", steps},
+        {"prediction_interval_periods", c.horizon_periods()},
+        {"Q", c.Q},
+        {"Pi", c.Pi},
+        {"K", c.K},
+        {"P", weights},
+        {"integral_limit", c.integral_limit},
+        {"flux_max", c.flux_max},
+        {"current_max", c.current_max},
+        {"integral_prediction", integral_prediction_name(c.integral_prediction)},
+        {"load_knowledge", c.load_knowledge == LoadKnowledge::kMeasured ? "measured" : "none"},
+        {"reference_preview", c.reference_preview},
+        {"computation_delay_periods", c.computation_delay},
+        {"flux_source", s.flux_source == FluxSource::kTrue ? "true" : "estimated"},
+        {"model", parameters_json(c.model)}}},
+      {"reference_breakpoints", breakpoints_json(s.reference.points())},
+      {"load", {{"initial", s.load.initial()}, {"steps", breakpoints_json(s.load.steps())}}},
+      {"duration", s.duration},
+      {"plant_substeps", s.plant_substeps},
+      {"settle_band", s.settle_band},
+      {"settle_window", s.settle_window},
+  };
+}
+
+nlohmann::json summary_json(const Scenario& scenario, const SimulationResult& result,
+                            const Metrics& m) {
+  nlohmann::json j = scenario_json(scenario);
+  j["status"] = result.failed ? "failed" : "ok";
+  if (result.failed) j["failure"] = result.failure;
+  j["simulated_time"] = m.simulated_time;
+  j["transitions_per_s"] = m.transitions_per_s;
+  j["state_changes_per_s"] = m.state_changes_per_s;
+  j["device_switching_hz"] = m.device_switching_hz;
+  j["rms_speed_error"] = m.rms_speed_error;
+  j["max_speed_error"] = m.max_speed_error;
+  j["error_evaluation_start"] = m.evaluation_start;
+  j["settling_time_start"] = m.settling_time_start;
+  j["settling_time_load"] = m.settling_time_load;
+  j["max_flux"] = m.max_flux;
+  j["max_current"] = m.max_current;
+  j["constraint_violations"] = m.constraint_violations;
+  j["infeasible_steps"] = m.infeasible_steps;
+  j["fault_steps"] = m.fault_steps;
+  j["nodes_per_step"] = m.nodes_per_step;
+  // The only field that differs between identical runs: the wall time of controller steps.
+  j["controller_ns"] = {{"mean", m.controller_ns.mean_ns},
+                        {"p50", m.controller_ns.p50_ns},
+                        {"p99", m.controller_ns.p99_ns},
+                        {"max", m.controller_ns.max_ns}};
+  return j;
+}
+
+std::string write_file_atomically(const std::filesystem::path& path, const std::string& text) {
+  std::filesystem::path temporary = path;
+  temporary += ".partial";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) return fmt::format("cannot write {}", temporary.string());
+    out << text;
+    out.flush();
+    if (!out) {
+      std::error_code ignored;
+      std::filesystem::remove(temporary, ignored);
+      return fmt::format("cannot write {}", temporary.string());
+    }
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, path, error);
+  if (error)
+    return fmt::format("cannot rename {} to {}: {}", temporary.string(), path.string(),
+                       error.message());
+  return {};
+}
+
+}  // namespace enmpc::sim
