@@ -1,1 +1,20 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# One GoogleTest binary per file; every test is registered with ctest.
+function(enmpc_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE enmpc::sim GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+enmpc_add_test(test_inverter test_inverter.cpp)
+enmpc_add_test(test_model test_model.cpp)
+enmpc_add_test(test_enmpc test_enmpc.cpp)
+enmpc_add_test(test_estimator test_estimator.cpp)
+enmpc_add_test(test_profiles_metrics test_profiles_metrics.cpp)
+enmpc_add_test(test_closed_loop test_closed_loop.cpp)
+
+enmpc_add_test(test_cli test_cli.cpp)
+target_compile_definitions(test_cli PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>")
+add_dependencies(test_cli enmpc)

@@ -1,0 +1,121 @@
+// The enmpc executable: bad flags are refused with one line naming the flag, exit code 2 and
+// nothing written; a good run writes the documented files.
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int exit_code;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Per-process folders: ctest runs the tests of this file in parallel processes.
+fs::path scratch(const std::string& name) {
+  return fs::temp_directory_path() / ("enmpc_cli_" + std::to_string(::getpid()) + "_" + name);
+}
+
+Outcome run(const std::string& args) {
+  const fs::path dir = scratch("io");
+  fs::create_directories(dir);
+  const std::string command = std::string(ENMPC_EXECUTABLE) + " " + args + " >" +
+                              (dir / "stdout").string() + " 2>" + (dir / "stderr").string();
+  const int status = std::system(command.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir / "stdout"),
+          slurp(dir / "stderr")};
+}
+
+fs::path fresh_out(const std::string& name) {
+  const fs::path out = scratch(name);
+  fs::remove_all(out);
+  return out;
+}
+
+void expect_rejected(const std::string& args, const std::string& flag) {
+  const fs::path out = fresh_out("rejected");
+  const Outcome o = run("run --out " + out.string() + " " + args);
+  EXPECT_EQ(o.exit_code, 2) << args;
+  EXPECT_NE(o.err.find(flag), std::string::npos) << args << " -> " << o.err;
+  EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+  EXPECT_FALSE(fs::exists(out)) << args << " wrote " << out;
+}
+
+TEST(Cli, RejectsOutOfRangeAndMalformedFlags) {
+  expect_rejected("--duration -1", "--duration");
+  expect_rejected("--duration 0", "--duration");
+  expect_rejected("--nu 0", "--nu");
+  expect_rejected("--nu 7", "--nu");
+  expect_rejected("--vdc 0", "--vdc");
+  expect_rejected("--vdc -400", "--vdc");
+  expect_rejected("--vdc nan", "--vdc");
+  expect_rejected("--speed inf", "--speed");
+  expect_rejected("--pj -1", "--pj");
+  expect_rejected("--nu two", "--nu");
+  expect_rejected("--rs-scale 0", "--rs-scale");
+  expect_rejected("--delay 2", "--delay");
+  expect_rejected("--schedule 1,0,4", "--schedule");
+  expect_rejected("--nu 3 --schedule 1,4", "--schedule");
+  expect_rejected("--load-knowledge psychic", "--load-knowledge");
+  expect_rejected("--no-such-flag", "--no-such-flag");
+}
+
+TEST(Cli, HelpExplainsFlagsWithUnitsAndDefaults) {
+  const Outcome o = run("run --help");
+  EXPECT_EQ(o.exit_code, 0);
+  for (const char* text : {"--speed", "[m/s]", "--vdc", "[V]", "--nu", "--pj", "--rs-scale",
+                           "--true-flux", "--duration", "[s]", "400"})
+    EXPECT_NE(o.out.find(text), std::string::npos) << text;
+}
+
+TEST(Cli, ShortRunWritesTraceAndSummary) {
+  const fs::path out = fresh_out("short");
+  const Outcome o = run("run --duration 0.05 --out " + out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_NE(o.out.find("summary.json"), std::string::npos);
+  const std::string trace = slurp(out / "trace.csv");
+  EXPECT_EQ(std::count(trace.begin(), trace.end(), '\n'), 1 + 500);
+  const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  for (const char* key :
+       {"plant", "controller", "vdc", "transitions_per_s", "device_switching_hz", "rms_speed_error",
+        "max_speed_error", "settling_time_start", "settling_time_load", "max_flux", "max_current",
+        "constraint_violations", "infeasible_steps", "controller_ns"})
+    EXPECT_TRUE(summary.contains(key)) << key;
+  for (const char* key : {"Rs", "Rr", "Ls", "Lr", "Lm", "h", "M", "D", "np"})
+    EXPECT_TRUE(summary["plant"].contains(key)) << key;
+  for (const char* key : {"mean", "p99", "max"})
+    EXPECT_TRUE(summary["controller_ns"].contains(key)) << key;
+  EXPECT_EQ(summary["status"], "ok");
+  EXPECT_FALSE(fs::exists(out / "trace.csv.partial"));
+}
+
+TEST(Cli, FlagsReachTheScenario) {
+  const fs::path out = fresh_out("flags");
+  const Outcome o =
+      run("run --duration 0.02 --nu 2 --pj 7 --vdc 350 --rs-scale 1.5 --out " + out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const auto s = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(s["controller"]["Nu"], 2);
+  EXPECT_EQ(s["controller"]["P"][1], 7.0);
+  EXPECT_EQ(s["vdc"], 350.0);
+  EXPECT_NEAR(s["plant"]["Rs"].get<double>(), 1.5 * 5.3685, 1e-12);
+  EXPECT_NEAR(s["controller"]["model"]["Rs"].get<double>(), 5.3685, 1e-12);
+}
+
+}  // namespace

@@ -1,0 +1,333 @@
+// The ENMPC controller against an exhaustive enumeration of objective (13) written here from
+// the paper, on thousands of random states; eq (14); faults; the infeasible fallback.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "enmpc/control/enmpc.hpp"
+
+namespace enmpc {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct SequenceScore {
+  double cost = kInf;    // objective (13); infinity if a predicted state breaks a limit
+  double violation = 0;  // worst max(|lambda|/lambda_max, |i|/i_max) over the horizon
+};
+
+double clamp_integral(double e, double limit) {
+  return std::clamp(e, -limit, limit);
+}
+
+// Objective (13) of one input sequence, predicted with forward Euler over the multi-rate
+// schedule; E-hat(k+1) = E(k) + K (w(k) - v(k)) (eq 14), then n_j K (w - v-hat) per step.
+SequenceScore score(const EnmpcParams<double>& p, LimState<double> x, double E, int previous,
+                    const std::vector<int>& sequence, const double* w) {
+  const auto model = LimCoefficients<double>::from(p.model);
+  SequenceScore s;
+  double cost = 0;
+  bool feasible = true;
+  int u_prev = previous;
+  for (int j = 0; j < p.prediction_steps; ++j) {
+    const int u = j < p.control_horizon ? sequence[j] : sequence[p.control_horizon - 1];
+    if (j < p.control_horizon)
+      cost += p.P[j] * transitions(kSwitchStates[u_prev], kSwitchStates[u]);
+    const int n = p.step_multiples[j];
+    E = clamp_integral(E + n * p.K * (w[j] - x.v), p.integral_limit);
+    x = euler_step(model, x, primary_voltage(kSwitchStates[u], p.vdc), 0.0, n * p.Ts);
+    const double flux = std::hypot(x.lambda_alpha, x.lambda_beta);
+    const double current = std::hypot(x.i_alpha, x.i_beta);
+    s.violation = std::max({s.violation, flux / p.flux_max, current / p.current_max});
+    if (flux > p.flux_max || current > p.current_max) feasible = false;
+    cost += p.Q * (x.v - w[j + 1]) * (x.v - w[j + 1]) + p.Pi * E * E;
+    u_prev = u;
+  }
+  s.cost = feasible ? cost : kInf;
+  if (!feasible) s.violation = std::max(s.violation, 1.0 + 1e-300);
+  return s;
+}
+
+struct Enumeration {
+  std::vector<std::vector<int>> sequences;  // lexicographic in U's order, u(k) first
+  std::vector<SequenceScore> scores;
+  int best = -1;  // first minimum cost among feasible sequences
+};
+
+Enumeration enumerate_all(const EnmpcParams<double>& p, const LimState<double>& x, double E,
+                          int previous, const double* w) {
+  Enumeration result;
+  int count = 1;
+  for (int j = 0; j < p.control_horizon; ++j) count *= 8;
+  for (int index = 0; index < count; ++index) {
+    std::vector<int> sequence(p.control_horizon);
+    for (int j = p.control_horizon - 1, rest = index; j >= 0; --j, rest /= 8)
+      sequence[j] = rest % 8;
+    result.sequences.push_back(sequence);
+    result.scores.push_back(score(p, x, E, previous, sequence, w));
+    if (result.scores.back().cost < kInf &&
+        (result.best < 0 || result.scores.back().cost < result.scores[result.best].cost))
+      result.best = index;
+  }
+  return result;
+}
+
+struct RandomCase {
+  LimState<double> x;
+  double E;
+  int previous;
+  std::array<double, kMaxPredictionSteps + 2> w;
+};
+
+RandomCase random_case(std::mt19937_64& rng, const Enmpc<double>& controller) {
+  std::uniform_real_distribution<double> unit(0, 1);
+  RandomCase c;
+  const double current = 45 * std::sqrt(unit(rng)), current_angle = 2 * M_PI * unit(rng);
+  const double flux = 0.44 * std::sqrt(unit(rng)), flux_angle = 2 * M_PI * unit(rng);
+  c.x = {current * std::cos(current_angle), current * std::sin(current_angle),
+         flux * std::cos(flux_angle), flux * std::sin(flux_angle), -0.5 + 3 * unit(rng)};
+  c.E = -150 + 300 * unit(rng);
+  c.previous = static_cast<int>(rng() % 8);
+  const double w0 = c.x.v + 0.1 * (unit(rng) - 0.5), slope = 20 * (unit(rng) - 0.5);  // [m/s^2]
+  for (int i = 0; i < controller.reference_count(); ++i)
+    c.w[i] = w0 + slope * controller.reference_time(i) * controller.params().Ts;
+  return c;
+}
+
+void expect_matches_exhaustive(int nu, int cases, std::uint64_t seed) {
+  EnmpcParams<double> p;
+  p.control_horizon = nu;
+  set_default_schedule(p);
+  p.P = {3, 2, 1, 1, 1, 1};  // decreasing, as (12) asks, so the weights per step matter
+  Enmpc<double> controller(p);
+  std::mt19937_64 rng(seed);
+  int feasible = 0, infeasible = 0;
+  for (int n = 0; n < cases; ++n) {
+    const RandomCase c = random_case(rng, controller);
+    controller.reset(static_cast<SwitchIndex>(c.previous), c.E);
+    EnmpcInput<double> input;
+    input.measured = c.x;
+    input.w = c.w;
+    const Enumeration all = enumerate_all(p, c.x, c.E, c.previous, c.w.data());
+    const EnmpcDecision<double> d = controller.step(input);
+    ASSERT_FALSE(d.fault);
+    if (all.best < 0) {
+      EXPECT_FALSE(d.feasible) << "case " << n;
+      ++infeasible;
+      continue;
+    }
+    ++feasible;
+    ASSERT_TRUE(d.feasible) << "case " << n;
+    const double best = all.scores[all.best].cost;
+    EXPECT_NEAR(d.cost, best, 1e-9 * std::max(1.0, best)) << "case " << n;
+    EXPECT_EQ(d.switch_state, all.sequences[all.best][0]) << "case " << n << " cost " << best;
+    for (int j = 0; j < nu; ++j) EXPECT_EQ(d.sequence[j], all.sequences[all.best][j]);
+  }
+  EXPECT_GT(feasible, cases / 2);
+  ::testing::Test::RecordProperty("infeasible_cases", infeasible);
+}
+
+TEST(EnmpcSearch, MatchesExhaustiveEnumerationNu1) {
+  expect_matches_exhaustive(1, 5000, 1);
+}
+TEST(EnmpcSearch, MatchesExhaustiveEnumerationNu2) {
+  expect_matches_exhaustive(2, 3000, 2);
+}
+TEST(EnmpcSearch, MatchesExhaustiveEnumerationNu3) {
+  expect_matches_exhaustive(3, 1000, 3);
+}
+
+TEST(EnmpcSearch, IntegratedErrorEnteringTheCostMatchesExhaustive) {
+  // Drive E(k) away from zero through eq (14) itself, then compare one decision.
+  EnmpcParams<double> p;
+  Enmpc<double> controller(p);
+  EnmpcInput<double> input;
+  input.measured = {10, 0, 0.2, 0, 1.0};
+  input.w.fill(1.05);
+  controller.step(input);
+  controller.step(input);
+  const double E = controller.integral_error();
+  EXPECT_NEAR(E, 2 * 150 * 0.05, 1e-9);  // eq (14) twice: E += K (w - v)
+  const int previous = controller.applied();
+  const Enumeration all = enumerate_all(p, input.measured, E, previous, input.w.data());
+  const auto d = controller.step(input);
+  ASSERT_GE(all.best, 0);
+  EXPECT_NEAR(d.cost, all.scores[all.best].cost, 1e-9 * all.scores[all.best].cost);
+  EXPECT_EQ(d.switch_state, all.sequences[all.best][0]);
+}
+
+TEST(EnmpcSearch, PrunesBelowTheFullEnumeration) {
+  EnmpcParams<double> p;
+  p.control_horizon = 2;
+  set_default_schedule(p);
+  Enmpc<double> controller(p);
+  std::mt19937_64 rng(7);
+  std::uint64_t nodes = 0;
+  const int cases = 500;
+  for (int n = 0; n < cases; ++n) {
+    const RandomCase c = random_case(rng, controller);
+    controller.reset(static_cast<SwitchIndex>(c.previous));
+    EnmpcInput<double> input;
+    input.measured = c.x;
+    input.w = c.w;
+    nodes += controller.step(input).nodes;
+  }
+  // Algorithm 1 without pruning evaluates 8^Nu sequences of N = 4 prediction steps each.
+  EXPECT_LT(nodes, static_cast<std::uint64_t>(cases) * 64 * 4);
+}
+
+TEST(EnmpcIntegral, Eq14AccumulatesAndSaturatesAtTheLimit) {
+  EnmpcParams<double> p;
+  p.integral_limit = 10;
+  Enmpc<double> controller(p);
+  EnmpcInput<double> input;
+  input.measured.v = 0.5;
+  input.w.fill(0.52);
+  controller.step(input);
+  EXPECT_NEAR(controller.integral_error(), 150 * 0.02, 1e-12);
+  for (int k = 0; k < 10; ++k) controller.step(input);
+  EXPECT_DOUBLE_EQ(controller.integral_error(), 10);
+  input.w.fill(0.48);
+  controller.step(input);
+  EXPECT_NEAR(controller.integral_error(), 10 - 150 * 0.02, 1e-12);  // unwinds at once
+}
+
+TEST(EnmpcFaults, NonFiniteInputGivesAValidZeroStateAndAFaultFlag) {
+  Enmpc<double> controller(EnmpcParams<double>{});
+  controller.reset(0);  // (1,0,0): the nearest zero state is (0,0,0), one transition away
+  EnmpcInput<double> input;
+  input.measured = {1, 1, 0.1, 0.1, 1};
+  input.w.fill(1);
+  input.measured.i_alpha = NAN;
+  auto d = controller.step(input);
+  EXPECT_TRUE(d.fault);
+  EXPECT_EQ(d.switch_state, kZeroLow);
+  EXPECT_EQ(controller.integral_error(), 0);
+  controller.reset(3);  // (1,1,0): nearest zero state is (1,1,1)
+  input.measured.i_alpha = 1;
+  input.w[2] = INFINITY;
+  d = controller.step(input);
+  EXPECT_TRUE(d.fault);
+  EXPECT_EQ(d.switch_state, kZeroHigh);
+  EXPECT_EQ(controller.fault_steps(), 1u);
+}
+
+TEST(EnmpcFaults, InvalidSettingsAreReportedAndEveryStepFaults) {
+  EnmpcParams<double> p;
+  p.control_horizon = 0;
+  Enmpc<double> controller;
+  EXPECT_EQ(controller.configure(p), EnmpcParamError::kControlHorizonRange);
+  p.control_horizon = 7;
+  EXPECT_EQ(controller.configure(p), EnmpcParamError::kControlHorizonRange);
+  p = {};
+  p.vdc = -1;
+  EXPECT_EQ(controller.configure(p), EnmpcParamError::kNonPositiveVdc);
+  EnmpcInput<double> input;
+  const auto d = controller.step(input);
+  EXPECT_TRUE(d.fault);
+  EXPECT_LT(d.switch_state, kSwitchStateCount);
+}
+
+TEST(EnmpcConstraints, WhenNothingIsFeasibleTheLeastViolatingSequenceIsApplied) {
+  EnmpcParams<double> p;
+  p.current_max = 20;
+  Enmpc<double> controller(p);
+  std::mt19937_64 rng(11);
+  for (int n = 0; n < 200; ++n) {
+    // 30 A already: every prediction breaks the 20 A limit.
+    const double angle = 2 * M_PI * static_cast<double>(rng() % 1000) / 1000;
+    EnmpcInput<double> input;
+    input.measured = {30 * std::cos(angle), 30 * std::sin(angle), 0.1, 0.0, 1.0};
+    input.w.fill(1.0);
+    const int previous = static_cast<int>(rng() % 8);
+    controller.reset(static_cast<SwitchIndex>(previous));
+    const auto all = enumerate_all(p, input.measured, 0.0, previous, input.w.data());
+    ASSERT_LT(all.best, 0);
+    const auto d = controller.step(input);
+    EXPECT_FALSE(d.feasible);
+    EXPECT_FALSE(d.fault);
+    // Reference: smallest worst-case violation; the controller's choice must achieve it.
+    double least = kInf;
+    for (const auto& s : all.scores) least = std::min(least, s.violation);
+    EXPECT_NEAR(all.scores[d.switch_state].violation, least, 1e-12);
+  }
+  EXPECT_EQ(controller.infeasible_steps(), 1u);  // reset() clears the count each case
+}
+
+TEST(EnmpcConstraints, FeasibleDecisionsKeepEveryPredictedStateInsideTheLimits) {
+  EnmpcParams<double> p;
+  p.control_horizon = 2;
+  set_default_schedule(p);
+  Enmpc<double> controller(p);
+  std::mt19937_64 rng(5);
+  for (int n = 0; n < 1000; ++n) {
+    const RandomCase c = random_case(rng, controller);
+    controller.reset(static_cast<SwitchIndex>(c.previous));
+    EnmpcInput<double> input;
+    input.measured = c.x;
+    input.w = c.w;
+    const auto d = controller.step(input);
+    if (!d.feasible) continue;
+    const std::vector<int> sequence(d.sequence.begin(), d.sequence.begin() + 2);
+    EXPECT_LE(score(p, c.x, 0, c.previous, sequence, c.w.data()).violation, 1.0);
+  }
+}
+
+TEST(EnmpcDelay, WithOnePeriodDelayTheDecisionIsAppliedAtTheNextStep) {
+  EnmpcParams<double> p;
+  p.computation_delay = 1;
+  Enmpc<double> controller(p);
+  EnmpcInput<double> input;
+  input.measured = {10, 5, 0.2, 0.05, 1.0};
+  SwitchIndex decided_before = controller.applied();
+  for (int k = 0; k < 20; ++k) {
+    input.w.fill(1.0 + 0.01 * k);
+    const auto d = controller.step(input);
+    EXPECT_EQ(controller.applied(), decided_before) << "step " << k;
+    decided_before = d.switch_state;
+  }
+  EXPECT_EQ(controller.reference_time(0), 0);
+  EXPECT_EQ(controller.reference_time(1), 1);
+  EXPECT_EQ(controller.reference_time(2), 2);
+  EXPECT_EQ(controller.reference_time(5), 11);
+}
+
+TEST(EnmpcParamsTest, DefaultSchedules) {
+  EnmpcParams<double> p;
+  EXPECT_EQ(p.horizon_periods(), 10);  // Ts, Ts, 4Ts, 4Ts
+  p.control_horizon = 2;
+  set_default_schedule(p);
+  EXPECT_EQ(p.prediction_steps, 4);
+  EXPECT_EQ(p.horizon_periods(), 10);
+  p.control_horizon = 5;
+  set_default_schedule(p);
+  EXPECT_EQ(p.prediction_steps, 7);
+  EXPECT_EQ(p.step_multiples[4], 1);
+  EXPECT_EQ(p.step_multiples[5], 4);
+  EXPECT_EQ(p.horizon_periods(), 13);
+}
+
+TEST(EnmpcFloat, FloatControllerRunsAndAgreesOnAPlainState) {
+  EnmpcParams<float> pf;
+  pf.model = LimParameters<double>{}.as<float>();
+  Enmpc<float> f(pf);
+  Enmpc<double> d(EnmpcParams<double>{});
+  EnmpcInput<float> in_f;
+  EnmpcInput<double> in_d;
+  in_f.measured = {12.f, -4.f, 0.15f, 0.2f, 1.0f};
+  in_d.measured = {12, -4, 0.15, 0.2, 1.0};
+  in_f.w.fill(1.02f);
+  in_d.w.fill(1.02);
+  const auto a = f.step(in_f);
+  const auto b = d.step(in_d);
+  EXPECT_TRUE(a.feasible);
+  EXPECT_EQ(a.switch_state, b.switch_state);
+}
+
+}  // namespace
+}  // namespace enmpc

@@ -1,0 +1,162 @@
+// The LIM model against independent references: constants by hand, the sinusoidal steady
+// state solved with phasors from eqs 1-4, and the integrators' orders of accuracy.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+
+#include "enmpc/model/lim_dynamics.hpp"
+
+namespace enmpc {
+namespace {
+
+using Complex = std::complex<double>;
+
+TEST(Model, DerivedConstantsFromTable2) {
+  const LimParameters<double> p;
+  // sigma = 1 - Lm^2/(Ls Lr), Tr = Lr/Rr, kf = 3 np Lm pi/(2 Lr h), by hand.
+  EXPECT_NEAR(p.sigma(), 1 - 0.02419 * 0.02419 / (0.02846 * 0.02846), 1e-15);
+  EXPECT_NEAR(p.sigma(), 0.27756, 1e-5);
+  EXPECT_NEAR(p.Tr(), 0.02846 / 3.5315, 1e-15);
+  EXPECT_NEAR(p.kf(), 593.39, 0.01);
+  // Table 2 prints 592: a rounding of the same formula, not a different constant.
+  EXPECT_NEAR(p.kf(), 592, 2.0);
+  EXPECT_EQ(p.np, 4);
+}
+
+TEST(Model, FloatInstantiationAgreesWithDouble) {
+  const auto c = LimCoefficients<float>::from(LimParameters<double>{}.as<float>());
+  EXPECT_NEAR(c.kf, 593.39f, 0.05f);
+  const LimState<float> x{1, 2, 0.1f, -0.05f, 1};
+  const auto dx = derivative(c, x, AlphaBeta<float>{100, 0}, 0.0f);
+  const auto cd = LimCoefficients<double>::from(LimParameters<double>{});
+  const auto dxd = derivative(cd, LimState<double>{1, 2, 0.1, -0.05, 1}, {100, 0}, 0.0);
+  EXPECT_NEAR(dx.i_alpha, dxd.i_alpha, 1e-3 * std::abs(dxd.i_alpha));
+}
+
+TEST(Model, ValidationNamesImpossibleParameters) {
+  LimParameters<double> p;
+  EXPECT_EQ(p.validate(), ParameterError::kNone);
+  p.Lm = std::sqrt(p.Ls * p.Lr);
+  EXPECT_EQ(p.validate(), ParameterError::kMagnetizingNotBelowCoupling);
+  p = {};
+  p.M = -1;
+  EXPECT_EQ(p.validate(), ParameterError::kNonPositiveMass);
+  p = {};
+  p.Ls = 0;
+  EXPECT_EQ(p.validate(), ParameterError::kNonPositiveInductance);
+  p = {};
+  p.Rs = NAN;
+  EXPECT_EQ(p.validate(), ParameterError::kNotFinite);
+}
+
+TEST(Model, ForceIsEq6) {
+  const auto c = LimCoefficients<double>::from(LimParameters<double>{});
+  const LimState<double> x{3, 4, 0.2, 0.1, 0};
+  EXPECT_NEAR(electromagnetic_force(c, x), 593.39 * (0.2 * 4 - 0.1 * 3), 0.01);
+}
+
+// Steady state of eqs 1-4 at constant speed under V = V0 exp(j w t), solved with phasors.
+// Written out from the printed equations, independently of lim_dynamics.hpp:
+//   dI/dt = -a I + (b - j c v) Lambda + d V,   dLambda/dt = (Lm/Tr) I - Lambda/Tr + j wr Lambda
+struct Phasors {
+  Complex current, flux;
+};
+
+Phasors steady_state(const LimParameters<double>& p, double v, double omega, Complex V0) {
+  const double sigma = 1 - p.Lm * p.Lm / (p.Ls * p.Lr);
+  const double Tr = p.Lr / p.Rr;
+  const double a = p.Rs / (sigma * p.Ls) + (1 - sigma) / (sigma * Tr);
+  const double b = p.Lm / (sigma * p.Ls * p.Lr * Tr);
+  const double c = p.np * p.Lm * M_PI / (sigma * p.Ls * p.Lr * p.h);
+  const double d = 1 / (sigma * p.Ls);
+  const double wr = p.np * M_PI / p.h * v;
+  const Complex j(0, 1);
+  const Complex flux_per_current = (p.Lm / Tr) / (j * omega + 1 / Tr - j * wr);
+  const Complex current = d * V0 / (j * omega + a - (b - j * c * v) * flux_per_current);
+  return {current, flux_per_current * current};
+}
+
+TEST(Model, Rk4ConvergesToThePhasorSteadyState) {
+  LimParameters<double> p;
+  p.M = 1e12;  // speed held constant: the electrical steady state is then sinusoidal
+  p.D = 0;
+  const auto c = LimCoefficients<double>::from(p);
+  const double v = 1.5;                     // [m/s]
+  const double wr = p.np * M_PI / p.h * v;  // [rad/s]
+  const double omega = wr + 25.0;           // 25 rad/s slip
+  const Complex V0(120, 0);                 // [V]
+  const double dt = 2e-6, t_end = 0.3;      // 37 secondary time constants
+  LimState<double> x{0, 0, 0, 0, v};
+  const Complex j(0, 1);
+  double t = 0;
+  auto voltage_at = [&](double time) {
+    const Complex V = V0 * std::exp(j * omega * time);
+    return AlphaBeta<double>{V.real(), V.imag()};
+  };
+  // RK4 with the voltage evaluated at each stage's time.
+  while (t < t_end - dt / 2) {
+    const auto k1 = derivative(c, x, voltage_at(t), 0.0);
+    const auto k2 = derivative(c, advance(x, k1, dt / 2), voltage_at(t + dt / 2), 0.0);
+    const auto k3 = derivative(c, advance(x, k2, dt / 2), voltage_at(t + dt / 2), 0.0);
+    const auto k4 = derivative(c, advance(x, k3, dt), voltage_at(t + dt), 0.0);
+    x.i_alpha += dt / 6 * (k1.i_alpha + 2 * k2.i_alpha + 2 * k3.i_alpha + k4.i_alpha);
+    x.i_beta += dt / 6 * (k1.i_beta + 2 * k2.i_beta + 2 * k3.i_beta + k4.i_beta);
+    x.lambda_alpha +=
+        dt / 6 * (k1.lambda_alpha + 2 * k2.lambda_alpha + 2 * k3.lambda_alpha + k4.lambda_alpha);
+    x.lambda_beta +=
+        dt / 6 * (k1.lambda_beta + 2 * k2.lambda_beta + 2 * k3.lambda_beta + k4.lambda_beta);
+    t += dt;
+  }
+  const Phasors ss = steady_state(p, v, omega, V0);
+  const Complex rotation = std::exp(j * omega * t);
+  const Complex current = ss.current * rotation, flux = ss.flux * rotation;
+  EXPECT_NEAR(x.i_alpha, current.real(), 1e-4 * std::abs(current));
+  EXPECT_NEAR(x.i_beta, current.imag(), 1e-4 * std::abs(current));
+  EXPECT_NEAR(x.lambda_alpha, flux.real(), 1e-4 * std::abs(flux));
+  EXPECT_NEAR(x.lambda_beta, flux.imag(), 1e-4 * std::abs(flux));
+  // And the textbook slip relation F = kf |lambda|^2 Tr (w - wr)/Lm holds for the force.
+  const double force = c.kf * std::norm(ss.flux) * p.Tr() * (omega - wr) / p.Lm;
+  EXPECT_NEAR(electromagnetic_force(c, x), force, 1e-3 * std::abs(force));
+  EXPECT_GT(force, 0);
+}
+
+TEST(Model, ForwardEulerIsOneExplicitStep) {
+  const auto c = LimCoefficients<double>::from(LimParameters<double>{});
+  const LimState<double> x{5, -3, 0.1, 0.2, 1.2};
+  const AlphaBeta<double> V{200, -100};
+  const double dt = 4e-4;
+  const auto dx = derivative(c, x, V, 350.0);
+  const auto next = euler_step(c, x, V, 350.0, dt);
+  EXPECT_DOUBLE_EQ(next.i_alpha, x.i_alpha + dt * dx.i_alpha);
+  EXPECT_DOUBLE_EQ(next.v, x.v + dt * dx.v);
+}
+
+// Error of one integrator over 1 ms against a 1 ns-step RK4 reference.
+template <typename Step>
+double error_with_steps(int steps, Step step) {
+  const auto c = LimCoefficients<double>::from(LimParameters<double>{});
+  const LimState<double> x0{10, -5, 0.2, 0.1, 1.0};
+  const AlphaBeta<double> V{300, 150};
+  auto integrate = [&](int n, auto one_step) {
+    LimState<double> x = x0;
+    for (int i = 0; i < n; ++i) x = one_step(c, x, V, 400.0, 1e-3 / n);
+    return x;
+  };
+  const auto reference = integrate(20000, rk4_step<double>);
+  const auto x = integrate(steps, step);
+  return std::abs(x.i_alpha - reference.i_alpha) + std::abs(x.i_beta - reference.i_beta);
+}
+
+TEST(Model, Rk4IsFourthOrderAndEulerFirstOrder) {
+  const double rk4_ratio =
+      error_with_steps(10, rk4_step<double>) / error_with_steps(20, rk4_step<double>);
+  EXPECT_NEAR(rk4_ratio, 16, 3);
+  const double euler_ratio =
+      error_with_steps(200, euler_step<double>) / error_with_steps(400, euler_step<double>);
+  EXPECT_NEAR(euler_ratio, 2, 0.2);
+}
+
+}  // namespace
+}  // namespace enmpc
