@@ -1,1 +1,7 @@
+# Google Benchmark programs (Debian package libbenchmark-dev); run from a Release build:
+#   build/release/bench/bench_enmpc
+find_package(benchmark REQUIRED)
 
+add_executable(bench_enmpc bench_enmpc.cpp)
+target_include_directories(bench_enmpc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bench_enmpc PRIVATE enmpc::sim benchmark::benchmark)

@@ -18,3 +18,6 @@ enmpc_add_test(test_closed_loop test_closed_loop.cpp)
 enmpc_add_test(test_cli test_cli.cpp)
 target_compile_definitions(test_cli PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>")
 add_dependencies(test_cli enmpc)
+
+enmpc_add_test(test_search_exact test_search_exact.cpp)
+target_include_directories(test_search_exact PRIVATE ${PROJECT_SOURCE_DIR}/bench)

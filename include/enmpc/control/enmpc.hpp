@@ -3,6 +3,7 @@
 /// Enumerative nonlinear MPC of the LIM speed (Section III): every switch sequence over the
 /// control horizon is predicted with the forward-Euler model, scored by objective (13) and
 /// pruned by Algorithm 1; sequences breaking the flux or current limit are rejected.
+/// The search itself (exact branch and bound, optional node budget) is enmpc_search.hpp.
 
 #include <array>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <limits>
 
 #include "enmpc/control/enmpc_params.hpp"
+#include "enmpc/control/enmpc_search.hpp"
 #include "enmpc/inverter/switch_state.hpp"
 #include "enmpc/model/lim_dynamics.hpp"
 
@@ -36,6 +38,9 @@ struct EnmpcDecision {
   bool feasible = false;    ///< some sequence kept flux and current within limits
   bool fault = false;       ///< the input or the settings were unusable; a safe state was returned
   std::uint32_t nodes = 0;  ///< prediction steps (model evaluations) spent on this decision
+  /// The node budget (EnmpcParams::node_budget) ran out: `sequence` is the best found so far,
+  /// not necessarily the optimum.
+  bool budget_exhausted = false;
 };
 
 template <typename Scalar>
@@ -66,19 +71,21 @@ class Enmpc {
           break;
       }
     }
-    flux_max_sq_ = params.flux_max * params.flux_max;
-    current_max_sq_ = params.current_max * params.current_max;
+    search_.configure(params);
+    node_budget_ = params.node_budget ? *params.node_budget : kUnlimitedNodes;
     reset();
     return error_;
   }
 
-  /// Back to the state at t = 0: E = 0, previous switch state `applied`.
-  void reset(SwitchIndex applied = kZeroLow) {
-    integral_error_ = Scalar(0);
+  /// Back to a start: previous switch state `applied`, integrated error E(k) = `integral_error`.
+  void reset(SwitchIndex applied = kZeroLow, Scalar integral_error = Scalar(0)) {
+    integral_error_ = integrate(integral_error, Scalar(0));
     applied_ = applied < kSwitchStateCount ? applied : kZeroLow;
     pending_ = applied_;
     infeasible_steps_ = 0;
     fault_steps_ = 0;
+    budget_exhausted_steps_ = 0;
+    has_previous_optimum_ = false;
   }
 
   /// Time of EnmpcInput::w[i] after t_k, in sampling periods.
@@ -119,20 +126,32 @@ class Enmpc {
       previous = pending_;
     }
 
-    best_cost_ = std::numeric_limits<Scalar>::infinity();
-    nodes_ = 0;
-    // E-hat(k+1) = E(k) + K (w(k) - v(k)) involves no input: it starts every branch.
-    search(0, x, integral, Scalar(0), previous);
-    decision.nodes = nodes_;
-    if (best_cost_ < std::numeric_limits<Scalar>::infinity()) {
+    // The previous optimum shifted by one period seeds J_opt; it changes only the work done.
+    std::array<SwitchIndex, kMaxControlHorizon> seed{};
+    const int nu = params_.control_horizon;
+    for (int j = 0; j < nu; ++j) seed[j] = previous_optimum_[j + 1 < nu ? j + 1 : nu - 1];
+    const SearchOutcome<Scalar> outcome =
+        search_.solve(x, integral, previous, reference_.data(), load_,
+                      has_previous_optimum_ ? seed.data() : nullptr, node_budget_);
+    decision.nodes = outcome.nodes;
+    decision.budget_exhausted = outcome.budget_exhausted;
+    if (outcome.budget_exhausted) ++budget_exhausted_steps_;
+    if (outcome.found) {
       decision.feasible = true;
-      decision.cost = best_cost_;
-      decision.sequence = best_sequence_;
+      decision.cost = outcome.cost;
+      decision.sequence = outcome.sequence;
+    } else if (outcome.budget_exhausted) {
+      // Nothing feasible seen before the budget ran out: hold the seed (or the present
+      // state), which costs no switching; the full least-violating scan would not fit either.
+      decision.sequence = has_previous_optimum_ ? seed : decision.sequence;
+      if (!has_previous_optimum_) decision.sequence.fill(previous);
     } else {
       ++infeasible_steps_;
       if (!least_violating(x, integral, previous, decision)) return fault(decision);
     }
     decision.switch_state = decision.sequence[0];
+    previous_optimum_ = decision.sequence;
+    has_previous_optimum_ = true;
 
     integral_error_ = integrate(integral_error_, params_.K * (w_now - input.measured.v));  // eq 14
     if (params_.computation_delay == 1) {
@@ -152,6 +171,8 @@ class Enmpc {
   SwitchIndex applied() const { return applied_; }
   std::uint32_t infeasible_steps() const { return infeasible_steps_; }
   std::uint32_t fault_steps() const { return fault_steps_; }
+  /// Steps on which the node budget ran out before the optimum was proved.
+  std::uint32_t budget_exhausted_steps() const { return budget_exhausted_steps_; }
 
  private:
   /// Eq (14) with the paper's guard against wind-up: E saturates at +-integral_limit.
@@ -178,49 +199,10 @@ class Enmpc {
     decision.sequence.fill(safe);
     decision.fault = true;
     decision.feasible = false;
+    has_previous_optimum_ = false;
     applied_ = safe;
     pending_ = safe;
     return decision;
-  }
-
-  bool violates(const LimState<Scalar>& x) const {
-    const Scalar flux_sq = x.lambda_alpha * x.lambda_alpha + x.lambda_beta * x.lambda_beta;
-    const Scalar current_sq = x.i_alpha * x.i_alpha + x.i_beta * x.i_beta;
-    // Written so that NaN counts as a violation.
-    return !(flux_sq <= flux_max_sq_) || !(current_sq <= current_max_sq_);
-  }
-
-  /// Depth-first form of Algorithm 1: a branch is cut once its partial cost exceeds the best
-  /// complete cost J_opt (step 5) or a predicted state breaks a limit (J := infinity).
-  void search(int j, const LimState<Scalar>& x, Scalar integral, Scalar cost,
-              SwitchIndex previous) {
-    if (j == params_.prediction_steps) {
-      if (cost < best_cost_) {  // step 6 (strict: ties keep the first sequence in U order)
-        best_cost_ = cost;
-        best_sequence_ = sequence_;
-      }
-      return;
-    }
-    const bool free_input = j < params_.control_horizon;
-    const int first = free_input ? 0 : previous;
-    const int last = free_input ? kSwitchStateCount : previous + 1;
-    // E-hat at the end of step j integrates the error at its start (eq 14, forward Euler).
-    const Scalar next_integral = integrate(integral, integral_gain_[j] * (reference_[j] - x.v));
-    for (int candidate = first; candidate < last; ++candidate) {
-      const auto u = static_cast<SwitchIndex>(candidate);
-      Scalar next_cost = cost;
-      if (free_input) next_cost += params_.P[j] * Scalar(kTransitionTable[previous][u]);
-      if (next_cost > best_cost_) continue;
-      const LimState<Scalar> next = euler_step(model_, x, voltages_[u], load_, step_length_[j]);
-      ++nodes_;
-      if (violates(next)) continue;
-      const Scalar speed_error = next.v - reference_[j + 1];
-      next_cost += params_.Q * speed_error * speed_error +
-                   params_.Pi * next_integral * next_integral;  // objective 13, step 4
-      if (next_cost > best_cost_) continue;                     // Algorithm 1, step 5
-      if (free_input) sequence_[j] = u;
-      search(j + 1, next, next_integral, next_cost, u);
-    }
   }
 
   /// No sequence is feasible: pick the one whose worst predicted state exceeds the limits
@@ -273,7 +255,8 @@ class Enmpc {
   std::array<AlphaBeta<Scalar>, kSwitchStateCount> voltages_{};
   std::array<Scalar, kMaxPredictionSteps> step_length_{};
   std::array<Scalar, kMaxPredictionSteps> integral_gain_{};
-  Scalar flux_max_sq_{}, current_max_sq_{};
+  EnmpcSearch<Scalar> search_{};
+  std::uint32_t node_budget_ = kUnlimitedNodes;
 
   // Between steps.
   Scalar integral_error_{};  ///< E(k) of eq (14)
@@ -281,14 +264,13 @@ class Enmpc {
   SwitchIndex pending_ = kZeroLow;
   std::uint32_t infeasible_steps_ = 0;
   std::uint32_t fault_steps_ = 0;
+  std::uint32_t budget_exhausted_steps_ = 0;
+  std::array<SwitchIndex, kMaxControlHorizon> previous_optimum_{};
+  bool has_previous_optimum_ = false;
 
   // Scratch of one search.
   std::array<Scalar, kMaxPredictionSteps + 1> reference_{};  ///< w over the prediction
   Scalar load_{};
-  Scalar best_cost_{};
-  std::array<SwitchIndex, kMaxControlHorizon> sequence_{};
-  std::array<SwitchIndex, kMaxControlHorizon> best_sequence_{};
-  std::uint32_t nodes_ = 0;
 };
 
 }  // namespace enmpc

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 
 #include "enmpc/model/lim_parameters.hpp"
 
@@ -102,6 +103,10 @@ struct EnmpcParams {
   /// 0: the decision is applied at once (the paper's simulation); 1: it is applied one
   /// period later and the controller first predicts over the period still running.
   int computation_delay = 0;
+  /// Anytime mode: at most this many prediction steps per decision; when it runs out the best
+  /// sequence found so far is applied and EnmpcDecision::budget_exhausted is set. Empty (the
+  /// default) = no budget, the exact optimum every step.
+  std::optional<std::uint32_t> node_budget{};
 
   /// Total prediction interval in sampling periods (10 for the paper's schedule).
   constexpr int horizon_periods() const {

@@ -1,0 +1,427 @@
+#pragma once
+/// @file
+/// Exact branch-and-bound search of objective (13) over the switch sequences of the control
+/// horizon (Section III, Algorithm 1), fast enough for Nu = 5 inside one sampling period.
+///
+/// It returns bit for bit what exhaustive enumeration returns: every candidate's cost is
+/// accumulated in the same order as Algorithm 1 (per step j: J += P_j T(u_j, u_{j-1}), then
+/// J += Q e^2 + Pi E^2) from the same forward-Euler prediction, and the first minimum in the
+/// lexicographic order of sequences over U (eq 10) wins. Only what is skipped changes:
+///  - forward Euler makes the flux and the speed at k+j+1 independent of u(k+j) (eqs 3-5), and
+///    the current affine in the voltage (eqs 1-2): a node computes its children's common part
+///    once and only the current per child;
+///  - (0,0,0) and (1,1,1) give the same voltage (eq 9), so they share one prediction;
+///  - the speed error at k+j+2 is known as soon as the child at k+j+1 is, so each child is
+///    bounded from below one step ahead of Algorithm 1's step 5, children are visited
+///    cheapest bound first, and the shifted previous optimum seeds J_opt;
+///  - the last free input and its held steps are evaluated for all 8 candidates in lock-step
+///    arrays the compiler vectorises.
+/// A subtree is cut when its bound exceeds J_opt, or equals it and every sequence in it comes
+/// later in U order than the incumbent (so ties still go to the first sequence).
+
+#include <array>
+#include <cstdint>
+#include <limits>
+
+#include "enmpc/control/enmpc_params.hpp"
+#include "enmpc/inverter/switch_state.hpp"
+#include "enmpc/model/lim_dynamics.hpp"
+
+namespace enmpc {
+
+/// Node budget meaning "no budget": the search always completes (the exact default).
+inline constexpr std::uint32_t kUnlimitedNodes = 0xFFFFFFFFu;
+
+/// Eq (14) with the paper's guard against wind-up: E saturates at +-limit.
+template <typename Scalar>
+constexpr Scalar integrate_clamped(Scalar e, Scalar increment, Scalar limit) {
+  const Scalar next = e + increment;
+  return next > limit ? limit : (next < -limit ? -limit : next);
+}
+
+/// What one search found.
+template <typename Scalar>
+struct SearchOutcome {
+  std::array<SwitchIndex, kMaxControlHorizon> sequence{};  ///< best u(k..k+Nu-1) found
+  Scalar cost = std::numeric_limits<Scalar>::infinity();   ///< its objective (13)
+  bool found = false;             ///< some sequence kept flux and current within limits
+  bool budget_exhausted = false;  ///< the node budget ran out before optimality was proved
+  std::uint32_t nodes = 0;        ///< prediction steps computed (8 per batched step)
+};
+
+template <typename Scalar>
+class EnmpcSearch {
+ public:
+  static constexpr int kLanes = kSwitchStateCount;
+
+  void configure(const EnmpcParams<Scalar>& p) {
+    model_ = LimCoefficients<Scalar>::from(p.model);
+    const auto voltages = voltage_table(p.vdc);
+    for (int u = 0; u < kLanes; ++u) {
+      // The same products derivative() forms (eqs 1-2), so the sums round identically.
+      drive_alpha_[u] = model_.voltage_gain * voltages[u].alpha;
+      drive_beta_[u] = model_.voltage_gain * voltages[u].beta;
+    }
+    nu_ = p.control_horizon;
+    n_ = p.prediction_steps;
+    for (int j = 0; j < n_; ++j) {
+      step_length_[j] = p.Ts * Scalar(p.step_multiples[j]);
+      switch (p.integral_prediction) {
+        case IntegralPrediction::kScaledByStepLength:
+          integral_gain_[j] = p.K * Scalar(p.step_multiples[j]);
+          break;
+        case IntegralPrediction::kPerStep:
+          integral_gain_[j] = p.K;
+          break;
+        case IntegralPrediction::kFrozen:
+          integral_gain_[j] = Scalar(0);
+          break;
+      }
+    }
+    for (int j = 0; j < kMaxControlHorizon; ++j) switch_weight_[j] = p.P[j];
+    Q_ = p.Q;
+    Pi_ = p.Pi;
+    integral_limit_ = p.integral_limit;
+    flux_max_sq_ = p.flux_max * p.flux_max;
+    current_max_sq_ = p.current_max * p.current_max;
+    index_weight_[nu_ - 1] = 1;
+    for (int j = nu_ - 2; j >= 0; --j) index_weight_[j] = index_weight_[j + 1] * kLanes;
+  }
+
+  /// Prediction steps an exhaustive, from-scratch enumeration spends: 8^Nu sequences of N.
+  std::uint64_t exhaustive_nodes() const {
+    std::uint64_t count = 1;
+    for (int j = 0; j < nu_; ++j) count *= kLanes;
+    return count * static_cast<std::uint64_t>(n_);
+  }
+
+  /// Minimises objective (13) from state x0 (at the start of the prediction) with E-hat = E0
+  /// and u(k-1) = previous. reference[j] = w at the start of prediction step j, j = 0..N.
+  /// `seed` (Nu entries, may be null) is evaluated first to give J_opt a finite start.
+  /// With node_budget < kUnlimitedNodes the search may stop early (budget_exhausted).
+  SearchOutcome<Scalar> solve(const LimState<Scalar>& x0, Scalar integral0, SwitchIndex previous,
+                              const Scalar* reference, Scalar load, const SwitchIndex* seed,
+                              std::uint32_t node_budget) {
+    reference_ = reference;
+    load_ = load;
+    budget_ = node_budget;
+    out_ = SearchOutcome<Scalar>{};
+    // With J_opt = infinity no index is below 0, so an infeasible (infinite) cost never
+    // counts as an improvement.
+    best_index_ = 0;
+    if (seed != nullptr && nu_ > 1) evaluate_seed(x0, integral0, previous, seed);
+
+    Node root;
+    root.x = x0;
+    root.cost = Scalar(0);
+    root.previous = previous;
+    root.index = 0;
+    // E-hat(k+1) = E(k) + K (w(k) - v(k)) and v(k+1) involve no input (eqs 5, 14).
+    root.integral_next =
+        integrate_clamped(integral0, integral_gain_[0] * (reference[0] - x0.v), integral_limit_);
+    root.speed_next = next_speed(x0, step_length_[0]);
+    root.stage_cost_next = stage_cost(root.speed_next, reference[1], root.integral_next);
+    if (nu_ == 1) {
+      last_free_batch(root);
+    } else {
+      expand(0, root);
+    }
+    return out_;
+  }
+
+ private:
+  /// A node at depth d: inputs u(k..k+d-1) chosen, state x(k+d) predicted.
+  struct Node {
+    LimState<Scalar> x;
+    Scalar cost;             ///< J after steps 1..d, in Algorithm 1's order
+    Scalar integral_next;    ///< E-hat(k+d+1), fixed by x(k+d) (eq 14)
+    Scalar speed_next;       ///< v-hat(k+d+1), fixed by x(k+d) (eq 5, forward Euler)
+    Scalar stage_cost_next;  ///< Q e(k+d+1)^2 + Pi E-hat(k+d+1)^2, the same for every child
+    SwitchIndex previous;    ///< u(k+d-1)
+    std::uint32_t index;     ///< lexicographic index of the chosen prefix, later inputs 0
+  };
+
+  /// v at the end of a step of length dt from x: exactly euler_step(...).v (eq 5).
+  Scalar next_speed(const LimState<Scalar>& x, Scalar dt) const {
+    const Scalar dv = model_.inverse_mass * electromagnetic_force(model_, x) -
+                      model_.friction_per_mass * x.v - model_.inverse_mass * load_;  // eq 5
+    return x.v + dt * dv;
+  }
+
+  /// The part of objective (13) at one predicted instant that does not count switchings.
+  Scalar stage_cost(Scalar speed, Scalar w, Scalar integral) const {
+    const Scalar speed_error = speed - w;
+    return Q_ * speed_error * speed_error + Pi_ * integral * integral;  // objective 13
+  }
+
+  /// Can a sequence whose cost is at least `bound` and whose index is at least `index` still
+  /// beat the incumbent under the (cost, index) order?
+  bool may_improve(Scalar bound, std::uint32_t index) const {
+    return bound < out_.cost || (bound == out_.cost && index < best_index_);
+  }
+
+  void offer(Scalar cost, std::uint32_t index,
+             const std::array<SwitchIndex, kMaxControlHorizon>& sequence) {
+    if (cost < out_.cost || (cost == out_.cost && index < best_index_)) {
+      out_.cost = cost;
+      out_.sequence = sequence;
+      out_.found = true;
+      best_index_ = index;
+    }
+  }
+
+  bool spend(std::uint32_t nodes) {
+    if (budget_ != kUnlimitedNodes && out_.nodes + nodes > budget_) {
+      out_.budget_exhausted = true;
+      return false;
+    }
+    out_.nodes += nodes;
+    return true;
+  }
+
+  /// Algorithm 1 for one given sequence: the seed of J_opt.
+  void evaluate_seed(const LimState<Scalar>& x0, Scalar integral0, SwitchIndex previous,
+                     const SwitchIndex* seed) {
+    if (!spend(static_cast<std::uint32_t>(n_))) return;
+    std::array<SwitchIndex, kMaxControlHorizon> sequence{};
+    std::uint32_t index = 0;
+    for (int j = 0; j < nu_; ++j) {
+      sequence[j] = seed[j] < kLanes ? seed[j] : kZeroLow;
+      index += sequence[j] * index_weight_[j];
+    }
+    LimState<Scalar> x = x0;
+    Scalar integral = integral0, cost = Scalar(0);
+    SwitchIndex prev = previous;
+    for (int j = 0; j < n_; ++j) {
+      const SwitchIndex u = j < nu_ ? sequence[j] : prev;
+      if (j < nu_) cost += switch_weight_[j] * Scalar(kTransitionTable[prev][u]);
+      integral = integrate_clamped(integral, integral_gain_[j] * (reference_[j] - x.v),
+                                   integral_limit_);  // eq 14
+      const Scalar speed = next_speed(x, step_length_[j]);
+      x = predict(x, u, step_length_[j]);
+      x.v = speed;
+      if (violates(x)) return;
+      cost += stage_cost(x.v, reference_[j + 1], integral);
+      prev = u;
+    }
+    offer(cost, index, sequence);
+  }
+
+  /// euler_step(model, x, V(u), load, dt) written out so the flux part can be shared; the
+  /// expressions are derivative()'s (eqs 1-4), so every bit agrees.
+  LimState<Scalar> predict(const LimState<Scalar>& x, SwitchIndex u, Scalar dt) const {
+    const Scalar speed_coupling = model_.speed_to_current * x.v;
+    const Scalar rotation = model_.flux_rotation * x.v;
+    LimState<Scalar> next;
+    next.i_alpha = x.i_alpha + dt * (-model_.current_decay * x.i_alpha +
+                                     model_.flux_to_current * x.lambda_alpha +
+                                     speed_coupling * x.lambda_beta + drive_alpha_[u]);  // eq 1
+    next.i_beta =
+        x.i_beta + dt * (-model_.current_decay * x.i_beta - speed_coupling * x.lambda_alpha +
+                         model_.flux_to_current * x.lambda_beta + drive_beta_[u]);  // 2
+    next.lambda_alpha =
+        x.lambda_alpha + dt * (model_.current_to_flux * x.i_alpha -
+                               model_.flux_decay * x.lambda_alpha - rotation * x.lambda_beta);  // 3
+    next.lambda_beta =
+        x.lambda_beta + dt * (model_.current_to_flux * x.i_beta + rotation * x.lambda_alpha -
+                              model_.flux_decay * x.lambda_beta);  // eq 4
+    next.v = x.v;  // replaced by the caller with next_speed()
+    return next;
+  }
+
+  bool violates(const LimState<Scalar>& x) const {
+    const Scalar flux_sq = x.lambda_alpha * x.lambda_alpha + x.lambda_beta * x.lambda_beta;
+    const Scalar current_sq = x.i_alpha * x.i_alpha + x.i_beta * x.i_beta;
+    return !(flux_sq <= flux_max_sq_) || !(current_sq <= current_max_sq_);  // NaN violates
+  }
+
+  /// A node whose children are free inputs with free inputs after them (depth < Nu-1).
+  void expand(int depth, const Node& node) {
+    if (!spend(kLanes)) return;
+    const Scalar dt = step_length_[depth];
+    const LimState<Scalar>& x = node.x;
+    const Scalar speed_coupling = model_.speed_to_current * x.v;
+    const Scalar rotation = model_.flux_rotation * x.v;
+    // The parts of eqs 1-4 that do not depend on u(k+depth).
+    const Scalar free_alpha = -model_.current_decay * x.i_alpha +
+                              model_.flux_to_current * x.lambda_alpha +
+                              speed_coupling * x.lambda_beta;  // eq 1
+    const Scalar free_beta = -model_.current_decay * x.i_beta - speed_coupling * x.lambda_alpha +
+                             model_.flux_to_current * x.lambda_beta;  // eq 2
+    LimState<Scalar> next;
+    next.lambda_alpha =
+        x.lambda_alpha + dt * (model_.current_to_flux * x.i_alpha -
+                               model_.flux_decay * x.lambda_alpha - rotation * x.lambda_beta);  // 3
+    next.lambda_beta =
+        x.lambda_beta + dt * (model_.current_to_flux * x.i_beta + rotation * x.lambda_alpha -
+                              model_.flux_decay * x.lambda_beta);  // eq 4
+    next.v = node.speed_next;
+    const Scalar flux_sq =
+        next.lambda_alpha * next.lambda_alpha + next.lambda_beta * next.lambda_beta;
+    if (!(flux_sq <= flux_max_sq_)) return;  // every child breaks the flux limit
+
+    const int child_depth = depth + 1;
+    const Scalar child_integral = integrate_clamped(
+        node.integral_next, integral_gain_[child_depth] * (reference_[child_depth] - next.v),
+        integral_limit_);  // eq 14
+    const Scalar child_dt = step_length_[child_depth];
+    const Scalar w_after = reference_[child_depth + 1];
+
+    std::array<Node, kLanes> children;
+    std::array<Scalar, kLanes> bound;
+    std::array<std::uint8_t, kLanes> order;
+    int count = 0;
+    for (int u = 0; u < kLanes; ++u) {
+      Node& child = children[u];
+      child.x = next;
+      child.x.i_alpha = x.i_alpha + dt * (free_alpha + drive_alpha_[u]);  // eq 1
+      child.x.i_beta = x.i_beta + dt * (free_beta + drive_beta_[u]);      // eq 2
+      const Scalar current_sq = child.x.i_alpha * child.x.i_alpha + child.x.i_beta * child.x.i_beta;
+      if (!(current_sq <= current_max_sq_)) continue;
+      const auto input = static_cast<SwitchIndex>(u);
+      child.cost = node.cost + switch_weight_[depth] * Scalar(kTransitionTable[node.previous][u]);
+      child.cost += node.stage_cost_next;  // objective 13 at k+depth+1
+      child.previous = input;
+      child.index = node.index + static_cast<std::uint32_t>(u) * index_weight_[depth];
+      child.integral_next = child_integral;
+      child.speed_next = next_speed(child.x, child_dt);
+      child.stage_cost_next = stage_cost(child.speed_next, w_after, child_integral);
+      // Every completion adds at least the (input-independent) next stage cost.
+      bound[u] = child.cost + child.stage_cost_next;
+      if (!may_improve(bound[u], child.index)) continue;
+      // Insertion by (bound, index): cheapest first, ties in U order.
+      int slot = count++;
+      while (slot > 0 && bound[order[slot - 1]] > bound[u]) {
+        order[slot] = order[slot - 1];
+        --slot;
+      }
+      order[slot] = static_cast<std::uint8_t>(u);
+    }
+    for (int i = 0; i < count; ++i) {
+      const int u = order[i];
+      if (!may_improve(bound[u], children[u].index)) continue;
+      if (child_depth == nu_ - 1) {
+        last_free_batch(children[u]);
+      } else {
+        expand(child_depth, children[u]);
+      }
+      if (out_.budget_exhausted) return;
+    }
+  }
+
+  /// The last free input u(k+Nu-1) and the steps that hold it, for all 8 candidates at once.
+  void last_free_batch(const Node& node) {
+    const int depth = nu_ - 1;
+    if (!spend(kLanes)) return;
+    alignas(64) std::array<Scalar, kLanes> ia, ib, la, lb, v, integral, cost;
+    {
+      const Scalar dt = step_length_[depth];
+      const LimState<Scalar>& x = node.x;
+      const Scalar speed_coupling = model_.speed_to_current * x.v;
+      const Scalar rotation = model_.flux_rotation * x.v;
+      const Scalar free_alpha = -model_.current_decay * x.i_alpha +
+                                model_.flux_to_current * x.lambda_alpha +
+                                speed_coupling * x.lambda_beta;  // eq 1
+      const Scalar free_beta = -model_.current_decay * x.i_beta - speed_coupling * x.lambda_alpha +
+                               model_.flux_to_current * x.lambda_beta;  // eq 2
+      const Scalar next_la =
+          x.lambda_alpha + dt * (model_.current_to_flux * x.i_alpha -
+                                 model_.flux_decay * x.lambda_alpha - rotation * x.lambda_beta);
+      const Scalar next_lb =
+          x.lambda_beta + dt * (model_.current_to_flux * x.i_beta + rotation * x.lambda_alpha -
+                                model_.flux_decay * x.lambda_beta);  // eqs 3-4
+      const Scalar flux_sq = next_la * next_la + next_lb * next_lb;
+      if (!(flux_sq <= flux_max_sq_)) return;
+      const Scalar inf = std::numeric_limits<Scalar>::infinity();
+      for (int u = 0; u < kLanes; ++u) {
+        ia[u] = x.i_alpha + dt * (free_alpha + drive_alpha_[u]);  // eq 1
+        ib[u] = x.i_beta + dt * (free_beta + drive_beta_[u]);     // eq 2
+        la[u] = next_la;
+        lb[u] = next_lb;
+        v[u] = node.speed_next;
+        integral[u] = node.integral_next;
+        const Scalar current_sq = ia[u] * ia[u] + ib[u] * ib[u];
+        Scalar c = node.cost + switch_weight_[depth] * Scalar(kTransitionTable[node.previous][u]);
+        c += node.stage_cost_next;  // objective 13 at k+Nu
+        cost[u] = current_sq <= current_max_sq_ ? c : inf;
+      }
+    }
+    for (int j = depth + 1; j < n_; ++j) {
+      if (!any_may_improve(cost, node.index)) return;
+      if (!spend(kLanes)) return;
+      const Scalar dt = step_length_[j];
+      const Scalar gain = integral_gain_[j];
+      const Scalar w_start = reference_[j], w_end = reference_[j + 1];
+      const Scalar inf = std::numeric_limits<Scalar>::infinity();
+      for (int u = 0; u < kLanes; ++u) {
+        const Scalar speed_coupling = model_.speed_to_current * v[u];
+        const Scalar rotation = model_.flux_rotation * v[u];
+        const Scalar dia = -model_.current_decay * ia[u] + model_.flux_to_current * la[u] +
+                           speed_coupling * lb[u] + drive_alpha_[u];  // eq 1
+        const Scalar dib = -model_.current_decay * ib[u] - speed_coupling * la[u] +
+                           model_.flux_to_current * lb[u] + drive_beta_[u];  // eq 2
+        const Scalar dla =
+            model_.current_to_flux * ia[u] - model_.flux_decay * la[u] - rotation * lb[u];  // eq 3
+        const Scalar dlb =
+            model_.current_to_flux * ib[u] + rotation * la[u] - model_.flux_decay * lb[u];  // eq 4
+        const Scalar force = model_.kf * (la[u] * ib[u] - lb[u] * ia[u]);                   // eq 6
+        const Scalar dv = model_.inverse_mass * force - model_.friction_per_mass * v[u] -
+                          model_.inverse_mass * load_;  // eq 5
+        const Scalar next_integral =
+            integrate_clamped(integral[u], gain * (w_start - v[u]), integral_limit_);  // eq 14
+        ia[u] = ia[u] + dt * dia;
+        ib[u] = ib[u] + dt * dib;
+        la[u] = la[u] + dt * dla;
+        lb[u] = lb[u] + dt * dlb;
+        v[u] = v[u] + dt * dv;
+        integral[u] = next_integral;
+        const Scalar flux_sq = la[u] * la[u] + lb[u] * lb[u];
+        const Scalar current_sq = ia[u] * ia[u] + ib[u] * ib[u];
+        const Scalar speed_error = v[u] - w_end;
+        const Scalar c =
+            cost[u] + (Q_ * speed_error * speed_error + Pi_ * next_integral * next_integral);
+        cost[u] = (flux_sq <= flux_max_sq_ && current_sq <= current_max_sq_) ? c : inf;
+      }
+    }
+    std::array<SwitchIndex, kMaxControlHorizon> sequence{};
+    decode_prefix(node.index, depth, sequence);
+    for (int u = 0; u < kLanes; ++u) {
+      if (!(cost[u] < std::numeric_limits<Scalar>::infinity())) continue;
+      const std::uint32_t index = node.index + static_cast<std::uint32_t>(u);
+      sequence[depth] = static_cast<SwitchIndex>(u);
+      offer(cost[u], index, sequence);
+    }
+  }
+
+  bool any_may_improve(const std::array<Scalar, kLanes>& cost, std::uint32_t base) const {
+    bool any = false;
+    for (int u = 0; u < kLanes; ++u)
+      any |= may_improve(cost[u], base + static_cast<std::uint32_t>(u));
+    return any;
+  }
+
+  void decode_prefix(std::uint32_t index, int depth,
+                     std::array<SwitchIndex, kMaxControlHorizon>& sequence) const {
+    for (int j = 0; j < depth; ++j)
+      sequence[j] = static_cast<SwitchIndex>((index / index_weight_[j]) % kLanes);
+  }
+
+  // Fixed by configure().
+  LimCoefficients<Scalar> model_{};
+  std::array<Scalar, kLanes> drive_alpha_{}, drive_beta_{};  ///< V/(sigma Ls) [A/s] (eqs 1-2)
+  std::array<Scalar, kMaxPredictionSteps> step_length_{};    ///< [s]
+  std::array<Scalar, kMaxPredictionSteps> integral_gain_{};  ///< K per prediction step (eq 14)
+  std::array<Scalar, kMaxControlHorizon> switch_weight_{};   ///< P_j (objective 13)
+  std::array<std::uint32_t, kMaxControlHorizon> index_weight_{};
+  Scalar Q_{}, Pi_{}, integral_limit_{}, flux_max_sq_{}, current_max_sq_{};
+  int nu_ = 1, n_ = 4;
+
+  // Scratch of one search.
+  const Scalar* reference_ = nullptr;
+  Scalar load_{};
+  std::uint32_t budget_ = kUnlimitedNodes;
+  std::uint32_t best_index_ = 0;
+  SearchOutcome<Scalar> out_{};
+};
+
+}  // namespace enmpc
