@@ -52,7 +52,7 @@ int run_command(const RunOptions& options) {
   if (!options.quiet) {
     const auto& m = metrics;
     fmt::print("ENMPC, Nu = {}, Vdc = {} V, {:.3f} s simulated\n",
-               scenario.controller.control_horizon, scenario.controller.vdc, m.simulated_time);
+               scenario.controller.control_horizon, scenario.vdc, m.simulated_time);
     fmt::print("  transitions            {:10.0f} /s  (all 3 legs; device {:.0f} Hz)\n",
                m.transitions_per_s, m.device_switching_hz);
     fmt::print("  speed error after ramp {:10.5f} m/s rms, {:.5f} m/s max\n", m.rms_speed_error,

@@ -52,7 +52,7 @@ bool parse_schedule(const std::string& text, EnmpcParams<double>& params) {
 
 void add_run_options(CLI::App& cmd, RunOptions& o) {
   const EnmpcParams<double> d;
-  o.vdc = d.vdc;
+  o.vdc = sim::Scenario{}.vdc;
   o.q = d.Q;
   o.pi = d.Pi;
   o.k = d.K;
@@ -183,8 +183,8 @@ sim::Scenario scenario_from(const RunOptions& o) {
   s.settle_band = o.settle_band;
   s.settle_window = o.settle_window;
 
+  s.vdc = o.vdc;
   EnmpcParams<double>& c = s.controller;
-  c.vdc = o.vdc;
   c.control_horizon = o.nu;
   if (o.schedule.empty()) {
     set_default_schedule(c);

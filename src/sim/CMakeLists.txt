@@ -3,6 +3,9 @@ add_library(enmpc_sim STATIC
   plant.cpp
   scenario.cpp
   simulation.cpp
+  loop_controller.cpp
+  enmpc_loop.cpp
+  flux_estimator.cpp
   metrics.cpp
   writers.cpp)
 add_library(enmpc::sim ALIAS enmpc_sim)

@@ -60,7 +60,7 @@ double settling_time(const std::vector<TraceRow>& rows, const std::vector<double
 
 Metrics compute_metrics(const Scenario& scenario, const SimulationResult& result) {
   Metrics m;
-  const double Ts = scenario.controller.Ts;
+  const double Ts = control_period(scenario);
   m.simulated_time = static_cast<double>(result.rows.size()) * Ts;
   if (m.simulated_time > 0) {
     m.transitions_per_s = static_cast<double>(result.leg_transitions) / m.simulated_time;

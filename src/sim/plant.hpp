@@ -11,7 +11,12 @@ class Plant {
 
   // Integrates over `duration` [s] with `voltage` [V] and `load_force` [N] held; returns false
   // if the state became non-finite.
-  bool advance(AlphaBeta<double> voltage, double load_force, double duration);
+  bool advance(AlphaBeta<double> voltage, double load_force, double duration) {
+    return advance(voltage, load_force, duration, substeps_);
+  }
+  // The same with an explicit number of RK4 sub-steps.
+  bool advance(AlphaBeta<double> voltage, double load_force, double duration, int substeps);
+  int substeps() const { return substeps_; }
 
   const LimState<double>& state() const { return state_; }
   void set_state(const LimState<double>& x) { state_ = x; }

@@ -6,8 +6,16 @@
 
 namespace enmpc::sim {
 
+double control_period(const Scenario& scenario) {
+  switch (scenario.controller_kind) {
+    case ControllerKind::kEnmpc:
+      return scenario.controller.Ts;
+  }
+  return scenario.controller.Ts;
+}
+
 long step_count(const Scenario& scenario) {
-  return std::lround(scenario.duration / scenario.controller.Ts);
+  return std::lround(scenario.duration / control_period(scenario));
 }
 
 std::string validate(const Scenario& s) {
@@ -15,8 +23,13 @@ std::string validate(const Scenario& s) {
     return fmt::format("plant parameters: {}", describe(e));
   if (ParameterError e = s.controller.model.validate(); e != ParameterError::kNone)
     return fmt::format("controller model parameters: {}", describe(e));
-  if (EnmpcParamError e = s.controller.validate(); e != EnmpcParamError::kNone)
-    return fmt::format("controller: {}", describe(e));
+  if (!std::isfinite(s.vdc) || s.vdc <= 0) return "Vdc must be a finite number > 0 V";
+  if (s.controller_kind == ControllerKind::kEnmpc) {
+    EnmpcParams<double> enmpc = s.controller;
+    enmpc.vdc = s.vdc;
+    if (EnmpcParamError e = enmpc.validate(); e != EnmpcParamError::kNone)
+      return fmt::format("controller: {}", describe(e));
+  }
   if (!std::isfinite(s.duration) || s.duration <= 0 || s.duration > 3600)
     return "duration must be a finite number in (0, 3600] s";
   if (step_count(s) < 1) return "duration must cover at least one sampling period";

@@ -11,11 +11,26 @@ namespace enmpc::sim {
 // Where the controller's secondary flux comes from (Fig. 2 uses the estimator of eq 15).
 enum class FluxSource { kEstimated, kTrue };
 
+// Which secondary-flux estimator runs beside the controller.
+enum class FluxEstimatorKind {
+  kVoltageModel,  // eq (15): pure integrator, nominal parameters
+};
+
+// Which controller drives the inverter.
+enum class ControllerKind { kEnmpc };
+
+// One run: plant, inverter, reference, load and the controller that drives them. A scenario
+// file with several controllers gives one Scenario per controller.
 struct Scenario {
   std::string name = "high-speed";
+  std::string label = "ENMPC";  // names the controller in outputs and plots
   // The simulated motor: Table 2, changed only where an experiment says so (Rs +-50 %).
   LimParameters<double> plant{};
-  // The controller, with its own nominal model; controller.vdc is also the inverter's Vdc [V].
+  // DC-link voltage of eq (9) [V], the same for the plant's inverter and every controller,
+  // which measures it (docs/model.md); controller.vdc is overwritten with it.
+  double vdc = 400.0;
+  ControllerKind controller_kind = ControllerKind::kEnmpc;
+  // ENMPC settings, with the controller's own nominal model.
   EnmpcParams<double> controller{};
   // 0 -> 2 m/s in 0.2 s, then hold (Fig. 3).
   PiecewiseLinearProfile reference = ramp_then_hold(2.0, 0.2);
@@ -24,6 +39,7 @@ struct Scenario {
   double duration = 1.0;    // [s]
   int plant_substeps = 10;  // RK4 sub-steps per sampling period (step <= Ts/10)
   FluxSource flux_source = FluxSource::kEstimated;
+  FluxEstimatorKind flux_estimator = FluxEstimatorKind::kVoltageModel;
   // Settled: the speed error averaged over `settle_window` [s] stays within +-`settle_band`
   // [m/s]. The 5 ms window removes the switching ripple of the speed, about +-0.015 m/s at
   // every speed, which no band narrower than the ripple could otherwise tell from a transient
@@ -35,7 +51,10 @@ struct Scenario {
 // Empty if the scenario can run, else one sentence naming the setting and what is allowed.
 std::string validate(const Scenario& scenario);
 
-// Number of sampling periods simulated.
+// Sampling period of the scenario's controller [s].
+double control_period(const Scenario& scenario);
+
+// Number of control periods simulated.
 long step_count(const Scenario& scenario);
 
 }  // namespace enmpc::sim

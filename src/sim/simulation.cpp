@@ -1,76 +1,92 @@
 #include "simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include <fmt/format.h>
 
-#include "enmpc/control/enmpc.hpp"
-#include "enmpc/estimation/voltage_model_flux_estimator.hpp"
+#include "loop_controller.hpp"
 #include "plant.hpp"
 
 namespace enmpc::sim {
+namespace {
+
+std::array<double, 3> leg_duty(const SwitchingPattern<double>& pattern) {
+  std::array<double, 3> duty{};
+  const double period = pattern.period();
+  for (int i = 0; i < pattern.count; ++i) {
+    const SwitchVector u = kSwitchStates[pattern.segments[i].state];
+    const double share = pattern.segments[i].duration / period;
+    duty[0] += u.u1 * share;
+    duty[1] += u.u2 * share;
+    duty[2] += u.u3 * share;
+  }
+  return duty;
+}
+
+}  // namespace
 
 SimulationResult simulate(const Scenario& scenario) {
-  const EnmpcParams<double>& params = scenario.controller;
-  const double Ts = params.Ts;
+  const std::unique_ptr<LoopController> controller = make_loop_controller(scenario);
+  const double Tc = controller->period();
   const long steps = step_count(scenario);
-
+  const auto voltages = voltage_table(scenario.vdc);
   Plant plant(scenario.plant, scenario.plant_substeps);
-  Enmpc<double> controller(params);
-  VoltageModelFluxEstimator<double> estimator(params.model, Ts);  // nominal parameters (eq 15)
-  estimator.reset({plant.state().i_alpha, plant.state().i_beta});
-  const auto voltages = voltage_table(params.vdc);
 
   SimulationResult result;
   result.rows.reserve(static_cast<std::size_t>(steps));
   result.controller_ns.reserve(static_cast<std::size_t>(steps));
-  SwitchIndex previous = controller.applied();
+  SwitchIndex previous = kZeroLow;  // the inverter starts with all lower switches on
 
   for (long k = 0; k < steps; ++k) {
-    const double t = static_cast<double>(k) * Ts;
-    const LimState<double>& x = plant.state();
-    const AlphaBeta<double> lambda_est = estimator.secondary_flux();
+    const double t = static_cast<double>(k) * Tc;
+    const LimState<double> x = plant.state();
     const double load = scenario.load(t);
-
-    EnmpcInput<double> input;
-    input.measured = x;
-    if (scenario.flux_source == FluxSource::kEstimated) {
-      input.measured.lambda_alpha = lambda_est.alpha;
-      input.measured.lambda_beta = lambda_est.beta;
-    }
-    input.load_force = load;
-    for (int i = 0; i < controller.reference_count(); ++i)
-      input.w[i] = scenario.reference(t + controller.reference_time(i) * Ts);
+    const AlphaBeta<double> lambda_est = controller->secondary_flux_estimate();
 
     const auto started = std::chrono::steady_clock::now();
-    const EnmpcDecision<double> decision = controller.step(input);
+    const SwitchingPattern<double> pattern = controller->step(t, x, load);
     const auto finished = std::chrono::steady_clock::now();
     result.controller_ns.push_back(
         std::chrono::duration_cast<std::chrono::nanoseconds>(finished - started).count());
-    result.nodes += decision.nodes;
 
-    const SwitchIndex applied = controller.applied();
-    result.leg_transitions += transitions(previous, applied);
-    result.state_changes += applied != previous;
-    previous = applied;
-
-    result.rows.push_back({t, input.w[0], x, lambda_est, kSwitchStates[applied],
-                           electromagnetic_force(plant.coefficients(), x), load});
-
-    if (!plant.advance(voltages[applied], load, Ts)) {
+    int period_transitions = 0;
+    double peak_flux = 0, peak_current = 0;
+    bool finite = true;
+    for (int i = 0; i < pattern.count && finite; ++i) {
+      const SwitchSegment<double>& segment = pattern.segments[i];
+      period_transitions += transitions(previous, segment.state);
+      result.state_changes += segment.state != previous;
+      previous = segment.state;
+      if (segment.duration <= 0) continue;
+      // Sub-steps no longer than Tc / plant_substeps, whatever the segment's length.
+      const int substeps = std::max(
+          1, static_cast<int>(std::ceil(scenario.plant_substeps * segment.duration / Tc - 1e-9)));
+      finite = plant.advance(voltages[segment.state], load, segment.duration, substeps);
+      peak_flux = std::max(peak_flux, plant.peak_flux());
+      peak_current = std::max(peak_current, plant.peak_current());
+    }
+    result.leg_transitions += period_transitions;
+    result.rows.push_back({t, scenario.reference(t), x, lambda_est, leg_duty(pattern),
+                           period_transitions, electromagnetic_force(plant.coefficients(), x),
+                           load});
+    if (!finite) {
       result.failed = true;
       result.failure =
-          fmt::format("plant state became non-finite between t = {:.6f} s and {:.6f} s", t, t + Ts);
+          fmt::format("plant state became non-finite between t = {:.6f} s and {:.6f} s", t, t + Tc);
       break;
     }
-    result.peak_flux = std::max(result.peak_flux, plant.peak_flux());
-    result.peak_current = std::max(result.peak_current, plant.peak_current());
+    result.peak_flux = std::max(result.peak_flux, peak_flux);
+    result.peak_current = std::max(result.peak_current, peak_current);
     result.constraint_violations +=
-        plant.peak_flux() > params.flux_max || plant.peak_current() > params.current_max;
-    estimator.update(voltages[applied], {plant.state().i_alpha, plant.state().i_beta});
+        peak_flux > scenario.controller.flux_max || peak_current > scenario.controller.current_max;
+    controller->observe(pattern, plant.state());
   }
-  result.infeasible_steps = controller.infeasible_steps();
-  result.fault_steps = controller.fault_steps();
+  const LoopCounters counters = controller->counters();
+  result.infeasible_steps = counters.infeasible_steps;
+  result.fault_steps = counters.fault_steps;
+  result.nodes = counters.nodes;
   return result;
 }
 

@@ -5,20 +5,25 @@
 #include <string>
 #include <vector>
 
+#include <array>
+
 #include "enmpc/inverter/switch_state.hpp"
 #include "scenario.hpp"
 
 namespace enmpc::sim {
 
-// One control step k: plant state at t = k Ts, switch state applied over [t, t+Ts), load at t.
+// One control step k: plant state at t = k Tc, switching applied over [t, t+Tc), load at t.
 struct TraceRow {
   double t;                      // [s]
   double w;                      // speed reference [m/s]
   LimState<double> x;            // true plant state
-  AlphaBeta<double> lambda_est;  // flux given to the controller's estimator output [Wb]
-  SwitchVector u;                // applied leg positions
-  double F_e;                    // electromagnetic force [N] (eq 6)
-  double F_L;                    // load force [N]
+  AlphaBeta<double> lambda_est;  // secondary-flux estimate at t [Wb]
+  // Fraction of the period each leg spends up (u_i = 1): the switch state itself (0 or 1) for
+  // ENMPC and DTC, the duty cycle for PWM.
+  std::array<double, 3> u;
+  int transitions;  // leg transitions during [t, t+Tc), including the one entering the period
+  double F_e;       // electromagnetic force [N] (eq 6)
+  double F_L;       // load force [N]
 };
 
 struct SimulationResult {

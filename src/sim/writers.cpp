@@ -39,11 +39,11 @@ std::string trace_csv(const SimulationResult& result) {
   fmt::memory_buffer out;
   fmt::format_to(std::back_inserter(out), "{}\n", kTraceHeader);
   for (const TraceRow& r : result.rows) {
-    fmt::format_to(
-        std::back_inserter(out),
-        "{:.6f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{},{:.9g},{:.9g}\n",
-        r.t, r.w, r.x.v, r.x.i_alpha, r.x.i_beta, r.x.lambda_alpha, r.x.lambda_beta,
-        r.lambda_est.alpha, r.lambda_est.beta, r.u.u1, r.u.u2, r.u.u3, r.F_e, r.F_L);
+    fmt::format_to(std::back_inserter(out),
+                   "{:.7f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:"
+                   ".6g},{:.9g},{:.9g}\n",
+                   r.t, r.w, r.x.v, r.x.i_alpha, r.x.i_beta, r.x.lambda_alpha, r.x.lambda_beta,
+                   r.lambda_est.alpha, r.lambda_est.beta, r.u[0], r.u[1], r.u[2], r.F_e, r.F_L);
   }
   return fmt::to_string(out);
 }
@@ -56,8 +56,9 @@ nlohmann::json scenario_json(const Scenario& s) {
   for (int j = 0; j < c.control_horizon; ++j) weights.push_back(c.P[j]);
   return {
       {"name", s.name},
+      {"label", s.label},
       {"plant", parameters_json(s.plant)},
-      {"vdc", c.vdc},
+      {"vdc", s.vdc},
       {"controller",
        {{"type", "enmpc"},
         {"Ts", c.Ts},
@@ -76,6 +77,7 @@ nlohmann::json scenario_json(const Scenario& s) {
         {"reference_preview", c.reference_preview},
         {"computation_delay_periods", c.computation_delay},
         {"flux_source", s.flux_source == FluxSource::kTrue ? "true" : "estimated"},
+        {"flux_estimator", "voltage-model"},
         {"model", parameters_json(c.model)}}},
       {"reference_breakpoints", breakpoints_json(s.reference.points())},
       {"load", {{"initial", s.load.initial()}, {"steps", breakpoints_json(s.load.steps())}}},

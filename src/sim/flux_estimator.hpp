@@ -1,0 +1,27 @@
+#pragma once
+// The secondary-flux estimator a scenario chooses, driven by what the inverter applied.
+
+#include "enmpc/estimation/voltage_model_flux_estimator.hpp"
+#include "enmpc/inverter/switching_pattern.hpp"
+#include "scenario.hpp"
+
+namespace enmpc::sim {
+
+class FluxEstimator {
+ public:
+  // `model`: the controller's nominal parameters; `period` [s]: update period; `vdc` [V].
+  FluxEstimator(FluxEstimatorKind kind, const LimParameters<double>& model, double period,
+                double vdc);
+
+  // The plant was driven by `applied` over one period and is now in state `plant`, of which the
+  // currents (and for the current-model blend the speed) are measured.
+  void update(const SwitchingPattern<double>& applied, const LimState<double>& plant);
+  AlphaBeta<double> secondary_flux() const;
+
+ private:
+  FluxEstimatorKind kind_;
+  double vdc_;
+  VoltageModelFluxEstimator<double> voltage_model_;  // eq 15
+};
+
+}  // namespace enmpc::sim
