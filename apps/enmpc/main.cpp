@@ -16,8 +16,9 @@ int main(int argc, char** argv) {
   enmpc::app::RunOptions run_options;
   CLI::App* run = app.add_subcommand(
       "run",
-      "Simulate the closed loop (default: the paper's high-speed experiment, 0 -> 2 m/s in "
-      "0.2 s, load 350 -> 500 N at 0.5 s, 1 s) and write trace.csv and summary.json");
+      "Simulate the closed loop of a scenario file, or by default the paper's high-speed "
+      "experiment (0 -> 2 m/s in 0.2 s, load 350 -> 500 N at 0.5 s, 1 s, ENMPC), and write "
+      "trace.csv and summary.json");
   enmpc::app::add_run_options(*run, run_options);
 
   try {
@@ -31,12 +32,6 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  if (run->parsed()) {
-    if (std::string error = enmpc::app::check_run_options(run_options); !error.empty()) {
-      fmt::print(stderr, "enmpc: error: {}\n", error);
-      return 2;
-    }
-    return enmpc::app::run_command(run_options);
-  }
+  if (run->parsed()) return enmpc::app::run_command(run_options);
   return 2;
 }

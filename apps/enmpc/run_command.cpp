@@ -5,70 +5,94 @@
 
 #include <fmt/format.h>
 
+#include "plots.hpp"
+#include "sim/comparison.hpp"
 #include "sim/metrics.hpp"
 #include "sim/simulation.hpp"
 #include "sim/writers.hpp"
 
 namespace enmpc::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+void print_figures(const sim::Scenario& run, const sim::Metrics& m) {
+  fmt::print("{}: Vdc = {} V, {:.3f} s simulated\n", run.label, run.vdc, m.simulated_time);
+  fmt::print("  transitions              {:10.0f} /s  (all 3 legs; device {:.0f} Hz)\n",
+             m.transitions_per_s, m.device_switching_hz);
+  fmt::print("  speed error after ramp   {:10.5f} m/s rms, {:.5f} m/s max\n", m.rms_speed_error,
+             m.max_speed_error);
+  fmt::print("  settling (+-{} m/s)   {:10.4f} s from start, {:.4f} s after load step\n",
+             m.settle_band, m.settling_time_start, m.settling_time_load);
+  fmt::print("  peak flux / current      {:10.4f} Wb (limit {}), {:.2f} A (limit {})\n", m.max_flux,
+             run.controller.flux_max, m.max_current, run.controller.current_max);
+  fmt::print("  constraint violations    {:10d}   infeasible steps {}   fault steps {}\n",
+             m.constraint_violations, m.infeasible_steps, m.fault_steps);
+  fmt::print("  controller step          {:10.0f} ns mean, {:.0f} ns p99, {:.0f} ns max\n",
+             m.controller_ns.mean_ns, m.controller_ns.p99_ns, m.controller_ns.max_ns);
+}
+
+}  // namespace
 
 int run_command(const RunOptions& options) {
-  const sim::Scenario scenario = scenario_from(options);
-  if (std::string error = sim::validate(scenario); !error.empty()) {
+  sim::ScenarioFile file;
+  if (std::string error = runs_from(options, file); !error.empty()) {
     fmt::print(stderr, "enmpc: error: {}\n", error);
     return 2;
   }
-  const std::filesystem::path out = options.out;
+  const fs::path out = options.out;
   std::error_code made;
-  std::filesystem::create_directories(out, made);
+  fs::create_directories(out, made);
   if (made) {
     fmt::print(stderr, "enmpc: error: --out {}: cannot create folder: {}\n", out.string(),
                made.message());
     return 2;
   }
 
-  const sim::SimulationResult result = sim::simulate(scenario);
-  const sim::Metrics metrics = sim::compute_metrics(scenario, result);
-  const nlohmann::json summary = sim::summary_json(scenario, result, metrics);
-
-  // A failed run leaves no trace that could pass for a complete one.
-  std::error_code ignored;
-  std::filesystem::remove(out / "trace.csv", ignored);
-  if (!result.failed) {
-    if (std::string e = sim::write_file_atomically(out / "trace.csv", sim::trace_csv(result));
-        !e.empty()) {
+  // Without a scenario file the single run writes straight into --out (trace.csv,
+  // summary.json); with one, every controller gets its own folder and a comparison table.
+  const bool folders = !options.scenario_file.empty();
+  std::vector<sim::ComparisonRow> comparison;
+  std::vector<PlotRun> plotted;
+  bool any_failed = false;
+  for (const sim::Scenario& run : file.runs) {
+    const fs::path dir = folders ? out / sim::folder_name(run.label) : out;
+    fs::create_directories(dir, made);
+    const sim::SimulationResult result = sim::simulate(run);
+    const sim::Metrics metrics = sim::compute_metrics(run, result);
+    if (std::string e = sim::write_run(dir, run, result, metrics); !e.empty()) {
       fmt::print(stderr, "enmpc: error: {}\n", e);
       return 1;
     }
+    comparison.push_back({run.label, metrics, result.failed});
+    if (result.failed) {
+      any_failed = true;
+      fmt::print(stderr, "enmpc: error: {}: {}; {} marks the run as failed\n", run.label,
+                 result.failure, (dir / "summary.json").string());
+      continue;
+    }
+    plotted.push_back({run.label, dir, run});
+    if (!options.quiet) {
+      print_figures(run, metrics);
+      fmt::print("  results: {}, {}, {}\n", (dir / "trace.csv").string(),
+                 (dir / "summary.json").string(), (dir / "switching.csv").string());
+    }
   }
-  if (std::string e = sim::write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
-      !e.empty()) {
-    fmt::print(stderr, "enmpc: error: {}\n", e);
-    return 1;
+  if (folders) {
+    if (std::string e = sim::write_comparison(out, file, comparison); !e.empty()) {
+      fmt::print(stderr, "enmpc: error: {}\n", e);
+      return 1;
+    }
+    if (!options.quiet) {
+      fmt::print("\n{}", sim::comparison_markdown(file, comparison));
+      fmt::print("Comparison: {}\n", (out / "comparison.md").string());
+    }
   }
-  if (result.failed) {
-    fmt::print(stderr, "enmpc: error: {}; summary.json marks the run as failed\n", result.failure);
-    return 1;
+  if (options.plot && !plotted.empty()) {
+    const PlotOutcome plots = make_plots(out, file.title.empty() ? file.name : file.title, plotted);
+    if (!options.quiet || !plots.ok) fmt::print("{}\n", plots.message);
   }
-  if (!options.quiet) {
-    const auto& m = metrics;
-    fmt::print("ENMPC, Nu = {}, Vdc = {} V, {:.3f} s simulated\n",
-               scenario.controller.control_horizon, scenario.vdc, m.simulated_time);
-    fmt::print("  transitions            {:10.0f} /s  (all 3 legs; device {:.0f} Hz)\n",
-               m.transitions_per_s, m.device_switching_hz);
-    fmt::print("  speed error after ramp {:10.5f} m/s rms, {:.5f} m/s max\n", m.rms_speed_error,
-               m.max_speed_error);
-    fmt::print("  settling (band {:.4f} m/s) {:8.4f} s from start, {:.4f} s after load step\n",
-               m.settle_band, m.settling_time_start, m.settling_time_load);
-    fmt::print("  peak flux / current    {:10.4f} Wb (limit {}), {:.2f} A (limit {})\n", m.max_flux,
-               scenario.controller.flux_max, m.max_current, scenario.controller.current_max);
-    fmt::print("  constraint violations  {:10d}   infeasible steps {}\n", m.constraint_violations,
-               m.infeasible_steps);
-    fmt::print("  controller step        {:10.0f} ns mean, {:.0f} ns p99, {:.0f} ns max\n",
-               m.controller_ns.mean_ns, m.controller_ns.p99_ns, m.controller_ns.max_ns);
-    fmt::print("Results: {} and {}\n", (out / "trace.csv").string(),
-               (out / "summary.json").string());
-  }
-  return 0;
+  return any_failed ? 1 : 0;
 }
 
 }  // namespace enmpc::app

@@ -1,46 +1,35 @@
 #pragma once
-// The flags of `enmpc run`: their definitions, defaults, ranges and their effect on a Scenario.
+// The flags of `enmpc run`, generated from the settings table (src/sim/settings.hpp), and how
+// they override a scenario file.
 
+#include <map>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
-#include "sim/scenario.hpp"
+#include "sim/scenario_file.hpp"
 
 namespace enmpc::app {
 
 struct RunOptions {
+  std::string scenario_file;  // optional positional argument
   std::string out = "out";
   bool quiet = false;
-  double speed = 2.0;           // [m/s]
-  double ramp_time = 0.2;       // [s]
-  double duration = 1.0;        // [s]
-  double load_initial = 350;    // [N]
-  double load_step = 500;       // [N]
-  double load_step_time = 0.5;  // [s]
-  double vdc = 0;               // [V], set from the controller default in add_run_options
-  int nu = 1;
-  std::string schedule;  // comma-separated step lengths in Ts; empty = default for Nu
-  double q = 0, pi = 0, k = 0, pj = 0, integral_limit = 0;
-  double flux_max = 0, current_max = 0;
-  double rs_scale = 1.0;
-  int substeps = 10;
+  bool plot = false;
   bool true_flux = false;
-  std::string load_knowledge = "none";
-  std::string integral_prediction = "scaled";
   bool no_preview = false;
-  int delay = 0;
-  double settle_band = 0.003;   // [m/s]
-  double settle_window = 5e-3;  // [s]
+  std::string schedule;                         // comma-separated step lengths in Ts
+  std::map<std::string, double> numbers;        // by flag, given on the command line
+  std::map<std::string, std::string> choices;   // by flag
+  std::map<std::string, CLI::Option*> options;  // by flag, to tell which were given
 };
 
-// Declares the flags on `command` bound to `options` (which holds the defaults shown in --help).
+// Declares the flags on `command` bound to `options`; defaults shown are the default scenario's.
 void add_run_options(CLI::App& command, RunOptions& options);
 
-// Checks every flag's range; empty if all are allowed, else one line naming the flag.
-std::string check_run_options(const RunOptions& options);
-
-// The scenario the flags describe (call only after check_run_options passed).
-sim::Scenario scenario_from(const RunOptions& options);
+// The runs the command line describes: the scenario file's (or the default experiment), with
+// every flag that was given applied. Returns "" or one line naming the flag or key.
+std::string runs_from(const RunOptions& options, sim::ScenarioFile& file);
 
 }  // namespace enmpc::app

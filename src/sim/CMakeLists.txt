@@ -6,8 +6,12 @@ add_library(enmpc_sim STATIC
   loop_controller.cpp
   enmpc_loop.cpp
   flux_estimator.cpp
+  settings.cpp
+  scenario_file.cpp
+  comparison.cpp
   metrics.cpp
   writers.cpp)
 add_library(enmpc::sim ALIAS enmpc_sim)
 target_include_directories(enmpc_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(enmpc_sim PUBLIC enmpc::core fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(enmpc_sim PUBLIC enmpc::core fmt::fmt nlohmann_json::nlohmann_json
+  PRIVATE tomlplusplus::tomlplusplus)

@@ -1,5 +1,8 @@
 #include "writers.hpp"
 
+#include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <system_error>
@@ -114,6 +117,52 @@ nlohmann::json summary_json(const Scenario& scenario, const SimulationResult& re
                         {"p99", m.controller_ns.p99_ns},
                         {"max", m.controller_ns.max_ns}};
   return j;
+}
+
+std::string switching_csv(const SimulationResult& result, double window) {
+  fmt::memory_buffer out;
+  fmt::format_to(std::back_inserter(out), "t,transitions_per_s\n");
+  if (result.rows.size() < 2) return fmt::to_string(out);
+  const double period = result.rows[1].t - result.rows[0].t;
+  const auto per_window =
+      std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(window / period)));
+  for (std::size_t start = 0; start < result.rows.size(); start += per_window) {
+    const std::size_t end = std::min(result.rows.size(), start + per_window);
+    long count = 0;
+    for (std::size_t i = start; i < end; ++i) count += result.rows[i].transitions;
+    fmt::format_to(std::back_inserter(out), "{:.7f},{:.9g}\n", result.rows[start].t,
+                   static_cast<double>(count) / (static_cast<double>(end - start) * period));
+  }
+  return fmt::to_string(out);
+}
+
+std::string write_run(const std::filesystem::path& dir, const Scenario& run,
+                      const SimulationResult& result, const Metrics& metrics) {
+  std::error_code ignored;
+  std::filesystem::remove(dir / "trace.csv", ignored);
+  std::filesystem::remove(dir / "switching.csv", ignored);
+  if (!result.failed) {
+    if (std::string e = write_file_atomically(dir / "trace.csv", trace_csv(result)); !e.empty())
+      return e;
+    if (std::string e = write_file_atomically(dir / "switching.csv", switching_csv(result, 1e-3));
+        !e.empty())
+      return e;
+  }
+  return write_file_atomically(dir / "summary.json",
+                               summary_json(run, result, metrics).dump(2) + "\n");
+}
+
+std::string folder_name(const std::string& label) {
+  std::string name;
+  for (char c : label) {
+    if (std::isalnum(static_cast<unsigned char>(c))) {
+      name += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    } else if (!name.empty() && name.back() != '-') {
+      name += '-';
+    }
+  }
+  while (!name.empty() && name.back() == '-') name.pop_back();
+  return name.empty() ? "run" : name;
 }
 
 std::string write_file_atomically(const std::filesystem::path& path, const std::string& text) {

@@ -28,4 +28,15 @@ nlohmann::json summary_json(const Scenario& scenario, const SimulationResult& re
 // reader never sees a partial file. Returns an error message, or empty on success.
 std::string write_file_atomically(const std::filesystem::path& path, const std::string& text);
 
+// Leg transitions per second in consecutive windows of `window` [s]: "t,transitions_per_s".
+std::string switching_csv(const SimulationResult& result, double window);
+
+// trace.csv, switching.csv and summary.json of one run into `dir`. A failed run leaves no
+// trace, only a summary marked "failed".
+std::string write_run(const std::filesystem::path& dir, const Scenario& run,
+                      const SimulationResult& result, const Metrics& metrics);
+
+// A label as a folder name: lower case, [a-z0-9-] only.
+std::string folder_name(const std::string& label);
+
 }  // namespace enmpc::sim

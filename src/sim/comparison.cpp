@@ -1,0 +1,55 @@
+#include "comparison.hpp"
+
+#include <fmt/format.h>
+
+#include "writers.hpp"
+
+namespace enmpc::sim {
+
+std::string comparison_markdown(const ScenarioFile& file, const std::vector<ComparisonRow>& rows) {
+  std::string text = fmt::format("# {}\n\n", file.title.empty() ? file.name : file.title);
+  text +=
+      "| controller | transitions/s | device Hz | rms error [m/s] | max error [m/s] | settle "
+      "start [s] | settle load [s] | max flux [Wb] | max current [A] | violations | infeasible |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const ComparisonRow& r : rows) {
+    const Metrics& m = r.metrics;
+    if (r.failed) {
+      text += fmt::format("| {} | failed | | | | | | | | | |\n", r.label);
+      continue;
+    }
+    text += fmt::format(
+        "| {} | {:.0f} | {:.0f} | {:.5f} | {:.5f} | {:.4f} | {:.4f} | {:.3f} | {:.1f} | {} | {} "
+        "|\n",
+        r.label, m.transitions_per_s, m.device_switching_hz, m.rms_speed_error, m.max_speed_error,
+        m.settling_time_start, m.settling_time_load, m.max_flux, m.max_current,
+        m.constraint_violations, m.infeasible_steps);
+  }
+  return text;
+}
+
+std::string comparison_csv(const std::vector<ComparisonRow>& rows) {
+  std::string text =
+      "controller,status,transitions_per_s,device_switching_hz,rms_speed_error,max_speed_error,"
+      "settling_time_start,settling_time_load,max_flux,max_current,constraint_violations,"
+      "infeasible_steps\n";
+  for (const ComparisonRow& r : rows) {
+    const Metrics& m = r.metrics;
+    text += fmt::format("{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{}\n",
+                        r.label, r.failed ? "failed" : "ok", m.transitions_per_s,
+                        m.device_switching_hz, m.rms_speed_error, m.max_speed_error,
+                        m.settling_time_start, m.settling_time_load, m.max_flux, m.max_current,
+                        m.constraint_violations, m.infeasible_steps);
+  }
+  return text;
+}
+
+std::string write_comparison(const std::filesystem::path& dir, const ScenarioFile& file,
+                             const std::vector<ComparisonRow>& rows) {
+  if (std::string e = write_file_atomically(dir / "comparison.md", comparison_markdown(file, rows));
+      !e.empty())
+    return e;
+  return write_file_atomically(dir / "comparison.csv", comparison_csv(rows));
+}
+
+}  // namespace enmpc::sim

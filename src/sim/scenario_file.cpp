@@ -1,0 +1,242 @@
+#include "scenario_file.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "settings.hpp"
+
+namespace enmpc::sim {
+namespace {
+
+// Raised inside the reader, turned into the one-line message at its edge.
+struct Problem {
+  std::string message;
+};
+
+std::string where(const std::string& source, const toml::node& node) {
+  return fmt::format("{}:{}", source, node.source().begin.line);
+}
+
+[[noreturn]] void fail(const std::string& source, const toml::node& node, const std::string& key,
+                       const std::string& what) {
+  throw Problem{fmt::format("{}: {}: {}", where(source, node), key, what)};
+}
+
+double number_of(const std::string& source, const toml::node& node, const std::string& key) {
+  if (auto i = node.value_exact<int64_t>()) return static_cast<double>(*i);
+  if (auto d = node.value_exact<double>()) return *d;
+  fail(source, node, key, "must be a number");
+}
+
+const NumberSetting* find_number(const std::string& key) {
+  for (const NumberSetting& s : number_settings())
+    if (key == s.key) return &s;
+  return nullptr;
+}
+
+const ChoiceSetting* find_choice(const std::string& key) {
+  for (const ChoiceSetting& s : choice_settings())
+    if (key == s.key) return &s;
+  return nullptr;
+}
+
+std::vector<Breakpoint> pairs_of(const std::string& source, const toml::node& node,
+                                 const std::string& key) {
+  const toml::array* list = node.as_array();
+  if (!list) fail(source, node, key, "must be a list of [time, value] pairs");
+  std::vector<Breakpoint> points;
+  for (const toml::node& item : *list) {
+    const toml::array* pair = item.as_array();
+    if (!pair || pair->size() != 2) fail(source, item, key, "each entry must be [time, value]");
+    points.push_back(
+        {number_of(source, *pair->get(0), key), number_of(source, *pair->get(1), key)});
+  }
+  return points;
+}
+
+// One key of a table: a number or choice of the settings table, or one of the list keys.
+void apply_key(const std::string& source, const std::string& key, const toml::node& node,
+               SettingScope scope, Scenario& run, std::vector<int>* schedule) {
+  if (const NumberSetting* s = find_number(key); s && s->scope == scope) {
+    if (key == "controller.pj" && node.is_array()) {
+      const toml::array& list = *node.as_array();
+      if (list.empty() || static_cast<int>(list.size()) > kMaxControlHorizon)
+        fail(source, node, key, fmt::format("must list 1..{} weights", kMaxControlHorizon));
+      for (std::size_t j = 0; j < list.size(); ++j) {
+        const double p = number_of(source, *list.get(j), key);
+        if (std::string e = check_number(*s, p); !e.empty()) fail(source, node, key, e);
+        run.controller.P[j] = p;
+      }
+      for (std::size_t j = list.size(); j < run.controller.P.size(); ++j)
+        run.controller.P[j] = run.controller.P[list.size() - 1];
+      return;
+    }
+    if (s->integer && !node.is_integer()) fail(source, node, key, "must be an integer");
+    const double value = number_of(source, node, key);
+    if (std::string e = check_number(*s, value); !e.empty()) fail(source, node, key, e);
+    s->set(run, value);
+    return;
+  }
+  if (const ChoiceSetting* s = find_choice(key); s && s->scope == scope) {
+    std::string value;
+    if (auto b = node.value_exact<bool>()) {
+      value = *b ? "true" : "false";
+    } else if (auto text = node.value_exact<std::string>()) {
+      value = *text;
+    } else {
+      fail(source, node, key, "must be a string");
+    }
+    if (std::string e = check_choice(*s, value); !e.empty()) fail(source, node, key, e);
+    s->set(run, value);
+    return;
+  }
+  if (scope == SettingScope::kRun && key == "reference.breakpoints") {
+    run.reference = PiecewiseLinearProfile(pairs_of(source, node, key));
+    if (std::string e = run.reference.check(); !e.empty()) fail(source, node, key, e);
+    return;
+  }
+  if (scope == SettingScope::kRun && key == "load.steps") {
+    run.load = StepProfile(run.load.initial(), pairs_of(source, node, key));
+    if (std::string e = run.load.check(); !e.empty()) fail(source, node, key, e);
+    return;
+  }
+  if (scope == SettingScope::kEnmpc && key == "controller.schedule" && schedule) {
+    const toml::array* list = node.as_array();
+    if (!list) fail(source, node, key, "must be a list of step lengths in Ts");
+    schedule->clear();
+    for (const toml::node& item : *list) {
+      if (!item.is_integer()) fail(source, item, key, "step lengths must be integers");
+      schedule->push_back(static_cast<int>(*item.value<int64_t>()));
+    }
+    return;
+  }
+  fail(source, node, key, "unknown key (see docs/scenarios.md)");
+}
+
+void apply_section(const std::string& source, const std::string& section, const toml::table& table,
+                   Scenario& base) {
+  for (auto&& [name, node] : table) {
+    const std::string key = section + "." + std::string(name.str());
+    if (node.is_table()) fail(source, node, key, "unknown table");
+    apply_key(source, key, node, SettingScope::kRun, base, nullptr);
+  }
+}
+
+Scenario controller_run(const std::string& source, const toml::table& table, const Scenario& base,
+                        int index) {
+  Scenario run = base;
+  const toml::node* type = table.get("type");
+  const std::string context = fmt::format("controller[{}]", index);
+  if (!type) fail(source, table, context + ".type", "missing: must be enmpc");
+  const auto kind = type->value_exact<std::string>();
+  if (!kind || *kind != "enmpc")
+    fail(source, *type, context + ".type",
+         fmt::format("must be enmpc (got {})", kind ? *kind : "a non-string"));
+  run.controller_kind = ControllerKind::kEnmpc;
+  run.label = "ENMPC";
+  std::vector<int> schedule;
+  bool has_schedule = false;
+  for (auto&& [name, node] : table) {
+    const std::string key(name.str());
+    if (key == "type") continue;
+    if (key == "label") {
+      auto label = node.value_exact<std::string>();
+      if (!label || label->empty())
+        fail(source, node, context + ".label", "must be a non-empty string");
+      run.label = *label;
+      continue;
+    }
+    if (key == "schedule") has_schedule = true;
+    try {
+      apply_key(source, "controller." + key, node, SettingScope::kEnmpc, run, &schedule);
+    } catch (Problem& p) {
+      // Name the controller by its index rather than the generic table name.
+      const std::string generic = ": controller.";
+      if (auto at = p.message.find(generic); at != std::string::npos)
+        p.message.replace(at, generic.size(), ": " + context + ".");
+      throw;
+    }
+  }
+  if (has_schedule) {
+    if (std::string e = check_schedule(schedule, run.controller.control_horizon); !e.empty())
+      fail(source, *table.get("schedule"), context + ".schedule", e);
+    set_schedule(run.controller, schedule);
+  }
+  return run;
+}
+
+}  // namespace
+
+bool parse_scenario(const std::string& text, const std::string& source, ScenarioFile& file,
+                    std::string& error) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    error = fmt::format("{}:{}: TOML syntax: {}", source, e.source().begin.line, e.description());
+    return false;
+  }
+  try {
+    Scenario base;
+    base.name = std::filesystem::path(source).stem().string();
+    file = {};
+    const toml::array* controllers = nullptr;
+    for (auto&& [name, node] : root) {
+      const std::string key(name.str());
+      if (key == "name" || key == "title") {
+        auto value = node.value_exact<std::string>();
+        if (!value) fail(source, node, key, "must be a string");
+        (key == "name" ? base.name : file.title) = *value;
+      } else if (key == "controller") {
+        controllers = node.as_array();
+        if (!controllers || !controllers->is_array_of_tables())
+          fail(source, node, key, "must be [[controller]] tables");
+      } else if (key == "reference" || key == "load" || key == "plant" || key == "limits" ||
+                 key == "metrics") {
+        const toml::table* table = node.as_table();
+        if (!table) fail(source, node, key, "must be a table");
+        apply_section(source, key, *table, base);
+      } else if (node.is_table()) {
+        fail(source, node, key,
+             "unknown table (allowed: reference, load, plant, limits, metrics, "
+             "[[controller]])");
+      } else {
+        apply_key(source, key, node, SettingScope::kRun, base, nullptr);
+      }
+    }
+    file.name = base.name;
+    if (!controllers || controllers->empty())
+      fail(source, root, "controller", "a scenario needs at least one [[controller]] table");
+    for (std::size_t i = 0; i < controllers->size(); ++i)
+      file.runs.push_back(
+          controller_run(source, *controllers->get(i)->as_table(), base, static_cast<int>(i)));
+    for (std::size_t i = 0; i < file.runs.size(); ++i) {
+      for (std::size_t j = 0; j < i; ++j)
+        if (file.runs[i].label == file.runs[j].label)
+          fail(source, *controllers->get(i), fmt::format("controller[{}].label", i),
+               fmt::format("'{}' is used twice; labels name output folders", file.runs[i].label));
+      if (std::string e = validate(file.runs[i]); !e.empty())
+        fail(source, *controllers->get(i), fmt::format("controller[{}]", i), e);
+    }
+  } catch (const Problem& p) {
+    error = p.message;
+    return false;
+  }
+  return true;
+}
+
+bool load_scenario_file(const std::filesystem::path& path, ScenarioFile& file, std::string& error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    error = fmt::format("{}: cannot read the file", path.string());
+    return false;
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scenario(text.str(), path.string(), file, error);
+}
+
+}  // namespace enmpc::sim

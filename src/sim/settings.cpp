@@ -1,0 +1,236 @@
+#include "settings.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace enmpc::sim {
+namespace {
+
+using S = Scenario;
+constexpr double kBig = 1e12;
+
+// Lambdas without captures convert to the function pointers of the table.
+const NumberSetting kNumbers[] = {
+    {"duration", "--duration", SettingScope::kRun, 0, 3600, true, false, "s", "Simulated time",
+     [](S& s, double x) { s.duration = x; }, [](const S& s) { return s.duration; }},
+    {"vdc", "--vdc", SettingScope::kRun, 0, 10000, true, false, "V",
+     "DC-link voltage Vdc of eq (9) (active-vector amplitude)", [](S& s, double x) { s.vdc = x; },
+     [](const S& s) { return s.vdc; }},
+    {"reference.speed", "--speed", SettingScope::kRun, -10, 10, false, false, "m/s",
+     "Final speed reference w (ramp from 0, then hold)",
+     [](S& s, double x) {
+       const auto& p = s.reference.points();
+       s.reference = ramp_then_hold(x, p.size() == 2 ? p[1].t : 0.2);
+     },
+     [](const S& s) { return s.reference.points().back().value; }},
+    {"reference.ramp_time", "--ramp-time", SettingScope::kRun, 0, 100, false, false, "s",
+     "Time of the 0 -> speed ramp",
+     [](S& s, double x) { s.reference = ramp_then_hold(s.reference.points().back().value, x); },
+     [](const S& s) { return s.reference.settled_from(); }},
+    {"load.initial", "--load", SettingScope::kRun, -5000, 5000, false, false, "N",
+     "Load force F_L before the step",
+     [](S& s, double x) { s.load = StepProfile(x, s.load.steps()); },
+     [](const S& s) { return s.load.initial(); }},
+    {"load.step", "--load-step", SettingScope::kRun, -5000, 5000, false, false, "N",
+     "Load force F_L after the step",
+     [](S& s, double x) {
+       const double t = s.load.steps().empty() ? 0.5 : s.load.steps()[0].t;
+       s.load = StepProfile(s.load.initial(), {{t, x}});
+     },
+     [](const S& s) {
+       return s.load.steps().empty() ? s.load.initial() : s.load.steps()[0].value;
+     }},
+    {"load.step_time", "--load-step-time", SettingScope::kRun, 0, 3600, false, false, "s",
+     "Time of the load step",
+     [](S& s, double x) {
+       const double f = s.load.steps().empty() ? s.load.initial() : s.load.steps()[0].value;
+       s.load = StepProfile(s.load.initial(), {{x, f}});
+     },
+     [](const S& s) { return s.load.steps().empty() ? 0.0 : s.load.steps()[0].t; }},
+    {"plant.rs_scale", "--rs-scale", SettingScope::kRun, 0, 10, true, false, "-",
+     "Plant Rs = scale x Table 2 Rs; the controller keeps the nominal Rs",
+     [](S& s, double x) { s.plant.Rs = LimParameters<double>{}.Rs * x; },
+     [](const S& s) { return s.plant.Rs / LimParameters<double>{}.Rs; }},
+    {"plant.substeps", "--substeps", SettingScope::kRun, 1, 1000, false, true, "-",
+     "Plant RK4 sub-steps per control period",
+     [](S& s, double x) { s.plant_substeps = static_cast<int>(x); },
+     [](const S& s) { return static_cast<double>(s.plant_substeps); }},
+    {"plant.Rs", nullptr, SettingScope::kRun, 0, 1e3, true, false, "ohm", "Plant Rs",
+     [](S& s, double x) { s.plant.Rs = x; }, [](const S& s) { return s.plant.Rs; }},
+    {"plant.Rr", nullptr, SettingScope::kRun, 0, 1e3, true, false, "ohm", "Plant Rr",
+     [](S& s, double x) { s.plant.Rr = x; }, [](const S& s) { return s.plant.Rr; }},
+    {"plant.Ls", nullptr, SettingScope::kRun, 0, 10, true, false, "H", "Plant Ls",
+     [](S& s, double x) { s.plant.Ls = x; }, [](const S& s) { return s.plant.Ls; }},
+    {"plant.Lr", nullptr, SettingScope::kRun, 0, 10, true, false, "H", "Plant Lr",
+     [](S& s, double x) { s.plant.Lr = x; }, [](const S& s) { return s.plant.Lr; }},
+    {"plant.Lm", nullptr, SettingScope::kRun, 0, 10, true, false, "H", "Plant Lm",
+     [](S& s, double x) { s.plant.Lm = x; }, [](const S& s) { return s.plant.Lm; }},
+    {"plant.h", nullptr, SettingScope::kRun, 0, 10, true, false, "m", "Plant pole pitch",
+     [](S& s, double x) { s.plant.h = x; }, [](const S& s) { return s.plant.h; }},
+    {"plant.M", nullptr, SettingScope::kRun, 0, 1e6, true, false, "kg", "Plant mover mass",
+     [](S& s, double x) { s.plant.M = x; }, [](const S& s) { return s.plant.M; }},
+    {"plant.D", nullptr, SettingScope::kRun, 0, 1e6, false, false, "kg/s", "Plant friction",
+     [](S& s, double x) { s.plant.D = x; }, [](const S& s) { return s.plant.D; }},
+    {"plant.np", nullptr, SettingScope::kRun, 1, 100, false, true, "-", "Plant pole pairs",
+     [](S& s, double x) { s.plant.np = x; }, [](const S& s) { return s.plant.np; }},
+    {"limits.flux_max", "--flux-max", SettingScope::kRun, 0, 10, true, false, "Wb",
+     "Secondary-flux limit (ENMPC constraint; checked for every controller)",
+     [](S& s, double x) { s.controller.flux_max = x; },
+     [](const S& s) { return s.controller.flux_max; }},
+    {"limits.current_max", "--current-max", SettingScope::kRun, 0, 1000, true, false, "A",
+     "Primary-current limit (ENMPC constraint; checked for every controller)",
+     [](S& s, double x) { s.controller.current_max = x; },
+     [](const S& s) { return s.controller.current_max; }},
+    {"metrics.settle_band", "--settle-band", SettingScope::kRun, 0, 10, true, false, "m/s",
+     "Settled: the windowed speed error stays within +- this",
+     [](S& s, double x) { s.settle_band = x; }, [](const S& s) { return s.settle_band; }},
+    {"metrics.settle_window", "--settle-window", SettingScope::kRun, 0, 1, false, false, "s",
+     "Window over which the speed error is averaged for settling",
+     [](S& s, double x) { s.settle_window = x; }, [](const S& s) { return s.settle_window; }},
+    {"controller.nu", "--nu", SettingScope::kEnmpc, 1, kMaxControlHorizon, false, true, "-",
+     "ENMPC control horizon Nu; default schedule Ts,Ts,4Ts,4Ts for Nu <= 2, Nu x Ts then "
+     "4Ts,4Ts for Nu > 2",
+     [](S& s, double x) {
+       s.controller.control_horizon = static_cast<int>(x);
+       set_default_schedule(s.controller);
+     },
+     [](const S& s) { return static_cast<double>(s.controller.control_horizon); }},
+    {"controller.Ts", "--ts", SettingScope::kEnmpc, 1e-6, 1e-2, false, false, "s",
+     "ENMPC sampling period Ts", [](S& s, double x) { s.controller.Ts = x; },
+     [](const S& s) { return s.controller.Ts; }},
+    {"controller.Q", "--q", SettingScope::kEnmpc, 0, kBig, false, false, "1/(m/s)^2",
+     "ENMPC speed-error weight Q of objective (13)", [](S& s, double x) { s.controller.Q = x; },
+     [](const S& s) { return s.controller.Q; }},
+    {"controller.Pi", "--pi", SettingScope::kEnmpc, 0, kBig, false, false, "-",
+     "ENMPC integrated-error weight Pi of objective (13)",
+     [](S& s, double x) { s.controller.Pi = x; }, [](const S& s) { return s.controller.Pi; }},
+    {"controller.K", "--k", SettingScope::kEnmpc, 0, 1e9, false, false, "1/(m/s)",
+     "ENMPC integral gain K of eq (14)", [](S& s, double x) { s.controller.K = x; },
+     [](const S& s) { return s.controller.K; }},
+    {"controller.pj", "--pj", SettingScope::kEnmpc, 0, kBig, false, false, "-",
+     "ENMPC switching weight P_j of objective (13), every j (a file may give a list)",
+     [](S& s, double x) { s.controller.P.fill(x); }, [](const S& s) { return s.controller.P[0]; }},
+    {"controller.integral_limit", "--integral-limit", SettingScope::kEnmpc, 0, kBig, true, false,
+     "-", "ENMPC |E| at which eq (14) stops integrating",
+     [](S& s, double x) { s.controller.integral_limit = x; },
+     [](const S& s) { return s.controller.integral_limit; }},
+    {"controller.delay", "--delay", SettingScope::kEnmpc, 0, 1, false, true, "periods",
+     "ENMPC computation delay: 0 (applied at once) or 1 (applied at k+1)",
+     [](S& s, double x) { s.controller.computation_delay = static_cast<int>(x); },
+     [](const S& s) { return static_cast<double>(s.controller.computation_delay); }},
+};
+
+const ChoiceSetting kChoices[] = {
+    {"controller.load_knowledge",
+     "--load-knowledge",
+     SettingScope::kEnmpc,
+     {"none", "measured"},
+     "What the ENMPC predictor knows of F_L: none (predicts F_L = 0) or measured",
+     [](S& s, const std::string& x) {
+       s.controller.load_knowledge =
+           x == "measured" ? LoadKnowledge::kMeasured : LoadKnowledge::kNone;
+     },
+     [](const S& s) -> std::string {
+       return s.controller.load_knowledge == LoadKnowledge::kMeasured ? "measured" : "none";
+     }},
+    {"controller.integral_prediction",
+     "--integral-prediction",
+     SettingScope::kEnmpc,
+     {"scaled", "per-step", "frozen"},
+     "ENMPC E-hat over a step of n Ts: scaled (n K (w - v)), per-step (K (w - v)) or frozen",
+     [](S& s, const std::string& x) {
+       s.controller.integral_prediction = x == "per-step" ? IntegralPrediction::kPerStep
+                                          : x == "frozen" ? IntegralPrediction::kFrozen
+                                                          : IntegralPrediction::kScaledByStepLength;
+     },
+     [](const S& s) -> std::string {
+       switch (s.controller.integral_prediction) {
+         case IntegralPrediction::kPerStep:
+           return "per-step";
+         case IntegralPrediction::kFrozen:
+           return "frozen";
+         default:
+           return "scaled";
+       }
+     }},
+    {"controller.flux_source",
+     nullptr,
+     SettingScope::kEnmpc,
+     {"estimated", "true"},
+     "Flux given to ENMPC: the estimator's (Fig. 2) or the plant's true flux (flag --true-flux)",
+     [](S& s, const std::string& x) {
+       s.flux_source = x == "true" ? FluxSource::kTrue : FluxSource::kEstimated;
+     },
+     [](const S& s) -> std::string {
+       return s.flux_source == FluxSource::kTrue ? "true" : "estimated";
+     }},
+    {"controller.preview",
+     nullptr,
+     SettingScope::kEnmpc,
+     {"true", "false"},
+     "Preview the known reference w(k+j) (flag --no-preview holds w(k))",
+     [](S& s, const std::string& x) { s.controller.reference_preview = x == "true"; },
+     [](const S& s) -> std::string { return s.controller.reference_preview ? "true" : "false"; }},
+};
+
+}  // namespace
+
+std::span<const NumberSetting> number_settings() {
+  return kNumbers;
+}
+std::span<const ChoiceSetting> choice_settings() {
+  return kChoices;
+}
+
+std::string range_text(const NumberSetting& s) {
+  if (s.integer) return fmt::format("{}..{}", s.low, s.high);
+  return fmt::format("{}{}, {}]{}", s.low_open ? "(" : "[", s.low, s.high,
+                     std::string(s.unit) == "-" ? "" : fmt::format(" {}", s.unit));
+}
+
+std::string check_number(const NumberSetting& s, double value) {
+  const bool inside = std::isfinite(value) && (s.low_open ? value > s.low : value >= s.low) &&
+                      value <= s.high && (!s.integer || value == std::floor(value));
+  if (inside) return {};
+  return fmt::format("must be {} in {} (got {})", s.integer ? "an integer" : "a finite number",
+                     range_text(s), value);
+}
+
+std::string check_choice(const ChoiceSetting& s, const std::string& value) {
+  for (const std::string& allowed : s.allowed)
+    if (value == allowed) return {};
+  std::string list;
+  for (std::size_t i = 0; i < s.allowed.size(); ++i)
+    list += (i == 0 ? "" : i + 1 == s.allowed.size() ? " or " : ", ") + s.allowed[i];
+  return fmt::format("must be {} (got {})", list, value);
+}
+
+std::string check_schedule(const std::vector<int>& steps, int control_horizon) {
+  const bool sizes = static_cast<int>(steps.size()) >= control_horizon &&
+                     static_cast<int>(steps.size()) <= kMaxPredictionSteps;
+  bool lengths = true;
+  for (int n : steps) lengths = lengths && n >= 1 && n <= kMaxStepMultiple;
+  if (sizes && lengths) return {};
+  return fmt::format("must list {}..{} step lengths of 1..{} Ts", control_horizon,
+                     kMaxPredictionSteps, kMaxStepMultiple);
+}
+
+void set_schedule(EnmpcParams<double>& params, const std::vector<int>& steps) {
+  params.step_multiples = {};
+  for (std::size_t j = 0; j < steps.size(); ++j)
+    params.step_multiples[j] = static_cast<std::uint8_t>(steps[j]);
+  params.prediction_steps = static_cast<int>(steps.size());
+}
+
+bool in_scope(const Scenario& run, SettingScope scope) {
+  switch (scope) {
+    case SettingScope::kRun:
+      return true;
+    case SettingScope::kEnmpc:
+      return run.controller_kind == ControllerKind::kEnmpc;
+  }
+  return false;
+}
+
+}  // namespace enmpc::sim

@@ -1,0 +1,59 @@
+#pragma once
+// Every setting of a run that a flag or a scenario file can give, in one table: its file key,
+// its flag, its unit and allowed range, and how it changes a Scenario. The CLI and the TOML
+// reader both use it, so a setting means the same and is checked the same in both places.
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "scenario.hpp"
+
+namespace enmpc::sim {
+
+// Which runs a setting applies to.
+enum class SettingScope {
+  kRun,    // every run of a scenario (plant, reference, load, inverter, limits, metrics)
+  kEnmpc,  // runs whose controller is ENMPC ([[controller]] tables with type = "enmpc")
+};
+
+struct NumberSetting {
+  const char* key;   // file key: "duration", "reference.speed", "controller.nu", ...
+  const char* flag;  // "--speed", or nullptr when only a file can set it
+  SettingScope scope;
+  double low, high;
+  bool low_open;  // (low, high] rather than [low, high]
+  bool integer;
+  const char* unit;
+  const char* help;
+  void (*set)(Scenario&, double);
+  double (*get)(const Scenario&);
+};
+
+struct ChoiceSetting {
+  const char* key;
+  const char* flag;
+  SettingScope scope;
+  std::vector<std::string> allowed;
+  const char* help;
+  void (*set)(Scenario&, const std::string&);
+  std::string (*get)(const Scenario&);
+};
+
+std::span<const NumberSetting> number_settings();
+std::span<const ChoiceSetting> choice_settings();
+
+// "" if `value` is allowed, else "must be ... (got ...)" naming range and unit.
+std::string check_number(const NumberSetting& setting, double value);
+std::string check_choice(const ChoiceSetting& setting, const std::string& value);
+// "[low, high] unit" for help texts.
+std::string range_text(const NumberSetting& setting);
+
+// The prediction schedule as step lengths in Ts; "" if usable for `control_horizon`, else why.
+std::string check_schedule(const std::vector<int>& steps, int control_horizon);
+void set_schedule(EnmpcParams<double>& params, const std::vector<int>& steps);
+
+// Whether a run's controller is in `scope`.
+bool in_scope(const Scenario& run, SettingScope scope);
+
+}  // namespace enmpc::sim
