@@ -21,3 +21,9 @@ add_dependencies(test_cli enmpc)
 
 enmpc_add_test(test_search_exact test_search_exact.cpp)
 target_include_directories(test_search_exact PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+
+# Baselines of issue 3: DTC, FOC with SVPWM, flux estimators.
+enmpc_add_test(test_dtc test_dtc.cpp)
+enmpc_add_test(test_svpwm test_svpwm.cpp)
+enmpc_add_test(test_foc test_foc.cpp)
+enmpc_add_test(test_flux_estimators test_flux_estimators.cpp)

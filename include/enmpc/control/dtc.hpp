@@ -1,0 +1,279 @@
+#pragma once
+/// @file
+/// Classical direct torque (here: force) control, Takahashi & Noguchi, "A new quick-response and
+/// high-efficiency control strategy of an induction motor", IEEE Trans. Ind. Appl. 22(5), 1986 --
+/// the paper's baseline (its ref. [29]), with an outer PI speed loop giving the force reference.
+///
+/// Each sampling period Ts:
+///  1. the primary flux is integrated from the voltage the controller applied over the last
+///     period (it knows its switch state and Vdc) and the measured currents (eq 15, integral part);
+///  2. the force is estimated as F = kf_s (lambda_s x i_s), kf_s = 3 np pi/(2h)
+///     (stator_flux_estimator.hpp);
+///  3. the PI speed loop gives F* (output limit, conditional-integration anti-windup);
+///  4. a two-level flux comparator and a three-level force comparator, and the sector of
+///     lambda_s, select the vector from the Takahashi table; a zero demand selects (0,0,0) or
+///     (1,1,1), whichever is reached from the applied state with fewer transitions.
+///
+/// Tuning of the defaults (LIM of Table 2, np = 4, Vdc = 400 V; tests/test_dtc.cpp measures it
+/// with the paper's experiment: 0 -> w in 0.2 s, load 350 N -> 500 N at 0.5 s):
+///  * flux reference 0.16 Wb (|lambda_r| ~ 0.13 Wb): at 2 m/s the back-EMF omega_e |lambda_s|
+///    (~150 V) leaves the 400 V active vectors enough margin to rotate the flux while zero
+///    vectors are applied; with 0.24 Wb the 100 us DTC could not hold 2 m/s under 500 N;
+///  * flux band +-0.01 Wb, force band +-150 N (half-widths): at Ts = 100 us one period of an
+///    active vector moves F by several hundred newtons at 2 m/s, and with a narrower force band
+///    the overshoot keeps selecting the reversing vector V(k-1), which costs far more force
+///    than a zero vector (at 100 us and +-20 N the average force stalled near 400 N);
+///  * speed PI Kp = 700 N/(m/s), Ki = 50000 N/m: closed loop M s^2 + (D + Kp) s + Ki with
+///    M = 2.78 kg, D = 36 kg/s has a double pole near 134 rad/s (zeta ~ 1); slower loops
+///    (Kp = 240..520) let the 350 N load at t = 0 run the unmagnetised mover backwards into a
+///    region (back-EMF > Vdc) from which some sampling periods never recovered;
+///  * force limit +-700 N (the nominal force is ~650 N, Section V).
+/// The same defaults work at Ts = 10..100 us; narrower bands at shorter Ts raise the switching.
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <numbers>
+
+#include "enmpc/control/pi_controller.hpp"
+#include "enmpc/estimation/stator_flux_estimator.hpp"
+#include "enmpc/inverter/switch_state.hpp"
+#include "enmpc/model/lim_parameters.hpp"
+
+namespace enmpc {
+
+/// The six active states of U (eq 10) in counter-clockwise order of their voltage angle,
+/// 0, 60, ..., 300 deg. Eq (9) puts phase b at -120 deg and phase c at +120 deg, so this is
+/// (1,0,0), (1,0,1), (0,0,1), (0,1,1), (0,1,0), (1,1,0).
+inline constexpr std::array<SwitchIndex, 6> kActiveStatesByAngle{0, 5, 2, 4, 1, 3};
+
+/// Sector 0..5 of an alpha-beta vector; sector k spans (k*60 - 30, k*60 + 30] deg, centred on
+/// the k-th active vector of kActiveStatesByAngle (the textbook's sector k+1 around V(k+1)).
+template <typename Scalar>
+int sector_of(AlphaBeta<Scalar> x) {
+  const Scalar pi = std::numbers::pi_v<Scalar>;
+  Scalar angle = std::atan2(x.beta, x.alpha) + pi / Scalar(6);  // shift so sector 0 starts at 0
+  if (angle < 0) angle += Scalar(2) * pi;
+  int sector = static_cast<int>(angle / (pi / Scalar(3)));
+  return sector >= 6 ? sector - 6 : (sector < 0 ? 0 : sector);
+}
+
+/// Flux demand of the two-level comparator.
+enum class FluxDemand : std::int8_t { kDecrease = 0, kIncrease = 1 };
+/// Force demand of the three-level comparator.
+enum class ForceDemand : std::int8_t { kDecrease = -1, kHold = 0, kIncrease = 1 };
+
+/// Takahashi's table: the active vector to apply in `sector` (0..5), or kZeroLow as a
+/// placeholder for "a zero vector" (the caller chooses 000 or 111).
+///   flux up,   force up:   V(k+1)      flux down, force up:   V(k+2)
+///   flux up,   force down: V(k-1)      flux down, force down: V(k-2)
+///   force hold: zero vector
+/// with V(k) the active vector at the centre of sector k and indices modulo 6.
+constexpr SwitchIndex takahashi_vector(int sector, FluxDemand flux, ForceDemand force) {
+  if (force == ForceDemand::kHold) return kZeroLow;
+  const int up = force == ForceDemand::kIncrease ? 1 : -1;
+  const int shift = flux == FluxDemand::kIncrease ? up : 2 * up;
+  return kActiveStatesByAngle[static_cast<std::size_t>(((sector + shift) % 6 + 6) % 6)];
+}
+
+/// The zero state reached from `applied` with fewer leg transitions (ties: 000).
+constexpr SwitchIndex nearest_zero_state(SwitchIndex applied) {
+  return transitions(applied, kZeroHigh) < transitions(applied, kZeroLow) ? kZeroHigh : kZeroLow;
+}
+
+/// Why a DTC setting is impossible.
+enum class DtcParamError : std::uint8_t {
+  kNone,
+  kModel,                ///< the controller's motor model is not physical
+  kNonPositiveVdc,       ///< Vdc <= 0 or not finite
+  kNonPositiveTs,        ///< Ts <= 0 or not finite
+  kNonPositiveFlux,      ///< flux reference <= 0 or not finite
+  kNegativeBand,         ///< a hysteresis band < 0 or not finite
+  kSpeedLoop,            ///< speed PI gains negative or not finite
+  kNonPositiveForceMax,  ///< force limit <= 0 or not finite
+};
+
+constexpr const char* describe(DtcParamError error) {
+  switch (error) {
+    case DtcParamError::kNone:
+      return "valid";
+    case DtcParamError::kModel:
+      return "the controller's motor model is not physical";
+    case DtcParamError::kNonPositiveVdc:
+      return "Vdc must be a finite number > 0 V";
+    case DtcParamError::kNonPositiveTs:
+      return "DTC sampling period must be a finite number > 0 s";
+    case DtcParamError::kNonPositiveFlux:
+      return "DTC flux reference must be a finite number > 0 Wb";
+    case DtcParamError::kNegativeBand:
+      return "DTC flux and force bands must be finite and >= 0";
+    case DtcParamError::kSpeedLoop:
+      return "DTC speed PI gains must be finite and >= 0";
+    case DtcParamError::kNonPositiveForceMax:
+      return "DTC force limit must be a finite number > 0 N";
+  }
+  return "unknown";
+}
+
+/// Settings of the DTC; defaults are the tuning described in the file comment.
+template <typename Scalar>
+struct DtcParams {
+  LimParameters<Scalar> model{};         ///< nominal motor model (Table 2): Rs, np, h
+  Scalar vdc = Scalar(400);              ///< DC-link voltage [V], active-vector amplitude (eq 9)
+  Scalar Ts = Scalar(100e-6);            ///< DTC sampling period [s]
+  Scalar flux_reference = Scalar(0.16);  ///< primary-flux magnitude reference [Wb]
+  Scalar flux_band = Scalar(0.01);       ///< flux comparator half-width [Wb]
+  Scalar force_band = Scalar(150);       ///< force comparator half-width [N]
+  Scalar speed_kp = Scalar(700);         ///< speed PI proportional gain [N/(m/s)]
+  Scalar speed_ki = Scalar(50000);       ///< speed PI integral gain [N/m]
+  Scalar force_max = Scalar(700);        ///< |F*| limit [N]
+
+  DtcParamError validate() const {
+    const auto finite_pos = [](Scalar x) { return std::isfinite(x) && x > 0; };
+    const auto finite_nonneg = [](Scalar x) { return std::isfinite(x) && x >= 0; };
+    if (model.validate() != ParameterError::kNone) return DtcParamError::kModel;
+    if (!finite_pos(vdc)) return DtcParamError::kNonPositiveVdc;
+    if (!finite_pos(Ts)) return DtcParamError::kNonPositiveTs;
+    if (!finite_pos(flux_reference)) return DtcParamError::kNonPositiveFlux;
+    if (!finite_nonneg(flux_band) || !finite_nonneg(force_band))
+      return DtcParamError::kNegativeBand;
+    if (!finite_nonneg(speed_kp) || !finite_nonneg(speed_ki)) return DtcParamError::kSpeedLoop;
+    if (!finite_pos(force_max)) return DtcParamError::kNonPositiveForceMax;
+    return DtcParamError::kNone;
+  }
+};
+
+/// What the DTC is given at a sampling instant.
+template <typename Scalar>
+struct DtcInput {
+  AlphaBeta<Scalar> current{};  ///< measured primary current [A]
+  Scalar speed{};               ///< measured mover speed [m/s]
+  Scalar speed_reference{};     ///< w(k) [m/s]
+};
+
+/// What the DTC decided, with the internal signals for traces.
+template <typename Scalar>
+struct DtcDecision {
+  SwitchIndex switch_state = kZeroLow;  ///< index into U (eq 10), held over the coming period
+  Scalar force_reference{};             ///< F* from the speed PI [N]
+  Scalar force_estimate{};              ///< kf_s (lambda_s x i_s) [N]
+  Scalar flux_estimate{};               ///< |lambda_s| [Wb]
+  int sector = 0;                       ///< sector of lambda_s, 0..5
+  FluxDemand flux_demand = FluxDemand::kIncrease;
+  ForceDemand force_demand = ForceDemand::kHold;
+  bool fault = false;  ///< the input or the settings were unusable; a zero state was returned
+};
+
+template <typename Scalar>
+class Dtc {
+ public:
+  Dtc() = default;
+  explicit Dtc(const DtcParams<Scalar>& params) { configure(params); }
+
+  /// Sets up the controller; with invalid settings every step returns a zero state and a fault.
+  DtcParamError configure(const DtcParams<Scalar>& params) {
+    params_ = params;
+    error_ = params.validate();
+    if (error_ != DtcParamError::kNone) return error_;
+    estimator_ = StatorFluxEstimator<Scalar>(params.model, params.Ts);
+    voltages_ = voltage_table(params.vdc);
+    PiParams<Scalar> pi;
+    pi.kp = params.speed_kp;
+    pi.ki = params.speed_ki;
+    pi.output_min = -params.force_max;
+    pi.output_max = params.force_max;
+    speed_loop_.configure(pi);
+    reset();
+    return error_;
+  }
+
+  /// Back to a start: the inverter holds `applied`, the primary flux is `stator_flux` [Wb];
+  /// the first step only records the current (nothing was applied before it).
+  void reset(SwitchIndex applied = kZeroLow, AlphaBeta<Scalar> stator_flux = {}) {
+    applied_ = applied < kSwitchStateCount ? applied : kZeroLow;
+    estimator_.reset({}, stator_flux);
+    speed_loop_.reset();
+    flux_demand_ = FluxDemand::kIncrease;
+    force_demand_ = ForceDemand::kHold;
+    started_ = false;
+    fault_steps_ = 0;
+  }
+
+  DtcDecision<Scalar> step(const DtcInput<Scalar>& input) {
+    DtcDecision<Scalar> decision;
+    if (error_ != DtcParamError::kNone || !is_finite(input)) return fault(decision);
+    if (started_) {
+      estimator_.update(voltages_[applied_], input.current);  // eq 15, over the last period
+    } else {
+      estimator_.reset(input.current, estimator_.primary_flux());
+      started_ = true;
+    }
+    const AlphaBeta<Scalar> flux = estimator_.primary_flux();
+    decision.flux_estimate = estimator_.flux_magnitude();
+    decision.force_estimate = estimator_.force();
+    decision.force_reference =
+        speed_loop_.step(input.speed_reference - input.speed, params_.Ts);  // PI speed loop
+
+    // Two-level flux comparator: hold the demand inside +-flux_band.
+    const Scalar flux_error = params_.flux_reference - decision.flux_estimate;
+    if (flux_error >= params_.flux_band) flux_demand_ = FluxDemand::kIncrease;
+    if (flux_error <= -params_.flux_band) flux_demand_ = FluxDemand::kDecrease;
+    // Three-level force comparator: +-1 beyond +-force_band, back to 0 when the error
+    // crosses zero (Takahashi & Noguchi 1986, Fig. 3).
+    const Scalar force_error = decision.force_reference - decision.force_estimate;
+    if (force_error >= params_.force_band) {
+      force_demand_ = ForceDemand::kIncrease;
+    } else if (force_error <= -params_.force_band) {
+      force_demand_ = ForceDemand::kDecrease;
+    } else if ((force_demand_ == ForceDemand::kIncrease && force_error <= 0) ||
+               (force_demand_ == ForceDemand::kDecrease && force_error >= 0)) {
+      force_demand_ = ForceDemand::kHold;
+    }
+
+    decision.sector = sector_of(flux);
+    decision.flux_demand = flux_demand_;
+    decision.force_demand = force_demand_;
+    decision.switch_state = force_demand_ == ForceDemand::kHold
+                                ? nearest_zero_state(applied_)
+                                : takahashi_vector(decision.sector, flux_demand_, force_demand_);
+    applied_ = decision.switch_state;
+    return decision;
+  }
+
+  const DtcParams<Scalar>& params() const { return params_; }
+  DtcParamError error() const { return error_; }
+  /// Switch state held over the coming period.
+  SwitchIndex applied() const { return applied_; }
+  AlphaBeta<Scalar> primary_flux() const { return estimator_.primary_flux(); }
+  std::uint32_t fault_steps() const { return fault_steps_; }
+
+ private:
+  static bool is_finite(const DtcInput<Scalar>& in) {
+    return std::isfinite(in.current.alpha) && std::isfinite(in.current.beta) &&
+           std::isfinite(in.speed) && std::isfinite(in.speed_reference);
+  }
+
+  /// A safe answer: the zero state nearest the applied one; flux and PI are left as they are.
+  DtcDecision<Scalar>& fault(DtcDecision<Scalar>& decision) {
+    ++fault_steps_;
+    decision.switch_state = nearest_zero_state(applied_);
+    decision.fault = true;
+    applied_ = decision.switch_state;
+    started_ = false;  // the current of this instant is unusable: restart the trapezoid
+    return decision;
+  }
+
+  DtcParams<Scalar> params_{};
+  DtcParamError error_ = DtcParamError::kNone;
+  StatorFluxEstimator<Scalar> estimator_{};
+  PiController<Scalar> speed_loop_{};
+  std::array<AlphaBeta<Scalar>, kSwitchStateCount> voltages_{};
+  SwitchIndex applied_ = kZeroLow;
+  FluxDemand flux_demand_ = FluxDemand::kIncrease;
+  ForceDemand force_demand_ = ForceDemand::kHold;
+  bool started_ = false;
+  std::uint32_t fault_steps_ = 0;
+};
+
+}  // namespace enmpc

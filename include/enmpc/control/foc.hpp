@@ -1,0 +1,184 @@
+#pragma once
+/// @file
+/// Indirect rotor-flux-oriented control with space-vector PWM (Blaschke 1972; Novotny & Lipo,
+/// "Vector Control and Dynamics of AC Drives", OUP 1996, Ch. 6), for the LIM of eqs 1-7.
+///
+/// Once per carrier period Tc, at its start:
+///   F*  = PI_speed(w - v)                                       (force limit, anti-windup)
+///   id* = lambda_r* / Lm,   iq* = F* / (kf lambda_r*)           (eq 6 with lambda_r on d; eq 7)
+///   omega_slip = Lm iq* / (Tr lambda_r*)                        (eqs 3-4 in the rotor frame)
+///   omega_e = (np pi / h) v + omega_slip,  theta += omega_e Tc  (eqs 3-4: np pi/h v is the
+///                                                                electrical speed of the mover)
+///   vd = PI_d(id* - id) - omega_e sigma Ls iq*                  (decoupling feed-forward)
+///   vq = PI_q(iq* - iq) + omega_e Ls id*                        (= omega_e(sigma Ls id* +
+///                                                                 (Lm/Lr) lambda_r*))
+///   V* = inverse Park of (vd, vq) at theta + omega_e Tc/2 (the middle of the coming period)
+///   pattern = space_vector_pwm(V*, Vdc, Tc)
+/// The stator voltage equations in the rotor-flux frame behind the feed-forward:
+///   vd = Rs id + sigma Ls did/dt - omega_e sigma Ls iq + (Lm/Lr) dlambda_r/dt,
+///   vq = Rs iq + sigma Ls diq/dt + omega_e sigma Ls id + omega_e (Lm/Lr) lambda_r.
+/// The current PIs are limited to the linear range sqrt(3)/2 Vdc, d axis first, q axis the rest
+/// of the circle; both use conditional integration.
+
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+#include "enmpc/control/foc_params.hpp"
+#include "enmpc/control/pi_controller.hpp"
+#include "enmpc/inverter/space_vector_pwm.hpp"
+#include "enmpc/inverter/switching_pattern.hpp"
+#include "enmpc/model/lim_state.hpp"
+
+namespace enmpc {
+
+/// A vector in the rotor-flux (d, q) frame.
+template <typename Scalar>
+struct DirectQuadrature {
+  Scalar d{};  ///< along the secondary flux
+  Scalar q{};  ///< 90 deg ahead of it
+};
+
+template <typename Scalar>
+struct FocInput {
+  AlphaBeta<Scalar> current{};  ///< measured primary current at the start of the period [A]
+  Scalar speed{};               ///< measured mover speed [m/s]
+  Scalar speed_reference{};     ///< w(k) [m/s]
+};
+
+template <typename Scalar>
+struct FocDecision {
+  SwitchingPattern<Scalar> pattern{};            ///< switch states over the coming carrier period
+  AlphaBeta<Scalar> voltage_command{};           ///< V* before the modulator [V]
+  AlphaBeta<Scalar> voltage_applied{};           ///< the pattern's average voltage [V]
+  Scalar force_reference{};                      ///< F* [N]
+  DirectQuadrature<Scalar> current_reference{};  ///< (id*, iq*) [A]
+  DirectQuadrature<Scalar> current{};            ///< measured (id, iq) [A]
+  DirectQuadrature<Scalar> voltage_dq{};         ///< (vd, vq) [V]
+  Scalar angle{};                                ///< rotor-flux angle theta at the sample [rad]
+  Scalar slip_speed{};                           ///< omega_slip [rad/s]
+  bool overmodulated = false;                    ///< V* was outside the hexagon and was scaled
+  bool fault = false;  ///< input or settings unusable: 000 over the period, loops held
+};
+
+template <typename Scalar>
+class Foc {
+ public:
+  Foc() = default;
+  explicit Foc(const FocParams<Scalar>& params) { configure(params); }
+
+  FocParamError configure(const FocParams<Scalar>& params) {
+    params_ = params;
+    error_ = params.validate();
+    if (error_ != FocParamError::kNone) return error_;
+    const LimParameters<Scalar>& m = params.model;
+    period_ = params.carrier_period();
+    kf_ = m.kf();
+    electrical_rad_per_m_ = m.electrical_rad_per_m();
+    slip_gain_ = m.Lm / (m.Tr() * params.rotor_flux_reference);  // omega_slip = gain * iq*
+    leakage_inductance_ = m.sigma() * m.Ls;
+    id_reference_ = params.rotor_flux_reference / m.Lm;
+    iq_max_ = std::sqrt(params.current_max * params.current_max - id_reference_ * id_reference_);
+    voltage_max_ = std::numbers::sqrt3_v<Scalar> / Scalar(2) * params.vdc;
+
+    PiParams<Scalar> speed;
+    speed.kp = params.speed_kp;
+    speed.ki = params.speed_ki;
+    speed.output_min = -params.force_max;
+    speed.output_max = params.force_max;
+    speed_loop_.configure(speed);
+    PiParams<Scalar> current;
+    current.kp = params.current_kp;
+    current.ki = params.current_ki;
+    current.output_min = -voltage_max_;
+    current.output_max = voltage_max_;
+    d_loop_.configure(current);
+    q_loop_.configure(current);
+    reset();
+    return error_;
+  }
+
+  /// Back to a start with rotor-flux angle `angle` [rad] and all integrators empty.
+  void reset(Scalar angle = Scalar(0)) {
+    angle_ = std::isfinite(angle) ? angle : Scalar(0);
+    speed_loop_.reset();
+    d_loop_.reset();
+    q_loop_.reset();
+    fault_steps_ = 0;
+  }
+
+  FocDecision<Scalar> step(const FocInput<Scalar>& input) {
+    FocDecision<Scalar> decision;
+    if (error_ != FocParamError::kNone || !is_finite(input)) {
+      ++fault_steps_;
+      decision.fault = true;
+      decision.pattern = SwitchingPattern<Scalar>::hold(
+          kZeroLow, error_ == FocParamError::kNone ? period_ : Scalar(0));
+      return decision;
+    }
+    const Scalar c = std::cos(angle_), s = std::sin(angle_);
+    decision.angle = angle_;
+    decision.current = {c * input.current.alpha + s * input.current.beta,
+                        -s * input.current.alpha + c * input.current.beta};  // Park
+
+    decision.force_reference = speed_loop_.step(input.speed_reference - input.speed, period_);
+    Scalar iq_reference = decision.force_reference / (kf_ * params_.rotor_flux_reference);
+    iq_reference = std::fmax(-iq_max_, std::fmin(iq_max_, iq_reference));  // |i*| <= current_max
+    decision.current_reference = {id_reference_, iq_reference};
+    decision.slip_speed = slip_gain_ * iq_reference;  // omega_slip = Lm iq*/(Tr lambda_r*)
+    const Scalar electrical_speed =
+        electrical_rad_per_m_ * input.speed + decision.slip_speed;  // eqs 3-4
+
+    Scalar feedforward_d = 0, feedforward_q = 0;
+    if (params_.decoupling) {
+      feedforward_d = -electrical_speed * leakage_inductance_ * iq_reference;
+      feedforward_q = electrical_speed * params_.model.Ls * id_reference_;
+    }
+    const Scalar vd = d_loop_.step(id_reference_ - decision.current.d, period_, feedforward_d);
+    const Scalar vq_max = std::sqrt(std::fmax(voltage_max_ * voltage_max_ - vd * vd, Scalar(0)));
+    q_loop_.set_output_limits(-vq_max, vq_max);
+    const Scalar vq = q_loop_.step(iq_reference - decision.current.q, period_, feedforward_q);
+    decision.voltage_dq = {vd, vq};
+
+    const Scalar middle = angle_ + electrical_speed * period_ / Scalar(2);
+    const Scalar cm = std::cos(middle), sm = std::sin(middle);
+    decision.voltage_command = {cm * vd - sm * vq, sm * vd + cm * vq};  // inverse Park
+    const SpaceVectorPwmResult<Scalar> pwm =
+        space_vector_pwm(decision.voltage_command, params_.vdc, period_);
+    decision.pattern = pwm.pattern;
+    decision.voltage_applied = pwm.applied;
+    decision.overmodulated = pwm.overmodulated;
+
+    angle_ = wrap(angle_ + electrical_speed * period_);
+    return decision;
+  }
+
+  const FocParams<Scalar>& params() const { return params_; }
+  FocParamError error() const { return error_; }
+  Scalar angle() const { return angle_; }
+  Scalar carrier_period() const { return period_; }
+  std::uint32_t fault_steps() const { return fault_steps_; }
+
+ private:
+  static bool is_finite(const FocInput<Scalar>& in) {
+    return std::isfinite(in.current.alpha) && std::isfinite(in.current.beta) &&
+           std::isfinite(in.speed) && std::isfinite(in.speed_reference);
+  }
+  static Scalar wrap(Scalar angle) {
+    const Scalar two_pi = Scalar(2) * std::numbers::pi_v<Scalar>;
+    angle = std::fmod(angle, two_pi);
+    if (angle >= std::numbers::pi_v<Scalar>) angle -= two_pi;
+    if (angle < -std::numbers::pi_v<Scalar>) angle += two_pi;
+    return angle;
+  }
+
+  FocParams<Scalar> params_{};
+  FocParamError error_ = FocParamError::kNone;
+  Scalar period_{}, kf_{}, electrical_rad_per_m_{}, slip_gain_{}, leakage_inductance_{};
+  Scalar id_reference_{}, iq_max_{}, voltage_max_{};
+  PiController<Scalar> speed_loop_{}, d_loop_{}, q_loop_{};
+  Scalar angle_{};
+  std::uint32_t fault_steps_ = 0;
+};
+
+}  // namespace enmpc

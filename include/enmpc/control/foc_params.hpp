@@ -1,0 +1,88 @@
+#pragma once
+/// @file
+/// Settings of the indirect rotor-flux-oriented control (foc.hpp).
+///
+/// Tuning of the defaults (LIM of Table 2, np = 4, Vdc = 400 V; tests/test_foc.cpp measures it):
+///  * rotor (secondary) flux reference 0.2 Wb, i.e. id* = 0.2/Lm = 8.3 A; at 2 m/s the steady
+///    voltage is ~ omega_e Ls id* ~ 250 V, under the 346 V linear limit sqrt(3)/2 Vdc;
+///  * current loops by pole-zero cancellation at a 2000 rad/s bandwidth: Kp = sigma Ls wc,
+///    Ki = R_sigma wc, R_sigma = Rs + (1 - sigma) Ls / Tr = 7.92 ohm (the decay rate of eqs 1-2
+///    times sigma Ls), with speed-voltage decoupling feed-forward;
+///  * speed PI placing the double pole of M s^2 + (D + Kp) s + Ki near 200 rad/s:
+///    Kp = 2 M 200 - D ~ 1076 N/(m/s), Ki = M 200^2 ~ 111200 N/m; force limit +-700 N;
+///  * carrier 5 kHz, one sample and one decision per carrier period.
+
+#include <cmath>
+#include <cstdint>
+
+#include "enmpc/model/lim_parameters.hpp"
+
+namespace enmpc {
+
+enum class FocParamError : std::uint8_t {
+  kNone,
+  kModel,                    ///< the controller's motor model is not physical
+  kNonPositiveVdc,           ///< Vdc <= 0 or not finite
+  kNonPositiveCarrier,       ///< carrier frequency <= 0 or not finite
+  kNonPositiveFlux,          ///< rotor flux reference <= 0 or not finite
+  kNegativeGain,             ///< a PI gain negative or not finite
+  kNonPositiveLimit,         ///< force or current limit <= 0 or not finite
+  kFluxNeedsTooMuchCurrent,  ///< id* = flux/Lm is not below the current limit
+};
+
+constexpr const char* describe(FocParamError error) {
+  switch (error) {
+    case FocParamError::kNone:
+      return "valid";
+    case FocParamError::kModel:
+      return "the controller's motor model is not physical";
+    case FocParamError::kNonPositiveVdc:
+      return "Vdc must be a finite number > 0 V";
+    case FocParamError::kNonPositiveCarrier:
+      return "FOC carrier frequency must be a finite number > 0 Hz";
+    case FocParamError::kNonPositiveFlux:
+      return "FOC rotor flux reference must be a finite number > 0 Wb";
+    case FocParamError::kNegativeGain:
+      return "FOC PI gains must be finite and >= 0";
+    case FocParamError::kNonPositiveLimit:
+      return "FOC force and current limits must be finite and > 0";
+    case FocParamError::kFluxNeedsTooMuchCurrent:
+      return "FOC flux reference / Lm must be below the current limit";
+  }
+  return "unknown";
+}
+
+template <typename Scalar>
+struct FocParams {
+  LimParameters<Scalar> model{};              ///< nominal motor model (Table 2)
+  Scalar vdc = Scalar(400);                   ///< DC-link voltage [V] (eq 9 scaling)
+  Scalar carrier_frequency = Scalar(5000);    ///< PWM carrier and sampling frequency [Hz]
+  Scalar rotor_flux_reference = Scalar(0.2);  ///< |lambda_r|* [Wb]
+  Scalar speed_kp = Scalar(1076);             ///< speed PI [N/(m/s)]
+  Scalar speed_ki = Scalar(111200);           ///< speed PI [N/m]
+  Scalar force_max = Scalar(700);             ///< |F*| limit [N]
+  Scalar current_kp = Scalar(15.8);           ///< d/q current PI [V/A]
+  Scalar current_ki = Scalar(15840);          ///< d/q current PI [V/(A s)]
+  Scalar current_max = Scalar(50);            ///< |i*| limit [A] (Section II-C)
+  bool decoupling = true;  ///< add the speed-voltage feed-forward to the current loops
+
+  constexpr Scalar carrier_period() const { return Scalar(1) / carrier_frequency; }
+
+  FocParamError validate() const {
+    const auto finite_pos = [](Scalar x) { return std::isfinite(x) && x > 0; };
+    const auto finite_nonneg = [](Scalar x) { return std::isfinite(x) && x >= 0; };
+    if (model.validate() != ParameterError::kNone) return FocParamError::kModel;
+    if (!finite_pos(vdc)) return FocParamError::kNonPositiveVdc;
+    if (!finite_pos(carrier_frequency)) return FocParamError::kNonPositiveCarrier;
+    if (!finite_pos(rotor_flux_reference)) return FocParamError::kNonPositiveFlux;
+    if (!finite_nonneg(speed_kp) || !finite_nonneg(speed_ki) || !finite_nonneg(current_kp) ||
+        !finite_nonneg(current_ki))
+      return FocParamError::kNegativeGain;
+    if (!finite_pos(force_max) || !finite_pos(current_max)) return FocParamError::kNonPositiveLimit;
+    if (!(rotor_flux_reference / model.Lm < current_max))
+      return FocParamError::kFluxNeedsTooMuchCurrent;
+    return FocParamError::kNone;
+  }
+};
+
+}  // namespace enmpc
