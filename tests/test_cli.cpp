@@ -119,3 +119,52 @@ TEST(Cli, FlagsReachTheScenario) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliScenario, FlagsOverrideTheFileAndEachControllerGetsAFolder) {
+  const fs::path dir = scratch("scenario");
+  fs::create_directories(dir);
+  {
+    std::ofstream file(dir / "two.toml");
+    file << "duration = 0.5\n[reference]\nspeed = 1.0\n"
+            "[[controller]]\ntype = \"enmpc\"\nlabel = \"Nu two\"\nnu = 2\n"
+            "[[controller]]\ntype = \"enmpc\"\nlabel = \"Heavy Pj\"\npj = 50\n";
+  }
+  const fs::path out = dir / "out";
+  const Outcome o =
+      run("run " + (dir / "two.toml").string() + " --duration 0.02 --pj 3 --out " + out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const auto a = nlohmann::json::parse(slurp(out / "nu-two" / "summary.json"));
+  const auto b = nlohmann::json::parse(slurp(out / "heavy-pj" / "summary.json"));
+  EXPECT_EQ(a["duration"], 0.02);           // flag over file
+  EXPECT_EQ(a["controller"]["Nu"], 2);      // file over default
+  EXPECT_EQ(a["controller"]["P"][0], 3.0);  // flag over default
+  EXPECT_EQ(b["controller"]["P"][0], 3.0);  // flag over file
+  EXPECT_EQ(a["reference_breakpoints"][1][1], 1.0);
+  const std::string table = slurp(out / "comparison.md");
+  EXPECT_NE(table.find("| Nu two |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| Heavy Pj |"), std::string::npos) << table;
+}
+
+TEST(CliScenario, BadFileIsRefusedWithFileLineAndKeyAndNothingWritten) {
+  const fs::path dir = scratch("badfile");
+  fs::create_directories(dir);
+  {
+    std::ofstream file(dir / "bad.toml");
+    file << "duration = 1\n[[controller]]\ntype = \"enmpc\"\nwobble = 3\n";
+  }
+  const fs::path out = dir / "out";
+  const Outcome o = run("run " + (dir / "bad.toml").string() + " --out " + out.string());
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.err.find("bad.toml:4: controller[0].wobble: unknown key"), std::string::npos)
+      << o.err;
+  EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+  EXPECT_FALSE(fs::exists(out));
+  const Outcome missing = run("run " + (dir / "nope.toml").string() + " --out " + out.string());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("nope.toml: cannot read the file"), std::string::npos) << missing.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace

@@ -1,0 +1,123 @@
+// Scenario files: every committed file parses and runs; malformed files are refused with the
+// file, the line and the key.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "sim/metrics.hpp"
+#include "sim/scenario_file.hpp"
+#include "sim/simulation.hpp"
+
+namespace enmpc::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string error_of(const std::string& text) {
+  ScenarioFile file;
+  std::string error;
+  EXPECT_FALSE(parse_scenario(text, "bad.toml", file, error)) << text;
+  return error;
+}
+
+TEST(ScenarioFile, EveryCommittedScenarioParsesAndRuns) {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(ENMPC_SOURCE_DIR) / "scenarios")) {
+    if (entry.path().extension() != ".toml") continue;
+    ++count;
+    ScenarioFile file;
+    std::string error;
+    ASSERT_TRUE(load_scenario_file(entry.path(), file, error)) << error;
+    ASSERT_FALSE(file.runs.empty());
+    for (Scenario run : file.runs) {
+      run.duration = 0.03;  // shortened: parsing and wiring, not performance
+      const SimulationResult r = simulate(run);
+      EXPECT_FALSE(r.failed) << entry.path() << " " << run.label;
+      EXPECT_GT(r.rows.size(), 10u);
+    }
+  }
+  EXPECT_GE(count, 5);
+}
+
+TEST(ScenarioFile, ReadsEveryKindOfKey) {
+  ScenarioFile file;
+  std::string error;
+  ASSERT_TRUE(parse_scenario(R"(
+name = "probe"
+title = "A probe"
+duration = 0.5
+vdc = 350
+[reference]
+breakpoints = [[0, 0], [0.1, 1.0], [0.3, 1.0], [0.4, 0.5]]
+[load]
+initial = 100
+steps = [[0.2, 200], [0.3, 50]]
+[plant]
+rs_scale = 1.5
+substeps = 20
+[limits]
+current_max = 40
+[[controller]]
+type = "enmpc"
+label = "A"
+nu = 3
+pj = [3, 2, 1]
+schedule = [1, 1, 1, 4, 4, 4]
+load_knowledge = "measured"
+preview = false
+flux_source = "true"
+)",
+                             "probe.toml", file, error))
+      << error;
+  ASSERT_EQ(file.runs.size(), 1u);
+  const Scenario& s = file.runs[0];
+  EXPECT_EQ(file.name, "probe");
+  EXPECT_EQ(file.title, "A probe");
+  EXPECT_EQ(s.duration, 0.5);
+  EXPECT_EQ(s.vdc, 350);
+  EXPECT_DOUBLE_EQ(s.reference(0.35), 0.75);
+  EXPECT_EQ(s.load(0.25), 200);
+  EXPECT_EQ(s.load(0.35), 50);
+  EXPECT_NEAR(s.plant.Rs, 1.5 * 5.3685, 1e-12);
+  EXPECT_NEAR(s.controller.model.Rs, 5.3685, 1e-12);
+  EXPECT_EQ(s.plant_substeps, 20);
+  EXPECT_EQ(s.controller.current_max, 40);
+  EXPECT_EQ(s.controller.control_horizon, 3);
+  EXPECT_EQ(s.controller.P[1], 2);
+  EXPECT_EQ(s.controller.prediction_steps, 6);
+  EXPECT_EQ(s.controller.load_knowledge, LoadKnowledge::kMeasured);
+  EXPECT_FALSE(s.controller.reference_preview);
+  EXPECT_EQ(s.flux_source, FluxSource::kTrue);
+}
+
+TEST(ScenarioFile, ErrorsNameFileLineAndKey) {
+  EXPECT_EQ(error_of("duration = 1\n[[controller]]\ntype = \"enmpc\"\nnu = 9\n"),
+            "bad.toml:4: controller[0].nu: must be an integer in 1..6 (got 9)");
+  EXPECT_EQ(error_of("duration = -1\n[[controller]]\ntype = \"enmpc\"\n"),
+            "bad.toml:1: duration: must be a finite number in (0, 3600] s (got -1)");
+  EXPECT_EQ(error_of("[reference]\nspeeed = 2\n[[controller]]\ntype = \"enmpc\"\n"),
+            "bad.toml:2: reference.speeed: unknown key (see docs/scenarios.md)");
+  EXPECT_EQ(error_of("vdc = \"400\"\n[[controller]]\ntype = \"enmpc\"\n"),
+            "bad.toml:1: vdc: must be a number");
+  EXPECT_EQ(error_of("[[controller]]\ntype = \"enmpc\"\nnu = 1.5\n"),
+            "bad.toml:3: controller[0].nu: must be an integer");
+  EXPECT_EQ(error_of("[[controller]]\ntype = \"mpc\"\n"),
+            "bad.toml:2: controller[0].type: must be enmpc, dtc or foc (got mpc)");
+  EXPECT_EQ(error_of("duration = 1\n"),
+            "bad.toml:1: controller: a scenario needs at least one [[controller]] table");
+  EXPECT_EQ(error_of("[[controller]]\ntype = \"enmpc\"\n[[controller]]\ntype = \"enmpc\"\n"),
+            "bad.toml:3: controller[1].label: 'ENMPC' is used twice; labels name output folders");
+  EXPECT_EQ(error_of("[[controller]]\ntype = \"enmpc\"\nload_knowledge = \"psychic\"\n"),
+            "bad.toml:3: controller[0].load_knowledge: must be none or measured (got psychic)");
+  EXPECT_EQ(error_of("[plant]\nLm = 0.03\n[[controller]]\ntype = \"enmpc\"\n"),
+            "bad.toml:3: controller[0]: plant parameters: Lm must be < sqrt(Ls*Lr) (leakage "
+            "coefficient sigma > 0)");
+  const std::string syntax = error_of("duration = = 1\n");
+  EXPECT_EQ(syntax.rfind("bad.toml:1: TOML syntax:", 0), 0u) << syntax;
+  EXPECT_EQ(error_of("[[controller]]\ntype = \"enmpc\"\nnu = 3\nschedule = [1, 4]\n"),
+            "bad.toml:4: controller[0].schedule: must list 3..16 step lengths of 1..100 Ts");
+}
+
+}  // namespace
+}  // namespace enmpc::sim
