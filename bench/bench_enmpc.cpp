@@ -23,7 +23,6 @@ namespace {
 struct Recording {
   EnmpcParams<double> params;
   std::vector<RecordedStep> steps;
-  std::size_t second_start = 0;  // first step of the 0.1 m/s experiment
 };
 
 const Recording& recording(int nu) {
@@ -34,21 +33,33 @@ const Recording& recording(int nu) {
   const sim::Scenario fast = experiment(2.0, nu), slow = experiment(0.1, nu);
   r.params = fast.controller;
   r.steps = record_steps(fast);
-  r.second_start = r.steps.size();
   const auto more = record_steps(slow);
   r.steps.insert(r.steps.end(), more.begin(), more.end());
   return cache.emplace(nu, std::move(r)).first->second;
 }
 
-// Replays the recording in order through `controller`, restarting it at each experiment.
+// Replays the recording through `controller` in windows of kWindow consecutive steps spread
+// evenly over both experiments and visited in a scrambled order, so that any number of
+// iterations samples the whole of both runs. A window starts from the recorded E(k) and
+// u(k-1); within it J_opt is seeded by the previous optimum as in the closed loop (the first
+// step of each window is unseeded).
+constexpr std::size_t kWindow = 10;
+constexpr std::size_t kWindows = 1000;
+
 template <typename Body>
 void replay(benchmark::State& state, const Recording& r, Enmpc<double>& controller, Body body) {
-  std::size_t k = 0;
+  const std::size_t spacing = r.steps.size() / kWindows;
+  std::size_t window = 0, offset = 0, start = 0;
   for (auto _ : state) {
-    if (k == r.steps.size()) k = 0;
-    if (k == 0 || k == r.second_start) controller.reset();
-    body(r.steps[k]);
-    ++k;
+    if (offset == 0) {
+      start = ((window * 7919) % kWindows) * spacing;  // 7919 is prime: a full permutation
+      controller.reset(r.steps[start].previous, r.steps[start].integral_error);
+    }
+    body(r.steps[start + offset]);
+    if (++offset == kWindow) {
+      offset = 0;
+      window = (window + 1) % kWindows;
+    }
   }
 }
 
@@ -74,11 +85,11 @@ void BM_Baseline(benchmark::State& state) {
   const int nu = static_cast<int>(state.range(0));
   const Recording& r = recording(nu);
   const Algorithm1Baseline baseline(r.params);
+  const std::size_t spacing = r.steps.size() / kWindows;
   std::size_t k = 0;
   std::uint64_t nodes = 0, steps = 0;
   for (auto _ : state) {
-    if (k == r.steps.size()) k = 0;
-    const RecordedStep& s = r.steps[k++];
+    const RecordedStep& s = r.steps[((k++ * 7919) % kWindows) * spacing];
     const BaselineResult result = baseline.step(s.input, s.integral_error, s.previous);
     benchmark::DoNotOptimize(result);
     nodes += result.nodes;

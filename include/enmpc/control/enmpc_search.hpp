@@ -32,6 +32,31 @@ namespace enmpc {
 /// Node budget meaning "no budget": the search always completes (the exact default).
 inline constexpr std::uint32_t kUnlimitedNodes = 0xFFFFFFFFu;
 
+/// A 16-byte GCC/Clang vector of Scalar (SSE2 / NEON width, so it needs no special flags).
+template <typename Scalar>
+struct SimdPack;
+template <>
+struct SimdPack<double> {
+  typedef double type __attribute__((vector_size(16)));
+};
+template <>
+struct SimdPack<float> {
+  typedef float type __attribute__((vector_size(16)));
+};
+
+/// Eight values, one per switch state of U (eq 10), held in 16-byte packs. Element-wise
+/// arithmetic is the scalar IEEE arithmetic, so every bit agrees with the scalar prediction.
+template <typename Scalar>
+struct CandidateLanes {
+  using Pack = typename SimdPack<Scalar>::type;
+  static constexpr int kPerPack = static_cast<int>(16 / sizeof(Scalar));
+  static constexpr int kPacks = kSwitchStateCount / kPerPack;
+  std::array<Pack, kPacks> p;
+
+  Scalar operator[](int u) const { return p[u / kPerPack][u % kPerPack]; }
+  void set(int u, Scalar x) { p[u / kPerPack][u % kPerPack] = x; }
+};
+
 /// Eq (14) with the paper's guard against wind-up: E saturates at +-limit.
 template <typename Scalar>
 constexpr Scalar integrate_clamped(Scalar e, Scalar increment, Scalar limit) {
@@ -59,8 +84,8 @@ class EnmpcSearch {
     const auto voltages = voltage_table(p.vdc);
     for (int u = 0; u < kLanes; ++u) {
       // The same products derivative() forms (eqs 1-2), so the sums round identically.
-      drive_alpha_[u] = model_.voltage_gain * voltages[u].alpha;
-      drive_beta_[u] = model_.voltage_gain * voltages[u].beta;
+      drive_alpha_.set(u, model_.voltage_gain * voltages[u].alpha);
+      drive_beta_.set(u, model_.voltage_gain * voltages[u].beta);
     }
     nu_ = p.control_horizon;
     n_ = p.prediction_steps;
@@ -288,6 +313,7 @@ class EnmpcSearch {
       child.stage_cost_next = stage_cost(child.speed_next, w_after, child_integral);
       // Every completion adds at least the (input-independent) next stage cost.
       bound[u] = child.cost + child.stage_cost_next;
+      bound[u] += integral_bound(child_depth + 2, child_integral, child.speed_next);
       if (!may_improve(bound[u], child.index)) continue;
       // Insertion by (bound, index): cheapest first, ties in U order.
       int slot = count++;
@@ -309,11 +335,32 @@ class EnmpcSearch {
     }
   }
 
-  /// The last free input u(k+Nu-1) and the steps that hold it, for all 8 candidates at once.
+  using Lanes = CandidateLanes<Scalar>;
+  using Pack = typename Lanes::Pack;
+  static constexpr int kPacks = Lanes::kPacks;
+
+  /// Pi E-hat(k+j)^2 for the E-hat that speed v at k+j-1 leads to: a lower bound of the stage
+  /// cost at k+j, known one step before that stage's speed (eq 14 lags the speed by a step).
+  Scalar integral_bound(int j, Scalar integral, Scalar speed) const {
+    if (j > n_) return Scalar(0);
+    const Scalar next =
+        integrate_clamped(integral, integral_gain_[j - 1] * (reference_[j - 1] - speed),
+                          integral_limit_);  // eq 14
+    return Pi_ * next * next;
+  }
+
+  /// The last free input u(k+Nu-1) and the steps that hold it, for all 8 candidates at once,
+  /// lane u holding candidate u; the loops over packs compile to branch-free SIMD. Each lane
+  /// carries v-hat and the stage cost of the step after its state (both fixed by the state,
+  /// eq 5), so a lane's bound is its cost plus that stage plus the Pi E^2 of the one after.
   void last_free_batch(const Node& node) {
     const int depth = nu_ - 1;
     if (!spend(kLanes)) return;
-    alignas(64) std::array<Scalar, kLanes> ia, ib, la, lb, v, integral, cost;
+    const Scalar infinity = std::numeric_limits<Scalar>::infinity();
+    const Pack inf = Pack{} + infinity;
+    const Pack limit = Pack{} + integral_limit_;
+    // State x(k+j) per lane, v-hat(k+j+1) and E-hat(k+j+1) (fixed by x(k+j)), J so far.
+    Lanes ia, ib, la, lb, v, v_next, integral_next, cost;
     {
       const Scalar dt = step_length_[depth];
       const LimState<Scalar>& x = node.x;
@@ -332,68 +379,94 @@ class EnmpcSearch {
                                 model_.flux_decay * x.lambda_beta);  // eqs 3-4
       const Scalar flux_sq = next_la * next_la + next_lb * next_lb;
       if (!(flux_sq <= flux_max_sq_)) return;
-      const Scalar inf = std::numeric_limits<Scalar>::infinity();
-      for (int u = 0; u < kLanes; ++u) {
-        ia[u] = x.i_alpha + dt * (free_alpha + drive_alpha_[u]);  // eq 1
-        ib[u] = x.i_beta + dt * (free_beta + drive_beta_[u]);     // eq 2
-        la[u] = next_la;
-        lb[u] = next_lb;
-        v[u] = node.speed_next;
-        integral[u] = node.integral_next;
-        const Scalar current_sq = ia[u] * ia[u] + ib[u] * ib[u];
-        Scalar c = node.cost + switch_weight_[depth] * Scalar(kTransitionTable[node.previous][u]);
+      Lanes switching;
+      for (int u = 0; u < kLanes; ++u)
+        switching.set(u, switch_weight_[depth] * Scalar(kTransitionTable[node.previous][u]));
+      for (int k = 0; k < kPacks; ++k) {
+        ia.p[k] = x.i_alpha + dt * (free_alpha + drive_alpha_.p[k]);  // eq 1
+        ib.p[k] = x.i_beta + dt * (free_beta + drive_beta_.p[k]);     // eq 2
+        la.p[k] = Pack{} + next_la;
+        lb.p[k] = Pack{} + next_lb;
+        v.p[k] = Pack{} + node.speed_next;
+        integral_next.p[k] = Pack{} + node.integral_next;
+        Pack c = node.cost + switching.p[k];
         c += node.stage_cost_next;  // objective 13 at k+Nu
-        cost[u] = current_sq <= current_max_sq_ ? c : inf;
+        cost.p[k] = ia.p[k] * ia.p[k] + ib.p[k] * ib.p[k] <= current_max_sq_ ? c : inf;
       }
     }
+    // Steps j = Nu .. N-1 hold u; lanes enter step j with x(k+j), v-hat(k+j), E-hat(k+j).
     for (int j = depth + 1; j < n_; ++j) {
-      if (!any_may_improve(cost, node.index)) return;
-      if (!spend(kLanes)) return;
       const Scalar dt = step_length_[j];
-      const Scalar gain = integral_gain_[j];
-      const Scalar w_start = reference_[j], w_end = reference_[j + 1];
-      const Scalar inf = std::numeric_limits<Scalar>::infinity();
-      for (int u = 0; u < kLanes; ++u) {
-        const Scalar speed_coupling = model_.speed_to_current * v[u];
-        const Scalar rotation = model_.flux_rotation * v[u];
-        const Scalar dia = -model_.current_decay * ia[u] + model_.flux_to_current * la[u] +
-                           speed_coupling * lb[u] + drive_alpha_[u];  // eq 1
-        const Scalar dib = -model_.current_decay * ib[u] - speed_coupling * la[u] +
-                           model_.flux_to_current * lb[u] + drive_beta_[u];  // eq 2
-        const Scalar dla =
-            model_.current_to_flux * ia[u] - model_.flux_decay * la[u] - rotation * lb[u];  // eq 3
-        const Scalar dlb =
-            model_.current_to_flux * ib[u] + rotation * la[u] - model_.flux_decay * lb[u];  // eq 4
-        const Scalar force = model_.kf * (la[u] * ib[u] - lb[u] * ia[u]);                   // eq 6
-        const Scalar dv = model_.inverse_mass * force - model_.friction_per_mass * v[u] -
-                          model_.inverse_mass * load_;  // eq 5
-        const Scalar next_integral =
-            integrate_clamped(integral[u], gain * (w_start - v[u]), integral_limit_);  // eq 14
-        ia[u] = ia[u] + dt * dia;
-        ib[u] = ib[u] + dt * dib;
-        la[u] = la[u] + dt * dla;
-        lb[u] = lb[u] + dt * dlb;
-        v[u] = v[u] + dt * dv;
-        integral[u] = next_integral;
-        const Scalar flux_sq = la[u] * la[u] + lb[u] * lb[u];
-        const Scalar current_sq = ia[u] * ia[u] + ib[u] * ib[u];
-        const Scalar speed_error = v[u] - w_end;
-        const Scalar c =
-            cost[u] + (Q_ * speed_error * speed_error + Pi_ * next_integral * next_integral);
-        cost[u] = (flux_sq <= flux_max_sq_ && current_sq <= current_max_sq_) ? c : inf;
+      const Scalar w_now = reference_[j], w_next = reference_[j + 1];
+      const Scalar gain_now = integral_gain_[j];
+      const bool has_after = j + 1 < n_;
+      const Scalar gain_next = has_after ? integral_gain_[j + 1] : Scalar(0);
+      Lanes bound;
+      const bool prune = out_.found;  // without an incumbent (Nu = 1) nothing can be cut
+      for (int k = 0; k < kPacks; ++k) {
+        // v-hat(k+j+1) from x(k+j) (eq 5) and E-hat(k+j+1) from v(k+j) (eq 14): the stage
+        // cost at k+j+1 is known before x(k+j+1) is.
+        const Pack force = model_.kf * (la.p[k] * ib.p[k] - lb.p[k] * ia.p[k]);  // eq 6
+        const Pack dv = model_.inverse_mass * force - model_.friction_per_mass * v.p[k] -
+                        model_.inverse_mass * load_;  // eq 5
+        v_next.p[k] = v.p[k] + dt * dv;
+        const Pack e_raw = integral_next.p[k] + gain_now * (w_now - v.p[k]);  // eq 14
+        const Pack e_next = e_raw > limit ? limit : (e_raw < -limit ? -limit : e_raw);
+        integral_next.p[k] = e_next;
+        const Pack speed_error = v_next.p[k] - w_next;
+        stage_.p[k] = Q_ * speed_error * speed_error + Pi_ * e_next * e_next;  // obj. 13
+      }
+      if (prune) {
+        for (int k = 0; k < kPacks; ++k) {
+          Pack lower = cost.p[k] + stage_.p[k];
+          if (has_after) {
+            const Pack e_raw_after = integral_next.p[k] + gain_next * (w_next - v_next.p[k]);
+            const Pack e_after =
+                e_raw_after > limit ? limit : (e_raw_after < -limit ? -limit : e_raw_after);
+            lower = lower + Pi_ * e_after * e_after;  // eq 14 one step on
+          }
+          bound.p[k] = lower;
+        }
+        if (!any_may_improve(bound, node.index)) return;
+      }
+      if (!spend(kLanes)) return;
+      for (int k = 0; k < kPacks; ++k) {
+        Pack& i_a = ia.p[k];
+        Pack& i_b = ib.p[k];
+        Pack& l_a = la.p[k];
+        Pack& l_b = lb.p[k];
+        const Pack speed_coupling = model_.speed_to_current * v.p[k];
+        const Pack rotation = model_.flux_rotation * v.p[k];
+        const Pack dia = -model_.current_decay * i_a + model_.flux_to_current * l_a +
+                         speed_coupling * l_b + drive_alpha_.p[k];  // eq 1
+        const Pack dib = -model_.current_decay * i_b - speed_coupling * l_a +
+                         model_.flux_to_current * l_b + drive_beta_.p[k];  // eq 2
+        const Pack dla =
+            model_.current_to_flux * i_a - model_.flux_decay * l_a - rotation * l_b;  // eq 3
+        const Pack dlb =
+            model_.current_to_flux * i_b + rotation * l_a - model_.flux_decay * l_b;  // eq 4
+        i_a = i_a + dt * dia;
+        i_b = i_b + dt * dib;
+        l_a = l_a + dt * dla;
+        l_b = l_b + dt * dlb;
+        v.p[k] = v_next.p[k];
+        const Pack c = cost.p[k] + stage_.p[k];
+        const auto within =
+            (l_a * l_a + l_b * l_b <= flux_max_sq_) & (i_a * i_a + i_b * i_b <= current_max_sq_);
+        cost.p[k] = within ? c : inf;
       }
     }
     std::array<SwitchIndex, kMaxControlHorizon> sequence{};
     decode_prefix(node.index, depth, sequence);
     for (int u = 0; u < kLanes; ++u) {
-      if (!(cost[u] < std::numeric_limits<Scalar>::infinity())) continue;
+      if (!(cost[u] < infinity)) continue;
       const std::uint32_t index = node.index + static_cast<std::uint32_t>(u);
       sequence[depth] = static_cast<SwitchIndex>(u);
       offer(cost[u], index, sequence);
     }
   }
 
-  bool any_may_improve(const std::array<Scalar, kLanes>& cost, std::uint32_t base) const {
+  bool any_may_improve(const Lanes& cost, std::uint32_t base) const {
     bool any = false;
     for (int u = 0; u < kLanes; ++u)
       any |= may_improve(cost[u], base + static_cast<std::uint32_t>(u));
@@ -408,7 +481,7 @@ class EnmpcSearch {
 
   // Fixed by configure().
   LimCoefficients<Scalar> model_{};
-  std::array<Scalar, kLanes> drive_alpha_{}, drive_beta_{};  ///< V/(sigma Ls) [A/s] (eqs 1-2)
+  CandidateLanes<Scalar> drive_alpha_{}, drive_beta_{};      ///< V/(sigma Ls) [A/s] (eqs 1-2)
   std::array<Scalar, kMaxPredictionSteps> step_length_{};    ///< [s]
   std::array<Scalar, kMaxPredictionSteps> integral_gain_{};  ///< K per prediction step (eq 14)
   std::array<Scalar, kMaxControlHorizon> switch_weight_{};   ///< P_j (objective 13)
@@ -422,6 +495,7 @@ class EnmpcSearch {
   std::uint32_t budget_ = kUnlimitedNodes;
   std::uint32_t best_index_ = 0;
   SearchOutcome<Scalar> out_{};
+  CandidateLanes<Scalar> stage_{};  ///< stage cost per lane of the step being taken
 };
 
 }  // namespace enmpc
