@@ -14,6 +14,8 @@ enmpc_add_test(test_enmpc test_enmpc.cpp)
 enmpc_add_test(test_estimator test_estimator.cpp)
 enmpc_add_test(test_profiles_metrics test_profiles_metrics.cpp)
 enmpc_add_test(test_closed_loop test_closed_loop.cpp)
+enmpc_add_test(test_scenario_file test_scenario_file.cpp)
+target_compile_definitions(test_scenario_file PRIVATE ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 enmpc_add_test(test_cli test_cli.cpp)
 target_compile_definitions(test_cli PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>")
