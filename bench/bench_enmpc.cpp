@@ -31,7 +31,7 @@ const Recording& recording(int nu) {
   if (it != cache.end()) return it->second;
   Recording r;
   const sim::Scenario fast = experiment(2.0, nu), slow = experiment(0.1, nu);
-  r.params = fast.controller;
+  r.params = controller_params(fast);
   r.steps = record_steps(fast);
   const auto more = record_steps(slow);
   r.steps.insert(r.steps.end(), more.begin(), more.end());

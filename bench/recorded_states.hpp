@@ -18,11 +18,18 @@ struct RecordedStep {
   SwitchIndex previous;   // u(k-1)
 };
 
+// The controller settings a scenario runs with: its Vdc is the inverter's (sim::Scenario).
+inline EnmpcParams<double> controller_params(const sim::Scenario& scenario) {
+  EnmpcParams<double> params = scenario.controller;
+  params.vdc = scenario.vdc;
+  return params;
+}
+
 // Runs `scenario` in closed loop as sim::simulate does and keeps every controller input.
 // Replaying the inputs in order through a fresh controller with the same settings reproduces
 // the run's decisions exactly (the controller is deterministic).
 inline std::vector<RecordedStep> record_steps(const sim::Scenario& scenario) {
-  const EnmpcParams<double>& params = scenario.controller;
+  const EnmpcParams<double> params = controller_params(scenario);
   const double Ts = params.Ts;
   const long steps = sim::step_count(scenario);
   sim::Plant plant(scenario.plant, scenario.plant_substeps);

@@ -153,7 +153,7 @@ void recorded_states(int nu, double speed, int stride) {
   const sim::Scenario scenario = bench::experiment(speed, nu);
   const std::vector<bench::RecordedStep> steps = bench::record_steps(scenario);
   ASSERT_EQ(steps.size(), 10000u);
-  Enmpc<double> controller(scenario.controller);
+  Enmpc<double> controller(bench::controller_params(scenario));
   for (std::size_t k = 0; k < steps.size(); ++k) {
     ASSERT_EQ(controller.applied(), steps[k].previous);  // the replay is the recorded run
     ASSERT_EQ(controller.integral_error(), steps[k].integral_error);

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "bench_command.hpp"
+#include "rt_command.hpp"
 #include "run_command.hpp"
 #include "run_options.hpp"
 
@@ -21,6 +23,15 @@ int main(int argc, char** argv) {
       "trace.csv and summary.json");
   enmpc::app::add_run_options(*run, run_options);
 
+  enmpc::app::BenchOptions bench_options;
+  CLI::App* bench = app.add_subcommand(
+      "bench", "Time the exact ENMPC search per step for Nu = 1..5 against Algorithm 1");
+  enmpc::app::add_bench_options(*bench, bench_options);
+  enmpc::app::RtOptions rt_options;
+  CLI::App* rt = app.add_subcommand(
+      "rt", "Run controller and simulated plant in a 10 kHz loop on absolute deadlines");
+  enmpc::app::add_rt_options(*rt, rt_options);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -33,5 +44,14 @@ int main(int argc, char** argv) {
   }
 
   if (run->parsed()) return enmpc::app::run_command(run_options);
+  for (auto [command, error] : {std::pair{bench, enmpc::app::check_bench_options(bench_options)},
+                                std::pair{rt, enmpc::app::check_rt_options(rt_options)}}) {
+    if (command->parsed() && !error.empty()) {
+      fmt::print(stderr, "enmpc {}: error: {}\n", command->get_name(), error);
+      return 2;
+    }
+  }
+  if (bench->parsed()) return enmpc::app::bench_command(bench_options);
+  if (rt->parsed()) return enmpc::app::rt_command(rt_options);
   return 2;
 }

@@ -1,0 +1,23 @@
+#pragma once
+// `enmpc bench`: times the exact ENMPC search per step for Nu = 1..5 on states recorded from
+// the paper's 2 m/s and 0.1 m/s experiments, against Algorithm 1 transcribed directly.
+
+#include <CLI/CLI.hpp>
+
+namespace enmpc::app {
+
+struct BenchOptions {
+  bool json = false;  // print {"rows": [...]} instead of a table
+  int max_nu = 5;     // horizons 1..max_nu
+  int repeats = 3;    // replays of each recording, to gather samples [-]
+};
+
+void add_bench_options(CLI::App& command, BenchOptions& options);
+
+// Empty if the flags are usable, else one line naming the flag and its allowed range.
+std::string check_bench_options(const BenchOptions& options);
+
+// Returns the process exit code (0).
+int bench_command(const BenchOptions& options);
+
+}  // namespace enmpc::app

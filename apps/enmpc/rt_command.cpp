@@ -1,0 +1,189 @@
+#include "rt_command.hpp"
+
+#include <sched.h>
+#include <sys/mman.h>
+#include <sys/prctl.h>
+#include <time.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "enmpc/control/enmpc.hpp"
+#include "enmpc/estimation/voltage_model_flux_estimator.hpp"
+#include "recorded_states.hpp"
+#include "sim/plant.hpp"
+
+namespace enmpc::app {
+namespace {
+
+std::int64_t now_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return std::int64_t(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
+}
+
+timespec to_timespec(std::int64_t ns) {
+  timespec t{};
+  t.tv_sec = static_cast<time_t>(ns / 1'000'000'000);
+  t.tv_nsec = static_cast<long>(ns % 1'000'000'000);
+  return t;
+}
+
+// Response time (release to end of the period's work) histogram, 10 us bins up to Ts.
+constexpr int kBinUs = 10;
+constexpr int kBins = 11;  // [0,10) ... [90,100), >= 100 us
+
+}  // namespace
+
+void add_rt_options(CLI::App& cmd, RtOptions& o) {
+  cmd.add_option("--duration", o.duration, "Wall time to run [s], in (0, 3600]")
+      ->capture_default_str();
+  cmd.add_option("--nu", o.nu,
+                 "Control horizon Nu, in [1, 5]; schedule Ts,Ts,4Ts,4Ts for Nu <= 2, else "
+                 "Nu x Ts then 4Ts,4Ts")
+      ->capture_default_str();
+  cmd.add_option("--speed", o.speed, "Final speed reference w [m/s] (0.2 s ramp), in [-10, 10]")
+      ->capture_default_str();
+  cmd.add_option("--node-budget", o.node_budget,
+                 "Anytime mode: at most this many prediction steps per decision, in [1, "
+                 "100000000]; absent = exact search");
+  cmd.add_flag("--fifo", o.fifo, "Run under SCHED_FIFO priority 80 (needs CAP_SYS_NICE)");
+  cmd.add_flag("--json", o.json, "Print the results as JSON");
+}
+
+std::string check_rt_options(const RtOptions& o) {
+  if (!(std::isfinite(o.duration) && o.duration > 0 && o.duration <= 3600))
+    return fmt::format("--duration must be a finite number in (0, 3600] s (got {})", o.duration);
+  if (o.nu < 1 || o.nu > 5) return fmt::format("--nu must be an integer in [1, 5] (got {})", o.nu);
+  if (!(std::isfinite(o.speed) && o.speed >= -10 && o.speed <= 10))
+    return fmt::format("--speed must be a finite number in [-10, 10] m/s (got {})", o.speed);
+  if (o.node_budget != 0 && (o.node_budget < 1 || o.node_budget > 100'000'000))
+    return fmt::format("--node-budget must be an integer in [1, 100000000] (got {})",
+                       o.node_budget);
+  return {};
+}
+
+int rt_command(const RtOptions& o) {
+  sim::Scenario scenario = bench::experiment(o.speed, o.nu);
+  EnmpcParams<double> params = bench::controller_params(scenario);
+  if (o.node_budget > 0) params.node_budget = static_cast<std::uint32_t>(o.node_budget);
+  const double Ts = params.Ts;
+  const auto period_ns = static_cast<std::int64_t>(std::llround(Ts * 1e9));
+  const auto periods = static_cast<long>(std::llround(o.duration / Ts));
+
+  // Setup (may allocate, may fail without privilege): nothing of it is in the loop.
+  sim::Plant plant(scenario.plant, scenario.plant_substeps);
+  Enmpc<double> controller(params);
+  VoltageModelFluxEstimator<double> estimator(params.model, Ts);  // eq 15
+  estimator.reset({plant.state().i_alpha, plant.state().i_beta});
+  const auto voltages = voltage_table(params.vdc);
+  std::vector<std::int64_t> response(static_cast<std::size_t>(periods));
+  std::vector<std::int64_t> wake(static_cast<std::size_t>(periods));
+  std::vector<std::int64_t> compute(static_cast<std::size_t>(periods));
+  const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+  // A normal thread's timer slack (50 us by default) would delay every wake-up by half a
+  // period; 1 ns asks for the deadline itself.
+  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+  bool fifo = false;
+  if (o.fifo) {
+    sched_param sp{};
+    sp.sched_priority = 80;
+    fifo = sched_setscheduler(0, SCHED_FIFO, &sp) == 0;
+  }
+
+  long misses = 0, budget_steps = 0;
+  double sq_error = 0;
+  std::int64_t release = now_ns() + 10 * period_ns;
+  for (long k = 0; k < periods; ++k) {
+    const timespec at = to_timespec(release);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) != 0) {
+    }
+    const std::int64_t woke = now_ns();
+    const double t = static_cast<double>(k) * Ts;
+    EnmpcInput<double> input;
+    input.measured = plant.state();
+    input.measured.lambda_alpha = estimator.secondary_flux().alpha;
+    input.measured.lambda_beta = estimator.secondary_flux().beta;
+    input.load_force = scenario.load(t);
+    for (int i = 0; i < controller.reference_count(); ++i)
+      input.w[i] = scenario.reference(t + controller.reference_time(i) * Ts);
+    const EnmpcDecision<double> d = controller.step(input);
+    const std::int64_t decided = now_ns();
+    budget_steps += d.budget_exhausted;
+    const SwitchIndex applied = controller.applied();
+    plant.advance(voltages[applied], input.load_force, Ts);
+    estimator.update(voltages[applied], {plant.state().i_alpha, plant.state().i_beta});
+    if (t >= 0.2) sq_error += (input.w[0] - input.measured.v) * (input.w[0] - input.measured.v);
+    const std::int64_t done = now_ns();
+    const auto i = static_cast<std::size_t>(k);
+    wake[i] = woke - release;
+    compute[i] = decided - woke;
+    response[i] = done - release;
+    misses += done > release + period_ns;  // the work of period k must end by release k+1
+    release += period_ns;
+  }
+
+  std::array<long, kBins> histogram{};
+  for (std::int64_t r : response)
+    ++histogram[static_cast<std::size_t>(std::min<std::int64_t>(r / 1000 / kBinUs, kBins - 1))];
+  const auto pct = [](std::vector<std::int64_t> v, double q) {
+    std::sort(v.begin(), v.end());
+    return static_cast<double>(v[static_cast<std::size_t>(q * double(v.size() - 1))]) / 1e3;
+  };
+  const double held = std::max(0.0, o.duration - 0.2);
+  const double rms = held > 0 ? std::sqrt(sq_error / (held / Ts)) : 0.0;
+
+  if (o.json) {
+    nlohmann::json out = {
+        {"periods", periods},
+        {"period_us", Ts * 1e6},
+        {"nu", o.nu},
+        {"node_budget", o.node_budget},
+        {"deadline_misses", misses},
+        {"budget_exhausted_steps", budget_steps},
+        {"wake_latency_us",
+         {{"p50", pct(wake, 0.5)}, {"p99", pct(wake, 0.99)}, {"max", pct(wake, 1)}}},
+        {"controller_us",
+         {{"p50", pct(compute, 0.5)}, {"p99", pct(compute, 0.99)}, {"max", pct(compute, 1)}}},
+        {"response_us",
+         {{"p50", pct(response, 0.5)}, {"p99", pct(response, 0.99)}, {"max", pct(response, 1)}}},
+        {"histogram_bin_us", kBinUs},
+        {"histogram", histogram},
+        {"rms_speed_error", rms},
+        {"sched_fifo", fifo},
+        {"memory_locked", locked}};
+    fmt::print("{}\n", out.dump(2));
+  } else {
+    fmt::print("enmpc rt: {} periods of {:.0f} us (Nu = {}, {}), SCHED_FIFO {}, mlockall {}\n",
+               periods, Ts * 1e6, o.nu,
+               o.node_budget > 0 ? fmt::format("node budget {}", o.node_budget) : "exact",
+               fifo ? "on" : "off", locked ? "on" : "off");
+    fmt::print("deadline misses: {} ({:.3f} %)\n", misses,
+               100.0 * double(misses) / double(periods));
+    fmt::print("budget exhausted: {} steps\n", budget_steps);
+    fmt::print("{:<22} {:>9} {:>9} {:>9}\n", "[us]", "p50", "p99", "max");
+    fmt::print("{:<22} {:>9.1f} {:>9.1f} {:>9.1f}\n", "wake-up latency", pct(wake, 0.5),
+               pct(wake, 0.99), pct(wake, 1));
+    fmt::print("{:<22} {:>9.1f} {:>9.1f} {:>9.1f}\n", "controller step", pct(compute, 0.5),
+               pct(compute, 0.99), pct(compute, 1));
+    fmt::print("{:<22} {:>9.1f} {:>9.1f} {:>9.1f}\n", "release -> work done", pct(response, 0.5),
+               pct(response, 0.99), pct(response, 1));
+    fmt::print("response-time histogram (release -> controller + plant done):\n");
+    for (int b = 0; b < kBins; ++b) {
+      const std::string label = b + 1 < kBins
+                                    ? fmt::format("[{:3}, {:3}) us", b * kBinUs, (b + 1) * kBinUs)
+                                    : fmt::format(">= {} us   ", b * kBinUs);
+      fmt::print("  {} {:>9}\n", label, histogram[static_cast<std::size_t>(b)]);
+    }
+    fmt::print("rms speed error after the ramp: {:.5f} m/s\n", rms);
+  }
+  return misses > 0 ? 1 : 0;
+}
+
+}  // namespace enmpc::app
