@@ -274,5 +274,33 @@ TEST(SearchAnytime, ZeroBudgetStillReturnsAValidStateWithoutSwitching) {
   EXPECT_EQ(d.nodes, 0u);
 }
 
+TEST(SearchAnytime, InfeasibleStartStaysWithinTheBudget) {
+  // Flux beyond 0.45 Wb decays far too slowly to come back within the horizon: no sequence
+  // is feasible, and the exhaustive least-violating scan (8^5 x 7 steps) must not run.
+  EnmpcParams<double> p = params_for(5);
+  p.node_budget = 5000;
+  Enmpc<double> controller(p);
+  controller.reset(2);
+  EnmpcInput<double> input;
+  input.measured = {5, 0, 0.6, 0, 1};
+  input.w.fill(1.0);
+  const auto d = controller.step(input);
+  EXPECT_FALSE(d.feasible);
+  EXPECT_TRUE(d.budget_exhausted);
+  EXPECT_FALSE(d.fault);
+  EXPECT_LE(d.nodes, 5000u);
+  EXPECT_EQ(d.switch_state, 2);  // holds u(k-1)
+  EXPECT_EQ(controller.infeasible_steps(), 1u);
+  EXPECT_EQ(controller.budget_exhausted_steps(), 1u);
+
+  // Without a budget the same state gets the least-violating sequence.
+  Enmpc<double> exact(params_for(5));
+  exact.reset(2);
+  const auto e = exact.step(input);
+  EXPECT_FALSE(e.feasible);
+  EXPECT_FALSE(e.budget_exhausted);
+  EXPECT_GT(e.nodes, 200000u);
+}
+
 }  // namespace
 }  // namespace enmpc

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -84,6 +85,96 @@ Row measure(int nu, int repeats) {
   return row;
 }
 
+// The anytime mode in closed loop: both experiments with a node budget per step.
+struct AnytimeRow {
+  long budget;  // 0 = none (exact)
+  double bites_pct;
+  double rms_fast, rms_slow;                  // RMS speed error after the ramp [m/s]
+  double transitions_fast, transitions_slow;  // leg transitions per second
+  double p50_ns, p999_ns, max_ns;
+};
+
+AnytimeRow measure_anytime(int nu, long budget) {
+  AnytimeRow row{};
+  row.budget = budget;
+  std::vector<double> ns;
+  long bites = 0, steps_total = 0;
+  for (double speed : {2.0, 0.1}) {
+    sim::Scenario scenario = bench::experiment(speed, nu);
+    if (budget > 0) scenario.controller.node_budget = static_cast<std::uint32_t>(budget);
+    const auto steps = bench::record_steps(scenario);
+    // Replaying in order through a fresh controller reproduces the run; time each step.
+    Enmpc<double> controller(bench::controller_params(scenario));
+    double sq = 0;
+    long held = 0, transitions_count = 0;
+    SwitchIndex previous = controller.applied();
+    const double Ts = scenario.controller.Ts;
+    for (std::size_t k = 0; k < steps.size(); ++k) {
+      const bench::RecordedStep& s = steps[k];
+      const auto t0 = Clock::now();
+      const EnmpcDecision<double> d = controller.step(s.input);
+      const auto t1 = Clock::now();
+      ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+      bites += d.budget_exhausted;
+      ++steps_total;
+      transitions_count += transitions(previous, controller.applied());
+      previous = controller.applied();
+      if (static_cast<double>(k) * Ts >= 0.2) {  // after the ramp, as summary.json
+        const double e = s.input.w[0] - s.input.measured.v;
+        sq += e * e;
+        ++held;
+      }
+    }
+    const double rms = std::sqrt(sq / static_cast<double>(std::max(1L, held)));
+    const double seconds = static_cast<double>(steps.size()) * Ts;
+    (speed > 1 ? row.rms_fast : row.rms_slow) = rms;
+    (speed > 1 ? row.transitions_fast : row.transitions_slow) =
+        static_cast<double>(transitions_count) / seconds;
+  }
+  row.bites_pct = 100.0 * static_cast<double>(bites) / static_cast<double>(steps_total);
+  row.p50_ns = percentile(ns, 0.5);
+  row.p999_ns = percentile(ns, 0.999);
+  row.max_ns = *std::max_element(ns.begin(), ns.end());
+  return row;
+}
+
+int anytime_command(const BenchOptions& o) {
+  std::vector<AnytimeRow> rows;
+  for (long budget : {0L, 8000L, 4000L, 2000L, 1000L, 500L})
+    rows.push_back(measure_anytime(o.anytime_nu, budget));
+  if (o.json) {
+    nlohmann::json out;
+    out["nu"] = o.anytime_nu;
+    out["rows"] = nlohmann::json::array();
+    for (const AnytimeRow& r : rows)
+      out["rows"].push_back({{"node_budget", r.budget},
+                             {"budget_exhausted_pct", r.bites_pct},
+                             {"rms_speed_error_2", r.rms_fast},
+                             {"rms_speed_error_0_1", r.rms_slow},
+                             {"transitions_per_s_2", r.transitions_fast},
+                             {"transitions_per_s_0_1", r.transitions_slow},
+                             {"median_ns", r.p50_ns},
+                             {"p999_ns", r.p999_ns},
+                             {"max_ns", r.max_ns}});
+    fmt::print("{}\n", out.dump(2));
+    return 0;
+  }
+  fmt::print(
+      "ENMPC anytime mode, Nu = {}, closed loop, 2 m/s and 0.1 m/s experiments (1 s each)\n\n",
+      o.anytime_nu);
+  fmt::print("{:>8} {:>8} {:>11} {:>11} {:>10} {:>10} {:>9} {:>10} {:>10}\n", "budget", "bites %",
+             "rms 2 m/s", "rms 0.1", "trans 2", "trans 0.1", "p50 ns", "p99.9 ns", "max ns");
+  for (const AnytimeRow& r : rows)
+    fmt::print(
+        "{:>8} {:>8.2f} {:>11.5f} {:>11.5f} {:>10.0f} {:>10.0f} {:>9.0f} {:>10.0f} {:>10.0f}\n",
+        r.budget > 0 ? fmt::format("{}", r.budget) : std::string("none"), r.bites_pct, r.rms_fast,
+        r.rms_slow, r.transitions_fast, r.transitions_slow, r.p50_ns, r.p999_ns, r.max_ns);
+  fmt::print(
+      "\nbudget: prediction steps per decision; bites: steps where it ran out; rms: speed\n"
+      "error after the 0.2 s ramp [m/s]; trans: leg transitions per second.\n");
+  return 0;
+}
+
 }  // namespace
 
 void add_bench_options(CLI::App& cmd, BenchOptions& o) {
@@ -93,6 +184,10 @@ void add_bench_options(CLI::App& cmd, BenchOptions& o) {
   cmd.add_option("--repeats", o.repeats,
                  "Replays of each recorded experiment (2 x 10,000 steps), in [1, 20]")
       ->capture_default_str();
+  cmd.add_flag("--anytime", o.anytime,
+               "Instead: the anytime mode in closed loop for node budgets none, 8000 ... 500");
+  cmd.add_option("--anytime-nu", o.anytime_nu, "Control horizon of --anytime, in [1, 5]")
+      ->capture_default_str();
 }
 
 std::string check_bench_options(const BenchOptions& o) {
@@ -100,10 +195,13 @@ std::string check_bench_options(const BenchOptions& o) {
     return fmt::format("--max-nu must be an integer in [1, 5] (got {})", o.max_nu);
   if (o.repeats < 1 || o.repeats > 20)
     return fmt::format("--repeats must be an integer in [1, 20] (got {})", o.repeats);
+  if (o.anytime_nu < 1 || o.anytime_nu > 5)
+    return fmt::format("--anytime-nu must be an integer in [1, 5] (got {})", o.anytime_nu);
   return {};
 }
 
 int bench_command(const BenchOptions& o) {
+  if (o.anytime) return anytime_command(o);
   std::vector<Row> rows;
   for (int nu = 1; nu <= o.max_nu; ++nu) rows.push_back(measure(nu, o.repeats));
   if (o.json) {

@@ -7,9 +7,11 @@
 namespace enmpc::app {
 
 struct BenchOptions {
-  bool json = false;  // print {"rows": [...]} instead of a table
-  int max_nu = 5;     // horizons 1..max_nu
-  int repeats = 3;    // replays of each recording, to gather samples [-]
+  bool json = false;     // print {"rows": [...]} instead of a table
+  int max_nu = 5;        // horizons 1..max_nu
+  int repeats = 3;       // replays of each recording, to gather samples [-]
+  bool anytime = false;  // instead: the node-budget study at Nu = anytime_nu
+  int anytime_nu = 5;
 };
 
 void add_bench_options(CLI::App& command, BenchOptions& options);

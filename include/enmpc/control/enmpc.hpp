@@ -135,20 +135,30 @@ class Enmpc {
                       has_previous_optimum_ ? seed.data() : nullptr, node_budget_);
     decision.nodes = outcome.nodes;
     decision.budget_exhausted = outcome.budget_exhausted;
-    if (outcome.budget_exhausted) ++budget_exhausted_steps_;
+    // The least-violating scan visits all 8^Nu sequences: under a budget it runs only if
+    // it fits in what is left.
+    const bool scan_fits =
+        node_budget_ == kUnlimitedNodes ||
+        std::uint64_t(outcome.nodes) + search_.exhaustive_nodes() <= node_budget_;
     if (outcome.found) {
       decision.feasible = true;
       decision.cost = outcome.cost;
       decision.sequence = outcome.sequence;
-    } else if (outcome.budget_exhausted) {
-      // Nothing feasible seen before the budget ran out: hold the seed (or the present
-      // state), which costs no switching; the full least-violating scan would not fit either.
-      decision.sequence = has_previous_optimum_ ? seed : decision.sequence;
-      if (!has_previous_optimum_) decision.sequence.fill(previous);
+    } else if (outcome.budget_exhausted || !scan_fits) {
+      // Nothing feasible seen within the budget: hold the seed (or the present state),
+      // which costs no switching.
+      if (!outcome.budget_exhausted) ++infeasible_steps_;
+      decision.budget_exhausted = true;
+      if (has_previous_optimum_) {
+        decision.sequence = seed;
+      } else {
+        decision.sequence.fill(previous);
+      }
     } else {
       ++infeasible_steps_;
       if (!least_violating(x, integral, previous, decision)) return fault(decision);
     }
+    if (decision.budget_exhausted) ++budget_exhausted_steps_;
     decision.switch_state = decision.sequence[0];
     previous_optimum_ = decision.sequence;
     has_previous_optimum_ = true;
