@@ -5,6 +5,7 @@ add_library(enmpc_sim STATIC
   simulation.cpp
   loop_controller.cpp
   enmpc_loop.cpp
+  baseline_loops.cpp
   flux_estimator.cpp
   settings.cpp
   scenario_file.cpp

@@ -8,7 +8,7 @@ EnmpcLoop::EnmpcLoop(const Scenario& scenario)
     : reference_(scenario.reference),
       flux_source_(scenario.flux_source),
       estimator_(scenario.flux_estimator, scenario.controller.model, scenario.controller.Ts,
-                 scenario.vdc) {
+                 scenario.vdc, scenario.flux_crossover) {
   EnmpcParams<double> params = scenario.controller;
   params.vdc = scenario.vdc;  // the controller knows the DC link
   controller_.configure(params);

@@ -2,10 +2,26 @@
 
 namespace enmpc::sim {
 
+namespace {
+
+DriftCompensationParams<double> correction(FluxEstimatorKind kind, double crossover) {
+  DriftCompensationParams<double> p;
+  p.correction = kind == FluxEstimatorKind::kLowPass ? FluxCorrection::kLowPass
+                                                     : FluxCorrection::kCurrentModel;
+  p.crossover = crossover;
+  return p;
+}
+
+}  // namespace
+
 FluxEstimator::FluxEstimator(FluxEstimatorKind kind, const LimParameters<double>& model,
-                             double period, double vdc)
-    : kind_(kind), vdc_(vdc), voltage_model_(model, period) {
-  voltage_model_.reset({0, 0});  // the machine starts de-energised
+                             double period, double vdc, double crossover)
+    : kind_(kind),
+      vdc_(vdc),
+      voltage_model_(model, period),
+      drift_compensated_(model, period, correction(kind, crossover)) {
+  voltage_model_.reset({0, 0});  // the machine starts de-energised and at rest
+  drift_compensated_.reset({0, 0}, {0, 0}, 0.0);
 }
 
 void FluxEstimator::update(const SwitchingPattern<double>& applied, const LimState<double>& plant) {
@@ -16,6 +32,10 @@ void FluxEstimator::update(const SwitchingPattern<double>& applied, const LimSta
     case FluxEstimatorKind::kVoltageModel:
       voltage_model_.update(voltage, current);
       break;
+    case FluxEstimatorKind::kLowPass:
+    case FluxEstimatorKind::kCurrentModelBlend:
+      drift_compensated_.update(voltage, current, plant.v);  // the speed is measured
+      break;
   }
 }
 
@@ -23,6 +43,9 @@ AlphaBeta<double> FluxEstimator::secondary_flux() const {
   switch (kind_) {
     case FluxEstimatorKind::kVoltageModel:
       return voltage_model_.secondary_flux();
+    case FluxEstimatorKind::kLowPass:
+    case FluxEstimatorKind::kCurrentModelBlend:
+      return drift_compensated_.secondary_flux();
   }
   return {};
 }

@@ -1,6 +1,7 @@
 #pragma once
 // The secondary-flux estimator a scenario chooses, driven by what the inverter applied.
 
+#include "enmpc/estimation/drift_compensated_flux_estimator.hpp"
 #include "enmpc/estimation/voltage_model_flux_estimator.hpp"
 #include "enmpc/inverter/switching_pattern.hpp"
 #include "scenario.hpp"
@@ -10,8 +11,9 @@ namespace enmpc::sim {
 class FluxEstimator {
  public:
   // `model`: the controller's nominal parameters; `period` [s]: update period; `vdc` [V].
+  // `crossover` [rad/s] applies to the drift-safe kinds.
   FluxEstimator(FluxEstimatorKind kind, const LimParameters<double>& model, double period,
-                double vdc);
+                double vdc, double crossover);
 
   // The plant was driven by `applied` over one period and is now in state `plant`, of which the
   // currents (and for the current-model blend the speed) are measured.
@@ -21,7 +23,8 @@ class FluxEstimator {
  private:
   FluxEstimatorKind kind_;
   double vdc_;
-  VoltageModelFluxEstimator<double> voltage_model_;  // eq 15
+  VoltageModelFluxEstimator<double> voltage_model_;          // eq 15
+  DriftCompensatedFluxEstimator<double> drift_compensated_;  // eq 15, corrected
 };
 
 }  // namespace enmpc::sim

@@ -1,5 +1,6 @@
 #include "loop_controller.hpp"
 
+#include "baseline_loops.hpp"
 #include "enmpc_loop.hpp"
 
 namespace enmpc::sim {
@@ -8,6 +9,10 @@ std::unique_ptr<LoopController> make_loop_controller(const Scenario& scenario) {
   switch (scenario.controller_kind) {
     case ControllerKind::kEnmpc:
       return std::make_unique<EnmpcLoop>(scenario);
+    case ControllerKind::kDtc:
+      return std::make_unique<DtcLoop>(scenario);
+    case ControllerKind::kFoc:
+      return std::make_unique<FocLoop>(scenario);
   }
   return std::make_unique<EnmpcLoop>(scenario);
 }

@@ -6,10 +6,38 @@
 
 namespace enmpc::sim {
 
+const char* flux_estimator_name(FluxEstimatorKind kind) {
+  switch (kind) {
+    case FluxEstimatorKind::kVoltageModel:
+      return "voltage-model";
+    case FluxEstimatorKind::kLowPass:
+      return "low-pass";
+    case FluxEstimatorKind::kCurrentModelBlend:
+      return "current-model-blend";
+  }
+  return "unknown";
+}
+
+const char* controller_kind_name(ControllerKind kind) {
+  switch (kind) {
+    case ControllerKind::kEnmpc:
+      return "enmpc";
+    case ControllerKind::kDtc:
+      return "dtc";
+    case ControllerKind::kFoc:
+      return "foc";
+  }
+  return "unknown";
+}
+
 double control_period(const Scenario& scenario) {
   switch (scenario.controller_kind) {
     case ControllerKind::kEnmpc:
       return scenario.controller.Ts;
+    case ControllerKind::kDtc:
+      return scenario.dtc.Ts;
+    case ControllerKind::kFoc:
+      return scenario.foc.carrier_period();
   }
   return scenario.controller.Ts;
 }
@@ -30,6 +58,23 @@ std::string validate(const Scenario& s) {
     if (EnmpcParamError e = enmpc.validate(); e != EnmpcParamError::kNone)
       return fmt::format("controller: {}", describe(e));
   }
+  if (s.controller_kind == ControllerKind::kDtc) {
+    DtcParams<double> dtc = s.dtc;
+    dtc.vdc = s.vdc;
+    if (DtcParamError e = dtc.validate(); e != DtcParamError::kNone)
+      return fmt::format("DTC: {}", describe(e));
+  }
+  if (s.controller_kind == ControllerKind::kFoc) {
+    FocParams<double> foc = s.foc;
+    foc.vdc = s.vdc;
+    if (FocParamError e = foc.validate(); e != FocParamError::kNone)
+      return fmt::format("FOC: {}", describe(e));
+  }
+  if (!std::isfinite(s.flux_crossover) || s.flux_crossover <= 0)
+    return "flux estimator crossover must be a finite number > 0 rad/s";
+  if (!std::isfinite(s.controller.flux_max) || s.controller.flux_max <= 0 ||
+      !std::isfinite(s.controller.current_max) || s.controller.current_max <= 0)
+    return "flux and current limits must be finite and > 0";
   if (!std::isfinite(s.duration) || s.duration <= 0 || s.duration > 3600)
     return "duration must be a finite number in (0, 3600] s";
   if (step_count(s) < 1) return "duration must cover at least one sampling period";

@@ -31,16 +31,34 @@ double number_of(const std::string& source, const toml::node& node, const std::s
   fail(source, node, key, "must be a number");
 }
 
-const NumberSetting* find_number(const std::string& key) {
+// A setting applies in a table of `scope`; controller-wide ones in every controller table.
+bool applies(SettingScope setting, SettingScope scope) {
+  return setting == scope ||
+         (setting == SettingScope::kAnyController && scope != SettingScope::kRun);
+}
+
+const NumberSetting* find_number(const std::string& key, SettingScope scope) {
   for (const NumberSetting& s : number_settings())
-    if (key == s.key) return &s;
+    if (key == s.key && applies(s.scope, scope)) return &s;
   return nullptr;
 }
 
-const ChoiceSetting* find_choice(const std::string& key) {
+const ChoiceSetting* find_choice(const std::string& key, SettingScope scope) {
   for (const ChoiceSetting& s : choice_settings())
-    if (key == s.key) return &s;
+    if (key == s.key && applies(s.scope, scope)) return &s;
   return nullptr;
+}
+
+SettingScope scope_of(ControllerKind kind) {
+  switch (kind) {
+    case ControllerKind::kEnmpc:
+      return SettingScope::kEnmpc;
+    case ControllerKind::kDtc:
+      return SettingScope::kDtc;
+    case ControllerKind::kFoc:
+      return SettingScope::kFoc;
+  }
+  return SettingScope::kEnmpc;
 }
 
 std::vector<Breakpoint> pairs_of(const std::string& source, const toml::node& node,
@@ -60,7 +78,7 @@ std::vector<Breakpoint> pairs_of(const std::string& source, const toml::node& no
 // One key of a table: a number or choice of the settings table, or one of the list keys.
 void apply_key(const std::string& source, const std::string& key, const toml::node& node,
                SettingScope scope, Scenario& run, std::vector<int>* schedule) {
-  if (const NumberSetting* s = find_number(key); s && s->scope == scope) {
+  if (const NumberSetting* s = find_number(key, scope)) {
     if (key == "controller.pj" && node.is_array()) {
       const toml::array& list = *node.as_array();
       if (list.empty() || static_cast<int>(list.size()) > kMaxControlHorizon)
@@ -80,7 +98,7 @@ void apply_key(const std::string& source, const std::string& key, const toml::no
     s->set(run, value);
     return;
   }
-  if (const ChoiceSetting* s = find_choice(key); s && s->scope == scope) {
+  if (const ChoiceSetting* s = find_choice(key, scope)) {
     std::string value;
     if (auto b = node.value_exact<bool>()) {
       value = *b ? "true" : "false";
@@ -113,7 +131,10 @@ void apply_key(const std::string& source, const std::string& key, const toml::no
     }
     return;
   }
-  fail(source, node, key, "unknown key (see docs/scenarios.md)");
+  fail(source, node, key,
+       scope == SettingScope::kRun
+           ? "unknown key (see docs/scenarios.md)"
+           : "unknown key for this controller type (see docs/scenarios.md)");
 }
 
 void apply_section(const std::string& source, const std::string& section, const toml::table& table,
@@ -130,13 +151,16 @@ Scenario controller_run(const std::string& source, const toml::table& table, con
   Scenario run = base;
   const toml::node* type = table.get("type");
   const std::string context = fmt::format("controller[{}]", index);
-  if (!type) fail(source, table, context + ".type", "missing: must be enmpc");
+  if (!type) fail(source, table, context + ".type", "missing: must be enmpc, dtc or foc");
   const auto kind = type->value_exact<std::string>();
-  if (!kind || *kind != "enmpc")
+  if (!kind || (*kind != "enmpc" && *kind != "dtc" && *kind != "foc"))
     fail(source, *type, context + ".type",
-         fmt::format("must be enmpc (got {})", kind ? *kind : "a non-string"));
-  run.controller_kind = ControllerKind::kEnmpc;
-  run.label = "ENMPC";
+         fmt::format("must be enmpc, dtc or foc (got {})", kind ? *kind : "a non-string"));
+  run.controller_kind = *kind == "dtc"   ? ControllerKind::kDtc
+                        : *kind == "foc" ? ControllerKind::kFoc
+                                         : ControllerKind::kEnmpc;
+  run.label = *kind == "dtc" ? "DTC" : *kind == "foc" ? "FOC" : "ENMPC";
+  const SettingScope scope = scope_of(run.controller_kind);
   std::vector<int> schedule;
   bool has_schedule = false;
   for (auto&& [name, node] : table) {
@@ -151,7 +175,7 @@ Scenario controller_run(const std::string& source, const toml::table& table, con
     }
     if (key == "schedule") has_schedule = true;
     try {
-      apply_key(source, "controller." + key, node, SettingScope::kEnmpc, run, &schedule);
+      apply_key(source, "controller." + key, node, scope, run, &schedule);
     } catch (Problem& p) {
       // Name the controller by its index rather than the generic table name.
       const std::string generic = ": controller.";

@@ -127,6 +127,55 @@ const NumberSetting kNumbers[] = {
      "ENMPC computation delay: 0 (applied at once) or 1 (applied at k+1)",
      [](S& s, double x) { s.controller.computation_delay = static_cast<int>(x); },
      [](const S& s) { return static_cast<double>(s.controller.computation_delay); }},
+    {"controller.flux_crossover", nullptr, SettingScope::kAnyController, 0, 1e5, true, false,
+     "rad/s", "Crossover of the drift-safe flux estimators",
+     [](S& s, double x) { s.flux_crossover = x; }, [](const S& s) { return s.flux_crossover; }},
+    {"controller.period", nullptr, SettingScope::kDtc, 1e-6, 1e-2, false, false, "s",
+     "DTC sampling period", [](S& s, double x) { s.dtc.Ts = x; },
+     [](const S& s) { return s.dtc.Ts; }},
+    {"controller.flux_reference", nullptr, SettingScope::kDtc, 0, 2, true, false, "Wb",
+     "DTC primary-flux reference", [](S& s, double x) { s.dtc.flux_reference = x; },
+     [](const S& s) { return s.dtc.flux_reference; }},
+    {"controller.flux_band", nullptr, SettingScope::kDtc, 0, 1, false, false, "Wb",
+     "DTC flux comparator half-width", [](S& s, double x) { s.dtc.flux_band = x; },
+     [](const S& s) { return s.dtc.flux_band; }},
+    {"controller.force_band", nullptr, SettingScope::kDtc, 0, 5000, false, false, "N",
+     "DTC force comparator half-width", [](S& s, double x) { s.dtc.force_band = x; },
+     [](const S& s) { return s.dtc.force_band; }},
+    {"controller.speed_kp", nullptr, SettingScope::kDtc, 0, 1e7, false, false, "N/(m/s)",
+     "DTC speed PI proportional gain", [](S& s, double x) { s.dtc.speed_kp = x; },
+     [](const S& s) { return s.dtc.speed_kp; }},
+    {"controller.speed_ki", nullptr, SettingScope::kDtc, 0, 1e9, false, false, "N/m",
+     "DTC speed PI integral gain", [](S& s, double x) { s.dtc.speed_ki = x; },
+     [](const S& s) { return s.dtc.speed_ki; }},
+    {"controller.force_max", nullptr, SettingScope::kDtc, 0, 1e5, true, false, "N",
+     "DTC force reference limit", [](S& s, double x) { s.dtc.force_max = x; },
+     [](const S& s) { return s.dtc.force_max; }},
+    {"controller.carrier_frequency", nullptr, SettingScope::kFoc, 10, 1e6, false, false, "Hz",
+     "FOC PWM carrier (and sampling) frequency",
+     [](S& s, double x) { s.foc.carrier_frequency = x; },
+     [](const S& s) { return s.foc.carrier_frequency; }},
+    {"controller.rotor_flux_reference", nullptr, SettingScope::kFoc, 0, 2, true, false, "Wb",
+     "FOC secondary-flux reference", [](S& s, double x) { s.foc.rotor_flux_reference = x; },
+     [](const S& s) { return s.foc.rotor_flux_reference; }},
+    {"controller.speed_kp", nullptr, SettingScope::kFoc, 0, 1e7, false, false, "N/(m/s)",
+     "FOC speed PI proportional gain", [](S& s, double x) { s.foc.speed_kp = x; },
+     [](const S& s) { return s.foc.speed_kp; }},
+    {"controller.speed_ki", nullptr, SettingScope::kFoc, 0, 1e9, false, false, "N/m",
+     "FOC speed PI integral gain", [](S& s, double x) { s.foc.speed_ki = x; },
+     [](const S& s) { return s.foc.speed_ki; }},
+    {"controller.force_max", nullptr, SettingScope::kFoc, 0, 1e5, true, false, "N",
+     "FOC force reference limit", [](S& s, double x) { s.foc.force_max = x; },
+     [](const S& s) { return s.foc.force_max; }},
+    {"controller.current_kp", nullptr, SettingScope::kFoc, 0, 1e5, false, false, "V/A",
+     "FOC d/q current PI proportional gain", [](S& s, double x) { s.foc.current_kp = x; },
+     [](const S& s) { return s.foc.current_kp; }},
+    {"controller.current_ki", nullptr, SettingScope::kFoc, 0, 1e9, false, false, "V/(A s)",
+     "FOC d/q current PI integral gain", [](S& s, double x) { s.foc.current_ki = x; },
+     [](const S& s) { return s.foc.current_ki; }},
+    {"controller.current_limit", nullptr, SettingScope::kFoc, 0, 1000, true, false, "A",
+     "FOC current reference limit |i*|", [](S& s, double x) { s.foc.current_max = x; },
+     [](const S& s) { return s.foc.current_max; }},
 };
 
 const ChoiceSetting kChoices[] = {
@@ -180,6 +229,25 @@ const ChoiceSetting kChoices[] = {
      "Preview the known reference w(k+j) (flag --no-preview holds w(k))",
      [](S& s, const std::string& x) { s.controller.reference_preview = x == "true"; },
      [](const S& s) -> std::string { return s.controller.reference_preview ? "true" : "false"; }},
+    {"controller.flux_estimator",
+     "--flux-estimator",
+     SettingScope::kAnyController,
+     {"voltage-model", "low-pass", "current-model-blend"},
+     "Secondary-flux estimator: voltage-model (eq 15), or the drift-safe low-pass or "
+     "current-model-blend variants",
+     [](S& s, const std::string& x) {
+       s.flux_estimator = x == "low-pass"              ? FluxEstimatorKind::kLowPass
+                          : x == "current-model-blend" ? FluxEstimatorKind::kCurrentModelBlend
+                                                       : FluxEstimatorKind::kVoltageModel;
+     },
+     [](const S& s) -> std::string { return flux_estimator_name(s.flux_estimator); }},
+    {"controller.decoupling",
+     nullptr,
+     SettingScope::kFoc,
+     {"true", "false"},
+     "FOC speed-voltage decoupling feed-forward",
+     [](S& s, const std::string& x) { s.foc.decoupling = x == "true"; },
+     [](const S& s) -> std::string { return s.foc.decoupling ? "true" : "false"; }},
 };
 
 }  // namespace
@@ -237,6 +305,12 @@ bool in_scope(const Scenario& run, SettingScope scope) {
       return true;
     case SettingScope::kEnmpc:
       return run.controller_kind == ControllerKind::kEnmpc;
+    case SettingScope::kDtc:
+      return run.controller_kind == ControllerKind::kDtc;
+    case SettingScope::kFoc:
+      return run.controller_kind == ControllerKind::kFoc;
+    case SettingScope::kAnyController:
+      return true;
   }
   return false;
 }

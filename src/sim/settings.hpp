@@ -13,8 +13,11 @@ namespace enmpc::sim {
 
 // Which runs a setting applies to.
 enum class SettingScope {
-  kRun,    // every run of a scenario (plant, reference, load, inverter, limits, metrics)
-  kEnmpc,  // runs whose controller is ENMPC ([[controller]] tables with type = "enmpc")
+  kRun,            // every run of a scenario (plant, reference, load, inverter, limits, metrics)
+  kEnmpc,          // runs whose controller is ENMPC ([[controller]] tables with type = "enmpc")
+  kDtc,            // runs whose controller is DTC (type = "dtc")
+  kFoc,            // runs whose controller is FOC (type = "foc")
+  kAnyController,  // every [[controller]] table, whatever its type
 };
 
 struct NumberSetting {

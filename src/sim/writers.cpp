@@ -51,37 +51,67 @@ std::string trace_csv(const SimulationResult& result) {
   return fmt::to_string(out);
 }
 
-nlohmann::json scenario_json(const Scenario& s) {
+nlohmann::json controller_json(const Scenario& s) {
+  switch (s.controller_kind) {
+    case ControllerKind::kDtc:
+      return {{"type", "dtc"},
+              {"Ts", s.dtc.Ts},
+              {"flux_reference", s.dtc.flux_reference},
+              {"flux_band", s.dtc.flux_band},
+              {"force_band", s.dtc.force_band},
+              {"speed_kp", s.dtc.speed_kp},
+              {"speed_ki", s.dtc.speed_ki},
+              {"force_max", s.dtc.force_max},
+              {"model", parameters_json(s.dtc.model)}};
+    case ControllerKind::kFoc:
+      return {{"type", "foc"},
+              {"carrier_frequency", s.foc.carrier_frequency},
+              {"rotor_flux_reference", s.foc.rotor_flux_reference},
+              {"speed_kp", s.foc.speed_kp},
+              {"speed_ki", s.foc.speed_ki},
+              {"force_max", s.foc.force_max},
+              {"current_kp", s.foc.current_kp},
+              {"current_ki", s.foc.current_ki},
+              {"current_limit", s.foc.current_max},
+              {"decoupling", s.foc.decoupling},
+              {"model", parameters_json(s.foc.model)}};
+    case ControllerKind::kEnmpc:
+      break;
+  }
   const EnmpcParams<double>& c = s.controller;
   nlohmann::json steps = nlohmann::json::array();
   for (int j = 0; j < c.prediction_steps; ++j) steps.push_back(c.step_multiples[j]);
   nlohmann::json weights = nlohmann::json::array();
   for (int j = 0; j < c.control_horizon; ++j) weights.push_back(c.P[j]);
+  return {{"type", "enmpc"},
+          {"Ts", c.Ts},
+          {"Nu", c.control_horizon},
+          {"prediction_step_periods", steps},
+          {"prediction_interval_periods", c.horizon_periods()},
+          {"Q", c.Q},
+          {"Pi", c.Pi},
+          {"K", c.K},
+          {"P", weights},
+          {"integral_limit", c.integral_limit},
+          {"integral_prediction", integral_prediction_name(c.integral_prediction)},
+          {"load_knowledge", c.load_knowledge == LoadKnowledge::kMeasured ? "measured" : "none"},
+          {"reference_preview", c.reference_preview},
+          {"computation_delay_periods", c.computation_delay},
+          {"flux_source", s.flux_source == FluxSource::kTrue ? "true" : "estimated"},
+          {"model", parameters_json(c.model)}};
+}
+
+nlohmann::json scenario_json(const Scenario& s) {
+  nlohmann::json controller = controller_json(s);
+  controller["flux_estimator"] = flux_estimator_name(s.flux_estimator);
+  controller["flux_crossover"] = s.flux_crossover;
   return {
       {"name", s.name},
       {"label", s.label},
       {"plant", parameters_json(s.plant)},
       {"vdc", s.vdc},
-      {"controller",
-       {{"type", "enmpc"},
-        {"Ts", c.Ts},
-        {"Nu", c.control_horizon},
-        {"prediction_step_periods", steps},
-        {"prediction_interval_periods", c.horizon_periods()},
-        {"Q", c.Q},
-        {"Pi", c.Pi},
-        {"K", c.K},
-        {"P", weights},
-        {"integral_limit", c.integral_limit},
-        {"flux_max", c.flux_max},
-        {"current_max", c.current_max},
-        {"integral_prediction", integral_prediction_name(c.integral_prediction)},
-        {"load_knowledge", c.load_knowledge == LoadKnowledge::kMeasured ? "measured" : "none"},
-        {"reference_preview", c.reference_preview},
-        {"computation_delay_periods", c.computation_delay},
-        {"flux_source", s.flux_source == FluxSource::kTrue ? "true" : "estimated"},
-        {"flux_estimator", "voltage-model"},
-        {"model", parameters_json(c.model)}}},
+      {"limits", {{"flux_max", s.controller.flux_max}, {"current_max", s.controller.current_max}}},
+      {"controller", controller},
       {"reference_breakpoints", breakpoints_json(s.reference.points())},
       {"load", {{"initial", s.load.initial()}, {"steps", breakpoints_json(s.load.steps())}}},
       {"duration", s.duration},
