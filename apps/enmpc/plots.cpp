@@ -134,8 +134,8 @@ std::string plot_script(const fs::path& figures, const std::string& title,
   return s.str();
 }
 
-PlotOutcome make_plots(const fs::path& out, const std::string& title,
-                       const std::vector<PlotRun>& runs) {
+PlotOutcome make_plots(const fs::path& script_dir, const fs::path& figures,
+                       const std::string& title, const std::vector<PlotRun>& runs) {
   bool found = false;
   if (const char* path = std::getenv("PATH")) {
     std::stringstream dirs(path);
@@ -144,19 +144,19 @@ PlotOutcome make_plots(const fs::path& out, const std::string& title,
       found = found || (!dir.empty() && fs::exists(fs::path(dir) / "gnuplot"));
   }
   if (!found) return {false, "gnuplot not found: plots skipped (Debian package gnuplot-nox)"};
-  const fs::path figures = out / "figures";
   std::error_code made;
   fs::create_directories(figures, made);
-  const fs::path script = figures / "plots.gp";
+  fs::create_directories(script_dir, made);
+  const fs::path script = script_dir / "plots.gp";
   if (std::string e = sim::write_file_atomically(script, plot_script(figures, title, runs));
       !e.empty())
     return {false, "plots skipped: " + e};
   const std::string command =
-      fmt::format("gnuplot {} 2>{}", quoted(script), quoted(figures / "gnuplot.log"));
+      fmt::format("gnuplot {} 2>{}", quoted(script), quoted(script_dir / "gnuplot.log"));
   if (std::system(command.c_str()) != 0)
-    return {false, fmt::format("gnuplot failed: see {}", (figures / "gnuplot.log").string())};
+    return {false, fmt::format("gnuplot failed: see {}", (script_dir / "gnuplot.log").string())};
   std::error_code ignored;
-  fs::remove(figures / "gnuplot.log", ignored);
+  fs::remove(script_dir / "gnuplot.log", ignored);
   return {true, fmt::format("Figures (PNG and SVG): {}", figures.string())};
 }
 

@@ -25,8 +25,10 @@ struct PlotOutcome {
 std::string plot_script(const std::filesystem::path& figures, const std::string& title,
                         const std::vector<PlotRun>& runs);
 
-// Writes the script into out/figures/plots.gp and runs gnuplot on it, if gnuplot is installed.
-PlotOutcome make_plots(const std::filesystem::path& out, const std::string& title,
+// Writes the script into `script_dir`/plots.gp and runs gnuplot on it, if gnuplot is
+// installed, drawing into `figures`.
+PlotOutcome make_plots(const std::filesystem::path& script_dir,
+                       const std::filesystem::path& figures, const std::string& title,
                        const std::vector<PlotRun>& runs);
 
 }  // namespace enmpc::app

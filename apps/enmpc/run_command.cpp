@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "plots.hpp"
+#include "scenario_runner.hpp"
 #include "sim/comparison.hpp"
 #include "sim/metrics.hpp"
 #include "sim/simulation.hpp"
@@ -52,47 +53,33 @@ int run_command(const RunOptions& options) {
   // Without a scenario file the single run writes straight into --out (trace.csv,
   // summary.json); with one, every controller gets its own folder and a comparison table.
   const bool folders = !options.scenario_file.empty();
-  std::vector<sim::ComparisonRow> comparison;
-  std::vector<PlotRun> plotted;
-  bool any_failed = false;
-  for (const sim::Scenario& run : file.runs) {
-    const fs::path dir = folders ? out / sim::folder_name(run.label) : out;
-    fs::create_directories(dir, made);
-    const sim::SimulationResult result = sim::simulate(run);
-    const sim::Metrics metrics = sim::compute_metrics(run, result);
-    if (std::string e = sim::write_run(dir, run, result, metrics); !e.empty()) {
-      fmt::print(stderr, "enmpc: error: {}\n", e);
-      return 1;
-    }
-    comparison.push_back({run.label, metrics, result.failed});
-    if (result.failed) {
-      any_failed = true;
-      fmt::print(stderr, "enmpc: error: {}: {}; {} marks the run as failed\n", run.label,
-                 result.failure, (dir / "summary.json").string());
+  const FileOutcome outcome = run_file(file, out, folders);
+  if (!outcome.error.empty()) {
+    fmt::print(stderr, "enmpc: error: {}\n", outcome.error);
+    return 1;
+  }
+  for (const RunOutcome& r : outcome.runs) {
+    if (r.failed) {
+      fmt::print(stderr, "enmpc: error: {}: {}; {} marks the run as failed\n", r.scenario.label,
+                 r.failure, (r.dir / "summary.json").string());
       continue;
     }
-    plotted.push_back({run.label, dir, run});
-    if (!options.quiet) {
-      print_figures(run, metrics);
-      fmt::print("  results: {}, {}, {}\n", (dir / "trace.csv").string(),
-                 (dir / "summary.json").string(), (dir / "switching.csv").string());
-    }
+    if (options.quiet) continue;
+    print_figures(r.scenario, r.metrics);
+    fmt::print("  results: {}, {}, {}\n", (r.dir / "trace.csv").string(),
+               (r.dir / "summary.json").string(), (r.dir / "switching.csv").string());
   }
-  if (folders) {
-    if (std::string e = sim::write_comparison(out, file, comparison); !e.empty()) {
-      fmt::print(stderr, "enmpc: error: {}\n", e);
-      return 1;
-    }
-    if (!options.quiet) {
-      fmt::print("\n{}", sim::comparison_markdown(file, comparison));
-      fmt::print("Comparison: {}\n", (out / "comparison.md").string());
-    }
+  if (folders && !options.quiet) {
+    fmt::print("\n{}", sim::comparison_markdown(file, outcome.comparison()));
+    fmt::print("Comparison: {}\n", (out / "comparison.md").string());
   }
+  const std::vector<PlotRun> plotted = outcome.plot_runs();
   if (options.plot && !plotted.empty()) {
-    const PlotOutcome plots = make_plots(out, file.title.empty() ? file.name : file.title, plotted);
+    const PlotOutcome plots = make_plots(out / "figures", out / "figures",
+                                         file.title.empty() ? file.name : file.title, plotted);
     if (!options.quiet || !plots.ok) fmt::print("{}\n", plots.message);
   }
-  return any_failed ? 1 : 0;
+  return outcome.any_failed ? 1 : 0;
 }
 
 }  // namespace enmpc::app
