@@ -12,6 +12,24 @@
 namespace enmpc::sim {
 namespace {
 
+// A plant state this far beyond the drive's limits is no longer a motor but a diverging
+// integration (a stiff plant with too few sub-steps, absurd parameters): the run stops there
+// rather than going on until the numbers overflow.
+constexpr double kDivergenceFactor = 100;  // x the flux and current limits
+constexpr double kDivergenceSpeed = 1000;  // [m/s]
+
+std::string divergence(const Scenario& s, double peak_flux, double peak_current, double speed) {
+  if (peak_current > kDivergenceFactor * s.controller.current_max)
+    return fmt::format("|i_s| = {:.4g} A, beyond {} x the current limit {} A", peak_current,
+                       kDivergenceFactor, s.controller.current_max);
+  if (peak_flux > kDivergenceFactor * s.controller.flux_max)
+    return fmt::format("|lambda_r| = {:.4g} Wb, beyond {} x the flux limit {} Wb", peak_flux,
+                       kDivergenceFactor, s.controller.flux_max);
+  if (std::fabs(speed) > kDivergenceSpeed)
+    return fmt::format("|v| = {:.4g} m/s, beyond {} m/s", std::fabs(speed), kDivergenceSpeed);
+  return {};
+}
+
 std::array<double, 3> leg_duty(const SwitchingPattern<double>& pattern) {
   std::array<double, 3> duty{};
   const double period = pattern.period();
@@ -75,6 +93,13 @@ SimulationResult simulate(const Scenario& scenario) {
       result.failed = true;
       result.failure =
           fmt::format("plant state became non-finite between t = {:.6f} s and {:.6f} s", t, t + Tc);
+      break;
+    }
+    if (std::string why = divergence(scenario, peak_flux, peak_current, plant.state().v);
+        !why.empty()) {
+      result.failed = true;
+      result.failure =
+          fmt::format("plant state diverged between t = {:.6f} s and {:.6f} s: {}", t, t + Tc, why);
       break;
     }
     result.peak_flux = std::max(result.peak_flux, peak_flux);

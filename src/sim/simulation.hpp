@@ -37,7 +37,7 @@ struct SimulationResult {
   long infeasible_steps = 0;       // controller steps with no sequence inside the limits
   long fault_steps = 0;            // controller steps given unusable input
   std::uint64_t nodes = 0;         // prediction steps spent by the controller in all
-  bool failed = false;             // the plant state became non-finite
+  bool failed = false;             // the plant state became non-finite or diverged
   std::string failure;             // why, with the time
 };
 

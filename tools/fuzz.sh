@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets of fuzz/ with clang (ASan + UBSan) into build/fuzz and runs each,
+# the two in parallel, from the seed corpus in fuzz/corpus/<target>/ (new inputs go to
+# build/fuzz/corpus/<target>/, crashes to build/fuzz/artifacts/). docs/HARDENING.md.
+#   bash tools/fuzz.sh                    60 s per target (what CI runs)
+#   bash tools/fuzz.sh --runs 1000000     at least 1,000,000 executions per target
+#   bash tools/fuzz.sh --time 600 fuzz_controllers
+# Exits non-zero if a target finds a crash, a leak, UB or a failed check.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+limit=(-max_total_time=60)
+targets=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --time) limit=(-max_total_time="$2"); shift 2 ;;
+    --runs) limit=(-runs="$2"); shift 2 ;;
+    *) targets+=("$1"); shift ;;
+  esac
+done
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_scenario_file fuzz_controllers)
+cxx=$(command -v clang++-14 || command -v clang++)
+cmake -S fuzz -B build/fuzz -DCMAKE_CXX_COMPILER="$cxx" >/dev/null
+cmake --build build/fuzz -j2 >/dev/null
+mkdir -p build/fuzz/artifacts
+pids=()
+for t in "${targets[@]}"; do
+  mkdir -p "build/fuzz/corpus/$t"
+  ./build/fuzz/"$t" "${limit[@]}" -rss_limit_mb=2048 -timeout=30 -print_final_stats=1 \
+    -artifact_prefix=build/fuzz/artifacts/"$t"- "build/fuzz/corpus/$t" "fuzz/corpus/$t" \
+    >"build/fuzz/$t.log" 2>&1 &
+  pids+=($!)
+done
+status=0
+for i in "${!targets[@]}"; do
+  t=${targets[$i]}
+  if wait "${pids[$i]}"; then
+    echo "$t: clean, $(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' "build/fuzz/$t.log" | grep -o '[0-9]*$') executions"
+  else
+    status=1
+    echo "$t: FAILED (log build/fuzz/$t.log, inputs build/fuzz/artifacts/$t-*)"
+    grep -m5 -E 'ERROR|runtime error|SUMMARY' "build/fuzz/$t.log" || tail -20 "build/fuzz/$t.log"
+  fi
+done
+exit $status
