@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
@@ -18,8 +19,12 @@
 
 namespace {
 
-void require(bool condition) {
-  if (!condition) std::abort();
+// A failed check names its line and aborts: libFuzzer keeps the input.
+#define require(condition) check(condition, #condition, __LINE__)
+void check(bool condition, const char* what, int line) {
+  if (condition) return;
+  std::fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, line, what);
+  std::abort();
 }
 
 class Bytes {

@@ -29,3 +29,7 @@ enmpc_add_test(test_dtc test_dtc.cpp)
 enmpc_add_test(test_svpwm test_svpwm.cpp)
 enmpc_add_test(test_foc test_foc.cpp)
 enmpc_add_test(test_flux_estimators test_flux_estimators.cpp)
+
+# Hardening (issue 5): no heap in the loop, controllers under nonsense, numerical faults,
+# determinism, soak.
+enmpc_add_test(test_no_heap test_no_heap.cpp)

@@ -109,13 +109,7 @@ class Foc {
 
   FocDecision<Scalar> step(const FocInput<Scalar>& input) {
     FocDecision<Scalar> decision;
-    if (error_ != FocParamError::kNone || !is_finite(input)) {
-      ++fault_steps_;
-      decision.fault = true;
-      decision.pattern = SwitchingPattern<Scalar>::hold(
-          kZeroLow, error_ == FocParamError::kNone ? period_ : Scalar(0));
-      return decision;
-    }
+    if (error_ != FocParamError::kNone || !is_finite(input)) return fault();
     const Scalar c = std::cos(angle_), s = std::sin(angle_);
     decision.angle = angle_;
     decision.current = {c * input.current.alpha + s * input.current.beta,
@@ -140,6 +134,11 @@ class Foc {
     const Scalar vq = q_loop_.step(iq_reference - decision.current.q, period_, feedforward_q);
     decision.voltage_dq = {vd, vq};
 
+    // Finite but absurd input or settings (a speed of 1e300 m/s, a carrier period of 1e300 s)
+    // overflow omega_e Tc: the angle would be NaN from then on.
+    const Scalar next_angle = wrap(angle_ + electrical_speed * period_);
+    if (!std::isfinite(next_angle)) return fault();
+
     const Scalar middle = angle_ + electrical_speed * period_ / Scalar(2);
     const Scalar cm = std::cos(middle), sm = std::sin(middle);
     decision.voltage_command = {cm * vd - sm * vq, sm * vd + cm * vq};  // inverse Park
@@ -149,7 +148,7 @@ class Foc {
     decision.voltage_applied = pwm.applied;
     decision.overmodulated = pwm.overmodulated;
 
-    angle_ = wrap(angle_ + electrical_speed * period_);
+    angle_ = next_angle;
     return decision;
   }
 
@@ -160,6 +159,15 @@ class Foc {
   std::uint32_t fault_steps() const { return fault_steps_; }
 
  private:
+  /// A safe answer: 000 over the period; the angle is kept.
+  FocDecision<Scalar> fault() {
+    ++fault_steps_;
+    FocDecision<Scalar> decision;
+    decision.fault = true;
+    decision.pattern = SwitchingPattern<Scalar>::hold(
+        kZeroLow, error_ == FocParamError::kNone ? period_ : Scalar(0));
+    return decision;
+  }
   static bool is_finite(const FocInput<Scalar>& in) {
     return std::isfinite(in.current.alpha) && std::isfinite(in.current.beta) &&
            std::isfinite(in.speed) && std::isfinite(in.speed_reference);
