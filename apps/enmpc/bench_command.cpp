@@ -143,9 +143,9 @@ int anytime_command(const BenchOptions& o) {
   for (long budget : {0L, 8000L, 4000L, 2000L, 1000L, 500L})
     rows.push_back(measure_anytime(o.anytime_nu, budget));
   if (o.json) {
-    nlohmann::json out;
+    nlohmann::ordered_json out;
     out["nu"] = o.anytime_nu;
-    out["rows"] = nlohmann::json::array();
+    out["rows"] = nlohmann::ordered_json::array();
     for (const AnytimeRow& r : rows)
       out["rows"].push_back({{"node_budget", r.budget},
                              {"budget_exhausted_pct", r.bites_pct},
@@ -205,8 +205,8 @@ int bench_command(const BenchOptions& o) {
   std::vector<Row> rows;
   for (int nu = 1; nu <= o.max_nu; ++nu) rows.push_back(measure(nu, o.repeats));
   if (o.json) {
-    nlohmann::json out;
-    out["rows"] = nlohmann::json::array();
+    nlohmann::ordered_json out;
+    out["rows"] = nlohmann::ordered_json::array();
     for (const Row& r : rows)
       out["rows"].push_back({{"nu", r.nu},
                              {"median_ns", r.median_ns},

@@ -140,7 +140,7 @@ int rt_command(const RtOptions& o) {
   const double rms = held > 0 ? std::sqrt(sq_error / (held / Ts)) : 0.0;
 
   if (o.json) {
-    nlohmann::json out = {
+    nlohmann::ordered_json out = {
         {"periods", periods},
         {"period_us", Ts * 1e6},
         {"nu", o.nu},
