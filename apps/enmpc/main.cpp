@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bench_command.hpp"
+#include "reproduce_command.hpp"
 #include "rt_command.hpp"
 #include "run_command.hpp"
 #include "run_options.hpp"
@@ -22,6 +23,13 @@ int main(int argc, char** argv) {
       "experiment (0 -> 2 m/s in 0.2 s, load 350 -> 500 N at 0.5 s, 1 s, ENMPC), and write "
       "trace.csv and summary.json");
   enmpc::app::add_run_options(*run, run_options);
+
+  enmpc::app::ReproduceOptions reproduce_options;
+  CLI::App* reproduce = app.add_subcommand(
+      "reproduce",
+      "Run every paper scenario (scenarios/fig*.toml) and the measurements behind each "
+      "difference; write docs/REPRODUCTION.md and its figures");
+  enmpc::app::add_reproduce_options(*reproduce, reproduce_options);
 
   enmpc::app::BenchOptions bench_options;
   CLI::App* bench = app.add_subcommand(
@@ -44,6 +52,7 @@ int main(int argc, char** argv) {
   }
 
   if (run->parsed()) return enmpc::app::run_command(run_options);
+  if (reproduce->parsed()) return enmpc::app::reproduce_command(reproduce_options);
   for (auto [command, error] : {std::pair{bench, enmpc::app::check_bench_options(bench_options)},
                                 std::pair{rt, enmpc::app::check_rt_options(rt_options)}}) {
     if (command->parsed() && !error.empty()) {

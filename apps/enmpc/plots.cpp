@@ -35,14 +35,20 @@ std::string gnuplot_text(const std::string& text) {
 
 // One curve per run: `using` expression over trace.csv columns
 // (1 t, 2 w, 3 v, 4 i_alpha, 5 i_beta, 6 lambda_alpha, 7 lambda_beta, 10-12 u, 13 F_e, 14 F_L).
+// `full_range`: the curve spans the whole run, so every n-th row is enough for a readable
+// figure (at most ~5000 points a curve keeps SVG files small); zooms use every row.
 std::string curves(const std::vector<PlotRun>& runs, const std::string& file,
-                   const std::string& using_expr, const std::string& suffix = "") {
+                   const std::string& using_expr, const std::string& suffix = "",
+                   bool full_range = true) {
   std::string text;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (i) text += ", \\\n     ";
-    text +=
-        fmt::format("{} every ::1 using {} with lines lw 1.2 title \"{}{}\"",
-                    quoted(runs[i].dir / file), using_expr, gnuplot_text(runs[i].label), suffix);
+    const long stride = full_range && file == "trace.csv"
+                            ? std::max(1L, sim::step_count(runs[i].scenario) / 5000)
+                            : 1;
+    text += fmt::format("{} every {}::1 using {} with lines lw 1.2 title \"{}{}\"",
+                        quoted(runs[i].dir / file), stride, using_expr, gnuplot_text(runs[i].label),
+                        suffix);
   }
   return text;
 }
@@ -80,14 +86,15 @@ std::string plot_script(const fs::path& figures, const std::string& title,
       fmt::format("{} every ::1 using 1:2 with lines dt 2 lc rgb 'black' title \"reference w\"",
                   quoted(runs.front().dir / "trace.csv"));
 
-  s << both_formats(figures, "speed", 1100, 800,
-                    fmt::format("set multiplot layout 2,1 title \"{}\"\n"
-                                "set xlabel 't [s]'\nset ylabel 'speed [m/s]'\nset xrange [0:{}]\n"
-                                "set title 'Speed'\nplot {}, \\\n     {}\n"
-                                "set xrange [{}:{}]\nset title 'Zoom around the load step'\n"
-                                "plot {}, \\\n     {}\nset autoscale x\n",
-                                heading, end, reference, curves(runs, "trace.csv", "1:3"),
-                                zoom_from, zoom_to, reference, curves(runs, "trace.csv", "1:3")));
+  s << both_formats(
+      figures, "speed", 1100, 800,
+      fmt::format("set multiplot layout 2,1 title \"{}\"\n"
+                  "set xlabel 't [s]'\nset ylabel 'speed [m/s]'\nset xrange [0:{}]\n"
+                  "set title 'Speed'\nplot {}, \\\n     {}\n"
+                  "set xrange [{}:{}]\nset title 'Zoom around the load step'\n"
+                  "plot {}, \\\n     {}\nset autoscale x\n",
+                  heading, end, reference, curves(runs, "trace.csv", "1:3"), zoom_from, zoom_to,
+                  reference, curves(runs, "trace.csv", "1:3", "", false)));
   s << both_formats(
       figures, "force", 1100, 500,
       fmt::format(

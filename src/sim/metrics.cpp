@@ -95,6 +95,10 @@ Metrics compute_metrics(const Scenario& scenario, const SimulationResult& result
       steps.empty() ? 0.0
                     : settling_time(result.rows, error, first_step, second_step, m.settle_band);
 
+  for (const TraceRow& row : result.rows)
+    m.max_flux_estimate_error =
+        std::max(m.max_flux_estimate_error, std::hypot(row.lambda_est.alpha - row.x.lambda_alpha,
+                                                       row.lambda_est.beta - row.x.lambda_beta));
   m.max_flux = result.peak_flux;
   m.max_current = result.peak_current;
   m.constraint_violations = result.constraint_violations;

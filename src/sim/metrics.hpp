@@ -13,18 +13,19 @@ struct TimingStats {
 };
 
 struct Metrics {
-  double simulated_time = 0;       // [s]
-  double transitions_per_s = 0;    // leg position changes summed over the 3 legs, per second
-  double state_changes_per_s = 0;  // switch-state changes per second (any number of legs)
-  double device_switching_hz = 0;  // on-off cycles per second of one device, on average
-  double rms_speed_error = 0;      // after the reference stops changing [m/s]
-  double max_speed_error = 0;      // after the reference stops changing [m/s]
-  double evaluation_start = 0;     // where the two errors above start [s]
-  double settle_band = 0;          // half-width of the settling band [m/s]
-  double settling_time_start = 0;  // [s] from t = 0; -1 if never settled
-  double settling_time_load = 0;   // [s] after the first load step; -1 if never; 0 if no step
-  double max_flux = 0;             // [Wb]
-  double max_current = 0;          // [A]
+  double simulated_time = 0;           // [s]
+  double transitions_per_s = 0;        // leg position changes summed over the 3 legs, per second
+  double state_changes_per_s = 0;      // switch-state changes per second (any number of legs)
+  double device_switching_hz = 0;      // on-off cycles per second of one device, on average
+  double rms_speed_error = 0;          // after the reference stops changing [m/s]
+  double max_speed_error = 0;          // after the reference stops changing [m/s]
+  double evaluation_start = 0;         // where the two errors above start [s]
+  double settle_band = 0;              // half-width of the settling band [m/s]
+  double settling_time_start = 0;      // [s] from t = 0; -1 if never settled
+  double settling_time_load = 0;       // [s] after the first load step; -1 if never; 0 if no step
+  double max_flux = 0;                 // [Wb]
+  double max_current = 0;              // [A]
+  double max_flux_estimate_error = 0;  // largest |lambda_r estimate - true lambda_r| [Wb]
   long constraint_violations = 0;
   long infeasible_steps = 0;
   long fault_steps = 0;

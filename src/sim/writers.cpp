@@ -137,6 +137,7 @@ nlohmann::json summary_json(const Scenario& scenario, const SimulationResult& re
   j["settling_time_load"] = m.settling_time_load;
   j["max_flux"] = m.max_flux;
   j["max_current"] = m.max_current;
+  j["max_flux_estimate_error"] = m.max_flux_estimate_error;
   j["constraint_violations"] = m.constraint_violations;
   j["infeasible_steps"] = m.infeasible_steps;
   j["fault_steps"] = m.fault_steps;
