@@ -32,10 +32,11 @@ fs::path scratch(const std::string& name) {
   return fs::temp_directory_path() / ("enmpc_cli_" + std::to_string(::getpid()) + "_" + name);
 }
 
-Outcome run(const std::string& args) {
+// `env`: assignments put before the command, e.g. "PATH=/nonexistent".
+Outcome run(const std::string& args, const std::string& env = "") {
   const fs::path dir = scratch("io");
   fs::create_directories(dir);
-  const std::string command = std::string(ENMPC_EXECUTABLE) + " " + args + " >" +
+  const std::string command = env + " " + std::string(ENMPC_EXECUTABLE) + " " + args + " >" +
                               (dir / "stdout").string() + " 2>" + (dir / "stderr").string();
   const int status = std::system(command.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir / "stdout"),
@@ -165,6 +166,43 @@ TEST(CliScenario, BadFileIsRefusedWithFileLineAndKeyAndNothingWritten) {
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("nope.toml: cannot read the file"), std::string::npos) << missing.err;
   EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+
+namespace {
+
+TEST(CliReproduce, QuickReproductionWritesTheReportAndSaysSoWithoutGnuplot) {
+  const fs::path dir = scratch("reproduce");
+  fs::remove_all(dir);
+  const std::string scenarios = std::string(ENMPC_SOURCE_DIR) + "/scenarios";
+  // PATH without gnuplot: the report is still written and says the figures are missing.
+  const Outcome o = run("reproduce --quick --scenarios " + scenarios + " --docs " +
+                        (dir / "docs").string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(o.exit_code, 0) << o.err;
+  const Outcome bare = run("reproduce --quick --scenarios " + scenarios + " --docs " +
+                               (dir / "bare").string() + " --out " + (dir / "out2").string(),
+                           "PATH=/nonexistent");
+  EXPECT_EQ(bare.exit_code, 0) << bare.err;
+  EXPECT_NE(bare.out.find("gnuplot not found"), std::string::npos) << bare.out;
+  for (const char* docs : {"docs", "bare"}) {
+    const std::string report = slurp(dir / docs / "REPRODUCTION.md");
+    EXPECT_NE(report.find("| claim | paper | ours |"), std::string::npos) << docs;
+    EXPECT_NE(report.find("--quick"), std::string::npos) << docs;
+    EXPECT_NE(report.find("1542 /s"), std::string::npos) << docs;
+  }
+  EXPECT_NE(slurp(dir / "bare" / "REPRODUCTION.md").find("gnuplot was not available"),
+            std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "out" / "fig3_high_speed" / "enmpc" / "summary.json"));
+}
+
+TEST(CliReproduce, MissingScenarioFolderIsRefused) {
+  const fs::path dir = scratch("reproduce_bad");
+  const Outcome o = run("reproduce --quick --scenarios " + (dir / "none").string() + " --docs " +
+                        (dir / "docs").string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.err.find("fig3_high_speed.toml: cannot read the file"), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(dir / "docs"));
 }
 
 }  // namespace

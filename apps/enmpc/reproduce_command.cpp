@@ -147,6 +147,8 @@ int reproduce_command(const ReproduceOptions& o) {
   fmt::print("running the measurements behind the differences\n");
   run_probes(r);
   const fs::path report = docs / "REPRODUCTION.md";
+  std::error_code made;
+  fs::create_directories(docs, made);
   if (std::string e = sim::write_file_atomically(report, reproduction_report(r)); !e.empty()) {
     fmt::print(stderr, "enmpc: error: {}\n", e);
     return 1;
