@@ -18,7 +18,8 @@ enmpc_add_test(test_scenario_file test_scenario_file.cpp)
 target_compile_definitions(test_scenario_file PRIVATE ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 enmpc_add_test(test_cli test_cli.cpp)
-target_compile_definitions(test_cli PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>")
+target_compile_definitions(test_cli PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
+  ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cli enmpc)
 
 enmpc_add_test(test_search_exact test_search_exact.cpp)
