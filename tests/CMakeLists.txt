@@ -34,3 +34,10 @@ enmpc_add_test(test_flux_estimators test_flux_estimators.cpp)
 # Hardening (issue 5): no heap in the loop, controllers under nonsense, numerical faults,
 # determinism, soak.
 enmpc_add_test(test_no_heap test_no_heap.cpp)
+enmpc_add_test(test_hardening test_hardening.cpp)
+enmpc_add_test(test_determinism test_determinism.cpp)
+target_compile_definitions(test_determinism PRIVATE ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+enmpc_add_test(test_hardening_cli test_hardening_cli.cpp)
+target_compile_definitions(test_hardening_cli PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
+  ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_hardening_cli enmpc)

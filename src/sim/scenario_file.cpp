@@ -200,7 +200,21 @@ bool parse_scenario(const std::string& text, const std::string& source, Scenario
   try {
     root = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    error = fmt::format("{}:{}: TOML syntax: {}", source, e.source().begin.line, e.description());
+    // toml++ quotes the offending character, which may be a line break: keep the message
+    // one line.
+    std::string what;
+    for (char c : e.description()) {
+      if (c == '\n') {
+        what += "\\n";
+      } else if (c == '\r') {
+        what += "\\r";
+      } else if (static_cast<unsigned char>(c) < 0x20) {
+        what += ' ';
+      } else {
+        what += c;
+      }
+    }
+    error = fmt::format("{}:{}: TOML syntax: {}", source, e.source().begin.line, what);
     return false;
   }
   try {

@@ -23,7 +23,7 @@ enum class FocParamError : std::uint8_t {
   kNone,
   kModel,                    ///< the controller's motor model is not physical
   kNonPositiveVdc,           ///< Vdc <= 0 or not finite
-  kNonPositiveCarrier,       ///< carrier frequency <= 0 or not finite
+  kNonPositiveCarrier,       ///< carrier frequency or its period <= 0 or not finite
   kNonPositiveFlux,          ///< rotor flux reference <= 0 or not finite
   kNegativeGain,             ///< a PI gain negative or not finite
   kNonPositiveLimit,         ///< force or current limit <= 0 or not finite
@@ -39,7 +39,7 @@ constexpr const char* describe(FocParamError error) {
     case FocParamError::kNonPositiveVdc:
       return "Vdc must be a finite number > 0 V";
     case FocParamError::kNonPositiveCarrier:
-      return "FOC carrier frequency must be a finite number > 0 Hz";
+      return "FOC carrier frequency must be a finite number > 0 Hz with a finite period";
     case FocParamError::kNonPositiveFlux:
       return "FOC rotor flux reference must be a finite number > 0 Wb";
     case FocParamError::kNegativeGain:
@@ -73,7 +73,9 @@ struct FocParams {
     const auto finite_nonneg = [](Scalar x) { return std::isfinite(x) && x >= 0; };
     if (model.validate() != ParameterError::kNone) return FocParamError::kModel;
     if (!finite_pos(vdc)) return FocParamError::kNonPositiveVdc;
-    if (!finite_pos(carrier_frequency)) return FocParamError::kNonPositiveCarrier;
+    // A subnormal frequency is finite and > 0 but its period is not.
+    if (!finite_pos(carrier_frequency) || !finite_pos(carrier_period()))
+      return FocParamError::kNonPositiveCarrier;
     if (!finite_pos(rotor_flux_reference)) return FocParamError::kNonPositiveFlux;
     if (!finite_nonneg(speed_kp) || !finite_nonneg(speed_ki) || !finite_nonneg(current_kp) ||
         !finite_nonneg(current_ki))
