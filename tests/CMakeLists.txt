@@ -41,3 +41,7 @@ enmpc_add_test(test_hardening_cli test_hardening_cli.cpp)
 target_compile_definitions(test_hardening_cli PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
   ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_hardening_cli enmpc)
+# 60 s simulated three times, ~5 s in Release: label "soak" (the sanitizer pass skips it).
+add_executable(test_soak test_soak.cpp)
+target_link_libraries(test_soak PRIVATE enmpc::sim GTest::gtest_main)
+gtest_discover_tests(test_soak DISCOVERY_TIMEOUT 60 PROPERTIES LABELS soak)

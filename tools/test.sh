@@ -1,9 +1,24 @@
 #!/usr/bin/env bash
 # Quick start, tests: install what is missing, build everything (Release, with tests and
-# benchmarks) and run the whole GoogleTest suite through ctest.
+# benchmarks) and run the whole GoogleTest suite through ctest; then the same suite built with
+# AddressSanitizer + UndefinedBehaviorSanitizer (build/asan, soak tests skipped) and a 60 s
+# libFuzzer pass per target (tools/fuzz.sh). ENMPC_QUICK_TEST=1 runs the Release suite only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
 cmake -S . -B build/test -DCMAKE_BUILD_TYPE=Release -DENMPC_BUILD_TESTS=ON -DENMPC_BUILD_BENCH=ON >/dev/null
 cmake --build build/test -j2
 ctest --test-dir build/test -j2 --output-on-failure
+[ "${ENMPC_QUICK_TEST:-0}" = 1 ] && exit 0
+
+# Sanitizers (docs/HARDENING.md): any report fails the test that triggers it.
+sanitize="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
+cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DENMPC_BUILD_TESTS=ON \
+  -DENMPC_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS="$sanitize" \
+  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
+cmake --build build/asan -j2
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir build/asan -j2 -LE soak --output-on-failure
+
+# Fuzzing, 60 s per target (both at once).
+bash tools/fuzz.sh --time 60
