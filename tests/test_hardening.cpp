@@ -240,6 +240,26 @@ TEST(Nonsense, RegressionFocSubnormalCarrierIsRefused) {
   EXPECT_TRUE(std::isfinite(c.angle()));
 }
 
+// Found by fuzz_controllers: currents of ~1e87 A and more, finite, overflowed the primary-flux
+// integral of eq 15 to NaN, and sector_of() cast NaN to int (undefined behaviour, flagged by
+// UBSan) on that and every later step. Now the step faults and the integral restarts.
+TEST(Nonsense, RegressionDtcFluxOverflowFaultsAndRecovers) {
+  Dtc<double> c{DtcParams<double>{}};
+  (void)c.step({{-63.7, 1.4e87}, 9.7e-309, 9.8e-309});
+  DtcDecision<double> d{};
+  int faults = 0;
+  for (int k = 0; k < 4; ++k) {
+    d = c.step({{1e308, -1e308}, 0, 0});
+    faults += d.fault;
+    EXPECT_LT(d.switch_state, kSwitchStateCount);
+  }
+  EXPECT_GE(faults, 1);
+  for (int k = 0; k < 3; ++k) d = c.step({{8, -3}, 1.95, 2.0});
+  EXPECT_FALSE(d.fault);
+  EXPECT_TRUE(std::isfinite(c.primary_flux().alpha));
+  EXPECT_EQ(sector_of(AlphaBeta<double>{kNan, 0}), 0);
+}
+
 // ---- The scenario reader -----------------------------------------------------------------
 
 // Found by fuzz_scenario_file: toml++ 3.3.0 reaches TOML_UNREACHABLE (undefined behaviour) on

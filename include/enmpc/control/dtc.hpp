@@ -54,6 +54,7 @@ template <typename Scalar>
 int sector_of(AlphaBeta<Scalar> x) {
   const Scalar pi = std::numbers::pi_v<Scalar>;
   Scalar angle = std::atan2(x.beta, x.alpha) + pi / Scalar(6);  // shift so sector 0 starts at 0
+  if (!std::isfinite(angle)) return 0;  // a NaN flux: casting it to int is undefined
   if (angle < 0) angle += Scalar(2) * pi;
   int sector = static_cast<int>(angle / (pi / Scalar(3)));
   return sector >= 6 ? sector - 6 : (sector < 0 ? 0 : sector);
@@ -210,6 +211,12 @@ class Dtc {
       started_ = true;
     }
     const AlphaBeta<Scalar> flux = estimator_.primary_flux();
+    if (!std::isfinite(flux.alpha) || !std::isfinite(flux.beta)) {
+      // Finite but absurd currents (~1e300 A) overflowed the integral of eq 15: start it again
+      // from zero flux rather than carry NaN for good.
+      estimator_.reset({}, {});
+      return fault(decision);
+    }
     decision.flux_estimate = estimator_.flux_magnitude();
     decision.force_estimate = estimator_.force();
     decision.force_reference =
