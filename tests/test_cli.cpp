@@ -206,3 +206,33 @@ TEST(CliReproduce, MissingScenarioFolderIsRefused) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliBenchRt, BadFlagsAreRefusedWithOneLine) {
+  for (const auto& [args, flag] :
+       std::vector<std::pair<std::string, std::string>>{{"bench --max-nu 9", "--max-nu"},
+                                                        {"bench --repeats 0", "--repeats"},
+                                                        {"rt --duration -1", "--duration"},
+                                                        {"rt --nu 0", "--nu"},
+                                                        {"rt --speed nan", "--speed"},
+                                                        {"run --node-budget -5", "--node-budget"},
+                                                        {"run --node-budget 2.5", "--node-budget"},
+                                                        {"reproduce --bogus", "--bogus"}}) {
+    const Outcome o = run(args);
+    EXPECT_EQ(o.exit_code, 2) << args;
+    EXPECT_NE(o.err.find(flag), std::string::npos) << args << " -> " << o.err;
+    EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+  }
+}
+
+TEST(CliBenchRt, NodeBudgetReachesTheSummary) {
+  const fs::path out = fresh_out("budget");
+  const Outcome o = run("run --duration 0.05 --nu 4 --node-budget 300 --out " + out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const auto s = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(s["controller"]["node_budget"], 300.0);
+  EXPECT_GT(s["budget_exhausted_steps"].get<long>(), 0);
+}
+
+}  // namespace

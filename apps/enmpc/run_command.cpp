@@ -29,6 +29,9 @@ void print_figures(const sim::Scenario& run, const sim::Metrics& m) {
              run.controller.flux_max, m.max_current, run.controller.current_max);
   fmt::print("  constraint violations    {:10d}   infeasible steps {}   fault steps {}\n",
              m.constraint_violations, m.infeasible_steps, m.fault_steps);
+  if (run.controller.node_budget)
+    fmt::print("  node budget {} ran out in {} steps\n", *run.controller.node_budget,
+               m.budget_exhausted_steps);
   fmt::print("  controller step          {:10.0f} ns mean, {:.0f} ns p99, {:.0f} ns max\n",
              m.controller_ns.mean_ns, m.controller_ns.p99_ns, m.controller_ns.max_ns);
 }

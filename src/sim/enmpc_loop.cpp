@@ -35,7 +35,8 @@ void EnmpcLoop::observe(const SwitchingPattern<double>& applied, const LimState<
 }
 
 LoopCounters EnmpcLoop::counters() const {
-  return {controller_.infeasible_steps(), controller_.fault_steps(), nodes_};
+  return {controller_.infeasible_steps(), controller_.fault_steps(), nodes_,
+          controller_.budget_exhausted_steps()};
 }
 
 }  // namespace enmpc::sim

@@ -13,9 +13,10 @@
 namespace enmpc::sim {
 
 struct LoopCounters {
-  long infeasible_steps = 0;  // ENMPC: no sequence inside the limits
-  long fault_steps = 0;       // steps given unusable input
-  std::uint64_t nodes = 0;    // ENMPC: prediction steps spent in all
+  long infeasible_steps = 0;        // ENMPC: no sequence inside the limits
+  long fault_steps = 0;             // steps given unusable input
+  std::uint64_t nodes = 0;          // ENMPC: prediction steps spent in all
+  long budget_exhausted_steps = 0;  // ENMPC anytime mode: the node budget ran out
 };
 
 class LoopController {

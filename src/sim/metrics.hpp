@@ -29,6 +29,7 @@ struct Metrics {
   long constraint_violations = 0;
   long infeasible_steps = 0;
   long fault_steps = 0;
+  long budget_exhausted_steps = 0;  // ENMPC steps cut short by the node budget
   double nodes_per_step = 0;
   TimingStats controller_ns;
 };

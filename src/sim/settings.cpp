@@ -1,6 +1,7 @@
 #include "settings.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -123,6 +124,15 @@ const NumberSetting kNumbers[] = {
      "-", "ENMPC |E| at which eq (14) stops integrating",
      [](S& s, double x) { s.controller.integral_limit = x; },
      [](const S& s) { return s.controller.integral_limit; }},
+    {"controller.node_budget", "--node-budget", SettingScope::kEnmpc, 0, 1e9, false, true, "nodes",
+     "ENMPC anytime mode: prediction steps allowed per control step, 0 = unlimited (exact)",
+     [](S& s, double x) {
+       s.controller.node_budget =
+           x > 0 ? std::optional<std::uint32_t>(static_cast<std::uint32_t>(x)) : std::nullopt;
+     },
+     [](const S& s) {
+       return s.controller.node_budget ? static_cast<double>(*s.controller.node_budget) : 0.0;
+     }},
     {"controller.delay", "--delay", SettingScope::kEnmpc, 0, 1, false, true, "periods",
      "ENMPC computation delay: 0 (applied at once) or 1 (applied at k+1)",
      [](S& s, double x) { s.controller.computation_delay = static_cast<int>(x); },

@@ -112,6 +112,7 @@ SimulationResult simulate(const Scenario& scenario) {
   result.infeasible_steps = counters.infeasible_steps;
   result.fault_steps = counters.fault_steps;
   result.nodes = counters.nodes;
+  result.budget_exhausted_steps = counters.budget_exhausted_steps;
   return result;
 }
 

@@ -29,16 +29,17 @@ struct TraceRow {
 struct SimulationResult {
   std::vector<TraceRow> rows;
   std::vector<std::int64_t> controller_ns;  // wall time of each controller step [ns]
-  long leg_transitions = 0;        // sum over the 3 legs of position changes (Table 1 count)
-  long state_changes = 0;          // periods whose switch state differs from the previous one
-  double peak_flux = 0.0;          // largest |lambda_r| at any plant sub-step [Wb]
-  double peak_current = 0.0;       // largest |i_s| at any plant sub-step [A]
-  long constraint_violations = 0;  // periods in which the plant exceeded a limit
-  long infeasible_steps = 0;       // controller steps with no sequence inside the limits
-  long fault_steps = 0;            // controller steps given unusable input
-  std::uint64_t nodes = 0;         // prediction steps spent by the controller in all
-  bool failed = false;             // the plant state became non-finite or diverged
-  std::string failure;             // why, with the time
+  long leg_transitions = 0;         // sum over the 3 legs of position changes (Table 1 count)
+  long state_changes = 0;           // periods whose switch state differs from the previous one
+  double peak_flux = 0.0;           // largest |lambda_r| at any plant sub-step [Wb]
+  double peak_current = 0.0;        // largest |i_s| at any plant sub-step [A]
+  long constraint_violations = 0;   // periods in which the plant exceeded a limit
+  long infeasible_steps = 0;        // controller steps with no sequence inside the limits
+  long fault_steps = 0;             // controller steps given unusable input
+  std::uint64_t nodes = 0;          // prediction steps spent by the controller in all
+  long budget_exhausted_steps = 0;  // ENMPC steps cut short by the node budget
+  bool failed = false;              // the plant state became non-finite or diverged
+  std::string failure;              // why, with the time
 };
 
 // Runs a validated scenario (see validate()).

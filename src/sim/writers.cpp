@@ -97,6 +97,7 @@ nlohmann::json controller_json(const Scenario& s) {
           {"load_knowledge", c.load_knowledge == LoadKnowledge::kMeasured ? "measured" : "none"},
           {"reference_preview", c.reference_preview},
           {"computation_delay_periods", c.computation_delay},
+          {"node_budget", c.node_budget ? static_cast<double>(*c.node_budget) : 0.0},
           {"flux_source", s.flux_source == FluxSource::kTrue ? "true" : "estimated"},
           {"model", parameters_json(c.model)}};
 }
@@ -141,6 +142,7 @@ nlohmann::json summary_json(const Scenario& scenario, const SimulationResult& re
   j["constraint_violations"] = m.constraint_violations;
   j["infeasible_steps"] = m.infeasible_steps;
   j["fault_steps"] = m.fault_steps;
+  j["budget_exhausted_steps"] = m.budget_exhausted_steps;
   j["nodes_per_step"] = m.nodes_per_step;
   // The only field that differs between identical runs: the wall time of controller steps.
   j["controller_ns"] = {{"mean", m.controller_ns.mean_ns},
