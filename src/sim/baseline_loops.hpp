@@ -9,38 +9,28 @@
 
 namespace enmpc::sim {
 
-class DtcLoop final : public LoopController {
+// `Controller` is Dtc<double> or Foc<double>: both take (current, speed, w) and decide one
+// period; they differ only in their period and in what their decision holds (see the .cpp).
+template <typename Controller>
+class BaselineLoop final : public LoopController {
  public:
-  explicit DtcLoop(const Scenario& scenario);
-  double period() const override { return controller_.params().Ts; }
+  explicit BaselineLoop(const Scenario& scenario);
+  double period() const override { return period_; }
   SwitchingPattern<double> step(double t, const LimState<double>& plant, double load) override;
   void observe(const SwitchingPattern<double>& applied, const LimState<double>& plant) override {
     estimator_.update(applied, plant);
   }
   AlphaBeta<double> secondary_flux_estimate() const override { return estimator_.secondary_flux(); }
-  LoopCounters counters() const override { return {0, controller_.fault_steps(), 0}; }
+  LoopCounters counters() const override { return {0, controller_.fault_steps(), 0, 0}; }
 
  private:
-  Dtc<double> controller_;
+  Controller controller_;
+  double period_;
   PiecewiseLinearProfile reference_;
   FluxEstimator estimator_;
 };
 
-class FocLoop final : public LoopController {
- public:
-  explicit FocLoop(const Scenario& scenario);
-  double period() const override { return controller_.params().carrier_period(); }
-  SwitchingPattern<double> step(double t, const LimState<double>& plant, double load) override;
-  void observe(const SwitchingPattern<double>& applied, const LimState<double>& plant) override {
-    estimator_.update(applied, plant);
-  }
-  AlphaBeta<double> secondary_flux_estimate() const override { return estimator_.secondary_flux(); }
-  LoopCounters counters() const override { return {0, controller_.fault_steps(), 0}; }
-
- private:
-  Foc<double> controller_;
-  PiecewiseLinearProfile reference_;
-  FluxEstimator estimator_;
-};
+using DtcLoop = BaselineLoop<Dtc<double>>;
+using FocLoop = BaselineLoop<Foc<double>>;
 
 }  // namespace enmpc::sim
