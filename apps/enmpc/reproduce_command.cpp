@@ -92,6 +92,22 @@ void run_probes(Reproduction& r) {
       s.foc.carrier_frequency = carrier;
       foc.push_back(probe(fmt::format("{:g} m/s, carrier {:g} kHz", speed, carrier / 1000), s, q));
     }
+  auto& crossover = r.probes["crossover"];
+  for (double scale : {0.5, 1.5})
+    for (double wc : {300.0, 1000.0, 3000.0, 10000.0}) {
+      sim::Scenario s = experiment(0.1);
+      s.plant.Rs *= scale;
+      s.flux_estimator = sim::FluxEstimatorKind::kCurrentModelBlend;
+      s.flux_crossover = wc;
+      crossover.push_back(
+          probe(fmt::format("Rs {:+.0f} %, crossover {:g} rad/s", 100 * (scale - 1), wc), s, q));
+    }
+  for (double wc : {300.0, 3000.0}) {
+    sim::Scenario s = experiment(2.0);
+    s.flux_estimator = sim::FluxEstimatorKind::kCurrentModelBlend;
+    s.flux_crossover = wc;
+    crossover.push_back(probe(fmt::format("2 m/s, nominal Rs, crossover {:g} rad/s", wc), s, q));
+  }
   auto& lockout = r.probes["lockout"];
   sim::Scenario tight = experiment(2.0);
   tight.controller.current_max = 38;

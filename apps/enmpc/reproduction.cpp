@@ -31,15 +31,16 @@ std::string percent_less(double ours, double theirs) {
 std::string probe_table(const std::vector<Probe>& probes) {
   std::string t =
       "| run | transitions/s | state changes/s | rms error [m/s] | max error [m/s] | settle start "
-      "| settle load | max flux [Wb] | max current [A] | mean step [ns] |\n"
-      "|---|---|---|---|---|---|---|---|---|---|\n";
+      "| settle load | max flux [Wb] | max current [A] | flux estimate error [Wb] | mean step "
+      "[ns] |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Probe& p : probes) {
     const sim::Metrics& m = p.metrics;
     t += fmt::format(
-        "| {} | {:.0f} | {:.0f} | {:.4f} | {:.4f} | {} | {} | {:.3f} | {:.1f} | {:.0f} |\n",
+        "| {} | {:.0f} | {:.0f} | {:.4f} | {:.4f} | {} | {} | {:.3f} | {:.1f} | {:.4f} | {:.0f} "
+        "|\n",
         p.label, m.transitions_per_s, m.state_changes_per_s, m.rms_speed_error, m.max_speed_error,
         seconds(m.settling_time_start), seconds(m.settling_time_load), m.max_flux, m.max_current,
-        m.controller_ns.mean_ns);
+        m.max_flux_estimate_error, m.controller_ns.mean_ns);
   }
   return t;
 }
@@ -178,10 +179,13 @@ std::string reproduction_report(const Reproduction& r) {
     s += fmt::format(
         "| robust to Rs ±50 % at 0.1 m/s | yes | rms error {:.4f} m/s (+50 %) and {:.4f} m/s "
         "(−50 %), against {:.4f} m/s at nominal Rs | the eq-15 estimate drifts by up to {:.3f} / "
-        "{:.3f} Wb (it runs away at −50 %); with the true flux the error is {:.4f} m/s (−50 %) — "
-        "[Fig. 5](#fig-5) |\n",
+        "{:.3f} Wb (it runs away at −50 %); with a drift-safe estimate the error is {:.4f} / "
+        "{:.4f} m/s, with the true flux {:.4f} m/s (−50 %) — [Fig. 5](#fig-5) |\n",
         plus.rms_speed_error, minus.rms_speed_error, e01.rms_speed_error,
-        plus.max_flux_estimate_error, minus.max_flux_estimate_error, minus_true.rms_speed_error);
+        plus.max_flux_estimate_error, minus.max_flux_estimate_error,
+        metrics_of(r, "fig5_rs_plus50", "ENMPC drift-safe estimator").rms_speed_error,
+        metrics_of(r, "fig5_rs_minus50", "ENMPC drift-safe estimator").rms_speed_error,
+        minus_true.rms_speed_error);
   }
   if (nu1 && nu2 && single_rate)
     s += fmt::format(
@@ -217,17 +221,25 @@ std::string reproduction_report(const Reproduction& r) {
     const sim::Metrics& plus_safe = metrics_of(r, "fig5_rs_plus50", "ENMPC drift-safe estimator");
     const sim::Metrics& minus = metrics_of(r, "fig5_rs_minus50", "ENMPC eq 15");
     const sim::Metrics& minus_safe = metrics_of(r, "fig5_rs_minus50", "ENMPC drift-safe estimator");
+    double crossover = 0;
+    for (const RunOutcome& run : r.outcomes.at("fig5_rs_plus50").runs)
+      if (run.scenario.label == "ENMPC drift-safe estimator")
+        crossover = run.scenario.flux_crossover;
     s += fmt::format(
         "What Fig. 5 shows here: the pure integrator of eq (15) uses the nominal Rs, so at "
         "0.1 m/s (stator frequency ~10–20 Hz) the Rs·i error accumulates: the estimate is off by "
-        "up to {:.3f} Wb (+50 %) and {:.3f} Wb (−50 %). The drift-safe estimator (eq 15 pulled "
-        "towards the current model of eqs 3–4 below 300 rad/s) cuts this to {:.3f} and {:.3f} "
-        "Wb, and the rms speed error from {:.4f} to {:.4f} m/s (+50 %) and from {:.4f} to {:.4f} "
-        "m/s (−50 %). Given the true flux, ENMPC is robust to Rs; given eq (15) as printed, it "
-        "is not, at this speed. FOC (indirect orientation) does not use Rs at all.\n\n",
-        plus.max_flux_estimate_error, minus.max_flux_estimate_error,
+        "up to {:.3f} Wb (+50 %) and {:.3f} Wb (−50 %, where it runs away). The drift-safe "
+        "estimator (eq 15 pulled towards the current model of eqs 3–4 below {:g} rad/s) cuts this "
+        "to {:.3f} and {:.3f} Wb, and the rms speed error from {:.4f} to {:.4f} m/s (+50 %) and "
+        "from {:.4f} to {:.4f} m/s (−50 %). Given the true flux or a drift-safe estimate, ENMPC "
+        "is robust to Rs; given eq (15) as printed, it is not at this speed. FOC (indirect "
+        "orientation) does not use Rs at all; DTC integrates the same voltage model and fails "
+        "the same way. The crossover decides how much of the estimate comes from the current "
+        "model (which needs Rr and Lm instead of Rs):\n\n",
+        plus.max_flux_estimate_error, minus.max_flux_estimate_error, crossover,
         plus_safe.max_flux_estimate_error, minus_safe.max_flux_estimate_error, plus.rms_speed_error,
         plus_safe.rms_speed_error, minus.rms_speed_error, minus_safe.rms_speed_error);
+    s += probe_table(r.probes.at("crossover")) + "\n";
   }
 
   s += "## Measured causes\n\n<a id=\"enmpc-switching\"></a>\n\n### ENMPC switching\n\n";
