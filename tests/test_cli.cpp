@@ -75,6 +75,8 @@ TEST(Cli, RejectsOutOfRangeAndMalformedFlags) {
   expect_rejected("--nu 3 --schedule 1,4", "--schedule");
   expect_rejected("--load-knowledge psychic", "--load-knowledge");
   expect_rejected("--no-such-flag", "--no-such-flag");
+  // A value with a real line break (printf in /bin/sh) is echoed on one line.
+  expect_rejected("--load-knowledge \"$(printf 'two\\nlines')\"", "--load-knowledge");
 }
 
 TEST(Cli, HelpExplainsFlagsWithUnitsAndDefaults) {

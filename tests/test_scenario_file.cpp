@@ -91,6 +91,14 @@ flux_source = "true"
   EXPECT_EQ(s.flux_source, FluxSource::kTrue);
 }
 
+TEST(ScenarioFile, EchoedStringsKeepTheMessageOnOneLine) {
+  // Found by fuzz_scenario_file: a TOML string with an escaped line break, echoed in "got ...".
+  EXPECT_EQ(error_of("[[controller]]\ntype = \"a\\nb\"\n"),
+            "bad.toml:2: controller[0].type: must be enmpc, dtc or foc (got a\\nb)");
+  EXPECT_EQ(error_of("[[controller]]\ntype = \"enmpc\"\nload_knowledge = \"x\\ty\"\n"),
+            "bad.toml:3: controller[0].load_knowledge: must be none or measured (got x\\ty)");
+}
+
 TEST(ScenarioFile, ErrorsNameFileLineAndKey) {
   EXPECT_EQ(error_of("duration = 1\n[[controller]]\ntype = \"enmpc\"\nnu = 9\n"),
             "bad.toml:4: controller[0].nu: must be an integer in 1..6 (got 9)");

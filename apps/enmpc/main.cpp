@@ -8,6 +8,7 @@
 #include "rt_command.hpp"
 #include "run_command.hpp"
 #include "run_options.hpp"
+#include "sim/one_line.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -47,7 +48,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    fmt::print(stderr, "enmpc: error: {} (see enmpc --help)\n", e.what());
+    fmt::print(stderr, "enmpc: error: {} (see enmpc --help)\n", enmpc::sim::one_line(e.what()));
     return 2;
   }
 

@@ -9,6 +9,7 @@
 #include "scenario_runner.hpp"
 #include "sim/comparison.hpp"
 #include "sim/metrics.hpp"
+#include "sim/one_line.hpp"
 #include "sim/simulation.hpp"
 #include "sim/writers.hpp"
 
@@ -41,7 +42,7 @@ void print_figures(const sim::Scenario& run, const sim::Metrics& m) {
 int run_command(const RunOptions& options) {
   sim::ScenarioFile file;
   if (std::string error = runs_from(options, file); !error.empty()) {
-    fmt::print(stderr, "enmpc: error: {}\n", error);
+    fmt::print(stderr, "enmpc: error: {}\n", sim::one_line(error));
     return 2;
   }
   const fs::path out = options.out;

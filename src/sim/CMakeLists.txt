@@ -8,6 +8,7 @@ add_library(enmpc_sim STATIC
   baseline_loops.cpp
   flux_estimator.cpp
   settings.cpp
+  one_line.cpp
   scenario_file.cpp
   comparison.cpp
   metrics.cpp

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "one_line.hpp"
 #include "settings.hpp"
 
 namespace enmpc::sim {
@@ -22,7 +23,8 @@ std::string where(const std::string& source, const toml::node& node) {
 
 [[noreturn]] void fail(const std::string& source, const toml::node& node, const std::string& key,
                        const std::string& what) {
-  throw Problem{fmt::format("{}: {}: {}", where(source, node), key, what)};
+  // `what` may echo a string from the file, line breaks and all.
+  throw Problem{one_line(fmt::format("{}: {}: {}", where(source, node), key, what))};
 }
 
 double number_of(const std::string& source, const toml::node& node, const std::string& key) {
@@ -200,21 +202,9 @@ bool parse_scenario(const std::string& text, const std::string& source, Scenario
   try {
     root = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    // toml++ quotes the offending character, which may be a line break: keep the message
-    // one line.
-    std::string what;
-    for (char c : e.description()) {
-      if (c == '\n') {
-        what += "\\n";
-      } else if (c == '\r') {
-        what += "\\r";
-      } else if (static_cast<unsigned char>(c) < 0x20) {
-        what += ' ';
-      } else {
-        what += c;
-      }
-    }
-    error = fmt::format("{}:{}: TOML syntax: {}", source, e.source().begin.line, what);
+    // toml++ quotes the offending character, which may be a line break.
+    error = one_line(
+        fmt::format("{}:{}: TOML syntax: {}", source, e.source().begin.line, e.description()));
     return false;
   }
   try {

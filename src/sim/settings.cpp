@@ -1,5 +1,7 @@
 #include "settings.hpp"
 
+#include "one_line.hpp"
+
 #include <cmath>
 #include <optional>
 
@@ -289,7 +291,7 @@ std::string check_choice(const ChoiceSetting& s, const std::string& value) {
   std::string list;
   for (std::size_t i = 0; i < s.allowed.size(); ++i)
     list += (i == 0 ? "" : i + 1 == s.allowed.size() ? " or " : ", ") + s.allowed[i];
-  return fmt::format("must be {} (got {})", list, value);
+  return fmt::format("must be {} (got {})", list, one_line(value));
 }
 
 std::string check_schedule(const std::vector<int>& steps, int control_horizon) {
