@@ -217,6 +217,22 @@ TEST(EnmpcFaults, NonFiniteInputGivesAValidZeroStateAndAFaultFlag) {
   EXPECT_EQ(controller.fault_steps(), 1u);
 }
 
+TEST(EnmpcIntegral, AnInfiniteLimitIsNotASetting) {
+  // Found by fuzz_controllers: with |E| unguarded, E ran to infinity and then to NaN for good.
+  EnmpcParams<double> p;
+  p.integral_limit = INFINITY;
+  Enmpc<double> controller;
+  EXPECT_EQ(controller.configure(p), EnmpcParamError::kNonPositiveIntegralLimit);
+  p.integral_limit = 1e300;  // huge but finite: E saturates there and stays finite
+  p.K = 1e300;
+  ASSERT_EQ(controller.configure(p), EnmpcParamError::kNone);
+  EnmpcInput<double> input;
+  input.measured = {1, 0, 0.1, 0, 0.0};
+  input.w.fill(1.0);
+  for (int k = 0; k < 5; ++k) controller.step(input);
+  EXPECT_TRUE(std::isfinite(controller.integral_error()));
+}
+
 TEST(EnmpcFaults, InvalidSettingsAreReportedAndEveryStepFaults) {
   EnmpcParams<double> p;
   p.control_horizon = 0;

@@ -2,7 +2,10 @@
 # Builds the libFuzzer targets of fuzz/ with clang (ASan + UBSan) into build/fuzz and runs each,
 # the two in parallel, from the seed corpus in fuzz/corpus/<target>/ (new inputs go to
 # build/fuzz/corpus/<target>/, crashes to build/fuzz/artifacts/). docs/HARDENING.md.
-#   bash tools/fuzz.sh                    60 s per target (what CI runs)
+#   bash tools/fuzz.sh                    60 s per target
+#   bash tools/fuzz.sh --ci               what CI runs: 300,000 executions per target from seed 1,
+#                                         the same inputs every time (a red CI is reproducible,
+#                                         never a new random finding)
 #   bash tools/fuzz.sh --runs 1000000     at least 1,000,000 executions per target
 #   bash tools/fuzz.sh --time 600 fuzz_controllers
 # Exits non-zero if a target finds a crash, a leak, UB or a failed check.
@@ -14,6 +17,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --time) limit=(-max_total_time="$2"); shift 2 ;;
     --runs) limit=(-runs="$2"); shift 2 ;;
+    --ci) limit=(-runs=300000 -seed=1); shift ;;
     *) targets+=("$1"); shift ;;
   esac
 done

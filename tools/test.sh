@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Quick start, tests: install what is missing, build everything (Release, with tests and
 # benchmarks) and run the whole GoogleTest suite through ctest; then the same suite built with
-# AddressSanitizer + UndefinedBehaviorSanitizer (build/asan, soak tests skipped) and a 60 s
-# libFuzzer pass per target (tools/fuzz.sh). ENMPC_QUICK_TEST=1 runs the Release suite only.
+# AddressSanitizer + UndefinedBehaviorSanitizer (build/asan, soak tests skipped) and a seeded
+# libFuzzer pass of 300,000 executions per target (tools/fuzz.sh --ci). ENMPC_QUICK_TEST=1 runs
+# the Release suite only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
@@ -20,5 +21,5 @@ cmake --build build/asan -j2
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build/asan -j2 -LE soak --output-on-failure
 
-# Fuzzing, 60 s per target (both at once).
-bash tools/fuzz.sh --time 60
+# Fuzzing: a fixed, seeded pass of 300,000 executions per target (both at once, about a minute).
+bash tools/fuzz.sh --ci

@@ -188,6 +188,8 @@ class Enmpc {
   /// Eq (14) with the paper's guard against wind-up: E saturates at +-integral_limit.
   Scalar integrate(Scalar e, Scalar increment) const {
     const Scalar next = e + increment;
+    // K = 0 times an overflowed w - v is NaN: nothing to integrate (found by fuzz_controllers).
+    if (!(next == next)) return e;
     const Scalar limit = params_.integral_limit;
     return next > limit ? limit : (next < -limit ? -limit : next);
   }

@@ -70,7 +70,7 @@ constexpr const char* describe(EnmpcParamError error) {
     case EnmpcParamError::kNonPositiveLimit:
       return "flux and current limits must be finite and > 0";
     case EnmpcParamError::kNonPositiveIntegralLimit:
-      return "the |E| limit must be > 0";
+      return "the |E| limit must be a finite number > 0";
     case EnmpcParamError::kDelayRange:
       return "computation delay must be 0 or 1 period";
   }
@@ -134,7 +134,7 @@ struct EnmpcParams {
       if (!finite_nonneg(P[j])) return EnmpcParamError::kNegativeWeight;
     if (!finite_pos(flux_max) || !finite_pos(current_max))
       return EnmpcParamError::kNonPositiveLimit;
-    if (!(integral_limit > 0)) return EnmpcParamError::kNonPositiveIntegralLimit;
+    if (!finite_pos(integral_limit)) return EnmpcParamError::kNonPositiveIntegralLimit;
     if (computation_delay < 0 || computation_delay > 1) return EnmpcParamError::kDelayRange;
     return EnmpcParamError::kNone;
   }
