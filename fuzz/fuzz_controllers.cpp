@@ -17,15 +17,9 @@
 #include "enmpc/estimation/drift_compensated_flux_estimator.hpp"
 #include "enmpc/estimation/voltage_model_flux_estimator.hpp"
 
-namespace {
+#include "fuzz_check.hpp"
 
-// A failed check names its line and aborts: libFuzzer keeps the input.
-#define require(condition) check(condition, #condition, __LINE__)
-void check(bool condition, const char* what, int line) {
-  if (condition) return;
-  std::fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, line, what);
-  std::abort();
-}
+namespace {
 
 class Bytes {
  public:
