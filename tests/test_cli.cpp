@@ -82,8 +82,9 @@ TEST(Cli, RejectsOutOfRangeAndMalformedFlags) {
 TEST(Cli, HelpExplainsFlagsWithUnitsAndDefaults) {
   const Outcome o = run("run --help");
   EXPECT_EQ(o.exit_code, 0);
-  for (const char* text : {"--speed", "[m/s]", "--vdc", "[V]", "--nu", "--pj", "--rs-scale",
-                           "--true-flux", "--duration", "[s]", "400"})
+  for (const char* text :
+       {"--speed FLOAT=2", "in [-10, 10] m/s", "--vdc FLOAT=400", "in (0, 10000] V", "--nu INT=1",
+        "in 1..6", "--pj", "--rs-scale", "--true-flux", "--duration", "in (0, 3600] s"})
     EXPECT_NE(o.out.find(text), std::string::npos) << text;
 }
 

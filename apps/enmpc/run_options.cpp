@@ -45,10 +45,12 @@ void add_run_options(CLI::App& cmd, RunOptions& o) {
     if (!s.flag) continue;
     double& value = o.numbers[s.flag];
     value = s.get(defaults);
-    o.options[s.flag] = cmd.add_option(s.flag, value,
-                                       fmt::format("{} [{}], in {} (file key {})", s.help, s.unit,
-                                                   sim::range_text(s), s.key))
-                            ->capture_default_str();
+    // range_text() carries the unit: "in (0, 3600] s".
+    o.options[s.flag] =
+        cmd.add_option(s.flag, value,
+                       fmt::format("{}, in {} (file key {})", s.help, sim::range_text(s), s.key))
+            ->capture_default_str()
+            ->type_name(s.integer ? "INT" : "FLOAT");
   }
   for (const sim::ChoiceSetting& s : sim::choice_settings()) {
     if (!s.flag) continue;

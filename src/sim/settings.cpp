@@ -272,7 +272,9 @@ std::span<const ChoiceSetting> choice_settings() {
 }
 
 std::string range_text(const NumberSetting& s) {
-  if (s.integer) return fmt::format("{}..{}", s.low, s.high);
+  if (s.integer)
+    return fmt::format("{}..{}{}", s.low, s.high,
+                       std::string(s.unit) == "-" ? "" : fmt::format(" {}", s.unit));
   return fmt::format("{}{}, {}]{}", s.low_open ? "(" : "[", s.low, s.high,
                      std::string(s.unit) == "-" ? "" : fmt::format(" {}", s.unit));
 }
