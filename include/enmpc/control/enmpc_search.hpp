@@ -168,9 +168,7 @@ class EnmpcSearch {
 
   /// v at the end of a step of length dt from x: exactly euler_step(...).v (eq 5).
   Scalar next_speed(const LimState<Scalar>& x, Scalar dt) const {
-    const Scalar dv = model_.inverse_mass * electromagnetic_force(model_, x) -
-                      model_.friction_per_mass * x.v - model_.inverse_mass * load_;  // eq 5
-    return x.v + dt * dv;
+    return x.v + dt * speed_rate(model_, electromagnetic_force(model_, x), x.v, load_);  // eq 5
   }
 
   /// The part of objective (13) at one predicted instant that does not count switchings.
@@ -235,22 +233,20 @@ class EnmpcSearch {
   /// euler_step(model, x, V(u), load, dt) written out so the flux part can be shared; the
   /// expressions are derivative()'s (eqs 1-4), so every bit agrees.
   LimState<Scalar> predict(const LimState<Scalar>& x, SwitchIndex u, Scalar dt) const {
-    const Scalar speed_coupling = model_.speed_to_current * x.v;
-    const Scalar rotation = model_.flux_rotation * x.v;
     LimState<Scalar> next;
-    next.i_alpha = x.i_alpha + dt * (-model_.current_decay * x.i_alpha +
-                                     model_.flux_to_current * x.lambda_alpha +
-                                     speed_coupling * x.lambda_beta + drive_alpha_[u]);  // eq 1
-    next.i_beta =
-        x.i_beta + dt * (-model_.current_decay * x.i_beta - speed_coupling * x.lambda_alpha +
-                         model_.flux_to_current * x.lambda_beta + drive_beta_[u]);  // 2
+    next.i_alpha = x.i_alpha + dt * (current_rate_alpha_free(model_, x.i_alpha, x.lambda_alpha,
+                                                             x.lambda_beta, x.v) +
+                                     drive_alpha_[u]);  // eq 1
+    next.i_beta = x.i_beta + dt * (current_rate_beta_free(model_, x.i_beta, x.lambda_alpha,
+                                                          x.lambda_beta, x.v) +
+                                   drive_beta_[u]);  // eq 2
     next.lambda_alpha =
-        x.lambda_alpha + dt * (model_.current_to_flux * x.i_alpha -
-                               model_.flux_decay * x.lambda_alpha - rotation * x.lambda_beta);  // 3
+        x.lambda_alpha + dt * flux_rate_alpha(model_, x.i_alpha, x.lambda_alpha, x.lambda_beta,
+                                              x.v);  // eq 3
     next.lambda_beta =
-        x.lambda_beta + dt * (model_.current_to_flux * x.i_beta + rotation * x.lambda_alpha -
-                              model_.flux_decay * x.lambda_beta);  // eq 4
-    next.v = x.v;  // replaced by the caller with next_speed()
+        x.lambda_beta + dt * flux_rate_beta(model_, x.i_beta, x.lambda_alpha, x.lambda_beta,
+                                            x.v);  // eq 4
+    next.v = x.v;                                  // replaced by the caller with next_speed()
     return next;
   }
 
@@ -265,21 +261,18 @@ class EnmpcSearch {
     if (!spend(kLanes)) return;
     const Scalar dt = step_length_[depth];
     const LimState<Scalar>& x = node.x;
-    const Scalar speed_coupling = model_.speed_to_current * x.v;
-    const Scalar rotation = model_.flux_rotation * x.v;
     // The parts of eqs 1-4 that do not depend on u(k+depth).
-    const Scalar free_alpha = -model_.current_decay * x.i_alpha +
-                              model_.flux_to_current * x.lambda_alpha +
-                              speed_coupling * x.lambda_beta;  // eq 1
-    const Scalar free_beta = -model_.current_decay * x.i_beta - speed_coupling * x.lambda_alpha +
-                             model_.flux_to_current * x.lambda_beta;  // eq 2
+    const Scalar free_alpha =
+        current_rate_alpha_free(model_, x.i_alpha, x.lambda_alpha, x.lambda_beta, x.v);  // eq 1
+    const Scalar free_beta =
+        current_rate_beta_free(model_, x.i_beta, x.lambda_alpha, x.lambda_beta, x.v);  // eq 2
     LimState<Scalar> next;
     next.lambda_alpha =
-        x.lambda_alpha + dt * (model_.current_to_flux * x.i_alpha -
-                               model_.flux_decay * x.lambda_alpha - rotation * x.lambda_beta);  // 3
+        x.lambda_alpha + dt * flux_rate_alpha(model_, x.i_alpha, x.lambda_alpha, x.lambda_beta,
+                                              x.v);  // eq 3
     next.lambda_beta =
-        x.lambda_beta + dt * (model_.current_to_flux * x.i_beta + rotation * x.lambda_alpha -
-                              model_.flux_decay * x.lambda_beta);  // eq 4
+        x.lambda_beta + dt * flux_rate_beta(model_, x.i_beta, x.lambda_alpha, x.lambda_beta,
+                                            x.v);  // eq 4
     next.v = node.speed_next;
     const Scalar flux_sq =
         next.lambda_alpha * next.lambda_alpha + next.lambda_beta * next.lambda_beta;
@@ -364,19 +357,16 @@ class EnmpcSearch {
     {
       const Scalar dt = step_length_[depth];
       const LimState<Scalar>& x = node.x;
-      const Scalar speed_coupling = model_.speed_to_current * x.v;
-      const Scalar rotation = model_.flux_rotation * x.v;
-      const Scalar free_alpha = -model_.current_decay * x.i_alpha +
-                                model_.flux_to_current * x.lambda_alpha +
-                                speed_coupling * x.lambda_beta;  // eq 1
-      const Scalar free_beta = -model_.current_decay * x.i_beta - speed_coupling * x.lambda_alpha +
-                               model_.flux_to_current * x.lambda_beta;  // eq 2
+      const Scalar free_alpha =
+          current_rate_alpha_free(model_, x.i_alpha, x.lambda_alpha, x.lambda_beta, x.v);  // 1
+      const Scalar free_beta =
+          current_rate_beta_free(model_, x.i_beta, x.lambda_alpha, x.lambda_beta, x.v);  // 2
       const Scalar next_la =
-          x.lambda_alpha + dt * (model_.current_to_flux * x.i_alpha -
-                                 model_.flux_decay * x.lambda_alpha - rotation * x.lambda_beta);
+          x.lambda_alpha + dt * flux_rate_alpha(model_, x.i_alpha, x.lambda_alpha, x.lambda_beta,
+                                                x.v);  // eq 3
       const Scalar next_lb =
-          x.lambda_beta + dt * (model_.current_to_flux * x.i_beta + rotation * x.lambda_alpha -
-                                model_.flux_decay * x.lambda_beta);  // eqs 3-4
+          x.lambda_beta + dt * flux_rate_beta(model_, x.i_beta, x.lambda_alpha, x.lambda_beta,
+                                              x.v);  // eq 4
       const Scalar flux_sq = next_la * next_la + next_lb * next_lb;
       if (!(flux_sq <= flux_max_sq_)) return;
       Lanes switching;
@@ -406,9 +396,9 @@ class EnmpcSearch {
       for (int k = 0; k < kPacks; ++k) {
         // v-hat(k+j+1) from x(k+j) (eq 5) and E-hat(k+j+1) from v(k+j) (eq 14): the stage
         // cost at k+j+1 is known before x(k+j+1) is.
-        const Pack force = model_.kf * (la.p[k] * ib.p[k] - lb.p[k] * ia.p[k]);  // eq 6
-        const Pack dv = model_.inverse_mass * force - model_.friction_per_mass * v.p[k] -
-                        model_.inverse_mass * load_;  // eq 5
+        const Pack force =
+            electromagnetic_force(model_, ia.p[k], ib.p[k], la.p[k], lb.p[k]);  // eq 6
+        const Pack dv = speed_rate(model_, force, v.p[k], load_);               // eq 5
         v_next.p[k] = v.p[k] + dt * dv;
         const Pack e_raw = integral_next.p[k] + gain_now * (w_now - v.p[k]);  // eq 14
         const Pack e_next = e_raw > limit ? limit : (e_raw < -limit ? -limit : e_raw);
@@ -435,16 +425,12 @@ class EnmpcSearch {
         Pack& i_b = ib.p[k];
         Pack& l_a = la.p[k];
         Pack& l_b = lb.p[k];
-        const Pack speed_coupling = model_.speed_to_current * v.p[k];
-        const Pack rotation = model_.flux_rotation * v.p[k];
-        const Pack dia = -model_.current_decay * i_a + model_.flux_to_current * l_a +
-                         speed_coupling * l_b + drive_alpha_.p[k];  // eq 1
-        const Pack dib = -model_.current_decay * i_b - speed_coupling * l_a +
-                         model_.flux_to_current * l_b + drive_beta_.p[k];  // eq 2
-        const Pack dla =
-            model_.current_to_flux * i_a - model_.flux_decay * l_a - rotation * l_b;  // eq 3
-        const Pack dlb =
-            model_.current_to_flux * i_b + rotation * l_a - model_.flux_decay * l_b;  // eq 4
+        const Pack dia =
+            current_rate_alpha_free(model_, i_a, l_a, l_b, v.p[k]) + drive_alpha_.p[k];  // eq 1
+        const Pack dib =
+            current_rate_beta_free(model_, i_b, l_a, l_b, v.p[k]) + drive_beta_.p[k];  // eq 2
+        const Pack dla = flux_rate_alpha(model_, i_a, l_a, l_b, v.p[k]);               // eq 3
+        const Pack dlb = flux_rate_beta(model_, i_b, l_a, l_b, v.p[k]);                // eq 4
         i_a = i_a + dt * dia;
         i_b = i_b + dt * dib;
         l_a = l_a + dt * dla;

@@ -43,30 +43,76 @@ struct LimCoefficients {
   }
 };
 
-/// Electromagnetic force F_e = kf (lambda_alpha i_beta - lambda_beta i_alpha) [N] (eq 6).
+// The right-hand sides of eqs 1-6, written once for any value type T: a scalar, or a SIMD pack
+// holding several candidate states (the ENMPC search's lanes). derivative() below and the search
+// both call them, so plant, prediction and search evaluate the same expressions in the same
+// order, bit for bit.
+
+/// Eq (1) without its voltage term (1/(sigma Ls)) V_alpha [A/s].
+template <typename Scalar, typename T>
+constexpr T current_rate_alpha_free(const LimCoefficients<Scalar>& c, T i_alpha, T lambda_alpha,
+                                    T lambda_beta, T v) {
+  return -c.current_decay * i_alpha + c.flux_to_current * lambda_alpha +
+         (c.speed_to_current * v) * lambda_beta;  // eq 1
+}
+
+/// Eq (2) without its voltage term [A/s].
+template <typename Scalar, typename T>
+constexpr T current_rate_beta_free(const LimCoefficients<Scalar>& c, T i_beta, T lambda_alpha,
+                                   T lambda_beta, T v) {
+  return -c.current_decay * i_beta - (c.speed_to_current * v) * lambda_alpha +
+         c.flux_to_current * lambda_beta;  // eq 2
+}
+
+/// Eq (3) [Wb/s].
+template <typename Scalar, typename T>
+constexpr T flux_rate_alpha(const LimCoefficients<Scalar>& c, T i_alpha, T lambda_alpha,
+                            T lambda_beta, T v) {
+  return c.current_to_flux * i_alpha - c.flux_decay * lambda_alpha -
+         (c.flux_rotation * v) * lambda_beta;  // eq 3
+}
+
+/// Eq (4) [Wb/s].
+template <typename Scalar, typename T>
+constexpr T flux_rate_beta(const LimCoefficients<Scalar>& c, T i_beta, T lambda_alpha,
+                           T lambda_beta, T v) {
+  return c.current_to_flux * i_beta + (c.flux_rotation * v) * lambda_alpha -
+         c.flux_decay * lambda_beta;  // eq 4
+}
+
+/// Eq (6): F_e = kf (lambda_alpha i_beta - lambda_beta i_alpha) [N].
+template <typename Scalar, typename T>
+constexpr T electromagnetic_force(const LimCoefficients<Scalar>& c, T i_alpha, T i_beta,
+                                  T lambda_alpha, T lambda_beta) {
+  return c.kf * (lambda_alpha * i_beta - lambda_beta * i_alpha);  // eq 6
+}
+
+/// Eq (5) [m/s^2] for force F_e [N] and load F_L [N].
+template <typename Scalar, typename T>
+constexpr T speed_rate(const LimCoefficients<Scalar>& c, T electromagnetic, T v, Scalar load) {
+  return c.inverse_mass * electromagnetic - c.friction_per_mass * v -
+         c.inverse_mass * load;  // eq 5
+}
+
+/// Electromagnetic force F_e [N] of a state (eq 6).
 template <typename Scalar>
 constexpr Scalar electromagnetic_force(const LimCoefficients<Scalar>& c,
                                        const LimState<Scalar>& x) {
-  return c.kf * (x.lambda_alpha * x.i_beta - x.lambda_beta * x.i_alpha);  // eq 6
+  return electromagnetic_force(c, x.i_alpha, x.i_beta, x.lambda_alpha, x.lambda_beta);
 }
 
 /// dx/dt for primary voltage V [V] and load force F_L [N] (eqs 1-5).
 template <typename Scalar>
 constexpr LimState<Scalar> derivative(const LimCoefficients<Scalar>& c, const LimState<Scalar>& x,
                                       AlphaBeta<Scalar> voltage, Scalar load_force) {
-  const Scalar speed_coupling = c.speed_to_current * x.v;
-  const Scalar rotation = c.flux_rotation * x.v;
   LimState<Scalar> dx;
-  dx.i_alpha = -c.current_decay * x.i_alpha + c.flux_to_current * x.lambda_alpha +
-               speed_coupling * x.lambda_beta + c.voltage_gain * voltage.alpha;  // eq 1
-  dx.i_beta = -c.current_decay * x.i_beta - speed_coupling * x.lambda_alpha +
-              c.flux_to_current * x.lambda_beta + c.voltage_gain * voltage.beta;  // eq 2
-  dx.lambda_alpha = c.current_to_flux * x.i_alpha - c.flux_decay * x.lambda_alpha -
-                    rotation * x.lambda_beta;  // eq 3
-  dx.lambda_beta = c.current_to_flux * x.i_beta + rotation * x.lambda_alpha -
-                   c.flux_decay * x.lambda_beta;  // eq 4
-  dx.v = c.inverse_mass * electromagnetic_force(c, x) - c.friction_per_mass * x.v -
-         c.inverse_mass * load_force;  // eq 5
+  dx.i_alpha = current_rate_alpha_free(c, x.i_alpha, x.lambda_alpha, x.lambda_beta, x.v) +
+               c.voltage_gain * voltage.alpha;  // eq 1
+  dx.i_beta = current_rate_beta_free(c, x.i_beta, x.lambda_alpha, x.lambda_beta, x.v) +
+              c.voltage_gain * voltage.beta;                                            // eq 2
+  dx.lambda_alpha = flux_rate_alpha(c, x.i_alpha, x.lambda_alpha, x.lambda_beta, x.v);  // eq 3
+  dx.lambda_beta = flux_rate_beta(c, x.i_beta, x.lambda_alpha, x.lambda_beta, x.v);     // eq 4
+  dx.v = speed_rate(c, electromagnetic_force(c, x), x.v, load_force);                   // eq 5
   return dx;
 }
 
