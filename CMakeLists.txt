@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(enmpc VERSION 0.1.0 LANGUAGES CXX)
+project(enmpc VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -28,6 +28,7 @@ target_compile_features(enmpc_core INTERFACE cxx_std_20)
 
 add_subdirectory(src/sim)
 add_subdirectory(apps/enmpc)
+add_subdirectory(src/capi)  # C interface include/enmpc/enmpc.h (docs/EMBEDDED.md)
 
 if(ENMPC_BUILD_TESTS)
   enable_testing()

@@ -45,3 +45,16 @@ add_dependencies(test_hardening_cli enmpc)
 add_executable(test_soak test_soak.cpp)
 target_link_libraries(test_soak PRIVATE enmpc::sim GTest::gtest_main)
 gtest_discover_tests(test_soak DISCOVERY_TIMEOUT 60 PROPERTIES LABELS soak)
+
+# C interface (issue 13): a strict C99 program against the double and the float library.
+foreach(lib enmpc_c enmpc_c_float)
+  add_executable(test_${lib} c/test_capi.c)
+  target_link_libraries(test_${lib} PRIVATE ${lib} m)
+  set_target_properties(test_${lib} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+    C_EXTENSIONS OFF LINKER_LANGUAGE CXX)
+  target_compile_options(test_${lib} PRIVATE -Wall -Wextra -Werror -pedantic)
+  add_test(NAME test_${lib} COMMAND test_${lib})
+endforeach()
+# float32 decisions and closed loop against double (issue 13).
+enmpc_add_test(test_float_precision test_float_precision.cpp)
+target_include_directories(test_float_precision PRIVATE ${PROJECT_SOURCE_DIR}/bench)

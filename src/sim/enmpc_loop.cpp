@@ -2,41 +2,60 @@
 
 #include "enmpc_loop.hpp"
 
+#include "precision.hpp"
+
 namespace enmpc::sim {
 
-EnmpcLoop::EnmpcLoop(const Scenario& scenario)
-    : reference_(scenario.reference),
+template <typename Scalar>
+BasicEnmpcLoop<Scalar>::BasicEnmpcLoop(const Scenario& scenario)
+    : period_(scenario.controller.Ts),
+      reference_(scenario.reference),
       flux_source_(scenario.flux_source),
       estimator_(scenario.flux_estimator, scenario.controller.model, scenario.controller.Ts,
                  scenario.vdc, scenario.flux_crossover) {
   EnmpcParams<double> params = scenario.controller;
   params.vdc = scenario.vdc;  // the controller knows the DC link
-  controller_.configure(params);
+  controller_.configure(with_scalar<Scalar>(params));
 }
 
-SwitchingPattern<double> EnmpcLoop::step(double t, const LimState<double>& plant, double load) {
-  const double Ts = controller_.params().Ts;
-  EnmpcInput<double> input;
-  input.measured = plant;
+template <typename Scalar>
+SwitchingPattern<double> BasicEnmpcLoop<Scalar>::step(double t, const LimState<double>& plant,
+                                                      double load) {
+  // Measurements and references reach the controller rounded to its arithmetic.
+  EnmpcInput<Scalar> input;
+  input.measured = {Scalar(plant.i_alpha), Scalar(plant.i_beta), Scalar(plant.lambda_alpha),
+                    Scalar(plant.lambda_beta), Scalar(plant.v)};
   if (flux_source_ == FluxSource::kEstimated) {
-    const AlphaBeta<double> flux = estimator_.secondary_flux();
+    const AlphaBeta<Scalar> flux = estimator_.secondary_flux();
     input.measured.lambda_alpha = flux.alpha;
     input.measured.lambda_beta = flux.beta;
   }
-  input.load_force = load;
+  input.load_force = Scalar(load);
   for (int i = 0; i < controller_.reference_count(); ++i)
-    input.w[i] = reference_(t + controller_.reference_time(i) * Ts);
+    input.w[i] = Scalar(reference_(t + controller_.reference_time(i) * period_));
   nodes_ += controller_.step(input).nodes;
-  return SwitchingPattern<double>::hold(controller_.applied(), Ts);
+  return SwitchingPattern<double>::hold(controller_.applied(), period_);
 }
 
-void EnmpcLoop::observe(const SwitchingPattern<double>& applied, const LimState<double>& plant) {
+template <typename Scalar>
+void BasicEnmpcLoop<Scalar>::observe(const SwitchingPattern<double>& applied,
+                                     const LimState<double>& plant) {
   estimator_.update(applied, plant);
 }
 
-LoopCounters EnmpcLoop::counters() const {
+template <typename Scalar>
+AlphaBeta<double> BasicEnmpcLoop<Scalar>::secondary_flux_estimate() const {
+  const AlphaBeta<Scalar> flux = estimator_.secondary_flux();
+  return {double(flux.alpha), double(flux.beta)};
+}
+
+template <typename Scalar>
+LoopCounters BasicEnmpcLoop<Scalar>::counters() const {
   return {controller_.infeasible_steps(), controller_.fault_steps(), nodes_,
           controller_.budget_exhausted_steps()};
 }
+
+template class BasicEnmpcLoop<double>;
+template class BasicEnmpcLoop<float>;
 
 }  // namespace enmpc::sim

@@ -1,5 +1,7 @@
 #pragma once
-// ENMPC (objective 13, Algorithm 1) with its flux estimator, as the simulator drives it.
+// ENMPC (objective 13, Algorithm 1) with its flux estimator, as the simulator drives it, in
+// the controller's arithmetic Scalar (double, or float as on a microcontroller) on the
+// double plant.
 
 #include "enmpc/control/enmpc.hpp"
 #include "flux_estimator.hpp"
@@ -7,21 +9,28 @@
 
 namespace enmpc::sim {
 
-class EnmpcLoop final : public LoopController {
+template <typename Scalar>
+class BasicEnmpcLoop final : public LoopController {
  public:
-  explicit EnmpcLoop(const Scenario& scenario);
-  double period() const override { return controller_.params().Ts; }
+  explicit BasicEnmpcLoop(const Scenario& scenario);
+  double period() const override { return period_; }
   SwitchingPattern<double> step(double t, const LimState<double>& plant, double load) override;
   void observe(const SwitchingPattern<double>& applied, const LimState<double>& plant) override;
-  AlphaBeta<double> secondary_flux_estimate() const override { return estimator_.secondary_flux(); }
+  AlphaBeta<double> secondary_flux_estimate() const override;
   LoopCounters counters() const override;
 
  private:
-  Enmpc<double> controller_;
+  Enmpc<Scalar> controller_;
+  double period_;  // Ts [s] as the scenario gives it (the plant's clock stays double)
   PiecewiseLinearProfile reference_;
   FluxSource flux_source_;
-  FluxEstimator estimator_;
+  BasicFluxEstimator<Scalar> estimator_;
   std::uint64_t nodes_ = 0;
 };
+
+using EnmpcLoop = BasicEnmpcLoop<double>;
+
+extern template class BasicEnmpcLoop<double>;
+extern template class BasicEnmpcLoop<float>;
 
 }  // namespace enmpc::sim

@@ -1,45 +1,55 @@
 #include "flux_estimator.hpp"
 
+#include "precision.hpp"
+
 namespace enmpc::sim {
 
 namespace {
 
-DriftCompensationParams<double> correction(FluxEstimatorKind kind, double crossover) {
-  DriftCompensationParams<double> p;
+template <typename Scalar>
+DriftCompensationParams<Scalar> correction(FluxEstimatorKind kind, double crossover) {
+  DriftCompensationParams<Scalar> p;
   p.correction = kind == FluxEstimatorKind::kLowPass ? FluxCorrection::kLowPass
                                                      : FluxCorrection::kCurrentModel;
-  p.crossover = crossover;
+  p.crossover = Scalar(crossover);
   return p;
 }
 
 }  // namespace
 
-FluxEstimator::FluxEstimator(FluxEstimatorKind kind, const LimParameters<double>& model,
-                             double period, double vdc, double crossover)
+template <typename Scalar>
+BasicFluxEstimator<Scalar>::BasicFluxEstimator(FluxEstimatorKind kind,
+                                               const LimParameters<double>& model, double period,
+                                               double vdc, double crossover)
     : kind_(kind),
       vdc_(vdc),
-      voltage_model_(model, period),
-      drift_compensated_(model, period, correction(kind, crossover)) {
+      voltage_model_(with_scalar<Scalar>(model), Scalar(period)),
+      drift_compensated_(with_scalar<Scalar>(model), Scalar(period),
+                         correction<Scalar>(kind, crossover)) {
   voltage_model_.reset({0, 0});  // the machine starts de-energised and at rest
-  drift_compensated_.reset({0, 0}, {0, 0}, 0.0);
+  drift_compensated_.reset({0, 0}, {0, 0}, Scalar(0));
 }
 
-void FluxEstimator::update(const SwitchingPattern<double>& applied, const LimState<double>& plant) {
+template <typename Scalar>
+void BasicFluxEstimator<Scalar>::update(const SwitchingPattern<double>& applied,
+                                        const LimState<double>& plant) {
   // The voltage is piecewise constant, so its mean over the period integrates exactly.
-  const AlphaBeta<double> voltage = applied.average_voltage(vdc_);
-  const AlphaBeta<double> current{plant.i_alpha, plant.i_beta};
+  const AlphaBeta<double> mean = applied.average_voltage(vdc_);
+  const AlphaBeta<Scalar> voltage{Scalar(mean.alpha), Scalar(mean.beta)};
+  const AlphaBeta<Scalar> current{Scalar(plant.i_alpha), Scalar(plant.i_beta)};
   switch (kind_) {
     case FluxEstimatorKind::kVoltageModel:
       voltage_model_.update(voltage, current);
       break;
     case FluxEstimatorKind::kLowPass:
     case FluxEstimatorKind::kCurrentModelBlend:
-      drift_compensated_.update(voltage, current, plant.v);  // the speed is measured
+      drift_compensated_.update(voltage, current, Scalar(plant.v));  // the speed is measured
       break;
   }
 }
 
-AlphaBeta<double> FluxEstimator::secondary_flux() const {
+template <typename Scalar>
+AlphaBeta<Scalar> BasicFluxEstimator<Scalar>::secondary_flux() const {
   switch (kind_) {
     case FluxEstimatorKind::kVoltageModel:
       return voltage_model_.secondary_flux();
@@ -49,5 +59,8 @@ AlphaBeta<double> FluxEstimator::secondary_flux() const {
   }
   return {};
 }
+
+template class BasicFluxEstimator<double>;
+template class BasicFluxEstimator<float>;
 
 }  // namespace enmpc::sim

@@ -1,5 +1,6 @@
 #pragma once
-// The secondary-flux estimator a scenario chooses, driven by what the inverter applied.
+// The secondary-flux estimator a scenario chooses, driven by what the inverter applied. It runs
+// in the controller's arithmetic (Scalar); the plant it observes is simulated in double.
 
 #include "enmpc/estimation/drift_compensated_flux_estimator.hpp"
 #include "enmpc/estimation/voltage_model_flux_estimator.hpp"
@@ -8,23 +9,29 @@
 
 namespace enmpc::sim {
 
-class FluxEstimator {
+template <typename Scalar>
+class BasicFluxEstimator {
  public:
   // `model`: the controller's nominal parameters; `period` [s]: update period; `vdc` [V].
   // `crossover` [rad/s] applies to the drift-safe kinds.
-  FluxEstimator(FluxEstimatorKind kind, const LimParameters<double>& model, double period,
-                double vdc, double crossover);
+  BasicFluxEstimator(FluxEstimatorKind kind, const LimParameters<double>& model, double period,
+                     double vdc, double crossover);
 
   // The plant was driven by `applied` over one period and is now in state `plant`, of which the
   // currents (and for the current-model blend the speed) are measured.
   void update(const SwitchingPattern<double>& applied, const LimState<double>& plant);
-  AlphaBeta<double> secondary_flux() const;
+  AlphaBeta<Scalar> secondary_flux() const;
 
  private:
   FluxEstimatorKind kind_;
   double vdc_;
-  VoltageModelFluxEstimator<double> voltage_model_;          // eq 15
-  DriftCompensatedFluxEstimator<double> drift_compensated_;  // eq 15, corrected
+  VoltageModelFluxEstimator<Scalar> voltage_model_;          // eq 15
+  DriftCompensatedFluxEstimator<Scalar> drift_compensated_;  // eq 15, corrected
 };
+
+using FluxEstimator = BasicFluxEstimator<double>;
+
+extern template class BasicFluxEstimator<double>;
+extern template class BasicFluxEstimator<float>;
 
 }  // namespace enmpc::sim

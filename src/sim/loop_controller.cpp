@@ -8,6 +8,8 @@ namespace enmpc::sim {
 std::unique_ptr<LoopController> make_loop_controller(const Scenario& scenario) {
   switch (scenario.controller_kind) {
     case ControllerKind::kEnmpc:
+      if (scenario.controller_precision == ControllerPrecision::kFloat)
+        return std::make_unique<BasicEnmpcLoop<float>>(scenario);
       return std::make_unique<EnmpcLoop>(scenario);
     case ControllerKind::kDtc:
       return std::make_unique<DtcLoop>(scenario);

@@ -6,6 +6,7 @@
 #include "enmpc/control/dtc.hpp"
 #include "enmpc/control/enmpc_params.hpp"
 #include "enmpc/control/foc_params.hpp"
+#include "precision.hpp"
 #include "profiles.hpp"
 
 namespace enmpc::sim {
@@ -58,6 +59,8 @@ struct Scenario {
   // (docs/metrics.md).
   double settle_band = 0.003;
   double settle_window = 5e-3;
+  // Arithmetic of the ENMPC controller and its estimator (the plant is always double).
+  ControllerPrecision controller_precision = ControllerPrecision::kDouble;
 };
 
 const char* flux_estimator_name(FluxEstimatorKind kind);

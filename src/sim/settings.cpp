@@ -260,6 +260,19 @@ const ChoiceSetting kChoices[] = {
      "FOC speed-voltage decoupling feed-forward",
      [](S& s, const std::string& x) { s.foc.decoupling = x == "true"; },
      [](const S& s) -> std::string { return s.foc.decoupling ? "true" : "false"; }},
+    {"controller.precision",
+     "--precision",
+     SettingScope::kEnmpc,
+     {"double", "float"},
+     "Arithmetic of ENMPC and its flux estimator: double, or float as on a single-precision "
+     "microcontroller (docs/EMBEDDED.md); the plant stays double",
+     [](S& s, const std::string& x) {
+       s.controller_precision =
+           x == "float" ? ControllerPrecision::kFloat : ControllerPrecision::kDouble;
+     },
+     [](const S& s) -> std::string {
+       return s.controller_precision == ControllerPrecision::kFloat ? "float" : "double";
+     }},
 };
 
 }  // namespace

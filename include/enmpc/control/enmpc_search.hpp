@@ -20,6 +20,7 @@
 /// later in U order than the incumbent (so ties still go to the first sequence).
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 
@@ -442,6 +443,7 @@ class EnmpcSearch {
         cost.p[k] = within ? c : inf;
       }
     }
+    order_zero_vectors(node.previous, depth, cost);
     std::array<SwitchIndex, kMaxControlHorizon> sequence{};
     decode_prefix(node.index, depth, sequence);
     for (int u = 0; u < kLanes; ++u) {
@@ -450,6 +452,25 @@ class EnmpcSearch {
       sequence[depth] = static_cast<SwitchIndex>(u);
       offer(cost[u], index, sequence);
     }
+  }
+
+  /// (0,0,0) and (1,1,1) share one prediction (eq 9) and hold it to the end, so exactly their
+  /// costs differ by their switching terms alone. In float an objective near 1e7 (Pi E^2 with
+  /// E ~ 100 under load at low speed) has an ulp near 1, the size of P_j: where rounding erased
+  /// or inverted that difference, the one with more transitions is made the dearer again.
+  /// Double resolves the difference, so this never changes a double decision or cost.
+  void order_zero_vectors(SwitchIndex previous, int depth, Lanes& cost) const {
+    const Scalar infinity = std::numeric_limits<Scalar>::infinity();
+    const Scalar low = cost[kZeroLow], high = cost[kZeroHigh];
+    if (!(low < infinity) || !(high < infinity)) return;
+    const Scalar low_switching =
+        switch_weight_[depth] * Scalar(kTransitionTable[previous][kZeroLow]);
+    const Scalar high_switching =
+        switch_weight_[depth] * Scalar(kTransitionTable[previous][kZeroHigh]);
+    if (low_switching < high_switching && !(low < high))
+      cost.set(kZeroHigh, std::nextafter(low, infinity));
+    else if (high_switching < low_switching && !(high < low))
+      cost.set(kZeroLow, std::nextafter(high, infinity));
   }
 
   bool any_may_improve(const Lanes& cost, std::uint32_t base) const {

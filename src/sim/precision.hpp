@@ -1,0 +1,51 @@
+#pragma once
+// The arithmetic a controller runs in (double on a PC, float on a microcontroller without a
+// double-precision FPU), and the conversion of its settings from the scenario's doubles.
+
+#include "enmpc/control/enmpc_params.hpp"
+#include "enmpc/model/lim_parameters.hpp"
+
+namespace enmpc::sim {
+
+enum class ControllerPrecision { kDouble, kFloat };
+
+template <typename Scalar>
+LimParameters<Scalar> with_scalar(const LimParameters<double>& p) {
+  LimParameters<Scalar> q;
+  q.Rs = Scalar(p.Rs);
+  q.Rr = Scalar(p.Rr);
+  q.Ls = Scalar(p.Ls);
+  q.Lr = Scalar(p.Lr);
+  q.Lm = Scalar(p.Lm);
+  q.h = Scalar(p.h);
+  q.M = Scalar(p.M);
+  q.D = Scalar(p.D);
+  q.np = Scalar(p.np);
+  return q;
+}
+
+template <typename Scalar>
+EnmpcParams<Scalar> with_scalar(const EnmpcParams<double>& p) {
+  EnmpcParams<Scalar> q;
+  q.model = with_scalar<Scalar>(p.model);
+  q.vdc = Scalar(p.vdc);
+  q.Ts = Scalar(p.Ts);
+  q.control_horizon = p.control_horizon;
+  q.step_multiples = p.step_multiples;
+  q.prediction_steps = p.prediction_steps;
+  q.Q = Scalar(p.Q);
+  q.Pi = Scalar(p.Pi);
+  q.K = Scalar(p.K);
+  for (int j = 0; j < kMaxControlHorizon; ++j) q.P[j] = Scalar(p.P[j]);
+  q.integral_limit = Scalar(p.integral_limit);
+  q.flux_max = Scalar(p.flux_max);
+  q.current_max = Scalar(p.current_max);
+  q.integral_prediction = p.integral_prediction;
+  q.load_knowledge = p.load_knowledge;
+  q.reference_preview = p.reference_preview;
+  q.computation_delay = p.computation_delay;
+  q.node_budget = p.node_budget;
+  return q;
+}
+
+}  // namespace enmpc::sim
