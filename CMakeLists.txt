@@ -9,6 +9,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# Bare-metal Cortex-M images only (presets cortex-m7, cortex-m4f; docs/EMBEDDED.md).
+option(ENMPC_EMBEDDED "Cross-build the Cortex-M library and images (needs the toolchain file)" OFF)
+if(ENMPC_EMBEDDED)
+  add_subdirectory(embedded)
+  return()
+endif()
+
 option(ENMPC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ENMPC_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
@@ -29,6 +36,7 @@ target_compile_features(enmpc_core INTERFACE cxx_std_20)
 add_subdirectory(src/sim)
 add_subdirectory(apps/enmpc)
 add_subdirectory(src/capi)  # C interface include/enmpc/enmpc.h (docs/EMBEDDED.md)
+add_subdirectory(embedded)  # host side: the recorded-state table of the Cortex-M images
 
 if(ENMPC_BUILD_TESTS)
   enable_testing()
