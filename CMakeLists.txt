@@ -35,8 +35,15 @@ target_compile_features(enmpc_core INTERFACE cxx_std_20)
 
 add_subdirectory(src/sim)
 add_subdirectory(apps/enmpc)
+if(ENMPC_BUILD_TESTS)
+  enable_testing()  # before the folders below register their tests
+endif()
 add_subdirectory(src/capi)  # C interface include/enmpc/enmpc.h (docs/EMBEDDED.md)
 add_subdirectory(embedded)  # host side: the recorded-state table of the Cortex-M images
+option(ENMPC_BUILD_PYTHON "Build the Python module (when pybind11 and python3-dev are found)" ON)
+if(ENMPC_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(ENMPC_BUILD_TESTS)
   enable_testing()

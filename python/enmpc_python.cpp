@@ -1,0 +1,450 @@
+// The Python module `enmpc` (pybind11): enmpc.run() simulates a scenario and returns its
+// summary (the summary.json of `enmpc run`, as a dict) and its trace (NumPy arrays), with no
+// file written; enmpc.Controller wraps the C interface (include/enmpc/enmpc.h) for closed
+// loops written in Python; enmpc.Plant gives such loops the scenario's plant, profiles and clock.
+// Bad input raises ValueError with the one-line message the CLI prints.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "enmpc/enmpc.h"
+#include "enmpc/inverter/switch_state.hpp"
+#include "sim/metrics.hpp"
+#include "sim/one_line.hpp"
+#include "sim/plant.hpp"
+#include "sim/scenario_file.hpp"
+#include "sim/settings.hpp"
+#include "sim/simulation.hpp"
+#include "sim/writers.hpp"
+
+namespace py = pybind11;
+using namespace enmpc;
+
+namespace {
+
+[[noreturn]] void fail(const std::string& message) {
+  throw py::value_error(sim::one_line(message));
+}
+
+// A Python value as TOML (dicts become tables; lists arrays).
+void put(toml::table& table, const std::string& key, const py::handle& value);
+
+toml::array to_array(const py::handle& list) {
+  toml::array array;
+  for (const py::handle item : list) {
+    if (py::isinstance<py::bool_>(item))
+      array.push_back(item.cast<bool>());
+    else if (py::isinstance<py::int_>(item))
+      array.push_back(item.cast<long long>());
+    else if (py::isinstance<py::float_>(item))
+      array.push_back(item.cast<double>());
+    else if (py::isinstance<py::str>(item))
+      array.push_back(item.cast<std::string>());
+    else if (py::isinstance<py::dict>(item)) {
+      toml::table t;
+      for (const auto& kv : item.cast<py::dict>()) put(t, py::str(kv.first), kv.second);
+      array.push_back(std::move(t));
+    } else if (py::isinstance<py::list>(item) || py::isinstance<py::tuple>(item)) {
+      array.push_back(to_array(item));
+    } else {
+      fail(fmt::format("scenario dict: unsupported value {}", std::string(py::repr(item))));
+    }
+  }
+  return array;
+}
+
+void put(toml::table& table, const std::string& key, const py::handle& value) {
+  if (py::isinstance<py::bool_>(value))
+    table.insert_or_assign(key, value.cast<bool>());
+  else if (py::isinstance<py::int_>(value))
+    table.insert_or_assign(key, value.cast<long long>());
+  else if (py::isinstance<py::float_>(value))
+    table.insert_or_assign(key, value.cast<double>());
+  else if (py::isinstance<py::str>(value))
+    table.insert_or_assign(key, value.cast<std::string>());
+  else if (py::isinstance<py::dict>(value)) {
+    toml::table t;
+    for (const auto& kv : value.cast<py::dict>()) put(t, py::str(kv.first), kv.second);
+    table.insert_or_assign(key, std::move(t));
+  } else if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
+    table.insert_or_assign(key, to_array(value));
+  } else {
+    fail(fmt::format("scenario dict: {}: unsupported value {}", key, std::string(py::repr(value))));
+  }
+}
+
+// A scenario from None (the paper's high-speed experiment), a path, TOML text or a dict.
+sim::ScenarioFile scenario_from(const py::object& scenario) {
+  sim::ScenarioFile file;
+  std::string error;
+  if (scenario.is_none()) {
+    file.name = "run";
+    file.title = "ENMPC, the paper's high-speed experiment unless flags say otherwise";
+    file.runs.push_back(sim::Scenario{});
+    file.runs.back().name = "run";
+    return file;
+  }
+  if (py::isinstance<py::dict>(scenario)) {
+    toml::table table;
+    for (const auto& kv : scenario.cast<py::dict>()) put(table, py::str(kv.first), kv.second);
+    std::ostringstream text;
+    text << table;
+    if (!sim::parse_scenario(text.str(), "<dict>", file, error)) fail(error);
+    return file;
+  }
+  const py::module_ os = py::module_::import("os");
+  if (py::isinstance(scenario, os.attr("PathLike"))) {
+    const std::string path = py::str(os.attr("fspath")(scenario));
+    if (!sim::load_scenario_file(path, file, error)) fail(error);
+    return file;
+  }
+  if (!py::isinstance<py::str>(scenario))
+    fail("scenario must be None, a path, TOML text or a dict");
+  const std::string text = scenario.cast<std::string>();
+  // One line without '=' is a path; anything else is TOML.
+  if (text.find('=') == std::string::npos && text.find('\n') == std::string::npos) {
+    if (!sim::load_scenario_file(text, file, error)) fail(error);
+  } else if (!sim::parse_scenario(text, "<string>", file, error)) {
+    fail(error);
+  }
+  return file;
+}
+
+// "node_budget" -> "--node-budget".
+std::string flag_of(const std::string& name) {
+  std::string flag = "--" + name;
+  for (char& c : flag)
+    if (c == '_') c = '-';
+  return flag;
+}
+
+// Applies keyword overrides as the CLI applies its flags (the same checks and messages).
+void apply(sim::ScenarioFile& file, const py::kwargs& overrides) {
+  for (const auto& kv : overrides) {
+    const std::string name = py::str(kv.first);
+    const std::string flag = flag_of(name);
+    bool known = false;
+    for (const sim::NumberSetting& s : sim::number_settings()) {
+      if (!s.flag || flag != s.flag) continue;
+      known = true;
+      if (py::isinstance<py::bool_>(kv.second) ||
+          !(py::isinstance<py::int_>(kv.second) || py::isinstance<py::float_>(kv.second)))
+        fail(fmt::format("{} must be a number (got {})", flag, std::string(py::repr(kv.second))));
+      const double value = kv.second.cast<double>();
+      if (std::string e = sim::check_number(s, value); !e.empty())
+        fail(fmt::format("{} {}", s.flag, e));
+      for (sim::Scenario& run : file.runs)
+        if (sim::in_scope(run, s.scope)) s.set(run, value);
+    }
+    for (const sim::ChoiceSetting& s : sim::choice_settings()) {
+      if (!s.flag || flag != s.flag) continue;
+      known = true;
+      const std::string value = py::str(kv.second);
+      if (std::string e = sim::check_choice(s, value); !e.empty())
+        fail(fmt::format("{} {}", s.flag, e));
+      for (sim::Scenario& run : file.runs)
+        if (sim::in_scope(run, s.scope)) s.set(run, value);
+    }
+    if (!known)
+      fail(
+          fmt::format("unknown override {}: use the name of an `enmpc run` flag without the "
+                      "dashes, '-' written '_' (e.g. speed=0.1, node_budget=4000)",
+                      name));
+  }
+  for (const sim::Scenario& run : file.runs)
+    if (std::string e = sim::validate(run); !e.empty()) fail(e);
+}
+
+py::array_t<double> column(const std::vector<sim::TraceRow>& rows,
+                           double (*get)(const sim::TraceRow&)) {
+  py::array_t<double> a(static_cast<py::ssize_t>(rows.size()));
+  double* out = a.mutable_data();
+  for (std::size_t k = 0; k < rows.size(); ++k) out[k] = get(rows[k]);
+  return a;
+}
+
+py::dict trace_arrays(const sim::SimulationResult& result) {
+  const auto& r = result.rows;
+  py::dict trace;
+  trace["t"] = column(r, [](const sim::TraceRow& x) { return x.t; });
+  trace["w"] = column(r, [](const sim::TraceRow& x) { return x.w; });
+  trace["v"] = column(r, [](const sim::TraceRow& x) { return x.x.v; });
+  trace["i_alpha"] = column(r, [](const sim::TraceRow& x) { return x.x.i_alpha; });
+  trace["i_beta"] = column(r, [](const sim::TraceRow& x) { return x.x.i_beta; });
+  trace["lambda_alpha"] = column(r, [](const sim::TraceRow& x) { return x.x.lambda_alpha; });
+  trace["lambda_beta"] = column(r, [](const sim::TraceRow& x) { return x.x.lambda_beta; });
+  trace["lambda_alpha_est"] = column(r, [](const sim::TraceRow& x) { return x.lambda_est.alpha; });
+  trace["lambda_beta_est"] = column(r, [](const sim::TraceRow& x) { return x.lambda_est.beta; });
+  trace["u1"] = column(r, [](const sim::TraceRow& x) { return x.u[0]; });
+  trace["u2"] = column(r, [](const sim::TraceRow& x) { return x.u[1]; });
+  trace["u3"] = column(r, [](const sim::TraceRow& x) { return x.u[2]; });
+  trace["F_e"] = column(r, [](const sim::TraceRow& x) { return x.F_e; });
+  trace["F_L"] = column(r, [](const sim::TraceRow& x) { return x.F_L; });
+  trace["transitions"] =
+      column(r, [](const sim::TraceRow& x) { return static_cast<double>(x.transitions); });
+  return trace;
+}
+
+py::object run(const py::object& scenario, const py::kwargs& overrides) {
+  sim::ScenarioFile file = scenario_from(scenario);
+  apply(file, overrides);
+  const py::module_ json = py::module_::import("json");
+  py::list results;
+  for (const sim::Scenario& s : file.runs) {
+    sim::SimulationResult result;
+    {
+      py::gil_scoped_release release;
+      result = sim::simulate(s);
+    }
+    const sim::Metrics metrics = sim::compute_metrics(s, result);
+    py::dict out;
+    out["label"] = s.label;
+    out["summary"] = json.attr("loads")(sim::summary_json(s, result, metrics).dump());
+    out["trace"] = trace_arrays(result);
+    results.append(out);
+  }
+  if (results.size() == 1) return results[0];
+  return std::move(results);
+}
+
+// --- Controller: the C interface ---------------------------------------------------------
+
+enmpc_real number(const py::dict& d, const char* key, enmpc_real fallback) {
+  return d.contains(key) ? d[key].cast<enmpc_real>() : fallback;
+}
+
+class Controller {
+ public:
+  explicit Controller(const py::dict& given) : memory_(enmpc_memory_size()) {
+    enmpc_init(memory_.data(), memory_.size(), &c_);
+    enmpc_params p;
+    enmpc_default_params(&p);
+    static const char* const known[] = {"model",
+                                        "vdc",
+                                        "Ts",
+                                        "control_horizon",
+                                        "prediction_steps",
+                                        "step_multiples",
+                                        "Q",
+                                        "Pi",
+                                        "K",
+                                        "P",
+                                        "integral_limit",
+                                        "flux_max",
+                                        "current_max",
+                                        "integral_prediction",
+                                        "load_measured",
+                                        "reference_preview",
+                                        "computation_delay",
+                                        "node_budget",
+                                        "flux_source"};
+    for (const auto& kv : given) {
+      const std::string key = py::str(kv.first);
+      bool ok = false;
+      for (const char* k : known) ok |= key == k;
+      if (!ok) fail(fmt::format("params.{}: unknown parameter", key));
+    }
+    if (given.contains("model")) {
+      const py::dict m = given["model"].cast<py::dict>();
+      p.model = {
+          number(m, "Rs", p.model.Rs), number(m, "Rr", p.model.Rr), number(m, "Ls", p.model.Ls),
+          number(m, "Lr", p.model.Lr), number(m, "Lm", p.model.Lm), number(m, "h", p.model.h),
+          number(m, "M", p.model.M),   number(m, "D", p.model.D),   number(m, "np", p.model.np)};
+    }
+    p.vdc = number(given, "vdc", p.vdc);
+    p.Ts = number(given, "Ts", p.Ts);
+    if (given.contains("control_horizon")) {
+      p.control_horizon = given["control_horizon"].cast<int>();
+      enmpc_default_schedule(&p);
+    }
+    if (given.contains("step_multiples")) {
+      const auto steps = given["step_multiples"].cast<std::vector<int>>();
+      if (steps.size() > ENMPC_MAX_PREDICTION_STEPS)
+        fail("params.step_multiples: at most 16 prediction steps");
+      p.prediction_steps = static_cast<int>(steps.size());
+      for (std::size_t j = 0; j < ENMPC_MAX_PREDICTION_STEPS; ++j)
+        p.step_multiples[j] =
+            j < steps.size() ? static_cast<uint8_t>(std::clamp(steps[j], 0, 255)) : 0;
+    }
+    p.Q = number(given, "Q", p.Q);
+    p.Pi = number(given, "Pi", p.Pi);
+    p.K = number(given, "K", p.K);
+    if (given.contains("P")) {
+      const py::object P = given["P"];
+      if (py::isinstance<py::float_>(P) || py::isinstance<py::int_>(P)) {
+        for (auto& x : p.P) x = P.cast<double>();
+      } else {
+        const auto list = P.cast<std::vector<double>>();
+        for (std::size_t j = 0; j < list.size() && j < ENMPC_MAX_CONTROL_HORIZON; ++j)
+          p.P[j] = list[j];
+      }
+    }
+    p.integral_limit = number(given, "integral_limit", p.integral_limit);
+    p.flux_max = number(given, "flux_max", p.flux_max);
+    p.current_max = number(given, "current_max", p.current_max);
+    if (given.contains("integral_prediction"))
+      p.integral_prediction = given["integral_prediction"].cast<int>();
+    if (given.contains("load_measured")) p.load_measured = given["load_measured"].cast<bool>();
+    if (given.contains("reference_preview"))
+      p.reference_preview = given["reference_preview"].cast<bool>();
+    if (given.contains("computation_delay"))
+      p.computation_delay = given["computation_delay"].cast<int>();
+    if (given.contains("node_budget")) p.node_budget = given["node_budget"].cast<uint32_t>();
+    if (given.contains("flux_source")) {
+      const std::string s = py::str(given["flux_source"]);
+      if (s != "estimated" && s != "given")
+        fail(fmt::format("params.flux_source: must be \"estimated\" or \"given\" (got {})", s));
+      p.flux_source = s == "given" ? ENMPC_FLUX_GIVEN : ENMPC_FLUX_ESTIMATED;
+    }
+    if (enmpc_configure(c_, &p) != ENMPC_OK) fail(enmpc_message(c_));
+    params_ = p;
+  }
+
+  std::vector<int> reference_times() const {
+    std::vector<int> times;
+    for (int i = 0; i < enmpc_reference_count(c_); ++i)
+      times.push_back(enmpc_reference_time(c_, i));
+    return times;
+  }
+
+  py::dict step(double i_alpha, double i_beta, double v, const py::object& w, double lambda_alpha,
+                double lambda_beta, double load_force) {
+    enmpc_measurements m{i_alpha, i_beta, v, lambda_alpha, lambda_beta, load_force, {}};
+    const int count = enmpc_reference_count(c_);
+    if (py::isinstance<py::float_>(w) || py::isinstance<py::int_>(w)) {
+      for (int i = 0; i < count; ++i) m.w[i] = w.cast<double>();
+    } else {
+      const auto list = w.cast<std::vector<double>>();
+      if (static_cast<int>(list.size()) != count)
+        fail(fmt::format("w: give one speed or {} speeds, at k + reference_times periods (got {})",
+                         count, list.size()));
+      for (int i = 0; i < count; ++i) m.w[i] = list[i];
+    }
+    enmpc_decision d;
+    enmpc_step(c_, &m, &d);
+    py::dict out;
+    out["switch_state"] = int(d.switch_state);
+    out["legs"] = py::make_tuple(int(d.legs[0]), int(d.legs[1]), int(d.legs[2]));
+    out["cost"] = double(d.cost);
+    out["nodes"] = d.nodes;
+    out["limits_hit"] = bool(d.limits_hit);
+    out["budget_exhausted"] = bool(d.budget_exhausted);
+    out["fault"] = bool(d.fault);
+    return out;
+  }
+
+  void reset(int previous, double integral_error) {
+    if (previous < 0 || previous > 7) fail("previous: a switch state index 0..7");
+    enmpc_reset(c_, static_cast<uint8_t>(previous), integral_error);
+  }
+
+  double Ts() const { return params_.Ts; }
+  int control_horizon() const { return params_.control_horizon; }
+
+ private:
+  std::vector<unsigned char> memory_;  // caller-provided memory of the C interface
+  enmpc_controller* c_ = nullptr;
+  enmpc_params params_{};
+};
+
+// --- Plant: the scenario's plant, profiles and clock -------------------------------------
+
+class PlantLoop {
+ public:
+  explicit PlantLoop(const py::object& scenario, const py::kwargs& overrides) {
+    sim::ScenarioFile file = scenario_from(scenario);
+    apply(file, overrides);
+    scenario_ = file.runs.front();
+    plant_ = std::make_unique<sim::Plant>(scenario_.plant, scenario_.plant_substeps);
+    voltages_ = voltage_table(scenario_.vdc);
+  }
+  py::dict state() const {
+    const LimState<double>& x = plant_->state();
+    py::dict d;
+    d["i_alpha"] = x.i_alpha;
+    d["i_beta"] = x.i_beta;
+    d["lambda_alpha"] = x.lambda_alpha;
+    d["lambda_beta"] = x.lambda_beta;
+    d["v"] = x.v;
+    return d;
+  }
+  // Holds switch state u over one period Ts as the simulator does; false if it diverged.
+  bool advance(int u, double load_force) {
+    if (u < 0 || u > 7) fail("switch_state: an index 0..7 into U (eq 10)");
+    return plant_->advance(voltages_[u], load_force, Ts(), scenario_.plant_substeps);
+  }
+  double reference(double t) const { return scenario_.reference(t); }
+  double load(double t) const { return scenario_.load(t); }
+  double Ts() const { return sim::control_period(scenario_); }
+  long steps() const { return sim::step_count(scenario_); }
+
+ private:
+  sim::Scenario scenario_;
+  std::unique_ptr<sim::Plant> plant_;
+  std::array<AlphaBeta<double>, kSwitchStateCount> voltages_{};
+};
+
+}  // namespace
+
+PYBIND11_MODULE(enmpc, m) {
+  m.doc() =
+      "Speed control of linear induction motors by enumerative nonlinear MPC (Thomas & Hansson).\n"
+      "run() simulates a scenario; Controller and Plant build closed loops in Python.";
+  m.def("run", &run, py::arg("scenario") = py::none(),
+        R"(Simulate a scenario as `enmpc run` does, without writing files.
+
+scenario: None (the paper's 2 m/s experiment), a path to a scenario file, TOML text, or a
+dict with the keys of a scenario file. Keyword overrides are `enmpc run` flags without the
+dashes ('-' written '_'): run(None, speed=0.1, nu=2, precision="float").
+
+Returns {"label", "summary", "trace"}: summary is the dict of summary.json, trace a dict of
+NumPy arrays (t, w, v, i_alpha, i_beta, lambda_alpha, lambda_beta, lambda_alpha_est,
+lambda_beta_est, u1, u2, u3, F_e, F_L, transitions), one entry per control step. A scenario
+with several controllers gives a list of these. Raises ValueError with the CLI's message.)");
+
+  py::class_<Controller>(m, "Controller", R"(ENMPC through the C interface (include/enmpc/enmpc.h).
+
+params: a dict of enmpc_params fields; missing ones take the paper's values (Section IV-A,
+Table 2): model (dict of Rs, Rr, Ls, Lr, Lm, h, M, D, np), vdc, Ts, control_horizon (sets its
+default schedule), step_multiples, Q, Pi, K, P, integral_limit, flux_max, current_max,
+integral_prediction (0, 1, 2), load_measured, reference_preview, computation_delay,
+node_budget (0 = exact), flux_source ("estimated": built-in eq 15 estimator, or "given").
+Raises ValueError naming the bad field.)")
+      .def(py::init<const py::dict&>(), py::arg("params") = py::dict())
+      .def("step", &Controller::step, py::arg("i_alpha"), py::arg("i_beta"), py::arg("v"),
+           py::arg("w"), py::arg("lambda_alpha") = 0.0, py::arg("lambda_beta") = 0.0,
+           py::arg("load_force") = 0.0,
+           R"(One sampling instant: measured currents [A] and speed [m/s], reference w [m/s] (one
+value, or one per entry of reference_times), flux [Wb] if flux_source is "given", load [N] if
+load_measured. Returns a dict: switch_state (index into U, eq 10), legs, cost, nodes,
+limits_hit, budget_exhausted, fault.)")
+      .def("reset", &Controller::reset, py::arg("previous") = 6, py::arg("integral_error") = 0.0,
+           "Restart from switch state `previous` and integrated error E.")
+      .def_property_readonly("reference_times", &Controller::reference_times,
+                             "Periods after k at which step() wants the reference w.")
+      .def_property_readonly("Ts", &Controller::Ts, "Sampling period [s].")
+      .def_property_readonly("control_horizon", &Controller::control_horizon, "Nu.");
+
+  py::class_<PlantLoop>(m, "Plant", R"(A scenario's simulated LIM (RK4), reference and load, for
+closed loops written in Python; the same arguments as run().)")
+      .def(py::init<const py::object&, const py::kwargs&>(), py::arg("scenario") = py::none())
+      .def_property_readonly("state", &PlantLoop::state,
+                             "True plant state: i_alpha, i_beta [A], lambda_alpha, lambda_beta "
+                             "[Wb], v [m/s].")
+      .def("advance", &PlantLoop::advance, py::arg("switch_state"), py::arg("load_force"),
+           "Hold a switch state over one period; False if the state became non-finite.")
+      .def("reference", &PlantLoop::reference, py::arg("t"), "Speed reference w(t) [m/s].")
+      .def("load", &PlantLoop::load, py::arg("t"), "Load force F_L(t) [N].")
+      .def_property_readonly("Ts", &PlantLoop::Ts, "Control period [s].")
+      .def_property_readonly("steps", &PlantLoop::steps, "Control periods in the scenario.");
+}

@@ -1,0 +1,128 @@
+"""Tests of the Python module against the CLI (`enmpc run`), run by ctest with Debian's python3."""
+import csv
+import json
+import os
+import subprocess
+import tempfile
+
+import numpy as np
+import pytest
+
+import enmpc
+
+EXECUTABLE = os.environ["ENMPC_EXECUTABLE"]
+SOURCE = os.environ["ENMPC_SOURCE_DIR"]
+TIMINGS = "controller_ns"  # wall-clock figures: the only part of a summary that may differ
+
+
+def cli_run(*arguments):
+    out = tempfile.mkdtemp(prefix="enmpc_py_")
+    result = subprocess.run([EXECUTABLE, "run", "--quiet", "--out", out, *arguments],
+                            capture_output=True, text=True)
+    return result, out
+
+
+def without_timings(summary):
+    return {k: v for k, v in summary.items() if k != TIMINGS}
+
+
+def test_summary_identical_to_cli_for_a_scenario_file():
+    path = os.path.join(SOURCE, "scenarios", "fig4_low_speed.toml")
+    result, out = cli_run(path, "--duration", "0.3")
+    assert result.returncode == 0, result.stderr
+    runs = enmpc.run(path, duration=0.3)
+    runs = runs if isinstance(runs, list) else [runs]
+    folders = sorted(d for d in os.listdir(out) if os.path.isdir(os.path.join(out, d)))
+    assert len(folders) == len(runs)
+    by_label = {r["label"]: r for r in runs}
+    for folder in folders:
+        with open(os.path.join(out, folder, "summary.json")) as f:
+            cli = json.load(f)
+        assert without_timings(by_label[cli["label"]]["summary"]) == without_timings(cli)
+
+
+def test_trace_equals_cli_trace_csv_and_inputs_agree():
+    result, out = cli_run("--duration", "0.05", "--speed", "0.5")
+    assert result.returncode == 0, result.stderr
+    r = enmpc.run(None, duration=0.05, speed=0.5)
+    with open(os.path.join(out, "trace.csv")) as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == len(r["trace"]["t"]) == 500
+    for column in ("t", "w", "v", "i_alpha", "lambda_beta_est", "u1", "u3", "F_e"):
+        cli = np.array([float(row[column]) for row in rows])
+        # trace.csv keeps 9 significant digits
+        np.testing.assert_allclose(r["trace"][column], cli, rtol=1e-8, atol=1e-12)
+    assert isinstance(r["trace"]["v"], np.ndarray)
+    # The same scenario as TOML text and as a dict.
+    text = 'duration = 0.05\n[reference]\nspeed = 0.5\n[[controller]]\ntype = "enmpc"\n'
+    np.testing.assert_array_equal(enmpc.run(text)["trace"]["v"], r["trace"]["v"])
+    as_dict = enmpc.run({"duration": 0.05, "reference": {"speed": 0.5},
+                         "controller": [{"type": "enmpc"}]})
+    np.testing.assert_array_equal(as_dict["trace"]["v"], r["trace"]["v"])
+
+
+@pytest.mark.parametrize("arguments, overrides", [
+    (["--speed", "99"], {"speed": 99}),
+    (["--nu", "9"], {"nu": 9}),
+    (["--precision", "half"], {"precision": "half"}),
+])
+def test_bad_override_raises_value_error_with_the_cli_message(arguments, overrides):
+    result, _ = cli_run(*arguments)
+    assert result.returncode == 2
+    message = result.stderr.strip().removeprefix("enmpc: error: ")
+    with pytest.raises(ValueError) as error:
+        enmpc.run(None, **overrides)
+    assert str(error.value) == message
+
+
+def test_bad_scenario_file_raises_value_error_with_the_cli_message(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("duration = -1\n")
+    result, _ = cli_run(str(bad))
+    assert result.returncode == 2
+    with pytest.raises(ValueError) as error:
+        enmpc.run(bad)
+    assert str(error.value) == result.stderr.strip().removeprefix("enmpc: error: ")
+    with pytest.raises(ValueError, match="unknown override"):
+        enmpc.run(None, no_such_flag=1)
+
+
+def test_controller_rejects_bad_params_with_the_c_interface_message():
+    with pytest.raises(ValueError, match=r"params.control_horizon: control horizon Nu must be in 1\.\.6"):
+        enmpc.Controller({"control_horizon": 9})
+    with pytest.raises(ValueError, match="params.bogus"):
+        enmpc.Controller({"bogus": 1})
+    c = enmpc.Controller({})
+    d = c.step(0.0, 0.0, float("nan"), 1.0)
+    assert d["fault"] and d["switch_state"] in (6, 7)
+
+
+@pytest.mark.parametrize("nu", [1, 2])
+def test_python_closed_loop_matches_enmpc_run_step_for_step(nu):
+    duration = 0.1
+    result, out = cli_run("--duration", str(duration), "--nu", str(nu))
+    assert result.returncode == 0, result.stderr
+    with open(os.path.join(out, "trace.csv")) as f:
+        rows = list(csv.DictReader(f))
+    plant = enmpc.Plant(None, duration=duration)
+    controller = enmpc.Controller({"control_horizon": nu})
+    Ts = plant.Ts
+    legs = []
+    speeds = []
+    for k in range(plant.steps):
+        t = k * Ts
+        x = plant.state
+        speeds.append(x["v"])
+        w = [plant.reference(t + i * Ts) for i in controller.reference_times]
+        d = controller.step(x["i_alpha"], x["i_beta"], x["v"], w)
+        assert not d["fault"]
+        legs.append(d["legs"])
+        assert plant.advance(d["switch_state"], plant.load(t))
+    assert len(rows) == len(legs) == 1000
+    cli_legs = [(int(float(r["u1"])), int(float(r["u2"])), int(float(r["u3"]))) for r in rows]
+    first_difference = next((k for k, (a, b) in enumerate(zip(legs, cli_legs)) if a != b), None)
+    assert first_difference is None, f"step {first_difference}: {legs[first_difference]} vs CLI"
+    np.testing.assert_allclose(speeds, [float(r["v"]) for r in rows], rtol=1e-8, atol=1e-12)
+    # and bit for bit against the same run in full precision
+    same = enmpc.run(None, duration=duration, nu=nu)
+    np.testing.assert_array_equal(np.array(speeds), same["trace"]["v"])
