@@ -61,10 +61,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         std::max(run.controller.prediction_steps, run.controller.control_horizon);
     run.plant_substeps = std::min(run.plant_substeps, 20);
     if (!enmpc::sim::validate(run).empty()) continue;
-    const enmpc::sim::SimulationResult result = enmpc::sim::simulate(run);
+    enmpc::sim::TraceRecorder rows;
+    const enmpc::sim::SimulationResult result = enmpc::sim::simulate(run, &rows);
+    require(result.statistics.steps == static_cast<long>(rows.rows.size()));
     require(result.failed == !result.failure.empty());
     const enmpc::sim::Metrics metrics = enmpc::sim::compute_metrics(run, result);
-    (void)enmpc::sim::trace_csv(result);
+    (void)enmpc::sim::trace_csv(rows.rows);
+    (void)enmpc::sim::switching_csv(rows.rows, 1e-3);
     (void)enmpc::sim::summary_json(run, result, metrics).dump();
   }
   return 0;

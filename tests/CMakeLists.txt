@@ -45,3 +45,9 @@ add_dependencies(test_hardening_cli enmpc)
 add_executable(test_soak test_soak.cpp)
 target_link_libraries(test_soak PRIVATE enmpc::sim GTest::gtest_main)
 gtest_discover_tests(test_soak DISCOVERY_TIMEOUT 60 PROPERTIES LABELS soak)
+
+# Reliability round 2 (issue 8): streaming simulation against outputs captured before it.
+enmpc_add_test(test_streaming test_streaming.cpp)
+target_compile_definitions(test_streaming PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
+  ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_streaming enmpc)

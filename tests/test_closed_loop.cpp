@@ -61,17 +61,22 @@ TEST(ClosedLoop, WithoutLoadKnowledgeTheIntegralTermRemovesTheOffset) {
 
 TEST(ClosedLoop, IdenticalInputsGiveIdenticalTraces) {
   const Scenario s = at_speed(2.0);
-  const SimulationResult a = simulate(s), b = simulate(s);
-  EXPECT_EQ(trace_csv(a), trace_csv(b));
+  TraceRecorder a, b, c;
+  simulate(s, &a);
+  simulate(s, &b);
+  EXPECT_EQ(trace_csv(a.rows), trace_csv(b.rows));
   Scenario other = s;
   other.load = StepProfile(351, {{0.5, 500}});
-  EXPECT_NE(trace_csv(a), trace_csv(simulate(other)));
+  simulate(other, &c);
+  EXPECT_NE(trace_csv(a.rows), trace_csv(c.rows));
 }
 
 TEST(ClosedLoop, TraceHasTheDocumentedColumnsAndOneRowPerStep) {
   Scenario s = at_speed(2.0);
   s.duration = 0.01;
-  const std::string csv = trace_csv(simulate(s));
+  TraceRecorder rows;
+  simulate(s, &rows);
+  const std::string csv = trace_csv(rows.rows);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "t,w,v,i_alpha,i_beta,lambda_alpha,lambda_beta,lambda_alpha_est,lambda_beta_est,u1,u2,"
             "u3,F_e,F_L");

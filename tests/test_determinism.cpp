@@ -21,12 +21,13 @@ struct Outputs {
 };
 
 Outputs run_once(const Scenario& s) {
-  const SimulationResult r = simulate(s);
+  TraceRecorder rows;
+  const SimulationResult r = simulate(s, &rows);
   const Metrics m = compute_metrics(s, r);
   nlohmann::json summary = summary_json(s, r, m);
   EXPECT_TRUE(summary.contains("controller_ns"));
   summary.erase("controller_ns");  // wall time: the one field allowed to differ
-  return {trace_csv(r), switching_csv(r, 1e-3), summary.dump(2)};
+  return {trace_csv(rows.rows), switching_csv(rows.rows, 1e-3), summary.dump(2)};
 }
 
 TEST(Determinism, EveryScenarioTwiceGivesIdenticalOutputs) {

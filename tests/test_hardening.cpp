@@ -18,6 +18,7 @@
 #include "enmpc/control/enmpc.hpp"
 #include "enmpc/control/foc.hpp"
 #include "sim/metrics.hpp"
+#include "sim/run_writer.hpp"
 #include "sim/scenario_file.hpp"
 #include "sim/simulation.hpp"
 #include "sim/writers.hpp"
@@ -321,13 +322,15 @@ sim::Scenario diverging() {
 TEST(NumericalFaults, DivergingPlantStopsTheRunNamingCauseAndTime) {
   const sim::Scenario s = diverging();
   ASSERT_EQ(sim::validate(s), "");
-  const sim::SimulationResult r = sim::simulate(s);
+  sim::TraceRecorder rows;
+  const sim::SimulationResult r = sim::simulate(s, &rows);
   ASSERT_TRUE(r.failed);
   EXPECT_NE(r.failure.find("diverged"), std::string::npos) << r.failure;
   EXPECT_NE(r.failure.find("between t = "), std::string::npos) << r.failure;
   EXPECT_NE(r.failure.find("current limit"), std::string::npos) << r.failure;
-  EXPECT_LT(r.rows.size(), static_cast<std::size_t>(sim::step_count(s)));  // stopped early
-  for (const sim::TraceRow& row : r.rows) EXPECT_TRUE(row.x.is_finite());
+  EXPECT_LT(rows.rows.size(), static_cast<std::size_t>(sim::step_count(s)));  // stopped early
+  EXPECT_EQ(static_cast<long>(rows.rows.size()), r.statistics.steps);
+  for (const sim::TraceRow& row : rows.rows) EXPECT_TRUE(row.x.is_finite());
   // The same scenario with enough sub-steps runs (so the test can tell).
   sim::Scenario fine = s;
   fine.plant_substeps = 400;
@@ -343,14 +346,13 @@ TEST(NumericalFaults, FailedRunLeavesNoTraceAndAFailedSummary) {
   std::filesystem::create_directories(dir);
   sim::Scenario good;
   good.duration = 0.01;
-  const sim::SimulationResult ok = sim::simulate(good);
-  ASSERT_EQ(sim::write_run(dir, good, ok, sim::compute_metrics(good, ok)), "");
+  ASSERT_EQ(sim::simulate_into(good, dir).error, "");
   ASSERT_TRUE(std::filesystem::exists(dir / "trace.csv"));  // a complete earlier run
 
   const sim::Scenario bad = diverging();
-  const sim::SimulationResult r = sim::simulate(bad);
-  ASSERT_TRUE(r.failed);
-  ASSERT_EQ(sim::write_run(dir, bad, r, sim::compute_metrics(bad, r)), "");
+  const sim::RunRecord r = sim::simulate_into(bad, dir);
+  ASSERT_TRUE(r.result.failed);
+  ASSERT_EQ(r.error, "");
   EXPECT_FALSE(std::filesystem::exists(dir / "trace.csv"));
   EXPECT_FALSE(std::filesystem::exists(dir / "switching.csv"));
   std::ifstream in(dir / "summary.json");

@@ -151,7 +151,7 @@ TEST(NoHeap, SimulatorStepEveryController) {
   }
 }
 
-// simulate() as a whole: all its allocations are setup (controller, reserved trace), so their
+// simulate() as a whole: all its allocations are setup (controller, statistics), so their
 // number does not grow with the number of steps.
 TEST(NoHeap, SimulateAllocatesOnlyAtSetup) {
   sim::Scenario s;

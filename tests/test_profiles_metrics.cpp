@@ -30,6 +30,7 @@ TEST(Profiles, StepsAndChecks) {
 // A trace whose speed error is `error(t)` and whose switch state toggles leg 1 every step.
 SimulationResult synthetic(const Scenario& s, double (*error)(double)) {
   SimulationResult r;
+  StatisticsAccumulator statistics(s);
   const long steps = step_count(s);
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * s.controller.Ts;
@@ -37,9 +38,9 @@ SimulationResult synthetic(const Scenario& s, double (*error)(double)) {
     row.t = t;
     row.w = s.reference(t);
     row.x.v = row.w + error(t);
-    r.rows.push_back(row);
-    r.controller_ns.push_back(k % 100 == 0 ? 1000 : 100);
+    statistics.add(row, k % 100 == 0 ? 1000 : 100);
   }
+  r.statistics = statistics.finish();
   r.leg_transitions = steps;
   r.state_changes = steps;
   return r;

@@ -34,7 +34,7 @@ TEST(ScenarioFile, EveryCommittedScenarioParsesAndRuns) {
       run.duration = 0.03;  // shortened: parsing and wiring, not performance
       const SimulationResult r = simulate(run);
       EXPECT_FALSE(r.failed) << entry.path() << " " << run.label;
-      EXPECT_GT(r.rows.size(), 10u);
+      EXPECT_GT(r.statistics.steps, 10);
     }
   }
   EXPECT_GE(count, 5);

@@ -40,39 +40,53 @@ struct SoakFigures {
   double worst_relative_flux = 0;   // max |lambda_est - lambda| / |lambda| after 0.2 s
 };
 
-SoakFigures figures(const SimulationResult& r, double duration) {
-  SoakFigures f;
-  const int seconds = static_cast<int>(duration);
-  std::vector<double> sum(seconds, 0.0), flux(seconds, 0.0);
-  std::vector<long> count(seconds, 0);
-  for (const TraceRow& row : r.rows) {
-    const int second = std::min(seconds - 1, static_cast<int>(row.t));
+// The per-second figures, gathered row by row as the run streams them.
+class SoakSink : public TraceSink {
+ public:
+  explicit SoakSink(double duration)
+      : seconds_(static_cast<int>(duration)),
+        sum_(seconds_, 0.0),
+        flux_(seconds_, 0.0),
+        count_(seconds_, 0) {}
+  void row(const TraceRow& row) override {
+    ++rows;
+    const int second = std::min(seconds_ - 1, static_cast<int>(row.t));
     const double e = row.w - row.x.v;
-    sum[second] += e * e;
-    ++count[second];
-    if (row.t < 0.2) continue;
+    sum_[second] += e * e;
+    ++count_[second];
+    if (row.t < 0.2) return;
     const double flux_error = std::hypot(row.lambda_est.alpha - row.x.lambda_alpha,
                                          row.lambda_est.beta - row.x.lambda_beta);
-    flux[second] = std::max(flux[second], flux_error);
-    f.worst_relative_flux = std::max(f.worst_relative_flux, flux_error / row.x.flux_magnitude());
+    flux_[second] = std::max(flux_[second], flux_error);
+    f_.worst_relative_flux = std::max(f_.worst_relative_flux, flux_error / row.x.flux_magnitude());
   }
-  for (int s = 1; s < seconds; ++s)
-    f.worst_rms_per_second =
-        std::max(f.worst_rms_per_second, std::sqrt(sum[s] / static_cast<double>(count[s])));
-  f.last_rms = std::sqrt(sum[seconds - 1] / static_cast<double>(count[seconds - 1]));
-  f.worst_flux_error = *std::max_element(flux.begin(), flux.end());
-  f.first_flux_error = flux[1];
-  f.last_flux_error = flux[seconds - 1];
-  return f;
-}
+  SoakFigures figures() const {
+    SoakFigures f = f_;
+    for (int s = 1; s < seconds_; ++s)
+      f.worst_rms_per_second =
+          std::max(f.worst_rms_per_second, std::sqrt(sum_[s] / static_cast<double>(count_[s])));
+    f.last_rms = std::sqrt(sum_[seconds_ - 1] / static_cast<double>(count_[seconds_ - 1]));
+    f.worst_flux_error = *std::max_element(flux_.begin(), flux_.end());
+    f.first_flux_error = flux_[1];
+    f.last_flux_error = flux_[seconds_ - 1];
+    return f;
+  }
+  long rows = 0;
+
+ private:
+  int seconds_;
+  std::vector<double> sum_, flux_;
+  std::vector<long> count_;
+  SoakFigures f_;
+};
 
 struct Heap {
   std::uint64_t allocations, bytes;
 };
 
-Heap run(const Scenario& s, SimulationResult& result) {
+Heap run(const Scenario& s, SimulationResult& result, TraceSink* sink) {
   test::CountAllocations count;
-  result = simulate(s);
+  result = simulate(s, sink);
   return {count.allocations(), count.bytes()};
 }
 
@@ -83,25 +97,26 @@ void soak_with(FluxEstimatorKind estimator, bool tracks, double rms_bound, doubl
   ASSERT_EQ(validate(s), "");
   const std::size_t in_use_before = mallinfo2().uordblks;
   SimulationResult shorter, result;
-  const Heap short_heap = run(soak(6, estimator), shorter);
-  const Heap heap = run(s, result);
+  SoakSink short_sink(6), sink(duration);
+  const Heap short_heap = run(soak(6, estimator), shorter, &short_sink);
+  const Heap heap = run(s, result, &sink);
   ASSERT_FALSE(result.failed) << result.failure;
-  ASSERT_EQ(result.rows.size(), 600000u);
-  // All the run's heap is setup and the reserved trace: no more allocations than a 6 s run,
-  // and no more bytes than the trace's two reserved vectors and 1 MB of setup.
-  const std::uint64_t trace_bytes = result.rows.capacity() * sizeof(TraceRow) +
-                                    result.controller_ns.capacity() * sizeof(std::int64_t);
+  ASSERT_EQ(sink.rows, 600000);
+  ASSERT_EQ(result.statistics.steps, 600000);
+  // All the run's heap is setup (the rows stream to the sink): no more allocations and no
+  // more bytes than a 6 s run, and less than 2 MB in all.
   EXPECT_EQ(heap.allocations, short_heap.allocations);
-  EXPECT_LE(heap.bytes, trace_bytes + (1u << 20));
-  const SoakFigures f = figures(result, duration);
+  EXPECT_EQ(heap.bytes, short_heap.bytes);
+  EXPECT_LE(heap.bytes, 2u << 20);
+  const SoakFigures f = sink.figures();
   std::printf(
-      "soak %s: %llu allocations (%llu for 6 s), %.1f MB of which trace %.1f MB; speed rms "
+      "soak %s: %llu allocations (%llu for 6 s), %.2f MB (%.2f MB for 6 s); speed rms "
       "error per second worst %.5f m/s, last %.5f m/s; |flux estimate - flux| worst %.5f Wb "
       "(%.2f %%), second 1-2 %.5f Wb, second 59-60 %.5f Wb; fault %ld infeasible %ld "
       "violations %ld\n",
       flux_estimator_name(estimator), static_cast<unsigned long long>(heap.allocations),
       static_cast<unsigned long long>(short_heap.allocations),
-      static_cast<double>(heap.bytes) / 1e6, static_cast<double>(trace_bytes) / 1e6,
+      static_cast<double>(heap.bytes) / 1e6, static_cast<double>(short_heap.bytes) / 1e6,
       f.worst_rms_per_second, f.last_rms, f.worst_flux_error, 100 * f.worst_relative_flux,
       f.first_flux_error, f.last_flux_error, result.fault_steps, result.infeasible_steps,
       result.constraint_violations);

@@ -57,7 +57,8 @@ int run_command(const RunOptions& options) {
   // Without a scenario file the single run writes straight into --out (trace.csv,
   // summary.json); with one, every controller gets its own folder and a comparison table.
   const bool folders = !options.scenario_file.empty();
-  const FileOutcome outcome = run_file(file, out, folders);
+  const FileOutcome outcome =
+      run_file(file, out, folders, {!options.no_trace, options.trace_every});
   if (!outcome.error.empty()) {
     fmt::print(stderr, "enmpc: error: {}\n", outcome.error);
     return 1;
@@ -70,8 +71,11 @@ int run_command(const RunOptions& options) {
     }
     if (options.quiet) continue;
     print_figures(r.scenario, r.metrics);
-    fmt::print("  results: {}, {}, {}\n", (r.dir / "trace.csv").string(),
-               (r.dir / "summary.json").string(), (r.dir / "switching.csv").string());
+    if (options.no_trace)
+      fmt::print("  results: {}\n", (r.dir / "summary.json").string());
+    else
+      fmt::print("  results: {}, {}, {}\n", (r.dir / "trace.csv").string(),
+                 (r.dir / "summary.json").string(), (r.dir / "switching.csv").string());
   }
   if (folders && !options.quiet) {
     fmt::print("\n{}", sim::comparison_markdown(file, outcome.comparison()));

@@ -39,6 +39,15 @@ void add_run_options(CLI::App& cmd, RunOptions& o) {
                  "Without it: the paper's 2 m/s experiment with ENMPC");
   cmd.add_option("--out", o.out, "Folder for the results")->capture_default_str();
   cmd.add_flag("--quiet", o.quiet, "Print nothing but errors");
+  o.options["--trace-every"] =
+      cmd.add_option("--trace-every", o.trace_every,
+                     "Write every N-th control step to trace.csv, in 1..1000000000 (switching.csv "
+                     "and summary.json always use every step)")
+          ->capture_default_str()
+          ->type_name("INT");
+  cmd.add_flag("--no-trace", o.no_trace,
+               "Write neither trace.csv nor switching.csv, only summary.json (and the "
+               "comparison)");
   cmd.add_flag("--plot", o.plot,
                "Also draw the figures (PNG and SVG, into OUT/figures) with gnuplot, if installed");
   for (const sim::NumberSetting& s : sim::number_settings()) {
@@ -87,6 +96,9 @@ std::string runs_from(const RunOptions& o, sim::ScenarioFile& file) {
     return fmt::format("--schedule must be step lengths in Ts separated by commas (got {})",
                        o.schedule);
   if (o.out.empty()) return "--out must name a folder";
+  if (o.trace_every < 1 || o.trace_every > 1'000'000'000)
+    return fmt::format("--trace-every must be an integer in 1..1000000000 (got {})", o.trace_every);
+  if (o.no_trace && o.plot) return "--plot draws from trace.csv: it cannot go with --no-trace";
 
   if (o.scenario_file.empty()) {
     file = {};

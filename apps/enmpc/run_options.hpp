@@ -19,6 +19,8 @@ struct RunOptions {
   bool plot = false;
   bool true_flux = false;
   bool no_preview = false;
+  bool no_trace = false;                        // write summary.json only
+  long trace_every = 1;                         // trace.csv keeps every N-th control step
   std::string schedule;                         // comma-separated step lengths in Ts
   std::map<std::string, double> numbers;        // by flag, given on the command line
   std::map<std::string, std::string> choices;   // by flag

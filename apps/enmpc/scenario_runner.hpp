@@ -8,6 +8,7 @@
 
 #include "plots.hpp"
 #include "sim/comparison.hpp"
+#include "sim/run_writer.hpp"
 #include "sim/scenario_file.hpp"
 
 namespace enmpc::app {
@@ -30,6 +31,9 @@ struct FileOutcome {
 
 // Simulates each run; with `folders` each writes into out/<label>/ and a comparison table
 // goes to out/, else the single run writes into out/.
-FileOutcome run_file(const sim::ScenarioFile& file, const std::filesystem::path& out, bool folders);
+// Rows stream to trace.csv and switching.csv as they are produced (memory does not grow with
+// the duration).
+FileOutcome run_file(const sim::ScenarioFile& file, const std::filesystem::path& out, bool folders,
+                     const sim::TraceOptions& trace = {});
 
 }  // namespace enmpc::app

@@ -12,7 +12,12 @@ add_library(enmpc_sim STATIC
   scenario_file.cpp
   comparison.cpp
   metrics.cpp
-  writers.cpp)
+  writers.cpp
+  duration_histogram.cpp
+  run_statistics.cpp
+  csv_stream.cpp
+  trace_writers.cpp
+  run_writer.cpp)
 add_library(enmpc::sim ALIAS enmpc_sim)
 target_include_directories(enmpc_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(enmpc_sim PUBLIC enmpc::core fmt::fmt nlohmann_json::nlohmann_json

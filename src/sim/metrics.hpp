@@ -8,10 +8,6 @@
 
 namespace enmpc::sim {
 
-struct TimingStats {
-  double mean_ns = 0, p50_ns = 0, p99_ns = 0, max_ns = 0;
-};
-
 struct Metrics {
   double simulated_time = 0;           // [s]
   double transitions_per_s = 0;        // leg position changes summed over the 3 legs, per second
@@ -31,9 +27,10 @@ struct Metrics {
   long fault_steps = 0;
   long budget_exhausted_steps = 0;  // ENMPC steps cut short by the node budget
   double nodes_per_step = 0;
-  TimingStats controller_ns;
+  TimingStats controller_ns;  // mean and max exact, p50 and p99 to 0.1 % (duration_histogram.hpp)
 };
 
+// From the statistics simulate() accumulated: no pass over the trace, any duration.
 Metrics compute_metrics(const Scenario& scenario, const SimulationResult& result);
 
 }  // namespace enmpc::sim

@@ -45,7 +45,7 @@ std::array<double, 3> leg_duty(const SwitchingPattern<double>& pattern) {
 
 }  // namespace
 
-SimulationResult simulate(const Scenario& scenario) {
+SimulationResult simulate(const Scenario& scenario, TraceSink* sink) {
   const std::unique_ptr<LoopController> controller = make_loop_controller(scenario);
   const double Tc = controller->period();
   const long steps = step_count(scenario);
@@ -53,8 +53,7 @@ SimulationResult simulate(const Scenario& scenario) {
   Plant plant(scenario.plant, scenario.plant_substeps);
 
   SimulationResult result;
-  result.rows.reserve(static_cast<std::size_t>(steps));
-  result.controller_ns.reserve(static_cast<std::size_t>(steps));
+  StatisticsAccumulator statistics(scenario);
   SwitchIndex previous = kZeroLow;  // the inverter starts with all lower switches on
 
   for (long k = 0; k < steps; ++k) {
@@ -66,8 +65,8 @@ SimulationResult simulate(const Scenario& scenario) {
     const auto started = std::chrono::steady_clock::now();
     const SwitchingPattern<double> pattern = controller->step(t, x, load);
     const auto finished = std::chrono::steady_clock::now();
-    result.controller_ns.push_back(
-        std::chrono::duration_cast<std::chrono::nanoseconds>(finished - started).count());
+    const std::int64_t controller_ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(finished - started).count();
 
     int period_transitions = 0;
     double peak_flux = 0, peak_current = 0;
@@ -86,9 +85,16 @@ SimulationResult simulate(const Scenario& scenario) {
       peak_current = std::max(peak_current, plant.peak_current());
     }
     result.leg_transitions += period_transitions;
-    result.rows.push_back({t, scenario.reference(t), x, lambda_est, leg_duty(pattern),
-                           period_transitions, electromagnetic_force(plant.coefficients(), x),
-                           load});
+    const TraceRow row{t,
+                       scenario.reference(t),
+                       x,
+                       lambda_est,
+                       leg_duty(pattern),
+                       period_transitions,
+                       electromagnetic_force(plant.coefficients(), x),
+                       load};
+    statistics.add(row, controller_ns);
+    if (sink) sink->row(row);
     if (!finite) {
       result.failed = true;
       result.failure =
@@ -108,6 +114,7 @@ SimulationResult simulate(const Scenario& scenario) {
         peak_flux > scenario.controller.flux_max || peak_current > scenario.controller.current_max;
     controller->observe(pattern, plant.state());
   }
+  result.statistics = statistics.finish();
   const LoopCounters counters = controller->counters();
   result.infeasible_steps = counters.infeasible_steps;
   result.fault_steps = counters.fault_steps;

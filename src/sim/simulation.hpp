@@ -3,32 +3,17 @@
 
 #include <cstdint>
 #include <string>
-#include <vector>
 
-#include <array>
-
-#include "enmpc/inverter/switch_state.hpp"
+#include "run_statistics.hpp"
 #include "scenario.hpp"
+#include "trace_sink.hpp"
 
 namespace enmpc::sim {
 
-// One control step k: plant state at t = k Tc, switching applied over [t, t+Tc), load at t.
-struct TraceRow {
-  double t;                      // [s]
-  double w;                      // speed reference [m/s]
-  LimState<double> x;            // true plant state
-  AlphaBeta<double> lambda_est;  // secondary-flux estimate at t [Wb]
-  // Fraction of the period each leg spends up (u_i = 1): the switch state itself (0 or 1) for
-  // ENMPC and DTC, the duty cycle for PWM.
-  std::array<double, 3> u;
-  int transitions;  // leg transitions during [t, t+Tc), including the one entering the period
-  double F_e;       // electromagnetic force [N] (eq 6)
-  double F_L;       // load force [N]
-};
-
 struct SimulationResult {
-  std::vector<TraceRow> rows;
-  std::vector<std::int64_t> controller_ns;  // wall time of each controller step [ns]
+  // The figures of docs/metrics.md, accumulated row by row (the rows themselves went to the
+  // sink, if any: memory does not grow with the duration).
+  RunStatistics statistics;
   long leg_transitions = 0;         // sum over the 3 legs of position changes (Table 1 count)
   long state_changes = 0;           // periods whose switch state differs from the previous one
   double peak_flux = 0.0;           // largest |lambda_r| at any plant sub-step [Wb]
@@ -42,7 +27,8 @@ struct SimulationResult {
   std::string failure;              // why, with the time
 };
 
-// Runs a validated scenario (see validate()).
-SimulationResult simulate(const Scenario& scenario);
+// Runs a validated scenario (see validate()), handing each control step's row to `sink` (if
+// any) as it is produced.
+SimulationResult simulate(const Scenario& scenario, TraceSink* sink = nullptr);
 
 }  // namespace enmpc::sim

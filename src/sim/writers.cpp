@@ -38,19 +38,6 @@ nlohmann::json breakpoints_json(const std::vector<Breakpoint>& points) {
 
 }  // namespace
 
-std::string trace_csv(const SimulationResult& result) {
-  fmt::memory_buffer out;
-  fmt::format_to(std::back_inserter(out), "{}\n", kTraceHeader);
-  for (const TraceRow& r : result.rows) {
-    fmt::format_to(std::back_inserter(out),
-                   "{:.7f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:"
-                   ".6g},{:.9g},{:.9g}\n",
-                   r.t, r.w, r.x.v, r.x.i_alpha, r.x.i_beta, r.x.lambda_alpha, r.x.lambda_beta,
-                   r.lambda_est.alpha, r.lambda_est.beta, r.u[0], r.u[1], r.u[2], r.F_e, r.F_L);
-  }
-  return fmt::to_string(out);
-}
-
 nlohmann::json controller_json(const Scenario& s) {
   switch (s.controller_kind) {
     case ControllerKind::kDtc:
@@ -152,35 +139,8 @@ nlohmann::json summary_json(const Scenario& scenario, const SimulationResult& re
   return j;
 }
 
-std::string switching_csv(const SimulationResult& result, double window) {
-  fmt::memory_buffer out;
-  fmt::format_to(std::back_inserter(out), "t,transitions_per_s\n");
-  if (result.rows.size() < 2) return fmt::to_string(out);
-  const double period = result.rows[1].t - result.rows[0].t;
-  const auto per_window =
-      std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(window / period)));
-  for (std::size_t start = 0; start < result.rows.size(); start += per_window) {
-    const std::size_t end = std::min(result.rows.size(), start + per_window);
-    long count = 0;
-    for (std::size_t i = start; i < end; ++i) count += result.rows[i].transitions;
-    fmt::format_to(std::back_inserter(out), "{:.7f},{:.9g}\n", result.rows[start].t,
-                   static_cast<double>(count) / (static_cast<double>(end - start) * period));
-  }
-  return fmt::to_string(out);
-}
-
-std::string write_run(const std::filesystem::path& dir, const Scenario& run,
-                      const SimulationResult& result, const Metrics& metrics) {
-  std::error_code ignored;
-  std::filesystem::remove(dir / "trace.csv", ignored);
-  std::filesystem::remove(dir / "switching.csv", ignored);
-  if (!result.failed) {
-    if (std::string e = write_file_atomically(dir / "trace.csv", trace_csv(result)); !e.empty())
-      return e;
-    if (std::string e = write_file_atomically(dir / "switching.csv", switching_csv(result, 1e-3));
-        !e.empty())
-      return e;
-  }
+std::string write_summary(const std::filesystem::path& dir, const Scenario& run,
+                          const SimulationResult& result, const Metrics& metrics) {
   return write_file_atomically(dir / "summary.json",
                                summary_json(run, result, metrics).dump(2) + "\n");
 }

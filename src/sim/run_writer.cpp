@@ -1,0 +1,46 @@
+#include "run_writer.hpp"
+
+#include <optional>
+#include <system_error>
+#include <vector>
+
+#include "trace_writers.hpp"
+#include "writers.hpp"
+
+namespace enmpc::sim {
+
+RunRecord simulate_into(const Scenario& run, const std::filesystem::path& dir,
+                        const TraceOptions& trace) {
+  namespace fs = std::filesystem;
+  const fs::path trace_path = dir / "trace.csv", switching_path = dir / "switching.csv";
+  std::error_code ignored;
+  fs::remove(trace_path, ignored);
+  fs::remove(switching_path, ignored);
+  RunRecord record;
+  try {
+    std::optional<TraceCsvWriter> trace_csv;
+    std::optional<SwitchingCsvWriter> switching_csv;
+    std::vector<TraceSink*> sinks;
+    if (trace.enabled) {
+      trace_csv.emplace(trace_path, trace.every);
+      switching_csv.emplace(switching_path, 1e-3);
+      sinks = {&*trace_csv, &*switching_csv};
+    }
+    TraceTee tee(sinks);
+    record.result = simulate(run, sinks.empty() ? nullptr : &tee);
+    if (trace_csv) trace_csv->close();
+    if (switching_csv) switching_csv->close();
+  } catch (const OutputError& e) {
+    record.error = e.what();
+    return record;
+  }
+  record.metrics = compute_metrics(run, record.result);
+  if (record.result.failed) {
+    fs::remove(trace_path, ignored);
+    fs::remove(switching_path, ignored);
+  }
+  record.error = write_summary(dir, run, record.result, record.metrics);
+  return record;
+}
+
+}  // namespace enmpc::sim

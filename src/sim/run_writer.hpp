@@ -1,0 +1,32 @@
+#pragma once
+// One run simulated straight into a folder: trace.csv and switching.csv stream as the rows
+// come, summary.json follows the last step. Memory does not grow with the duration.
+
+#include <filesystem>
+#include <string>
+
+#include "metrics.hpp"
+#include "scenario.hpp"
+#include "simulation.hpp"
+
+namespace enmpc::sim {
+
+// What of the trace goes to disk: trace.csv holds every `every`-th control step; without
+// `enabled` neither trace.csv nor switching.csv is written (summary.json always is).
+struct TraceOptions {
+  bool enabled = true;
+  long every = 1;
+};
+
+struct RunRecord {
+  SimulationResult result;
+  Metrics metrics;
+  std::string error;  // writing failed (one line naming the file and the OS reason)
+};
+
+// Simulates `run` into `dir` (which must exist). A failed run (result.failed) leaves no trace,
+// only a summary marked "failed".
+RunRecord simulate_into(const Scenario& run, const std::filesystem::path& dir,
+                        const TraceOptions& trace = {});
+
+}  // namespace enmpc::sim
