@@ -25,6 +25,7 @@
 #include "sim/scenario_file.hpp"
 #include "sim/settings.hpp"
 #include "sim/simulation.hpp"
+#include "sim/trace_sink.hpp"
 #include "sim/writers.hpp"
 
 namespace py = pybind11;
@@ -165,35 +166,60 @@ void apply(sim::ScenarioFile& file, const py::kwargs& overrides) {
     if (std::string e = sim::validate(run); !e.empty()) fail(e);
 }
 
-py::array_t<double> column(const std::vector<sim::TraceRow>& rows,
-                           double (*get)(const sim::TraceRow&)) {
-  py::array_t<double> a(static_cast<py::ssize_t>(rows.size()));
-  double* out = a.mutable_data();
-  for (std::size_t k = 0; k < rows.size(); ++k) out[k] = get(rows[k]);
-  return a;
-}
+// The trace as it streams out of the loop, one growing column per quantity (the columns of
+// trace.csv, plus the transitions per period), handed to NumPy without a copy.
+class ColumnSink final : public sim::TraceSink {
+ public:
+  static constexpr const char* kNames[] = {"t",
+                                           "w",
+                                           "v",
+                                           "i_alpha",
+                                           "i_beta",
+                                           "lambda_alpha",
+                                           "lambda_beta",
+                                           "lambda_alpha_est",
+                                           "lambda_beta_est",
+                                           "u1",
+                                           "u2",
+                                           "u3",
+                                           "F_e",
+                                           "F_L",
+                                           "transitions"};
+  static constexpr std::size_t kColumns = std::size(kNames);
 
-py::dict trace_arrays(const sim::SimulationResult& result) {
-  const auto& r = result.rows;
-  py::dict trace;
-  trace["t"] = column(r, [](const sim::TraceRow& x) { return x.t; });
-  trace["w"] = column(r, [](const sim::TraceRow& x) { return x.w; });
-  trace["v"] = column(r, [](const sim::TraceRow& x) { return x.x.v; });
-  trace["i_alpha"] = column(r, [](const sim::TraceRow& x) { return x.x.i_alpha; });
-  trace["i_beta"] = column(r, [](const sim::TraceRow& x) { return x.x.i_beta; });
-  trace["lambda_alpha"] = column(r, [](const sim::TraceRow& x) { return x.x.lambda_alpha; });
-  trace["lambda_beta"] = column(r, [](const sim::TraceRow& x) { return x.x.lambda_beta; });
-  trace["lambda_alpha_est"] = column(r, [](const sim::TraceRow& x) { return x.lambda_est.alpha; });
-  trace["lambda_beta_est"] = column(r, [](const sim::TraceRow& x) { return x.lambda_est.beta; });
-  trace["u1"] = column(r, [](const sim::TraceRow& x) { return x.u[0]; });
-  trace["u2"] = column(r, [](const sim::TraceRow& x) { return x.u[1]; });
-  trace["u3"] = column(r, [](const sim::TraceRow& x) { return x.u[2]; });
-  trace["F_e"] = column(r, [](const sim::TraceRow& x) { return x.F_e; });
-  trace["F_L"] = column(r, [](const sim::TraceRow& x) { return x.F_L; });
-  trace["transitions"] =
-      column(r, [](const sim::TraceRow& x) { return static_cast<double>(x.transitions); });
-  return trace;
-}
+  void row(const sim::TraceRow& r) override {
+    const double values[kColumns] = {r.t,
+                                     r.w,
+                                     r.x.v,
+                                     r.x.i_alpha,
+                                     r.x.i_beta,
+                                     r.x.lambda_alpha,
+                                     r.x.lambda_beta,
+                                     r.lambda_est.alpha,
+                                     r.lambda_est.beta,
+                                     r.u[0],
+                                     r.u[1],
+                                     r.u[2],
+                                     r.F_e,
+                                     r.F_L,
+                                     static_cast<double>(r.transitions)};
+    for (std::size_t i = 0; i < kColumns; ++i) columns_[i].push_back(values[i]);
+  }
+
+  py::dict arrays() {
+    py::dict trace;
+    for (std::size_t i = 0; i < kColumns; ++i) {
+      auto* column = new std::vector<double>(std::move(columns_[i]));
+      py::capsule owner(column, [](void* p) { delete static_cast<std::vector<double>*>(p); });
+      trace[kNames[i]] =
+          py::array_t<double>(static_cast<py::ssize_t>(column->size()), column->data(), owner);
+    }
+    return trace;
+  }
+
+ private:
+  std::array<std::vector<double>, kColumns> columns_;
+};
 
 py::object run(const py::object& scenario, const py::kwargs& overrides) {
   sim::ScenarioFile file = scenario_from(scenario);
@@ -202,15 +228,16 @@ py::object run(const py::object& scenario, const py::kwargs& overrides) {
   py::list results;
   for (const sim::Scenario& s : file.runs) {
     sim::SimulationResult result;
+    ColumnSink trace;
     {
       py::gil_scoped_release release;
-      result = sim::simulate(s);
+      result = sim::simulate(s, &trace);
     }
     const sim::Metrics metrics = sim::compute_metrics(s, result);
     py::dict out;
     out["label"] = s.label;
     out["summary"] = json.attr("loads")(sim::summary_json(s, result, metrics).dump());
-    out["trace"] = trace_arrays(result);
+    out["trace"] = trace.arrays();
     results.append(out);
   }
   if (results.size() == 1) return results[0];

@@ -58,3 +58,9 @@ endforeach()
 # float32 decisions and closed loop against double (issue 13).
 enmpc_add_test(test_float_precision test_float_precision.cpp)
 target_include_directories(test_float_precision PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+
+# Reliability round 2 (issue 8): streaming simulation against outputs captured before it.
+enmpc_add_test(test_streaming test_streaming.cpp)
+target_compile_definitions(test_streaming PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
+  ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_streaming enmpc)

@@ -15,6 +15,7 @@
 #include "sim/metrics.hpp"
 #include "sim/precision.hpp"
 #include "sim/simulation.hpp"
+#include "sim/trace_sink.hpp"
 
 namespace enmpc {
 namespace {
@@ -109,9 +110,10 @@ INSTANTIATE_TEST_SUITE_P(PaperExperiments, FloatClosedLoop, ::testing::Values(2.
 // The float loop is really float: its runs are not the double runs.
 TEST(FloatClosedLoop, IsNotTheDoubleLoop) {
   sim::Scenario s = bench::experiment(2.0, 1);
-  const sim::SimulationResult d = sim::simulate(s);
+  sim::TraceRecorder d, f;
+  sim::simulate(s, &d);
   s.controller_precision = sim::ControllerPrecision::kFloat;
-  const sim::SimulationResult f = sim::simulate(s);
+  sim::simulate(s, &f);
   bool estimate_differs = false;
   for (std::size_t k = 0; k < d.rows.size() && k < f.rows.size(); ++k)
     estimate_differs |= d.rows[k].lambda_est.alpha != f.rows[k].lambda_est.alpha;
