@@ -15,7 +15,7 @@ ctest --test-dir build/test -j2 --output-on-failure
 # Sanitizers (docs/HARDENING.md): any report fails the test that triggers it.
 sanitize="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DENMPC_BUILD_TESTS=ON \
-  -DENMPC_BUILD_BENCH=OFF -DCMAKE_CXX_FLAGS="$sanitize" \
+  -DENMPC_BUILD_BENCH=OFF -DENMPC_BUILD_PYTHON=OFF -DCMAKE_CXX_FLAGS="$sanitize" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
 cmake --build build/asan -j2
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \

@@ -57,8 +57,10 @@ int run_command(const RunOptions& options) {
   // Without a scenario file the single run writes straight into --out (trace.csv,
   // summary.json); with one, every controller gets its own folder and a comparison table.
   const bool folders = !options.scenario_file.empty();
-  const FileOutcome outcome =
-      run_file(file, out, folders, {!options.no_trace, options.trace_every});
+  const FileOutcome outcome = run_file(file, out, folders,
+                                       {!options.no_trace, options.trace_every,
+                                        options.format == "mat" ? sim::TraceOptions::Format::kMat
+                                                                : sim::TraceOptions::Format::kCsv});
   if (!outcome.error.empty()) {
     fmt::print(stderr, "enmpc: error: {}\n", outcome.error);
     return 1;
@@ -73,6 +75,9 @@ int run_command(const RunOptions& options) {
     print_figures(r.scenario, r.metrics);
     if (options.no_trace)
       fmt::print("  results: {}\n", (r.dir / "summary.json").string());
+    else if (options.format == "mat")
+      fmt::print("  results: {}, {}, {}\n", (r.dir / "results.mat").string(),
+                 (r.dir / "summary.json").string(), (r.dir / "switching.csv").string());
     else
       fmt::print("  results: {}, {}, {}\n", (r.dir / "trace.csv").string(),
                  (r.dir / "summary.json").string(), (r.dir / "switching.csv").string());

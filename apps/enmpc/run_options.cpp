@@ -45,6 +45,10 @@ void add_run_options(CLI::App& cmd, RunOptions& o) {
                      "and summary.json always use every step)")
           ->capture_default_str()
           ->type_name("INT");
+  cmd.add_option("--format", o.format,
+                 "Trace file: csv (trace.csv) or mat (results.mat, MATLAB v5: structs trace and "
+                 "summary; see docs/EMBEDDED.md)")
+      ->capture_default_str();
   cmd.add_flag("--no-trace", o.no_trace,
                "Write neither trace.csv nor switching.csv, only summary.json (and the "
                "comparison)");
@@ -99,6 +103,10 @@ std::string runs_from(const RunOptions& o, sim::ScenarioFile& file) {
   if (o.trace_every < 1 || o.trace_every > 1'000'000'000)
     return fmt::format("--trace-every must be an integer in 1..1000000000 (got {})", o.trace_every);
   if (o.no_trace && o.plot) return "--plot draws from trace.csv: it cannot go with --no-trace";
+  if (o.format != "csv" && o.format != "mat")
+    return fmt::format("--format must be csv or mat (got {})", o.format);
+  if (o.format == "mat" && o.plot)
+    return "--plot draws from trace.csv: it cannot go with --format mat";
 
   if (o.scenario_file.empty()) {
     file = {};

@@ -21,6 +21,7 @@ struct RunOptions {
   bool no_preview = false;
   bool no_trace = false;                        // write summary.json only
   long trace_every = 1;                         // trace.csv keeps every N-th control step
+  std::string format = "csv";                   // csv: trace.csv; mat: results.mat
   std::string schedule;                         // comma-separated step lengths in Ts
   std::map<std::string, double> numbers;        // by flag, given on the command line
   std::map<std::string, std::string> choices;   // by flag

@@ -17,8 +17,13 @@ add_library(enmpc_sim STATIC
   run_statistics.cpp
   csv_stream.cpp
   trace_writers.cpp
-  run_writer.cpp)
+  run_writer.cpp
+  mat_writer.cpp)
 add_library(enmpc::sim ALIAS enmpc_sim)
 target_include_directories(enmpc_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(enmpc_sim PUBLIC enmpc::core fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus)
+# MAT-files for `enmpc run --format mat` (Debian libmatio-dev).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+target_link_libraries(enmpc_sim PRIVATE PkgConfig::MATIO)

@@ -4,6 +4,7 @@
 #include <system_error>
 #include <vector>
 
+#include "mat_writer.hpp"
 #include "trace_writers.hpp"
 #include "writers.hpp"
 
@@ -13,15 +14,23 @@ RunRecord simulate_into(const Scenario& run, const std::filesystem::path& dir,
                         const TraceOptions& trace) {
   namespace fs = std::filesystem;
   const fs::path trace_path = dir / "trace.csv", switching_path = dir / "switching.csv";
+  const fs::path mat_path = dir / "results.mat";
+  const bool mat = trace.format == TraceOptions::Format::kMat;
   std::error_code ignored;
   fs::remove(trace_path, ignored);
   fs::remove(switching_path, ignored);
+  fs::remove(mat_path, ignored);
+  std::optional<MatTraceSink> mat_trace;
   RunRecord record;
   try {
     std::optional<TraceCsvWriter> trace_csv;
     std::optional<SwitchingCsvWriter> switching_csv;
     std::vector<TraceSink*> sinks;
-    if (trace.enabled) {
+    if (trace.enabled && mat) {
+      mat_trace.emplace(trace.every);
+      switching_csv.emplace(switching_path, 1e-3);
+      sinks = {&*mat_trace, &*switching_csv};
+    } else if (trace.enabled) {
       trace_csv.emplace(trace_path, trace.every);
       switching_csv.emplace(switching_path, 1e-3);
       sinks = {&*trace_csv, &*switching_csv};
@@ -40,6 +49,9 @@ RunRecord simulate_into(const Scenario& run, const std::filesystem::path& dir,
     fs::remove(switching_path, ignored);
   }
   record.error = write_summary(dir, run, record.result, record.metrics);
+  if (record.error.empty() && mat_trace && !record.result.failed)
+    record.error =
+        write_mat(mat_path, *mat_trace, summary_json(run, record.result, record.metrics));
   return record;
 }
 

@@ -16,6 +16,8 @@ namespace enmpc::sim {
 struct TraceOptions {
   bool enabled = true;
   long every = 1;
+  // kMat: the trace (and a copy of the summary) goes to results.mat instead of trace.csv.
+  enum class Format { kCsv, kMat } format = Format::kCsv;
 };
 
 struct RunRecord {
