@@ -61,6 +61,15 @@ for core in cortex-m7 cortex-m4f; do
   done
 done
 
+# Flash and RAM of the controller alone: the C interface's object (core inlined into it), before
+# the C library and libgcc routines it calls (soft double on the M4F, sqrt) are linked.
+echo "controller object (text/data/bss in bytes):"
+for core in cortex-m7 cortex-m4f; do
+  for precision in double float; do
+    arm-none-eabi-size "build/$core/embedded/libenmpc_c_$precision.a" |
+      awk -v what="$core $precision" 'NR == 2 { printf "  %-18s text %6d  data %d  bss %d\n", what, $1, $2, $3 }'
+  done
+done
 printf '%-11s %-7s %3s %12s %12s %8s %13s\n' core scalar Nu "insn/step" "max insn" nodes \
   "memory [B]"
 awk '{ printf "%-11s %-7s %3d %12d %12d %8.1f %13d\n", $1, $2, $3, $4, $5, $6, $7 }' "$results"

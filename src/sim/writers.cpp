@@ -93,6 +93,10 @@ nlohmann::json scenario_json(const Scenario& s) {
   nlohmann::json controller = controller_json(s);
   controller["flux_estimator"] = flux_estimator_name(s.flux_estimator);
   controller["flux_crossover"] = s.flux_crossover;
+  // Written for float runs only, so the summaries of double runs stay what they were.
+  if (s.controller_kind == ControllerKind::kEnmpc &&
+      s.controller_precision == ControllerPrecision::kFloat)
+    controller["precision"] = "float";
   return {
       {"name", s.name},
       {"label", s.label},
