@@ -5,6 +5,12 @@ set -euo pipefail
 # time: without it the tool says so and skips the figures).
 packages=(g++ cmake make libgtest-dev libbenchmark-dev libtomlplusplus-dev libcli11-dev libfmt-dev
           nlohmann-json3-dev gnuplot-nox)
+# Issue 13: matio (enmpc run --format mat); the Cortex-M cross build and its QEMU run
+# (tools/embedded.sh); the Python module (pybind11, NumPy) and its tests with Debian's
+# /usr/bin/python3, pytest and SciPy (reads .mat files back).
+packages+=(pkg-config libmatio-dev gcc-arm-none-eabi libnewlib-arm-none-eabi
+           libstdc++-arm-none-eabi-newlib qemu-system-arm pybind11-dev python3-pybind11 python3-dev
+           python3-numpy python3-pytest python3-scipy python3-matplotlib)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
