@@ -241,7 +241,7 @@ py::object run(const py::object& scenario, const py::kwargs& overrides) {
     results.append(out);
   }
   if (results.size() == 1) return results[0];
-  return std::move(results);
+  return results;
 }
 
 // --- Controller: the C interface ---------------------------------------------------------
