@@ -24,6 +24,12 @@ LimParameters<Scalar> with_scalar(const LimParameters<double>& p) {
   return q;
 }
 
+// Every field is copied by name below (and in src/capi/enmpc_c.cpp): a field added to
+// EnmpcParams changes its size and stops the build here until it is copied too.
+static_assert(sizeof(EnmpcParams<double>) == 224,
+              "EnmpcParams changed: copy the new fields in with_scalar() and in the C interface "
+              "(include/enmpc/enmpc.h, src/capi/enmpc_c.cpp), then update this size");
+
 template <typename Scalar>
 EnmpcParams<Scalar> with_scalar(const EnmpcParams<double>& p) {
   EnmpcParams<Scalar> q;
