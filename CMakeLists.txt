@@ -17,6 +17,13 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# MPI spreads `enmpc sweep` over ranks (docs/SWEEPS.md); on when OpenMPI's headers are found.
+set(MPI_CXX_SKIP_MPICXX ON)  # the C API only; the C++ bindings are deprecated
+find_package(MPI COMPONENTS CXX QUIET)
+option(ENMPC_WITH_MPI "Build enmpc sweep with MPI (needs libopenmpi-dev)" ${MPI_CXX_FOUND})
+if(ENMPC_WITH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "ENMPC_WITH_MPI is ON but MPI was not found (install libopenmpi-dev)")
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wno-psabi)
 

@@ -4,6 +4,8 @@
 #include <CLI/CLI.hpp>
 
 #include "bench_command.hpp"
+#include "pareto_command.hpp"
+#include "sweep_command.hpp"
 #include "reproduce_command.hpp"
 #include "rt_command.hpp"
 #include "run_command.hpp"
@@ -41,6 +43,18 @@ int main(int argc, char** argv) {
       "rt", "Run controller and simulated plant in a 10 kHz loop on absolute deadlines");
   enmpc::app::add_rt_options(*rt, rt_options);
 
+  enmpc::app::SweepOptions sweep_options;
+  CLI::App* sweep = app.add_subcommand(
+      "sweep",
+      "Run every point of a sweep spec (sweeps/*.toml: axes, grids, random/LHS designs, "
+      "Monte-Carlo plants) on threads or MPI ranks into OUT/results.sqlite and results.csv");
+  enmpc::app::add_sweep_options(*sweep, sweep_options);
+  enmpc::app::ParetoOptions pareto_options;
+  CLI::App* pareto = app.add_subcommand(
+      "pareto", "Pareto fronts of a sweep per controller (pareto.csv, .png, .svg), or the "
+                "distributions of a Monte-Carlo sweep");
+  enmpc::app::add_pareto_options(*pareto, pareto_options);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -54,6 +68,8 @@ int main(int argc, char** argv) {
 
   if (run->parsed()) return enmpc::app::run_command(run_options);
   if (reproduce->parsed()) return enmpc::app::reproduce_command(reproduce_options);
+  if (sweep->parsed()) return enmpc::app::sweep_command(sweep_options);
+  if (pareto->parsed()) return enmpc::app::pareto_command(pareto_options);
   for (auto [command, error] : {std::pair{bench, enmpc::app::check_bench_options(bench_options)},
                                 std::pair{rt, enmpc::app::check_rt_options(rt_options)}}) {
     if (command->parsed() && !error.empty()) {

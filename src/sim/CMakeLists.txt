@@ -17,3 +17,13 @@ add_library(enmpc::sim ALIAS enmpc_sim)
 target_include_directories(enmpc_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(enmpc_sim PUBLIC enmpc::core fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus)
+
+# Sweeps (issue 9): spec, records, SQLite store, runner, MPI, Pareto fronts.
+find_package(SQLite3 REQUIRED)
+target_sources(enmpc_sim PRIVATE sweep_spec.cpp sweep_record.cpp sweep_store.cpp sweep_runner.cpp
+  sweep_mpi.cpp sweep_pareto.cpp)
+target_link_libraries(enmpc_sim PRIVATE SQLite::SQLite3)
+if(ENMPC_WITH_MPI)
+  target_compile_definitions(enmpc_sim PRIVATE ENMPC_WITH_MPI=1)
+  target_link_libraries(enmpc_sim PUBLIC MPI::MPI_CXX)
+endif()

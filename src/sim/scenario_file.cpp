@@ -7,6 +7,7 @@
 #include <toml++/toml.h>
 
 #include "one_line.hpp"
+#include "scenario_table.hpp"
 #include "settings.hpp"
 
 namespace enmpc::sim {
@@ -207,6 +208,11 @@ bool parse_scenario(const std::string& text, const std::string& source, Scenario
         fmt::format("{}:{}: TOML syntax: {}", source, e.source().begin.line, e.description()));
     return false;
   }
+  return parse_scenario_table(root, source, file, error);
+}
+
+bool parse_scenario_table(const toml::table& root, const std::string& source, ScenarioFile& file,
+                          std::string& error) {
   try {
     Scenario base;
     base.name = std::filesystem::path(source).stem().string();

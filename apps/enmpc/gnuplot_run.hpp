@@ -1,0 +1,19 @@
+#pragma once
+// Runs gnuplot on a script with an argument vector (no shell), in a given folder, its
+// messages into a log file. User text never reaches the script as code: scripts refer to
+// data files by fixed names and take labels from those files.
+
+#include <filesystem>
+#include <string>
+
+namespace enmpc::app {
+
+struct GnuplotRun {
+  bool found = false;  // gnuplot is installed
+  bool ok = false;     // and exited 0
+  std::string log;     // its messages
+};
+
+GnuplotRun run_gnuplot(const std::filesystem::path& folder, const std::string& script_name);
+
+}  // namespace enmpc::app
