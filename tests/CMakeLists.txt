@@ -45,3 +45,12 @@ add_dependencies(test_hardening_cli enmpc)
 add_executable(test_soak test_soak.cpp)
 target_link_libraries(test_soak PRIVATE enmpc::sim GTest::gtest_main)
 gtest_discover_tests(test_soak DISCOVERY_TIMEOUT 60 PROPERTIES LABELS soak)
+
+# Sweeps (issue 9).
+enmpc_add_test(test_sweep test_sweep.cpp)
+enmpc_add_test(test_sweep_cli test_sweep_cli.cpp)
+target_compile_definitions(test_sweep_cli PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>")
+if(ENMPC_WITH_MPI AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(test_sweep_cli PRIVATE ENMPC_MPIRUN="${MPIEXEC_EXECUTABLE}")
+endif()
+add_dependencies(test_sweep_cli enmpc)

@@ -3,8 +3,10 @@
 set -euo pipefail
 # gnuplot-nox draws the figures of `enmpc run --plot` and `enmpc reproduce` (optional at run
 # time: without it the tool says so and skips the figures).
+# libsqlite3-dev holds the results store of `enmpc sweep`; libopenmpi-dev and openmpi-bin spread a
+# sweep over MPI ranks (ENMPC_WITH_MPI, on when found).
 packages=(g++ cmake make libgtest-dev libbenchmark-dev libtomlplusplus-dev libcli11-dev libfmt-dev
-          nlohmann-json3-dev gnuplot-nox)
+          nlohmann-json3-dev gnuplot-nox libsqlite3-dev libopenmpi-dev openmpi-bin)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
