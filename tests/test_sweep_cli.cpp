@@ -275,6 +275,9 @@ TEST(ParetoCli, WritesTheFrontOfEachFamilyAndRefusesUnknownMetrics) {
   EXPECT_EQ(csv.rfind("family,id,transitions_per_s,rms_speed_error,", 0), 0u) << csv;
   EXPECT_NE(csv.find("\r\nENMPC,"), std::string::npos);
   EXPECT_NE(csv.find("\r\n\"DTC, \"\"quoted\"\"\","), std::string::npos);
+  // The paper's operating point: ENMPC Nu = 1, Pj = 1, at both Vdc values; no other point.
+  const std::string op = slurp(dir / "pareto_op.dat");
+  EXPECT_EQ(std::count(op.begin(), op.end(), '\n'), 1 + 2) << op;
   EXPECT_TRUE(fs::exists(dir / "pareto.png"));
   EXPECT_TRUE(fs::exists(dir / "pareto.svg"));
   r = run("pareto " + dir.string() + " --x no_such_metric");

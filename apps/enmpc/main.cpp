@@ -5,12 +5,12 @@
 
 #include "bench_command.hpp"
 #include "pareto_command.hpp"
-#include "sweep_command.hpp"
 #include "reproduce_command.hpp"
 #include "rt_command.hpp"
 #include "run_command.hpp"
 #include "run_options.hpp"
 #include "sim/one_line.hpp"
+#include "sweep_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -50,9 +50,10 @@ int main(int argc, char** argv) {
       "Monte-Carlo plants) on threads or MPI ranks into OUT/results.sqlite and results.csv");
   enmpc::app::add_sweep_options(*sweep, sweep_options);
   enmpc::app::ParetoOptions pareto_options;
-  CLI::App* pareto = app.add_subcommand(
-      "pareto", "Pareto fronts of a sweep per controller (pareto.csv, .png, .svg), or the "
-                "distributions of a Monte-Carlo sweep");
+  CLI::App* pareto =
+      app.add_subcommand("pareto",
+                         "Pareto fronts of a sweep per controller (pareto.csv, .png, .svg), or the "
+                         "distributions of a Monte-Carlo sweep");
   enmpc::app::add_pareto_options(*pareto, pareto_options);
 
   try {

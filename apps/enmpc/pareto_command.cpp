@@ -20,6 +20,26 @@ namespace {
 namespace fs = std::filesystem;
 using sim::Cell;
 
+// Units of the metrics of docs/metrics.md, for axis labels (fixed text, never user text).
+std::string with_unit(const std::string& metric) {
+  static const std::map<std::string, std::string> units = {{"transitions_per_s", "1/s"},
+                                                           {"state_changes_per_s", "1/s"},
+                                                           {"device_switching_hz", "Hz"},
+                                                           {"rms_speed_error", "m/s"},
+                                                           {"max_speed_error", "m/s"},
+                                                           {"settling_time_start", "s"},
+                                                           {"settling_time_load", "s"},
+                                                           {"max_flux", "Wb"},
+                                                           {"max_current", "A"},
+                                                           {"max_flux_estimate_error", "Wb"},
+                                                           {"constraint_violations", "periods"},
+                                                           {"infeasible_steps", "steps"},
+                                                           {"fault_steps", "steps"},
+                                                           {"nodes_per_step", "nodes"}};
+  const auto it = units.find(metric);
+  return it == units.end() ? metric : metric + " [" + it->second + "]";
+}
+
 int refuse(const std::string& what) {
   fmt::print(stderr, "enmpc pareto: error: {}\n", sim::one_line(what));
   return 2;
@@ -63,27 +83,37 @@ std::vector<std::string> metric_names(const Table& t) {
 
 // The paper's operating point: ENMPC with every controller setting at its default (Section V:
 // Nu = 1, P_j = 1, Q = 1e6, Pi = 500, K = 150, Ts = 100 us, nominal model).
-bool is_operating_point(const Table& t, const std::vector<Cell>& row) {
-  if (t.text(row, "controller.type") != "enmpc") return false;
-  nlohmann::json defaults = sim::scenario_json(sim::Scenario{})["controller"];
-  const nlohmann::json flat = nlohmann::json{{"controller", defaults}}.flatten();
-  for (auto it = flat.begin(); it != flat.end(); ++it) {
-    std::string name = it.key().substr(1);  // "/controller/Q" -> "controller.Q"
-    for (char& c : name)
-      if (c == '/') c = '.';
+bool matches(const Table& t, const std::vector<Cell>& row, const nlohmann::json& settings,
+             const std::string& prefix) {
+  for (auto it = settings.begin(); it != settings.end(); ++it) {
+    const std::string name = prefix + "." + it.key();
+    if (it->is_object()) {
+      if (!matches(t, row, *it, name)) return false;
+      continue;
+    }
     const int i = t.col(name);
     if (i < 0) continue;
     const Cell& cell = row[i];
     if (it->is_number()) {
       const auto v = number(cell);
       if (!v || *v != it->get<double>()) return false;
-    } else if (it->is_string()) {
-      if (sim::cell_text(cell) != it->get<std::string>()) return false;
     } else if (it->is_boolean()) {
       if (sim::cell_text(cell) != (it->get<bool>() ? "true" : "false")) return false;
+    } else if (it->is_string()) {
+      if (sim::cell_text(cell) != it->get<std::string>()) return false;
+    } else if (sim::cell_text(cell) != it->dump()) {  // lists are stored as JSON text
+      return false;
     }
   }
   return true;
+}
+
+// The paper's operating point: ENMPC with every controller setting at its default (Section V:
+// Nu = 1, P_j = 1, Q = 1e6, Pi = 500, K = 150, Ts = 100 us, nominal model).
+bool is_operating_point(const Table& t, const std::vector<Cell>& row) {
+  if (t.text(row, "controller.type") != "enmpc") return false;
+  static const nlohmann::json defaults = sim::scenario_json(sim::Scenario{})["controller"];
+  return matches(t, row, defaults, "controller");
 }
 
 std::string write_or(const fs::path& path, const std::string& text, std::string& error) {
@@ -109,6 +139,10 @@ std::string terminal_lines(const std::string& stem, const std::string& plots) {
       stem, plots);
 }
 
+struct MetricPointRow {
+  double x, y;
+};
+
 int pareto_fronts(const ParetoOptions& o, const Table& t, const fs::path& dir) {
   const int xi = t.col(o.x), yi = t.col(o.y), label = t.col("label"), status = t.col("status");
   struct Family {
@@ -117,9 +151,9 @@ int pareto_fronts(const ParetoOptions& o, const Table& t, const fs::path& dir) {
     std::vector<std::size_t> rows;
   };
   std::vector<Family> families;
-  std::string all = "x\ty\n", op = "x\ty\n";
-  long ops = 0, plotted = 0;
-  bool positive = true;
+  long plotted = 0;
+  bool nonnegative = true;
+  std::vector<MetricPointRow> operating;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     const auto& row = t.rows[r];
     if (sim::cell_text(row[status]) != "ok") continue;
@@ -131,14 +165,27 @@ int pareto_fronts(const ParetoOptions& o, const Table& t, const fs::path& dir) {
     if (f == families.end()) f = families.insert(families.end(), Family{name, {}, {}});
     f->points.push_back({*x, *y});
     f->rows.push_back(r);
-    all += fmt::format("{}\t{}\n", *x, *y);
-    positive = positive && *x > 0 && *y > 0;
+    nonnegative = nonnegative && *x >= 0 && *y >= 0;
     ++plotted;
-    if (is_operating_point(t, row)) {
-      op += fmt::format("{}\t{}\n", *x, *y);
-      ++ops;
-    }
+    if (is_operating_point(t, row)) operating.push_back({*x, *y});
   }
+  // Log axes when nothing is negative; points at zero (a run that never switched) stay in
+  // pareto.csv but cannot be drawn there.
+  const bool log = nonnegative;
+  long hidden = 0;
+  const auto drawable = [&](double x, double y) { return !log || (x > 0 && y > 0); };
+  std::string all = "x\ty\n", op = "x\ty\n";
+  for (const Family& f : families)
+    for (const sim::MetricPoint& p : f.points) {
+      if (drawable(p.x, p.y)) {
+        all += fmt::format("{}\t{}\n", p.x, p.y);
+      } else {
+        ++hidden;
+      }
+    }
+  for (const MetricPointRow& p : operating)
+    if (drawable(p.x, p.y)) op += fmt::format("{}\t{}\n", p.x, p.y);
+  const long ops = static_cast<long>(operating.size());
   if (plotted == 0)
     return refuse(fmt::format("{}: no point ran ok with finite {} and {}", dir.string(), o.x, o.y));
 
@@ -150,9 +197,9 @@ int pareto_fronts(const ParetoOptions& o, const Table& t, const fs::path& dir) {
   csv += "\r\n";
   std::string error;
   std::string plots = fmt::format(
-      "set datafile separator '\\t'\nset key outside right top\nset grid\n"
+      "set datafile separator '\\t'\nset key outside bottom center horizontal\nset grid\n"
       "set xlabel '{}'\nset ylabel '{}'\n{}",
-      o.x, o.y, positive ? "set logscale xy\n" : "");
+      with_unit(o.x), with_unit(o.y), log ? "set logscale xy\n" : "");
   std::string plot_cmd =
       "plot 'pareto_all.dat' using 1:2 with points pt 7 ps 0.5 lc rgb '#c8c8c8' "
       "title 'all points'";
@@ -161,7 +208,8 @@ int pareto_fronts(const ParetoOptions& o, const Table& t, const fs::path& dir) {
     std::string data = data_field(families[f].label) + "\t-\n";
     for (std::size_t k : front) {
       const auto& row = t.rows[families[f].rows[k]];
-      data += fmt::format("{}\t{}\n", families[f].points[k].x, families[f].points[k].y);
+      if (drawable(families[f].points[k].x, families[f].points[k].y))
+        data += fmt::format("{}\t{}\n", families[f].points[k].x, families[f].points[k].y);
       csv += sim::csv_field(families[f].label) + "," + sim::cell_text(row[0]) + "," +
              fmt::format("{},{}", families[f].points[k].x, families[f].points[k].y);
       for (const std::string& n : setting_columns) csv += "," + sim::csv_field(t.text(row, n));
@@ -190,6 +238,9 @@ int pareto_fronts(const ParetoOptions& o, const Table& t, const fs::path& dir) {
     for (const Family& f : families)
       fmt::print("{}: {} points, {} on the front\n", f.label, f.points.size(),
                  sim::pareto_front(f.points).size());
+    if (hidden > 0)
+      fmt::print("{} points with a zero {} or {} are in pareto.csv but not on the log axes\n",
+                 hidden, o.x, o.y);
     if (ops == 0) fmt::print("the paper's operating point (ENMPC defaults) is not in this sweep\n");
     fmt::print("{}\n", (dir / "pareto.csv").string());
   }
@@ -257,7 +308,8 @@ int montecarlo(const ParetoOptions& o, const Table& t, const fs::path& dir) {
     }
     if (panel < 4 && (metric == "rms_speed_error" || metric == "max_current" ||
                       metric == "max_flux" || metric == "constraint_violations")) {
-      plots += fmt::format("set title '{}'\nset ylabel 'plants'\nplot ", metric);
+      plots += fmt::format("set title '{}'\nset xlabel '{}'\nset ylabel 'plants'\nplot ", metric,
+                           with_unit(metric));
       for (std::size_t l = 0; l < labels.size(); ++l)
         plots += fmt::format("{}'mc_{}_{}.dat' using 1:2 with boxes title columnheader(1)",
                              l ? ", " : "", metric, l);
