@@ -192,8 +192,12 @@ int pareto_fronts(const ParetoOptions& o, const Table& t, const fs::path& dir) {
   std::vector<std::string> setting_columns = {"controller.type"};
   for (const std::string& n : t.names)
     if (n.starts_with("axis.")) setting_columns.push_back(n);
-  std::string csv = "family,id," + sim::csv_field(o.x) + "," + sim::csv_field(o.y);
-  for (const std::string& n : setting_columns) csv += "," + sim::csv_field(n);
+  std::string csv = "family,id,";
+  csv += sim::csv_field(o.x) + "," + sim::csv_field(o.y);
+  for (const std::string& n : setting_columns) {
+    csv += ',';
+    csv += sim::csv_field(n);
+  }
   csv += "\r\n";
   std::string error;
   std::string plots = fmt::format(
@@ -212,7 +216,10 @@ int pareto_fronts(const ParetoOptions& o, const Table& t, const fs::path& dir) {
         data += fmt::format("{}\t{}\n", families[f].points[k].x, families[f].points[k].y);
       csv += sim::csv_field(families[f].label) + "," + sim::cell_text(row[0]) + "," +
              fmt::format("{},{}", families[f].points[k].x, families[f].points[k].y);
-      for (const std::string& n : setting_columns) csv += "," + sim::csv_field(t.text(row, n));
+      for (const std::string& n : setting_columns) {
+        csv += ',';
+        csv += sim::csv_field(t.text(row, n));
+      }
       csv += "\r\n";
     }
     write_or(dir / fmt::format("pareto_front_{}.dat", f), data, error);

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "run_writer.hpp"
 #include "writers.hpp"
 
 namespace enmpc::sim {
@@ -144,15 +145,23 @@ PointRecord run_point(const SweepSpec& spec, const SweepColumns& columns, long i
   const SweepPoint point = sweep_point(spec, id);
   if (!point.invalid.empty()) return point_record(spec, columns, point, {}, {}, 0.0);
   const auto started = std::chrono::steady_clock::now();
-  const SimulationResult result = simulate(point.scenario);
-  const Metrics metrics = compute_metrics(point.scenario, result);
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  if (!trace_dir.empty()) {
+  SimulationResult result;
+  Metrics metrics;
+  if (trace_dir.empty()) {
+    // No sink: nothing of the trace is kept or written.
+    result = simulate(point.scenario);
+    metrics = compute_metrics(point.scenario, result);
+  } else {
+    // The trace streams into the point's folder through simulate_into's sinks.
     std::error_code ignored;
     std::filesystem::create_directories(trace_dir, ignored);
-    write_error = write_run(trace_dir, point.scenario, result, metrics);
+    RunRecord run = simulate_into(point.scenario, trace_dir);
+    write_error = run.error;
+    result = std::move(run.result);
+    metrics = run.metrics;
   }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return point_record(spec, columns, point, result, metrics, wall_s);
 }
 

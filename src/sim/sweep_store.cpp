@@ -35,6 +35,65 @@ SweepStore::~SweepStore() {
   sqlite3_close(db_);
 }
 
+namespace {
+
+// Creates an empty store at `path`: built as path.partial and renamed, so a store that exists
+// always has its tables and its spec hash, whenever the process is killed.
+std::string create_store(const std::filesystem::path& path, const SweepColumns& columns,
+                         const std::string& hash, const std::string& spec_text, long points) {
+  const std::string partial = path.string() + ".partial";
+  std::error_code ignored;
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+    std::filesystem::remove(partial + suffix, ignored);
+  sqlite3* db = nullptr;
+  std::string error;
+  if (sqlite3_open_v2(partial.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
+      SQLITE_OK) {
+    error = sql_error(db, fmt::format("cannot create {}", partial));
+    sqlite3_close(db);
+    return error;
+  }
+  std::string create = "CREATE TABLE points (";
+  for (std::size_t i = 0; i < columns.columns.size(); ++i)
+    create += (i ? ", " : "") + quote_identifier(columns.columns[i].name) +
+              (i == 0 ? " INTEGER PRIMARY KEY" : "");
+  create += ");";
+  bool ok = exec(db,
+                 "PRAGMA journal_mode=WAL; BEGIN; CREATE TABLE meta (key TEXT PRIMARY KEY, value "
+                 "TEXT NOT NULL); " +
+                     create,
+                 error);
+  sqlite3_stmt* meta = nullptr;
+  if (ok) sqlite3_prepare_v2(db, "INSERT INTO meta VALUES (?, ?)", -1, &meta, nullptr);
+  for (const auto& [key, value] : {std::pair<std::string, std::string>{"spec_hash", hash},
+                                   {"spec", spec_text},
+                                   {"points", std::to_string(points)},
+                                   {"format", "enmpc-sweep-1"}}) {
+    if (!ok) break;
+    sqlite3_bind_text(meta, 1, key.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(meta, 2, value.c_str(), -1, SQLITE_TRANSIENT);
+    if (sqlite3_step(meta) != SQLITE_DONE) {
+      error = sql_error(db, "results store");
+      ok = false;
+    }
+    sqlite3_reset(meta);
+  }
+  sqlite3_finalize(meta);
+  ok = ok && exec(db, "COMMIT;", error);
+  // Closing checkpoints the log into the file and removes it: one file to rename.
+  if (sqlite3_close(db) != SQLITE_OK && ok) {
+    error = fmt::format("cannot close {}", partial);
+    ok = false;
+  }
+  if (!ok) return error;
+  std::filesystem::rename(partial, path, ignored);
+  if (ignored)
+    return fmt::format("cannot rename {} to {}: {}", partial, path.string(), ignored.message());
+  return {};
+}
+
+}  // namespace
+
 std::unique_ptr<SweepStore> SweepStore::open(const std::filesystem::path& path,
                                              const SweepColumns& columns, const std::string& hash,
                                              const std::string& spec_text, long points, bool resume,
@@ -45,9 +104,12 @@ std::unique_ptr<SweepStore> SweepStore::open(const std::filesystem::path& path,
                         path.string());
     return nullptr;
   }
+  if (!existed) {
+    error = create_store(path, columns, hash, spec_text, points);
+    if (!error.empty()) return nullptr;
+  }
   std::unique_ptr<SweepStore> store(new SweepStore);
-  if (sqlite3_open_v2(path.c_str(), &store->db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE,
-                      nullptr) != SQLITE_OK) {
+  if (sqlite3_open_v2(path.c_str(), &store->db_, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
     error = sql_error(store->db_, fmt::format("cannot open {}", path.string()));
     return nullptr;
   }
@@ -57,45 +119,17 @@ std::unique_ptr<SweepStore> SweepStore::open(const std::filesystem::path& path,
   // (a power cut may lose the last commits, never a row's half).
   if (!exec(db, "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;", error)) return nullptr;
   for (const SweepColumn& c : columns.columns) store->names_.push_back(c.name);
-  if (existed) {
-    const std::string stored = store->meta("spec_hash");
-    if (stored.empty()) {
-      error = fmt::format("{} is not a sweep's results store", path.string());
-      return nullptr;
-    }
-    if (stored != hash) {
-      error = fmt::format(
-          "{} was made by a different spec (hash {}, this spec {}): resume it with its own spec "
-          "or choose another --out",
-          path.string(), stored, hash);
-      return nullptr;
-    }
-  } else {
-    std::string create = "CREATE TABLE points (";
-    for (std::size_t i = 0; i < columns.columns.size(); ++i)
-      create += (i ? ", " : "") + quote_identifier(columns.columns[i].name) +
-                (i == 0 ? " INTEGER PRIMARY KEY" : "");
-    create += ");";
-    if (!exec(db, "BEGIN; CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL); " + create,
-              error))
-      return nullptr;
-    sqlite3_stmt* meta = nullptr;
-    sqlite3_prepare_v2(db, "INSERT INTO meta VALUES (?, ?)", -1, &meta, nullptr);
-    for (const auto& [key, value] : {std::pair<std::string, std::string>{"spec_hash", hash},
-                                     {"spec", spec_text},
-                                     {"points", std::to_string(points)},
-                                     {"format", "enmpc-sweep-1"}}) {
-      sqlite3_bind_text(meta, 1, key.c_str(), -1, SQLITE_TRANSIENT);
-      sqlite3_bind_text(meta, 2, value.c_str(), -1, SQLITE_TRANSIENT);
-      if (sqlite3_step(meta) != SQLITE_DONE) {
-        error = sql_error(db, "results store");
-        sqlite3_finalize(meta);
-        return nullptr;
-      }
-      sqlite3_reset(meta);
-    }
-    sqlite3_finalize(meta);
-    if (!exec(db, "COMMIT;", error)) return nullptr;
+  const std::string stored = store->meta("spec_hash");
+  if (stored.empty()) {
+    error = fmt::format("{} is not a sweep's results store", path.string());
+    return nullptr;
+  }
+  if (stored != hash) {
+    error = fmt::format(
+        "{} was made by a different spec (hash {}, this spec {}): resume it with its own spec "
+        "or choose another --out",
+        path.string(), stored, hash);
+    return nullptr;
   }
   std::string insert = "INSERT INTO points VALUES (";
   for (std::size_t i = 0; i < columns.columns.size(); ++i) insert += i ? ", ?" : "?";
@@ -229,11 +263,16 @@ std::string cell_text(const Cell& cell) {
 std::string results_csv(const std::vector<std::string>& names,
                         const std::vector<std::vector<Cell>>& rows) {
   std::string out;
-  for (std::size_t i = 0; i < names.size(); ++i) out += (i ? "," : "") + csv_field(names[i]);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i) out += ',';
+    out += csv_field(names[i]);
+  }
   out += "\r\n";
   for (const std::vector<Cell>& row : rows) {
-    for (std::size_t i = 0; i < row.size(); ++i)
-      out += (i ? "," : "") + csv_field(cell_text(row[i]));
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      if (i) out += ',';
+      out += csv_field(cell_text(row[i]));
+    }
     out += "\r\n";
   }
   return out;
