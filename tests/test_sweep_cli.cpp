@@ -292,9 +292,13 @@ TEST(SweepCli, ThreeMpiRanksGiveTheSameTableAsALocalRun) {
   const std::vector<std::string> expected = table_without_timing(reference_sweep() / "results.csv");
   const fs::path out = scratch("mpi");
   fs::remove_all(out);
-  const Outcome r = run("sweep " + write_spec("cli.toml", kSpec).string() +
-                            " --quiet --no-trace --out " + out.string(),
-                        std::string(ENMPC_MPIRUN) + " --oversubscribe --allow-run-as-root -n 3");
+  const Outcome r =
+      run("sweep " + write_spec("cli.toml", kSpec).string() + " --quiet --no-trace --out " +
+              out.string(),
+          // OpenMPI's own allocations outlive MPI_Finalize: LeakSanitizer (the CI's
+          // ASan pass) would fail every rank at exit. Everything else stays checked.
+          "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 " + std::string(ENMPC_MPIRUN) +
+              " --oversubscribe --allow-run-as-root -n 3");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(table_without_timing(out / "results.csv"), expected);
 }
