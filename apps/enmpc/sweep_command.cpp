@@ -81,6 +81,11 @@ int sweep_command(const SweepOptions& options) {
   }
   if (options.spec.empty()) return refuse("a sweep spec is required (enmpc sweep SPEC.toml)");
 
+  if (!sim::mpi_available() && sim::launcher_ranks() > 1)
+    // Every rank would run the whole sweep into the same store.
+    return refuse(
+        "this enmpc was built without MPI (ENMPC_WITH_MPI=OFF): run it without mpirun/srun, or "
+        "rebuild with libopenmpi-dev installed");
   std::optional<sim::MpiSession> mpi;
   if (sim::mpi_launched()) mpi.emplace();
   const bool root = !mpi || mpi->rank() == 0;

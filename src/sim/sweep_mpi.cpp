@@ -20,6 +20,12 @@ bool mpi_launched() {
   return false;
 }
 
+int launcher_ranks() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+    if (const char* value = std::getenv(name)) return std::atoi(value);
+  return 0;
+}
+
 #ifndef ENMPC_WITH_MPI
 
 bool mpi_available() {

@@ -14,6 +14,8 @@ namespace enmpc::sim {
 // environment is present): otherwise a sweep runs locally and never initialises MPI.
 bool mpi_available();
 bool mpi_launched();
+// The number of ranks a launcher (mpirun, srun) started, from its environment; 0 if none.
+int launcher_ranks();
 
 class MpiSession {
  public:
