@@ -64,3 +64,12 @@ enmpc_add_test(test_streaming test_streaming.cpp)
 target_compile_definitions(test_streaming PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
   ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_streaming enmpc)
+
+# Sweeps (issue 9).
+enmpc_add_test(test_sweep test_sweep.cpp)
+enmpc_add_test(test_sweep_cli test_sweep_cli.cpp)
+target_compile_definitions(test_sweep_cli PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>")
+if(ENMPC_WITH_MPI AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(test_sweep_cli PRIVATE ENMPC_MPIRUN="${MPIEXEC_EXECUTABLE}")
+endif()
+add_dependencies(test_sweep_cli enmpc)
