@@ -45,3 +45,6 @@ add_dependencies(test_hardening_cli enmpc)
 add_executable(test_soak test_soak.cpp)
 target_link_libraries(test_soak PRIVATE enmpc::sim GTest::gtest_main)
 gtest_discover_tests(test_soak DISCOVERY_TIMEOUT 60 PROPERTIES LABELS soak)
+
+# The linearised MPC of [10] (issue 11): model, QP solvers, closed loop, settings.
+enmpc_add_test(test_lmpc test_lmpc.cpp)

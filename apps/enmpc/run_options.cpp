@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "sim/one_line.hpp"
 #include "sim/settings.hpp"
 
 namespace enmpc::app {
@@ -64,6 +65,11 @@ void add_run_options(CLI::App& cmd, RunOptions& o) {
       "--schedule", o.schedule,
       "ENMPC prediction step lengths in Ts, comma-separated (e.g. 1,1,4,4): at least Nu and at "
       "most 16 steps of 1..100 Ts; default: the one for Nu (file key controller.schedule)");
+  o.options["--controller"] =
+      cmd.add_option("--controller", o.controller,
+                     "Controller of the default experiment (no scenario file): enmpc, dtc, foc or "
+                     "lmpc (the linearised MPC of [10], docs/lmpc.md)")
+          ->capture_default_str();
   cmd.add_flag("--true-flux", o.true_flux,
                "Give ENMPC the true secondary flux instead of the eq (15) estimate (file key "
                "controller.flux_source = \"true\")");
@@ -87,6 +93,14 @@ std::string runs_from(const RunOptions& o, sim::ScenarioFile& file) {
     return fmt::format("--schedule must be step lengths in Ts separated by commas (got {})",
                        o.schedule);
   if (o.out.empty()) return "--out must name a folder";
+  const bool controller_given = given(o, "--controller");
+  if (controller_given && o.controller != "enmpc" && o.controller != "dtc" &&
+      o.controller != "foc" && o.controller != "lmpc")
+    return fmt::format("--controller must be enmpc, dtc, foc or lmpc (got {})",
+                       sim::one_line(o.controller));
+  if (controller_given && !o.scenario_file.empty())
+    return "--controller selects the default experiment's controller; a scenario file names its "
+           "own in [[controller]] tables";
 
   if (o.scenario_file.empty()) {
     file = {};
@@ -94,6 +108,19 @@ std::string runs_from(const RunOptions& o, sim::ScenarioFile& file) {
     file.title = "ENMPC, the paper's high-speed experiment unless flags say otherwise";
     file.runs.push_back(sim::Scenario{});
     file.runs.back().name = "run";
+    if (controller_given) {
+      sim::Scenario& run = file.runs.back();
+      run.controller_kind = o.controller == "dtc"    ? sim::ControllerKind::kDtc
+                            : o.controller == "foc"  ? sim::ControllerKind::kFoc
+                            : o.controller == "lmpc" ? sim::ControllerKind::kLmpc
+                                                     : sim::ControllerKind::kEnmpc;
+      run.label = o.controller == "dtc"    ? "DTC"
+                  : o.controller == "foc"  ? "FOC"
+                  : o.controller == "lmpc" ? "LMPC"
+                                           : "ENMPC";
+      file.title = fmt::format("{}, the paper's high-speed experiment unless flags say otherwise",
+                               run.label);
+    }
   } else {
     std::string error;
     if (!sim::load_scenario_file(o.scenario_file, file, error)) return error;

@@ -20,6 +20,7 @@ struct RunOptions {
   bool true_flux = false;
   bool no_preview = false;
   std::string schedule;                         // comma-separated step lengths in Ts
+  std::string controller = "enmpc";             // --controller: the default experiment's
   std::map<std::string, double> numbers;        // by flag, given on the command line
   std::map<std::string, std::string> choices;   // by flag
   std::map<std::string, CLI::Option*> options;  // by flag, to tell which were given

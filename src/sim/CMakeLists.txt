@@ -12,8 +12,17 @@ add_library(enmpc_sim STATIC
   scenario_file.cpp
   comparison.cpp
   metrics.cpp
-  writers.cpp)
+  writers.cpp
+  lmpc_settings.cpp
+  lmpc_loop.cpp
+  lmpc_solver.cpp
+  lmpc_ipopt.cpp)
 add_library(enmpc::sim ALIAS enmpc_sim)
 target_include_directories(enmpc_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(enmpc_sim PUBLIC enmpc::core fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus)
+
+# The linearised MPC's QP solver: Ipopt from Debian (coinor-libipopt-dev), via pkg-config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+target_link_libraries(enmpc_sim PRIVATE PkgConfig::IPOPT)

@@ -2,6 +2,7 @@
 
 #include "baseline_loops.hpp"
 #include "enmpc_loop.hpp"
+#include "lmpc_loop.hpp"
 
 namespace enmpc::sim {
 
@@ -13,6 +14,8 @@ std::unique_ptr<LoopController> make_loop_controller(const Scenario& scenario) {
       return std::make_unique<DtcLoop>(scenario);
     case ControllerKind::kFoc:
       return std::make_unique<FocLoop>(scenario);
+    case ControllerKind::kLmpc:
+      return std::make_unique<LmpcLoop>(scenario);
   }
   return std::make_unique<EnmpcLoop>(scenario);
 }

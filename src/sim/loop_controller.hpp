@@ -17,6 +17,7 @@ struct LoopCounters {
   long fault_steps = 0;             // steps given unusable input
   std::uint64_t nodes = 0;          // ENMPC: prediction steps spent in all
   long budget_exhausted_steps = 0;  // ENMPC anytime mode: the node budget ran out
+  long solver_failures = 0;         // LMPC: QP solver failed, fallback voltage applied
 };
 
 class LoopController {

@@ -105,6 +105,7 @@ Metrics compute_metrics(const Scenario& scenario, const SimulationResult& result
   m.infeasible_steps = result.infeasible_steps;
   m.fault_steps = result.fault_steps;
   m.budget_exhausted_steps = result.budget_exhausted_steps;
+  m.solver_failures = result.solver_failures;
   m.nodes_per_step = result.rows.empty() ? 0
                                          : static_cast<double>(result.nodes) /
                                                static_cast<double>(result.rows.size());

@@ -30,6 +30,7 @@ struct Metrics {
   long infeasible_steps = 0;
   long fault_steps = 0;
   long budget_exhausted_steps = 0;  // ENMPC steps cut short by the node budget
+  long solver_failures = 0;         // LMPC steps whose QP solver failed (fallback applied)
   double nodes_per_step = 0;
   TimingStats controller_ns;
 };

@@ -26,6 +26,8 @@ const char* controller_kind_name(ControllerKind kind) {
       return "dtc";
     case ControllerKind::kFoc:
       return "foc";
+    case ControllerKind::kLmpc:
+      return "lmpc";
   }
   return "unknown";
 }
@@ -38,6 +40,8 @@ double control_period(const Scenario& scenario) {
       return scenario.dtc.Ts;
     case ControllerKind::kFoc:
       return scenario.foc.carrier_period();
+    case ControllerKind::kLmpc:
+      return scenario.lmpc.period();
   }
   return scenario.controller.Ts;
 }
@@ -69,6 +73,14 @@ std::string validate(const Scenario& s) {
     foc.vdc = s.vdc;
     if (FocParamError e = foc.validate(); e != FocParamError::kNone)
       return fmt::format("FOC: {}", describe(e));
+  }
+  if (s.controller_kind == ControllerKind::kLmpc) {
+    LmpcParams<double> lmpc = s.lmpc;
+    lmpc.vdc = s.vdc;
+    lmpc.flux_max = s.controller.flux_max;
+    lmpc.current_max = s.controller.current_max;
+    if (LmpcParamError e = lmpc.validate(); e != LmpcParamError::kNone)
+      return fmt::format("controller: {}", describe(e));
   }
   if (!std::isfinite(s.flux_crossover) || s.flux_crossover <= 0)
     return "flux estimator crossover must be a finite number > 0 rad/s";

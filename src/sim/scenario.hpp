@@ -6,6 +6,7 @@
 #include "enmpc/control/dtc.hpp"
 #include "enmpc/control/enmpc_params.hpp"
 #include "enmpc/control/foc_params.hpp"
+#include "enmpc/control/lmpc_params.hpp"
 #include "profiles.hpp"
 
 namespace enmpc::sim {
@@ -25,6 +26,7 @@ enum class ControllerKind {
   kEnmpc,  // the paper's ENMPC
   kDtc,    // classical DTC with a PI speed loop (the paper's baseline, its ref. [29])
   kFoc,    // indirect rotor-flux-oriented control with SVPWM (what industry would use)
+  kLmpc,   // linearised continuous-set MPC with SVPWM, the paper's "MPC of [10]" (docs/lmpc.md)
 };
 
 // One run: plant, inverter, reference, load and the controller that drives them. A scenario
@@ -43,6 +45,8 @@ struct Scenario {
   EnmpcParams<double> controller{};
   DtcParams<double> dtc{};  // used when controller_kind == kDtc
   FocParams<double> foc{};  // used when controller_kind == kFoc
+  // Used when controller_kind == kLmpc; its vdc and limits are overwritten with the run's.
+  LmpcParams<double> lmpc{};
   // 0 -> 2 m/s in 0.2 s, then hold (Fig. 3).
   PiecewiseLinearProfile reference = ramp_then_hold(2.0, 0.2);
   // 350 N stepping to 500 N at 0.5 s (Section V).

@@ -59,6 +59,8 @@ SettingScope scope_of(ControllerKind kind) {
       return SettingScope::kDtc;
     case ControllerKind::kFoc:
       return SettingScope::kFoc;
+    case ControllerKind::kLmpc:
+      return SettingScope::kLmpc;
   }
   return SettingScope::kEnmpc;
 }
@@ -153,15 +155,16 @@ Scenario controller_run(const std::string& source, const toml::table& table, con
   Scenario run = base;
   const toml::node* type = table.get("type");
   const std::string context = fmt::format("controller[{}]", index);
-  if (!type) fail(source, table, context + ".type", "missing: must be enmpc, dtc or foc");
+  if (!type) fail(source, table, context + ".type", "missing: must be enmpc, dtc, foc or lmpc");
   const auto kind = type->value_exact<std::string>();
-  if (!kind || (*kind != "enmpc" && *kind != "dtc" && *kind != "foc"))
+  if (!kind || (*kind != "enmpc" && *kind != "dtc" && *kind != "foc" && *kind != "lmpc"))
     fail(source, *type, context + ".type",
-         fmt::format("must be enmpc, dtc or foc (got {})", kind ? *kind : "a non-string"));
-  run.controller_kind = *kind == "dtc"   ? ControllerKind::kDtc
-                        : *kind == "foc" ? ControllerKind::kFoc
-                                         : ControllerKind::kEnmpc;
-  run.label = *kind == "dtc" ? "DTC" : *kind == "foc" ? "FOC" : "ENMPC";
+         fmt::format("must be enmpc, dtc, foc or lmpc (got {})", kind ? *kind : "a non-string"));
+  run.controller_kind = *kind == "dtc"    ? ControllerKind::kDtc
+                        : *kind == "foc"  ? ControllerKind::kFoc
+                        : *kind == "lmpc" ? ControllerKind::kLmpc
+                                          : ControllerKind::kEnmpc;
+  run.label = *kind == "dtc" ? "DTC" : *kind == "foc" ? "FOC" : *kind == "lmpc" ? "LMPC" : "ENMPC";
   const SettingScope scope = scope_of(run.controller_kind);
   std::vector<int> schedule;
   bool has_schedule = false;

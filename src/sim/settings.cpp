@@ -1,5 +1,6 @@
 #include "settings.hpp"
 
+#include "lmpc_settings.hpp"
 #include "one_line.hpp"
 
 #include <cmath>
@@ -264,11 +265,21 @@ const ChoiceSetting kChoices[] = {
 
 }  // namespace
 
+// The tables above, then the linearised MPC's (lmpc_settings.cpp).
+template <typename T, std::size_t Size>
+std::vector<T> joined(const T (&own)[Size], std::span<const T> more) {
+  std::vector<T> all(std::begin(own), std::end(own));
+  all.insert(all.end(), more.begin(), more.end());
+  return all;
+}
+
 std::span<const NumberSetting> number_settings() {
-  return kNumbers;
+  static const std::vector<NumberSetting> all = joined(kNumbers, lmpc_number_settings());
+  return all;
 }
 std::span<const ChoiceSetting> choice_settings() {
-  return kChoices;
+  static const std::vector<ChoiceSetting> all = joined(kChoices, lmpc_choice_settings());
+  return all;
 }
 
 std::string range_text(const NumberSetting& s) {
@@ -323,6 +334,8 @@ bool in_scope(const Scenario& run, SettingScope scope) {
       return run.controller_kind == ControllerKind::kDtc;
     case SettingScope::kFoc:
       return run.controller_kind == ControllerKind::kFoc;
+    case SettingScope::kLmpc:
+      return run.controller_kind == ControllerKind::kLmpc;
     case SettingScope::kAnyController:
       return true;
   }

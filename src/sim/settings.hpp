@@ -17,6 +17,7 @@ enum class SettingScope {
   kEnmpc,          // runs whose controller is ENMPC ([[controller]] tables with type = "enmpc")
   kDtc,            // runs whose controller is DTC (type = "dtc")
   kFoc,            // runs whose controller is FOC (type = "foc")
+  kLmpc,           // runs whose controller is the linearised MPC (type = "lmpc")
   kAnyController,  // every [[controller]] table, whatever its type
 };
 

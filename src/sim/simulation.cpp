@@ -113,6 +113,7 @@ SimulationResult simulate(const Scenario& scenario) {
   result.fault_steps = counters.fault_steps;
   result.nodes = counters.nodes;
   result.budget_exhausted_steps = counters.budget_exhausted_steps;
+  result.solver_failures = counters.solver_failures;
   return result;
 }
 

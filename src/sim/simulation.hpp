@@ -38,6 +38,7 @@ struct SimulationResult {
   long fault_steps = 0;             // controller steps given unusable input
   std::uint64_t nodes = 0;          // prediction steps spent by the controller in all
   long budget_exhausted_steps = 0;  // ENMPC steps cut short by the node budget
+  long solver_failures = 0;         // LMPC steps whose QP solver failed (fallback applied)
   bool failed = false;              // the plant state became non-finite or diverged
   std::string failure;              // why, with the time
 };

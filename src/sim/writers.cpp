@@ -9,6 +9,8 @@
 
 #include <fmt/format.h>
 
+#include "lmpc_settings.hpp"
+
 namespace enmpc::sim {
 namespace {
 
@@ -75,6 +77,8 @@ nlohmann::json controller_json(const Scenario& s) {
               {"current_limit", s.foc.current_max},
               {"decoupling", s.foc.decoupling},
               {"model", parameters_json(s.foc.model)}};
+    case ControllerKind::kLmpc:
+      return lmpc_json(s.lmpc);
     case ControllerKind::kEnmpc:
       break;
   }
@@ -143,6 +147,7 @@ nlohmann::json summary_json(const Scenario& scenario, const SimulationResult& re
   j["infeasible_steps"] = m.infeasible_steps;
   j["fault_steps"] = m.fault_steps;
   j["budget_exhausted_steps"] = m.budget_exhausted_steps;
+  j["solver_failures"] = m.solver_failures;
   j["nodes_per_step"] = m.nodes_per_step;
   // The only field that differs between identical runs: the wall time of controller steps.
   j["controller_ns"] = {{"mean", m.controller_ns.mean_ns},
