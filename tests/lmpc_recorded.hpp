@@ -42,13 +42,13 @@ inline LmpcParams<double> lmpc_params_of(const sim::Scenario& s) {
 }
 
 inline std::vector<RecordedInstant> record_instants(const sim::Scenario& s,
-                                                    const sim::SimulationResult& result) {
+                                                    const std::vector<sim::TraceRow>& rows) {
   const LmpcParams<double> p = lmpc_params_of(s);
   const double Tc = p.period();
   std::vector<RecordedInstant> out;
   double integral = 0;
   AlphaBeta<double> previous{};
-  for (const sim::TraceRow& row : result.rows) {
+  for (const sim::TraceRow& row : rows) {
     RecordedInstant in;
     in.x0 = row.x;
     in.x0.lambda_alpha = row.lambda_est.alpha;

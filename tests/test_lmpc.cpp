@@ -181,12 +181,15 @@ TEST(LmpcQp, HexagonProjectionKeepsTheAngleAndReachesTheBoundary) {
 struct LoopRun {
   sim::SimulationResult result;
   sim::Metrics metrics;
+  std::vector<sim::TraceRow> rows;
 };
 
 LoopRun run(const sim::Scenario& s) {
   EXPECT_EQ(sim::validate(s), "");
   LoopRun r;
-  r.result = sim::simulate(s);
+  sim::TraceRecorder recorder;
+  r.result = sim::simulate(s, &recorder);
+  r.rows = std::move(recorder.rows);
   r.metrics = sim::compute_metrics(s, r.result);
   EXPECT_FALSE(r.result.failed) << r.result.failure;
   return r;
@@ -217,7 +220,7 @@ TEST(LmpcClosedLoop, HexagonAndLimitsHoldAtNominalRs) {
   print("2 m/s, |i| <= 25 A", tight.metrics);
   EXPECT_EQ(tight.result.solver_failures, 0);
   double sampled = 0;
-  for (const sim::TraceRow& row : tight.result.rows)
+  for (const sim::TraceRow& row : tight.rows)
     sampled = std::fmax(sampled, row.x.current_magnitude());
   std::printf("sampled |i| <= %.3f A\n", sampled);
   EXPECT_LE(sampled, 25.0 * 1.001);
@@ -226,7 +229,7 @@ TEST(LmpcClosedLoop, HexagonAndLimitsHoldAtNominalRs) {
 
   // The QPs of the tightened run: solutions inside the hexagon (no over-modulation).
   const LmpcParams<double> p = test::lmpc_params_of(s);
-  const auto instants = test::record_instants(s, tight.result);
+  const auto instants = test::record_instants(s, tight.rows);
   auto qp = std::make_unique<LmpcQp<double>>();
   auto pred = std::make_unique<LmpcPrediction<double>>();
   LmpcActiveSet<double> solver;
@@ -287,7 +290,7 @@ TEST(LmpcClosedLoop, InjectedSolverFailureUsesTheFallbackAndIsCounted) {
   const long steps = sim::step_count(s);
   EXPECT_EQ(r.result.solver_failures, steps);
   EXPECT_EQ(r.metrics.solver_failures, steps);
-  for (const sim::TraceRow& row : r.result.rows) {
+  for (const sim::TraceRow& row : r.rows) {
     ASSERT_TRUE(row.x.is_finite());
     for (double d : row.u) ASSERT_TRUE(std::isfinite(d) && d >= 0 && d <= 1);
   }

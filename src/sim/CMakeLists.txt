@@ -13,6 +13,11 @@ add_library(enmpc_sim STATIC
   comparison.cpp
   metrics.cpp
   writers.cpp
+  duration_histogram.cpp
+  run_statistics.cpp
+  csv_stream.cpp
+  trace_writers.cpp
+  run_writer.cpp
   lmpc_settings.cpp
   lmpc_loop.cpp
   lmpc_solver.cpp
