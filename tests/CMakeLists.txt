@@ -54,3 +54,8 @@ add_dependencies(test_streaming enmpc)
 
 # The linearised MPC of [10] (issue 11): model, QP solvers, closed loop, settings.
 enmpc_add_test(test_lmpc test_lmpc.cpp)
+enmpc_add_test(test_lmpc_solvers test_lmpc_solvers.cpp)
+# 10,000 QPs through Ipopt, a few minutes: label "soak" (the sanitizer pass skips it).
+add_executable(test_lmpc_agreement test_lmpc_agreement.cpp)
+target_link_libraries(test_lmpc_agreement PRIVATE enmpc::sim GTest::gtest_main)
+gtest_discover_tests(test_lmpc_agreement DISCOVERY_TIMEOUT 60 PROPERTIES LABELS soak TIMEOUT 1500)

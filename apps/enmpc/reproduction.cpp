@@ -187,6 +187,34 @@ std::string reproduction_report(const Reproduction& r) {
         metrics_of(r, "fig5_rs_minus50", "ENMPC drift-safe estimator").rms_speed_error,
         minus_true.rms_speed_error);
   }
+  {
+    // Fig. 5 side by side: ENMPC, the MPC of [10] (docs/lmpc.md) and DTC, each with Rs +-50 %.
+    const auto both = [&](const char* label, auto field) {
+      return std::pair{field(metrics_of(r, "fig5_rs_plus50", label)),
+                       field(metrics_of(r, "fig5_rs_minus50", label))};
+    };
+    const auto rms = [](const sim::Metrics& m) { return m.rms_speed_error; };
+    const auto trans = [](const sim::Metrics& m) { return m.transitions_per_s; };
+    const auto step_us = [](const sim::Metrics& m) { return m.controller_ns.mean_ns / 1000; };
+    const auto [e_p, e_m] = both("ENMPC drift-safe estimator", rms);
+    const auto [l_p, l_m] = both("MPC of [10]", rms);
+    const auto [d_p, d_m] = both("DTC 100 us", rms);
+    const auto [et_p, et_m] = both("ENMPC drift-safe estimator", trans);
+    const auto [lt_p, lt_m] = both("MPC of [10]", trans);
+    const auto [dt_p, dt_m] = both("DTC 100 us", trans);
+    const auto [es, es2] = both("ENMPC drift-safe estimator", step_us);
+    const auto [ls, ls2] = both("MPC of [10]", step_us);
+    s += fmt::format(
+        "| Fig. 5: ENMPC, MPC of [10] and DTC, Rs ±50 % at 0.1 m/s | all three robust; [10] "
+        "tracks with almost no ripple, switches often (PWM) and is too heavy for real time | "
+        "rms error +50 % / −50 %: ENMPC {:.4f} / {:.4f}, MPC of [10] {:.4f} / {:.4f}, DTC "
+        "{:.4f} / {:.4f} m/s; transitions/s {:.0f} / {:.0f}, {:.0f} / {:.0f}, {:.0f} / {:.0f}; "
+        "mean step ENMPC {:.1f} µs, MPC of [10] {:.1f} µs | MPC of [10] here: linearised at each "
+        "step, QP by the active-set solver (Ipopt: ~25 ms a step), SVPWM at 10 kHz; ENMPC and it "
+        "given the drift-safe flux estimate (`docs/lmpc.md`) — [Fig. 5](#fig-5) |\n",
+        e_p, e_m, l_p, l_m, d_p, d_m, et_p, et_m, lt_p, lt_m, dt_p, dt_m, (es + es2) / 2,
+        (ls + ls2) / 2);
+  }
   if (nu1 && nu2 && single_rate)
     s += fmt::format(
         "| compute time per step | 60 µs (Nu = 1, 4 steps), 120 µs (one model, 10 steps), 290 "

@@ -130,7 +130,12 @@ class IpoptQpSolver final : public LmpcQpSolver {
     o.SetStringValue("jac_c_constant", "yes");
     o.SetStringValue("jac_d_constant", "yes");
     o.SetStringValue("mu_strategy", "adaptive");
-    ok_ = app_->Initialize() == Ipopt::Solve_Succeeded;
+    // The QP is scaled already (voltages in Vdc, limit rows in fractions of the limit); Ipopt's
+    // gradient scaling would loosen `tol` by the 1e10 slack weight (measured: 3e-7 against
+    // 3e-8 disagreement with the active-set solver).
+    o.SetStringValue("nlp_scaling_method", "none");
+    // No options file: a stray ipopt.opt in the working folder must not change results.
+    ok_ = app_->Initialize("") == Ipopt::Solve_Succeeded;
   }
 
   void solve(const LmpcQp<double>& qp, const double* warm, const double* warm_mu,
