@@ -76,6 +76,7 @@ TEST(Streaming, EveryPaperScenarioGivesTheSameSummariesAndTracesAsBefore) {
     std::string error;
     ASSERT_TRUE(load_scenario_file(entry.path(), file, error)) << error;
     for (const Scenario& run : file.runs) {
+      if (run.controller_kind == ControllerKind::kLmpc) continue;  // added after the baseline
       const std::string key = entry.path().stem().string() + "/" + folder_name(run.label);
       ASSERT_TRUE(expected.contains(key)) << key;
       expect_as_before(expected[key], run);
