@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -227,7 +228,8 @@ TEST(LmpcClosedLoop, HexagonAndLimitsHoldAtNominalRs) {
   EXPECT_LE(tight.metrics.max_current, 25.0 * 1.03);
   EXPECT_LE(tight.metrics.max_flux, 0.45);
 
-  // The QPs of the tightened run: solutions inside the hexagon (no over-modulation).
+  // The QPs of the tightened run: every move inside the hexagon, checked by SVPWM's own
+  // linear-range condition max(v_abc) - min(v_abc) <= 1.5 Vdc (independent of the QP's rows).
   const LmpcParams<double> p = test::lmpc_params_of(s);
   const auto instants = test::record_instants(s, tight.rows);
   auto qp = std::make_unique<LmpcQp<double>>();
@@ -235,16 +237,18 @@ TEST(LmpcClosedLoop, HexagonAndLimitsHoldAtNominalRs) {
   LmpcActiveSet<double> solver;
   std::array<double, kLmpcMaxVariables> z{};
   std::vector<double> mu(kLmpcMaxConstraints);
-  double worst = -1;
+  double worst = -1, largest = 0;
   for (std::size_t k = 0; k < instants.size(); k += 7) {
     test::build_recorded(p, instants[k], *qp, *pred);
     ASSERT_TRUE(solver.solve(*qp, p.max_iterations, z.data(), mu.data()).converged);
-    for (int e = 0; e < 6 * p.control_horizon; ++e) {
-      double gz = -qp->h[e];
-      for (int i = 0; i < qp->n; ++i) gz += qp->row(e)[i] * z[i];
-      worst = std::fmax(worst, gz);
+    for (int j = 0; j < p.control_horizon; ++j) {
+      const ThreePhase<double> v = to_three_phase<double>({z[2 * j] * s.vdc, z[2 * j + 1] * s.vdc});
+      const double span = std::max({v.a, v.b, v.c}) - std::min({v.a, v.b, v.c});
+      worst = std::fmax(worst, span / (1.5 * s.vdc) - 1);
+      largest = std::fmax(largest, span / (1.5 * s.vdc));
     }
   }
+  std::printf("moves use up to %.6f of the linear range\n", largest);
   EXPECT_LE(worst, 1e-9) << "a move outside the hexagon";
 }
 

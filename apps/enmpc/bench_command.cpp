@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "algorithm1_baseline.hpp"
+#include "bench_lmpc.hpp"
 #include "recorded_states.hpp"
 
 namespace enmpc::app {
@@ -188,6 +189,11 @@ void add_bench_options(CLI::App& cmd, BenchOptions& o) {
                "Instead: the anytime mode in closed loop for node budgets none, 8000 ... 500");
   cmd.add_option("--anytime-nu", o.anytime_nu, "Control horizon of --anytime, in [1, 5]")
       ->capture_default_str();
+  cmd.add_option("--lmpc-ipopt-steps", o.lmpc_ipopt_steps,
+                 "Closed-loop steps per experiment timed for the linearised MPC with Ipopt "
+                 "(~25 ms each), in [0, 100000]; 0 skips Ipopt")
+      ->capture_default_str();
+  cmd.add_flag("--no-lmpc", o.no_lmpc, "Skip the linearised MPC's rows (docs/lmpc.md)");
 }
 
 std::string check_bench_options(const BenchOptions& o) {
@@ -195,6 +201,9 @@ std::string check_bench_options(const BenchOptions& o) {
     return fmt::format("--max-nu must be an integer in [1, 5] (got {})", o.max_nu);
   if (o.repeats < 1 || o.repeats > 20)
     return fmt::format("--repeats must be an integer in [1, 20] (got {})", o.repeats);
+  if (o.lmpc_ipopt_steps < 0 || o.lmpc_ipopt_steps > 100000)
+    return fmt::format("--lmpc-ipopt-steps must be an integer in [0, 100000] (got {})",
+                       o.lmpc_ipopt_steps);
   if (o.anytime_nu < 1 || o.anytime_nu > 5)
     return fmt::format("--anytime-nu must be an integer in [1, 5] (got {})", o.anytime_nu);
   return {};
@@ -204,17 +213,32 @@ int bench_command(const BenchOptions& o) {
   if (o.anytime) return anytime_command(o);
   std::vector<Row> rows;
   for (int nu = 1; nu <= o.max_nu; ++nu) rows.push_back(measure(nu, o.repeats));
+  const std::vector<LmpcBenchRow> lmpc =
+      o.no_lmpc ? std::vector<LmpcBenchRow>{} : measure_lmpc(o.max_nu, o.lmpc_ipopt_steps);
   if (o.json) {
     nlohmann::ordered_json out;
     out["rows"] = nlohmann::ordered_json::array();
     for (const Row& r : rows)
-      out["rows"].push_back({{"nu", r.nu},
+      out["rows"].push_back({{"controller", "enmpc"},
+                             {"nu", r.nu},
                              {"median_ns", r.median_ns},
                              {"p99_ns", r.p99_ns},
                              {"max_ns", r.max_ns},
                              {"nodes", r.nodes},
                              {"exhaustive_nodes", r.exhaustive_nodes},
                              {"baseline_ratio", r.baseline_ratio}});
+    for (const LmpcBenchRow& r : lmpc)
+      out["rows"].push_back({{"controller", "lmpc"},
+                             {"solver", r.solver},
+                             {"nu", r.nu},
+                             {"n", r.n},
+                             {"speed", r.speed},
+                             {"steps", r.steps},
+                             {"median_ns", r.median_ns},
+                             {"p99_ns", r.p99_ns},
+                             {"max_ns", r.max_ns},
+                             {"solver_failures", r.solver_failures},
+                             {"rms_speed_error", r.rms_speed_error}});
     fmt::print("{}\n", out.dump(2));
     return 0;
   }
@@ -229,6 +253,17 @@ int bench_command(const BenchOptions& o) {
   fmt::print(
       "\nnodes: prediction steps per decision (mean); exhaustive: 8^Nu sequences x N steps;\n"
       "speed-up: median time of Algorithm 1 transcribed directly / median time here.\n");
+  if (lmpc.empty()) return 0;
+  fmt::print(
+      "\nLinearised MPC of [10] (docs/lmpc.md) per closed-loop step (linearise, build the QP, "
+      "solve,\nSVPWM), N = 10, 10 kHz carrier, the 2 m/s and 0.1 m/s experiments\n\n");
+  fmt::print("{:>10} {:>3} {:>6} {:>7} {:>11} {:>11} {:>11} {:>9} {:>10}\n", "solver", "Nu",
+             "speed", "steps", "median ns", "p99 ns", "max ns", "failures", "rms m/s");
+  for (const LmpcBenchRow& r : lmpc)
+    fmt::print("{:>10} {:>3} {:>6.1f} {:>7} {:>11.0f} {:>11.0f} {:>11.0f} {:>9} {:>10.5f}\n",
+               r.solver, r.nu, r.speed, r.steps, r.median_ns, r.p99_ns, r.max_ns, r.solver_failures,
+               r.rms_speed_error);
+  fmt::print("\nrms: speed error after the 0.2 s ramp (0 for runs shorter than the ramp).\n");
   return 0;
 }
 

@@ -12,6 +12,8 @@ struct BenchOptions {
   int repeats = 3;       // replays of each recording, to gather samples [-]
   bool anytime = false;  // instead: the node-budget study at Nu = anytime_nu
   int anytime_nu = 5;
+  long lmpc_ipopt_steps = 200;  // steps per experiment timed with Ipopt (docs/lmpc.md)
+  bool no_lmpc = false;         // skip the linearised MPC's rows
 };
 
 void add_bench_options(CLI::App& command, BenchOptions& options);

@@ -34,7 +34,9 @@ int main(int argc, char** argv) {
 
   enmpc::app::BenchOptions bench_options;
   CLI::App* bench = app.add_subcommand(
-      "bench", "Time the exact ENMPC search per step for Nu = 1..5 against Algorithm 1");
+      "bench",
+      "Time the exact ENMPC search per step for Nu = 1..5 against Algorithm 1, and the "
+      "linearised MPC of [10] (active set and Ipopt)");
   enmpc::app::add_bench_options(*bench, bench_options);
   enmpc::app::RtOptions rt_options;
   CLI::App* rt = app.add_subcommand(

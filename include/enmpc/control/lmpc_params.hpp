@@ -107,7 +107,7 @@ struct LmpcParams {
   bool reference_preview = true;  ///< w(k+j) at each predicted instant, else hold w(k)
   LmpcSolver solver = LmpcSolver::kActiveSet;
   int max_iterations = 200;          ///< solver iteration limit; beyond it the fallback applies
-  Scalar tolerance = Scalar(1e-10);  ///< solver convergence tolerance (Ipopt `tol`)
+  Scalar tolerance = Scalar(1e-12);  ///< solver convergence tolerance (Ipopt `tol`)
   bool warm_start = true;            ///< start from the previous solution, shifted
 
   constexpr Scalar period() const { return Scalar(1) / carrier_frequency; }
