@@ -18,6 +18,7 @@ add_library(enmpc_sim STATIC
   csv_stream.cpp
   trace_writers.cpp
   run_writer.cpp
+  mat_writer.cpp
   lmpc_settings.cpp
   lmpc_loop.cpp
   lmpc_solver.cpp
@@ -26,8 +27,10 @@ add_library(enmpc::sim ALIAS enmpc_sim)
 target_include_directories(enmpc_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(enmpc_sim PUBLIC enmpc::core fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus)
-
-# The linearised MPC's QP solver: Ipopt from Debian (coinor-libipopt-dev), via pkg-config.
+# MAT-files for `enmpc run --format mat` (Debian libmatio-dev).
 find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+target_link_libraries(enmpc_sim PRIVATE PkgConfig::MATIO)
+# The linearised MPC's QP solver: Ipopt from Debian (coinor-libipopt-dev), via pkg-config.
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 target_link_libraries(enmpc_sim PRIVATE PkgConfig::IPOPT)
