@@ -73,3 +73,13 @@ if(ENMPC_WITH_MPI AND MPIEXEC_EXECUTABLE)
   target_compile_definitions(test_sweep_cli PRIVATE ENMPC_MPIRUN="${MPIEXEC_EXECUTABLE}")
 endif()
 add_dependencies(test_sweep_cli enmpc)
+# The linearised MPC of [10] (issue 11): model, QP solvers, closed loop, settings.
+enmpc_add_test(test_lmpc test_lmpc.cpp)
+enmpc_add_test(test_lmpc_solvers test_lmpc_solvers.cpp)
+# 10,000 QPs through Ipopt, a few minutes: label "soak" (the sanitizer pass skips it).
+add_executable(test_lmpc_agreement test_lmpc_agreement.cpp)
+target_link_libraries(test_lmpc_agreement PRIVATE enmpc::sim GTest::gtest_main)
+gtest_discover_tests(test_lmpc_agreement DISCOVERY_TIMEOUT 60 PROPERTIES LABELS soak TIMEOUT 1500)
+enmpc_add_test(test_lmpc_cli test_lmpc_cli.cpp)
+target_compile_definitions(test_lmpc_cli PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>")
+add_dependencies(test_lmpc_cli enmpc)

@@ -13,6 +13,8 @@ packages=(g++ cmake make libgtest-dev libbenchmark-dev libtomlplusplus-dev libcl
 packages+=(pkg-config libmatio-dev gcc-arm-none-eabi libnewlib-arm-none-eabi
            libstdc++-arm-none-eabi-newlib qemu-system-arm pybind11-dev python3-pybind11 python3-dev
            python3-numpy python3-pytest python3-scipy python3-matplotlib)
+# Issue 11: Ipopt, the QP solver of the linearised MPC (docs/lmpc.md).
+packages+=(coinor-libipopt-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -23,6 +23,7 @@ struct RunOptions {
   long trace_every = 1;                         // trace.csv keeps every N-th control step
   std::string format = "csv";                   // csv: trace.csv; mat: results.mat
   std::string schedule;                         // comma-separated step lengths in Ts
+  std::string controller = "enmpc";             // --controller: the default experiment's
   std::map<std::string, double> numbers;        // by flag, given on the command line
   std::map<std::string, std::string> choices;   // by flag
   std::map<std::string, CLI::Option*> options;  // by flag, to tell which were given

@@ -18,7 +18,11 @@ add_library(enmpc_sim STATIC
   csv_stream.cpp
   trace_writers.cpp
   run_writer.cpp
-  mat_writer.cpp)
+  mat_writer.cpp
+  lmpc_settings.cpp
+  lmpc_loop.cpp
+  lmpc_solver.cpp
+  lmpc_ipopt.cpp)
 add_library(enmpc::sim ALIAS enmpc_sim)
 target_include_directories(enmpc_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(enmpc_sim PUBLIC enmpc::core fmt::fmt nlohmann_json::nlohmann_json
@@ -37,3 +41,6 @@ if(ENMPC_WITH_MPI)
   target_compile_definitions(enmpc_sim PRIVATE ENMPC_WITH_MPI=1)
   target_link_libraries(enmpc_sim PUBLIC MPI::MPI_CXX)
 endif()
+# The linearised MPC's QP solver: Ipopt from Debian (coinor-libipopt-dev), via pkg-config.
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+target_link_libraries(enmpc_sim PRIVATE PkgConfig::IPOPT)

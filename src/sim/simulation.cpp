@@ -120,6 +120,7 @@ SimulationResult simulate(const Scenario& scenario, TraceSink* sink) {
   result.fault_steps = counters.fault_steps;
   result.nodes = counters.nodes;
   result.budget_exhausted_steps = counters.budget_exhausted_steps;
+  result.solver_failures = counters.solver_failures;
   return result;
 }
 
