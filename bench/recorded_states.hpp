@@ -61,11 +61,16 @@ inline std::vector<RecordedStep> record_steps(const sim::Scenario& scenario) {
   return recorded;
 }
 
-// The paper's two experiments (Section V): 0 -> 2 m/s and 0 -> 0.1 m/s, 1 s each.
-inline sim::Scenario experiment(double speed, int control_horizon) {
+// The paper's two experiments (Section V): 0 -> 2 m/s and 0 -> 0.1 m/s, 1 s each, with the
+// paper's objective (13) unless told otherwise, and switching weight P_j = pj.
+inline sim::Scenario experiment(double speed, int control_horizon,
+                                CostFormulation formulation = CostFormulation::kPaper,
+                                double pj = 1) {
   sim::Scenario s;
   s.reference = sim::ramp_then_hold(speed, 0.2);
   s.controller.control_horizon = control_horizon;
+  s.controller.formulation = formulation;
+  s.controller.P.fill(pj);
   set_default_schedule(s.controller);
   return s;
 }

@@ -11,6 +11,7 @@
 
 #include "algorithm1_baseline.hpp"
 #include "recorded_states.hpp"
+#include "sim/one_line.hpp"
 
 namespace enmpc::app {
 namespace {
@@ -20,6 +21,7 @@ using Clock = std::chrono::steady_clock;
 struct Row {
   int nu;
   double median_ns, p99_ns, max_ns;
+  double p999_ns;
   double nodes;             // prediction steps per decision, mean
   double exhaustive_nodes;  // 8^Nu sequences of N steps each
   double baseline_ratio;    // median Algorithm 1 time / median fast time, same states
@@ -31,12 +33,12 @@ double percentile(std::vector<double> v, double q) {
   return v[i];
 }
 
-Row measure(int nu, int repeats) {
+Row measure(int nu, int repeats, CostFormulation formulation, double pj) {
   std::vector<bench::RecordedStep> steps;
   std::vector<std::size_t> starts;  // where each experiment begins in `steps`
   EnmpcParams<double> params;
   for (double speed : {2.0, 0.1}) {
-    const sim::Scenario scenario = bench::experiment(speed, nu);
+    const sim::Scenario scenario = bench::experiment(speed, nu, formulation, pj);
     params = bench::controller_params(scenario);
     starts.push_back(steps.size());
     const auto recorded = bench::record_steps(scenario);
@@ -61,10 +63,11 @@ Row measure(int nu, int repeats) {
   }
 
   // Algorithm 1 from scratch on a sample of the same states (all of them for small Nu).
+  // (Algorithm 1 is objective (13): no baseline for the trade-off formulation.)
   const bench::Algorithm1Baseline baseline(params);
   const std::size_t stride = nu <= 2 ? 1 : (nu == 3 ? 10 : (nu == 4 ? 50 : 200));
   std::vector<double> baseline_ns;
-  for (std::size_t k = 0; k < steps.size(); k += stride) {
+  for (std::size_t k = 0; k < steps.size() && !params.tradeoff(); k += stride) {
     const auto t0 = Clock::now();
     const auto result = baseline.step(steps[k].input, steps[k].integral_error, steps[k].previous);
     const auto t1 = Clock::now();
@@ -78,10 +81,11 @@ Row measure(int nu, int repeats) {
   row.nu = nu;
   row.median_ns = percentile(ns, 0.5);
   row.p99_ns = percentile(ns, 0.99);
+  row.p999_ns = percentile(ns, 0.999);
   row.max_ns = *std::max_element(ns.begin(), ns.end());
   row.nodes = static_cast<double>(nodes) / static_cast<double>(ns.size());
   row.exhaustive_nodes = static_cast<double>(search.exhaustive_nodes());
-  row.baseline_ratio = percentile(baseline_ns, 0.5) / row.median_ns;
+  row.baseline_ratio = baseline_ns.empty() ? 0.0 : percentile(baseline_ns, 0.5) / row.median_ns;
   return row;
 }
 
@@ -188,6 +192,12 @@ void add_bench_options(CLI::App& cmd, BenchOptions& o) {
                "Instead: the anytime mode in closed loop for node budgets none, 8000 ... 500");
   cmd.add_option("--anytime-nu", o.anytime_nu, "Control horizon of --anytime, in [1, 5]")
       ->capture_default_str();
+  cmd.add_option("--formulation", o.formulation,
+                 "Objective timed: paper (objective 13, with the Algorithm 1 comparison) or "
+                 "tradeoff (docs/TRADEOFF.md)")
+      ->capture_default_str();
+  cmd.add_option("--pj", o.pj, "Switching weight P_j of the timed runs, in [0, 1e12]")
+      ->capture_default_str();
 }
 
 std::string check_bench_options(const BenchOptions& o) {
@@ -197,13 +207,19 @@ std::string check_bench_options(const BenchOptions& o) {
     return fmt::format("--repeats must be an integer in [1, 20] (got {})", o.repeats);
   if (o.anytime_nu < 1 || o.anytime_nu > 5)
     return fmt::format("--anytime-nu must be an integer in [1, 5] (got {})", o.anytime_nu);
+  if (o.formulation != "paper" && o.formulation != "tradeoff")
+    return "--formulation must be paper or tradeoff (got " + sim::one_line(o.formulation) + ")";
+  if (!std::isfinite(o.pj) || o.pj < 0 || o.pj > 1e12)
+    return fmt::format("--pj must be a finite number in [0, 1e12] (got {})", o.pj);
   return {};
 }
 
 int bench_command(const BenchOptions& o) {
   if (o.anytime) return anytime_command(o);
   std::vector<Row> rows;
-  for (int nu = 1; nu <= o.max_nu; ++nu) rows.push_back(measure(nu, o.repeats));
+  const CostFormulation formulation =
+      o.formulation == "tradeoff" ? CostFormulation::kTradeoff : CostFormulation::kPaper;
+  for (int nu = 1; nu <= o.max_nu; ++nu) rows.push_back(measure(nu, o.repeats, formulation, o.pj));
   if (o.json) {
     nlohmann::ordered_json out;
     out["rows"] = nlohmann::ordered_json::array();
@@ -211,6 +227,7 @@ int bench_command(const BenchOptions& o) {
       out["rows"].push_back({{"nu", r.nu},
                              {"median_ns", r.median_ns},
                              {"p99_ns", r.p99_ns},
+                             {"p999_ns", r.p999_ns},
                              {"max_ns", r.max_ns},
                              {"nodes", r.nodes},
                              {"exhaustive_nodes", r.exhaustive_nodes},
@@ -220,12 +237,15 @@ int bench_command(const BenchOptions& o) {
   }
   fmt::print(
       "ENMPC exact search per controller step, states of the 2 m/s and 0.1 m/s experiments\n"
-      "(schedule: Nu <= 2: Ts,Ts,4Ts,4Ts; Nu > 2: Nu x Ts then 4Ts,4Ts)\n\n");
-  fmt::print("{:>3} {:>11} {:>11} {:>11} {:>10} {:>11} {:>9}\n", "Nu", "median ns", "p99 ns",
-             "max ns", "nodes", "exhaustive", "speed-up");
+      "(objective: {}, Pj = {:g}; schedule: Nu <= 2: Ts,Ts,4Ts,4Ts; Nu > 2: Nu x Ts then "
+      "4Ts,4Ts{})\n\n",
+      o.formulation, o.pj, formulation == CostFormulation::kTradeoff ? "; tradeoff adds 8Ts" : "");
+  fmt::print("{:>3} {:>11} {:>11} {:>11} {:>11} {:>10} {:>11} {:>9}\n", "Nu", "median ns", "p99 ns",
+             "p99.9 ns", "max ns", "nodes", "exhaustive", "speed-up");
   for (const Row& r : rows)
-    fmt::print("{:>3} {:>11.0f} {:>11.0f} {:>11.0f} {:>10.0f} {:>11.0f} {:>8.1f}x\n", r.nu,
-               r.median_ns, r.p99_ns, r.max_ns, r.nodes, r.exhaustive_nodes, r.baseline_ratio);
+    fmt::print("{:>3} {:>11.0f} {:>11.0f} {:>11.0f} {:>11.0f} {:>10.0f} {:>11.0f} {:>8.1f}x\n",
+               r.nu, r.median_ns, r.p99_ns, r.p999_ns, r.max_ns, r.nodes, r.exhaustive_nodes,
+               r.baseline_ratio);
   fmt::print(
       "\nnodes: prediction steps per decision (mean); exhaustive: 8^Nu sequences x N steps;\n"
       "speed-up: median time of Algorithm 1 transcribed directly / median time here.\n");

@@ -12,6 +12,8 @@ struct BenchOptions {
   int repeats = 3;       // replays of each recording, to gather samples [-]
   bool anytime = false;  // instead: the node-budget study at Nu = anytime_nu
   int anytime_nu = 5;
+  std::string formulation = "paper";  // objective timed: paper or tradeoff (docs/TRADEOFF.md)
+  double pj = 1;                      // switching weight P_j of the timed runs
 };
 
 void add_bench_options(CLI::App& command, BenchOptions& options);

@@ -20,6 +20,14 @@ const char* const kPaperScenarios[] = {"fig3_high_speed",       "fig4_low_speed"
 
 sim::Scenario experiment(double speed) {
   sim::Scenario s;
+  s.controller.formulation = CostFormulation::kPaper;  // the paper's objective (13)
+  set_default_schedule(s.controller);
+  // The baselines as the paper-era tuning had them (docs/REPRODUCTION.md); the tuned defaults
+  // are compared in docs/TRADEOFF.md.
+  s.dtc.speed_kp = 700;
+  s.dtc.speed_ki = 50000;
+  s.foc.speed_kp = 1076;
+  s.foc.speed_ki = 111200;
   s.reference = sim::ramp_then_hold(speed, 0.2);
   return s;
 }

@@ -98,6 +98,14 @@ nlohmann::json controller_json(const Scenario& s) {
           {"reference_preview", c.reference_preview},
           {"computation_delay_periods", c.computation_delay},
           {"node_budget", c.node_budget ? static_cast<double>(*c.node_budget) : 0.0},
+          {"formulation", c.tradeoff() ? "tradeoff" : "paper"},
+          {"terminal_weight", c.terminal_weight},
+          {"flux_weight", c.flux_weight},
+          {"flux_reference", c.flux_reference},
+          {"flux_time", c.flux_time},
+          {"cost_to_go_time", c.cost_to_go_time},
+          {"load_observer_time", c.load_observer_time},
+          {"offset_time", c.offset_time},
           {"flux_source", s.flux_source == FluxSource::kTrue ? "true" : "estimated"},
           {"model", parameters_json(c.model)}};
 }

@@ -126,8 +126,8 @@ struct DtcParams {
   Scalar flux_reference = Scalar(0.16);  ///< primary-flux magnitude reference [Wb]
   Scalar flux_band = Scalar(0.01);       ///< flux comparator half-width [Wb]
   Scalar force_band = Scalar(150);       ///< force comparator half-width [N]
-  Scalar speed_kp = Scalar(700);         ///< speed PI proportional gain [N/(m/s)]
-  Scalar speed_ki = Scalar(50000);       ///< speed PI integral gain [N/m]
+  Scalar speed_kp = Scalar(1354);        ///< speed PI proportional gain [N/(m/s)]
+  Scalar speed_ki = Scalar(173750);      ///< speed PI integral gain [N/m]
   Scalar force_max = Scalar(700);        ///< |F*| limit [N]
 
   DtcParamError validate() const {

@@ -86,6 +86,9 @@ class Enmpc {
     fault_steps_ = 0;
     budget_exhausted_steps_ = 0;
     has_previous_optimum_ = false;
+    load_estimate_ = Scalar(0);
+    has_observation_ = false;
+    reference_offset_ = Scalar(0);
   }
 
   /// Time of EnmpcInput::w[i] after t_k, in sampling periods.
@@ -110,10 +113,15 @@ class Enmpc {
     }
     LimState<Scalar> x = input.measured;
     Scalar integral = integral_error_;
-    load_ = params_.load_knowledge == LoadKnowledge::kMeasured ? input.load_force : Scalar(0);
+    if (params_.tradeoff()) observe_load(input.measured);
+    load_ = params_.load_knowledge == LoadKnowledge::kMeasured ? input.load_force
+            : params_.tradeoff()                               ? load_estimate_
+                                                               : Scalar(0);
     const Scalar w_now = input.w[0];
+    const Scalar shift = params_.tradeoff() ? reference_offset_ : Scalar(0);
     for (int j = 0; j <= params_.prediction_steps; ++j)
-      reference_[j] = params_.reference_preview ? input.w[j + params_.computation_delay] : w_now;
+      reference_[j] =
+          (params_.reference_preview ? input.w[j + params_.computation_delay] : w_now) + shift;
 
     // With a one-period delay the state decided now acts from k+1: predict over the period
     // still running under the state already committed (pending_).
@@ -164,6 +172,13 @@ class Enmpc {
     has_previous_optimum_ = true;
 
     integral_error_ = integrate(integral_error_, params_.K * (w_now - input.measured.v));  // eq 14
+    if (params_.tradeoff() && params_.offset_time > Scalar(0)) {
+      // Offset-free: integrate the measured speed error into a reference shift, kept within
+      // +-1 m/s so a blocked mover cannot wind it up without bound.
+      const Scalar next =
+          reference_offset_ + params_.Ts * (w_now - input.measured.v) / params_.offset_time;
+      reference_offset_ = next > Scalar(1) ? Scalar(1) : (next < Scalar(-1) ? Scalar(-1) : next);
+    }
     if (params_.computation_delay == 1) {
       applied_ = pending_;
       pending_ = decision.switch_state;
@@ -183,6 +198,10 @@ class Enmpc {
   std::uint32_t fault_steps() const { return fault_steps_; }
   /// Steps on which the node budget ran out before the optimum was proved.
   std::uint32_t budget_exhausted_steps() const { return budget_exhausted_steps_; }
+  /// F_L-hat [N] the trade-off formulation predicts with (0 with the paper's objective).
+  Scalar load_estimate() const { return load_estimate_; }
+  /// Reference shift s [m/s] of the trade-off formulation added to every w(k+j).
+  Scalar reference_offset() const { return reference_offset_; }
 
  private:
   /// Eq (14) with the paper's guard against wind-up: E saturates at +-integral_limit.
@@ -192,6 +211,25 @@ class Enmpc {
     if (!(next == next)) return e;
     const Scalar limit = params_.integral_limit;
     return next > limit ? limit : (next < -limit ? -limit : next);
+  }
+
+  /// Load-force observer of the trade-off formulation: the speed measured now against the one
+  /// eq (5) predicted one period ago from the state measured then (forward Euler: v(k+1) does
+  /// not depend on u(k)), corrected with time constant T_o. Uses measurements only, like the
+  /// baselines' speed loops.
+  void observe_load(const LimState<Scalar>& measured) {
+    if (has_observation_) {
+      const Scalar predicted =
+          observed_.v + params_.Ts * speed_rate(model_, electromagnetic_force(model_, observed_),
+                                                observed_.v, load_estimate_);  // eq 5
+      const Scalar next =
+          load_estimate_ + params_.model.M * (predicted - measured.v) / params_.load_observer_time;
+      // A wild measurement must not carry the estimate to infinity.
+      constexpr Scalar kLimit = Scalar(1e6);  // [N]
+      load_estimate_ = next > kLimit ? kLimit : (next < -kLimit ? -kLimit : next);
+    }
+    observed_ = measured;
+    has_observation_ = true;
   }
 
   static bool input_is_finite(const EnmpcInput<Scalar>& input) {
@@ -235,18 +273,33 @@ class Enmpc {
       Scalar integral = integral0;
       Scalar cost = 0, violation = 0;
       SwitchIndex prev = previous;
-      for (int j = 0; j < params_.prediction_steps; ++j) {
-        const SwitchIndex u = j < nu ? sequence[j] : prev;
+      const int steps = params_.predicted_steps();
+      for (int j = 0; j < steps; ++j) {
+        const SwitchIndex u = j < nu ? sequence[j] : (params_.tradeoff() ? kZeroLow : prev);
         if (j < nu) cost += params_.P[j] * Scalar(kTransitionTable[prev][u]);
         integral = integrate(integral, integral_gain_[j] * (reference_[j] - x.v));
         x = euler_step(model_, x, voltages_[u], load_, step_length_[j]);
         ++decision.nodes;
         const Scalar e = x.v - reference_[j + 1];
-        cost += params_.Q * e * e + params_.Pi * integral * integral;
+        const Scalar pi = params_.tradeoff() ? Scalar(0) : params_.Pi;
+        cost += params_.Q * e * e + pi * integral * integral;
         const Scalar ratio = std::fmax(x.flux_magnitude() / params_.flux_max,
                                        x.current_magnitude() / params_.current_max);
         violation = std::fmax(violation, ratio);
         prev = u;
+      }
+      if (params_.tradeoff()) {
+        const Scalar a = speed_rate(model_, electromagnetic_force(model_, x), x.v, load_);  // 5
+        const Scalar w_end = reference_[steps];
+        const Scalar slope = (w_end - reference_[steps - 1]) / step_length_[steps - 1];
+        const Scalar error =
+            x.v + params_.cost_to_go_time * a - (w_end + params_.cost_to_go_time * slope);
+        const LimState<Scalar> ahead =
+            advance(x, derivative(model_, x, AlphaBeta<Scalar>{}, load_), params_.flux_time);
+        const Scalar flux_error =
+            std::hypot(ahead.lambda_alpha, ahead.lambda_beta) - params_.flux_reference;
+        cost += params_.Q * params_.terminal_weight * error * error +
+                params_.flux_weight * flux_error * flux_error;  // terminal cost
       }
       if (!std::isfinite(violation) || !std::isfinite(cost)) continue;
       if (violation < best_violation || (violation == best_violation && cost < best_cost)) {
@@ -279,6 +332,11 @@ class Enmpc {
   std::uint32_t budget_exhausted_steps_ = 0;
   std::array<SwitchIndex, kMaxControlHorizon> previous_optimum_{};
   bool has_previous_optimum_ = false;
+
+  Scalar load_estimate_{};       ///< F_L-hat of the trade-off formulation [N]
+  LimState<Scalar> observed_{};  ///< the state measured at k-1 (load observer)
+  bool has_observation_ = false;
+  Scalar reference_offset_{};  ///< s of the trade-off formulation [m/s]
 
   // Scratch of one search.
   std::array<Scalar, kMaxPredictionSteps + 1> reference_{};  ///< w over the prediction

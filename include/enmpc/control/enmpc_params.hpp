@@ -34,6 +34,21 @@ enum class LoadKnowledge : std::uint8_t {
   kMeasured,  ///< predicts with the F_L passed in the controller input
 };
 
+/// Which objective the controller minimises (docs/controller.md, docs/TRADEOFF.md).
+enum class CostFormulation : std::uint8_t {
+  /// Objective (13) as printed: Q e^2 + Pi E-hat^2 per predicted instant plus P_j T_j, with
+  /// the load absorbed by the integrated error of eq (14) (what `enmpc reproduce` uses).
+  kPaper,
+  /// Q e^2 per predicted instant plus P_j T_j; after the control horizon the inverter is
+  /// predicted to rest in a zero vector (the cheapest continuation, not the held input);
+  /// a cost-to-go at k+N: Q_T (e + T_c (dv/dt - dw/dt))^2 for the speed and Q_lambda
+  /// (|lambda + T_lambda dlambda/dt| - lambda*)^2 for the secondary flux; the load force is
+  /// estimated from the measured speed (a disturbance observer) and a slow integral of the
+  /// measured speed error shifts the reference (offset-free), instead of E-hat in the cost
+  /// (Pi and K are not used). The switching/tracking trade-off of docs/TRADEOFF.md.
+  kTradeoff,
+};
+
 /// Why a controller setting is impossible.
 enum class EnmpcParamError : std::uint8_t {
   kNone,
@@ -47,6 +62,7 @@ enum class EnmpcParamError : std::uint8_t {
   kNonPositiveLimit,          ///< flux or current limit <= 0 or not finite
   kNonPositiveIntegralLimit,  ///< |E| limit <= 0 or NaN
   kDelayRange,                ///< computation delay not 0 or 1 period
+  kTradeoffSetting,           ///< a setting of the trade-off formulation out of range
 };
 
 constexpr const char* describe(EnmpcParamError error) {
@@ -73,6 +89,9 @@ constexpr const char* describe(EnmpcParamError error) {
       return "the |E| limit must be a finite number > 0";
     case EnmpcParamError::kDelayRange:
       return "computation delay must be 0 or 1 period";
+    case EnmpcParamError::kTradeoffSetting:
+      return "terminal and flux weights, cost-to-go time and flux reference must be finite and "
+             ">= 0, the load observer time finite and > 0";
   }
   return "unknown";
 }
@@ -107,6 +126,30 @@ struct EnmpcParams {
   /// sequence found so far is applied and EnmpcDecision::budget_exhausted is set. Empty (the
   /// default) = no budget, the exact optimum every step.
   std::optional<std::uint32_t> node_budget{};
+  /// The objective; the struct's default is the paper's, the simulator's default (sim::Scenario)
+  /// is kTradeoff. The settings below are used by kTradeoff only.
+  CostFormulation formulation = CostFormulation::kPaper;
+  /// Q_lambda: weight of the terminal secondary-flux magnitude error [1/Wb^2].
+  Scalar flux_weight = Scalar(1e6);
+  Scalar flux_reference = Scalar(0.3);  ///< lambda*: secondary-flux magnitude to hold [Wb]
+  /// T_lambda: time over which the terminal flux is extrapolated along eqs (3-4) [s]; 0 (the
+  /// default) weighs |lambda(k+N)| itself.
+  Scalar flux_time = Scalar(0);
+  /// Q_T / Q: weight of the terminal (cost-to-go) speed error relative to Q [-]; off by
+  /// default (docs/TRADEOFF.md: measured, it did not help).
+  Scalar terminal_weight = Scalar(0);
+  /// T_c: time over which the end-of-horizon speed error is extrapolated with the predicted
+  /// acceleration, e(k+N) + T_c (dv/dt - dw/dt) [s].
+  Scalar cost_to_go_time = Scalar(0);
+  /// Time constant of the load-force observer F_L-hat += M (v-hat(k) - v(k)) / T_o [s].
+  Scalar load_observer_time = Scalar(2e-3);
+  /// T_i of the reference shift s += Ts (w(k) - v(k)) / T_i that removes a steady offset [s];
+  /// 0 switches it off.
+  Scalar offset_time = Scalar(50e-3);
+
+  constexpr bool tradeoff() const { return formulation == CostFormulation::kTradeoff; }
+  /// Prediction steps the objective covers: N of the schedule, or Nu (trade-off).
+  constexpr int predicted_steps() const { return prediction_steps; }
 
   /// Total prediction interval in sampling periods (10 for the paper's schedule).
   constexpr int horizon_periods() const {
@@ -136,12 +179,18 @@ struct EnmpcParams {
       return EnmpcParamError::kNonPositiveLimit;
     if (!finite_pos(integral_limit)) return EnmpcParamError::kNonPositiveIntegralLimit;
     if (computation_delay < 0 || computation_delay > 1) return EnmpcParamError::kDelayRange;
+    if (!finite_nonneg(terminal_weight) || !finite_nonneg(cost_to_go_time) ||
+        !finite_nonneg(flux_weight) || !finite_nonneg(flux_reference) ||
+        !finite_nonneg(flux_time) || !finite_nonneg(offset_time) || !finite_pos(load_observer_time))
+      return EnmpcParamError::kTradeoffSetting;
     return EnmpcParamError::kNone;
   }
 };
 
 /// The default prediction schedule for a control horizon: the paper's (Ts, Ts, 4Ts, 4Ts) for
-/// Nu <= 2, and Nu steps of Ts followed by two steps of 4Ts for Nu > 2.
+/// Nu <= 2, and Nu steps of Ts followed by two steps of 4Ts for Nu > 2; the trade-off
+/// formulation adds a step of 8Ts (1.8 ms for Nu <= 2, about the primary current time
+/// constant, so the zero-vector tail shows how a pulse's force decays; docs/TRADEOFF.md).
 template <typename Scalar>
 constexpr void set_default_schedule(EnmpcParams<Scalar>& p) {
   p.step_multiples = {};
@@ -150,7 +199,17 @@ constexpr void set_default_schedule(EnmpcParams<Scalar>& p) {
   for (; j < fine_steps && j < kMaxPredictionSteps; ++j) p.step_multiples[j] = 1;
   for (int coarse = 0; coarse < 2 && j < kMaxPredictionSteps; ++coarse, ++j)
     p.step_multiples[j] = 4;
+  if (p.tradeoff() && j < kMaxPredictionSteps) p.step_multiples[j++] = 8;
   p.prediction_steps = j;
+}
+
+/// The simulator's default controller: the trade-off formulation with its default schedule.
+template <typename Scalar>
+constexpr EnmpcParams<Scalar> tradeoff_params() {
+  EnmpcParams<Scalar> p;
+  p.formulation = CostFormulation::kTradeoff;
+  set_default_schedule(p);
+  return p;
 }
 
 }  // namespace enmpc

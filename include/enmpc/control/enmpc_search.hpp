@@ -20,6 +20,7 @@
 /// later in U order than the incumbent (so ties still go to the first sequence).
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 
@@ -88,7 +89,7 @@ class EnmpcSearch {
       drive_beta_.set(u, model_.voltage_gain * voltages[u].beta);
     }
     nu_ = p.control_horizon;
-    n_ = p.prediction_steps;
+    n_ = p.predicted_steps();
     for (int j = 0; j < n_; ++j) {
       step_length_[j] = p.Ts * Scalar(p.step_multiples[j]);
       switch (p.integral_prediction) {
@@ -105,7 +106,18 @@ class EnmpcSearch {
     }
     for (int j = 0; j < kMaxControlHorizon; ++j) switch_weight_[j] = p.P[j];
     Q_ = p.Q;
-    Pi_ = p.Pi;
+    // The trade-off formulation replaces E-hat by an estimated load (enmpc.hpp): no Pi term.
+    Pi_ = p.tradeoff() ? Scalar(0) : p.Pi;
+    terminal_weight_ = p.tradeoff() ? p.Q * p.terminal_weight : Scalar(0);
+    cost_to_go_time_ = p.cost_to_go_time;
+    flux_weight_ = p.tradeoff() ? p.flux_weight : Scalar(0);
+    flux_reference_ = p.flux_reference;
+    flux_time_ = p.flux_time;
+    // After the control horizon: the last input held (objective 13) or a zero vector (eq 9:
+    // 0 V, the same for (0,0,0) and (1,1,1)) with the trade-off formulation.
+    zero_tail_ = p.tradeoff();
+    tail_alpha_ = zero_tail_ ? CandidateLanes<Scalar>{} : drive_alpha_;
+    tail_beta_ = zero_tail_ ? CandidateLanes<Scalar>{} : drive_beta_;
     integral_limit_ = p.integral_limit;
     flux_max_sq_ = p.flux_max * p.flux_max;
     current_max_sq_ = p.current_max * p.current_max;
@@ -129,6 +141,9 @@ class EnmpcSearch {
                               std::uint32_t node_budget) {
     reference_ = reference;
     load_ = load;
+    // w extrapolated over T_c along the slope of the last prediction step (terminal cost).
+    terminal_reference_ = reference[n_] + cost_to_go_time_ * ((reference[n_] - reference[n_ - 1]) /
+                                                              step_length_[n_ - 1]);
     budget_ = node_budget;
     out_ = SearchOutcome<Scalar>{};
     // With J_opt = infinity no index is below 0, so an infeasible (infinite) cost never
@@ -177,6 +192,30 @@ class EnmpcSearch {
     return Q_ * speed_error * speed_error + Pi_ * integral * integral;  // objective 13
   }
 
+  bool has_terminal_cost() const {
+    return terminal_weight_ > Scalar(0) || flux_weight_ > Scalar(0);
+  }
+
+  /// The cost-to-go of the trade-off formulation at x(k+N): Q_T times the square of the speed
+  /// error extrapolated over T_c with the predicted acceleration (eq 5), plus Q_lambda times
+  /// the square of the magnitude error of the flux extrapolated over T_lambda (eqs 3-4).
+  Scalar terminal_cost(Scalar i_alpha, Scalar i_beta, Scalar lambda_alpha, Scalar lambda_beta,
+                       Scalar v) const {
+    const Scalar force =
+        electromagnetic_force(model_, i_alpha, i_beta, lambda_alpha, lambda_beta);  // eq 6
+    const Scalar acceleration = speed_rate(model_, force, v, load_);                // eq 5
+    const Scalar error = v + cost_to_go_time_ * acceleration - terminal_reference_;
+    const Scalar ahead_alpha =
+        lambda_alpha +
+        flux_time_ * flux_rate_alpha(model_, i_alpha, lambda_alpha, lambda_beta, v);  // eq 3
+    const Scalar ahead_beta =
+        lambda_beta +
+        flux_time_ * flux_rate_beta(model_, i_beta, lambda_alpha, lambda_beta, v);  // eq 4
+    const Scalar flux_error =
+        std::sqrt(ahead_alpha * ahead_alpha + ahead_beta * ahead_beta) - flux_reference_;
+    return terminal_weight_ * error * error + flux_weight_ * flux_error * flux_error;
+  }
+
   /// Can a sequence whose cost is at least `bound` and whose index is at least `index` still
   /// beat the incumbent under the (cost, index) order?
   bool may_improve(Scalar bound, std::uint32_t index) const {
@@ -216,7 +255,7 @@ class EnmpcSearch {
     Scalar integral = integral0, cost = Scalar(0);
     SwitchIndex prev = previous;
     for (int j = 0; j < n_; ++j) {
-      const SwitchIndex u = j < nu_ ? sequence[j] : prev;
+      const SwitchIndex u = j < nu_ ? sequence[j] : (zero_tail_ ? kZeroLow : prev);
       if (j < nu_) cost += switch_weight_[j] * Scalar(kTransitionTable[prev][u]);
       integral = integrate_clamped(integral, integral_gain_[j] * (reference_[j] - x.v),
                                    integral_limit_);  // eq 14
@@ -227,6 +266,8 @@ class EnmpcSearch {
       cost += stage_cost(x.v, reference_[j + 1], integral);
       prev = u;
     }
+    if (has_terminal_cost())
+      cost += terminal_cost(x.i_alpha, x.i_beta, x.lambda_alpha, x.lambda_beta, x.v);
     offer(cost, index, sequence);
   }
 
@@ -425,12 +466,13 @@ class EnmpcSearch {
         Pack& i_b = ib.p[k];
         Pack& l_a = la.p[k];
         Pack& l_b = lb.p[k];
+        // The held input's voltage, or 0 V after the horizon (trade-off formulation).
         const Pack dia =
-            current_rate_alpha_free(model_, i_a, l_a, l_b, v.p[k]) + drive_alpha_.p[k];  // eq 1
+            current_rate_alpha_free(model_, i_a, l_a, l_b, v.p[k]) + tail_alpha_.p[k];  // eq 1
         const Pack dib =
-            current_rate_beta_free(model_, i_b, l_a, l_b, v.p[k]) + drive_beta_.p[k];  // eq 2
-        const Pack dla = flux_rate_alpha(model_, i_a, l_a, l_b, v.p[k]);               // eq 3
-        const Pack dlb = flux_rate_beta(model_, i_b, l_a, l_b, v.p[k]);                // eq 4
+            current_rate_beta_free(model_, i_b, l_a, l_b, v.p[k]) + tail_beta_.p[k];  // eq 2
+        const Pack dla = flux_rate_alpha(model_, i_a, l_a, l_b, v.p[k]);              // eq 3
+        const Pack dlb = flux_rate_beta(model_, i_b, l_a, l_b, v.p[k]);               // eq 4
         i_a = i_a + dt * dia;
         i_b = i_b + dt * dib;
         l_a = l_a + dt * dla;
@@ -442,6 +484,10 @@ class EnmpcSearch {
         cost.p[k] = within ? c : inf;
       }
     }
+    if (has_terminal_cost())
+      for (int u = 0; u < kLanes; ++u)
+        if (cost[u] < infinity)
+          cost.set(u, cost[u] + terminal_cost(ia[u], ib[u], la[u], lb[u], v[u]));
     std::array<SwitchIndex, kMaxControlHorizon> sequence{};
     decode_prefix(node.index, depth, sequence);
     for (int u = 0; u < kLanes; ++u) {
@@ -473,11 +519,19 @@ class EnmpcSearch {
   std::array<Scalar, kMaxControlHorizon> switch_weight_{};   ///< P_j (objective 13)
   std::array<std::uint32_t, kMaxControlHorizon> index_weight_{};
   Scalar Q_{}, Pi_{}, integral_limit_{}, flux_max_sq_{}, current_max_sq_{};
+  Scalar terminal_weight_{};  ///< Q_T = Q x terminal_weight, 0 with the paper's objective
+  Scalar cost_to_go_time_{};  ///< T_c [s]
+  Scalar flux_weight_{};      ///< Q_lambda [1/Wb^2], 0 with the paper's objective
+  Scalar flux_reference_{};   ///< lambda* [Wb]
+  Scalar flux_time_{};        ///< T_lambda [s]
+  bool zero_tail_ = false;    ///< a zero vector after the control horizon
+  CandidateLanes<Scalar> tail_alpha_{}, tail_beta_{};  ///< drive after the horizon [A/s]
   int nu_ = 1, n_ = 4;
 
   // Scratch of one search.
   const Scalar* reference_ = nullptr;
   Scalar load_{};
+  Scalar terminal_reference_{};  ///< w(k+N) + T_c dw/dt [m/s]
   std::uint32_t budget_ = kUnlimitedNodes;
   std::uint32_t best_index_ = 0;
   SearchOutcome<Scalar> out_{};

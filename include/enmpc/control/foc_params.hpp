@@ -58,8 +58,8 @@ struct FocParams {
   Scalar vdc = Scalar(400);                   ///< DC-link voltage [V] (eq 9 scaling)
   Scalar carrier_frequency = Scalar(5000);    ///< PWM carrier and sampling frequency [Hz]
   Scalar rotor_flux_reference = Scalar(0.2);  ///< |lambda_r|* [Wb]
-  Scalar speed_kp = Scalar(1076);             ///< speed PI [N/(m/s)]
-  Scalar speed_ki = Scalar(111200);           ///< speed PI [N/m]
+  Scalar speed_kp = Scalar(5524);             ///< speed PI [N/(m/s)]
+  Scalar speed_ki = Scalar(2780000);          ///< speed PI [N/m]
   Scalar force_max = Scalar(700);             ///< |F*| limit [N]
   Scalar current_kp = Scalar(15.8);           ///< d/q current PI [V/A]
   Scalar current_ki = Scalar(15840);          ///< d/q current PI [V/(A s)]

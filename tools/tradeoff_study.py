@@ -1,0 +1,136 @@
+#!/usr/bin/python3
+"""The switching/tracking trade-off study of docs/TRADEOFF.md, over `enmpc run`.
+
+  /usr/bin/python3 tools/tradeoff_study.py [--enmpc PATH] [--offline] [--only baselines|knob|front]
+
+Prints the Markdown tables of docs/TRADEOFF.md: the tuned baselines (DTC at 10, 25, 50,
+100 us, FOC at 2, 5, 10 kHz), the knob curve (transitions, rms and ripple against Pj for
+Nu = 1..3), and for every baseline point B at 2 m/s and 0.1 m/s the ENMPC point with the fewest
+transitions whose rms_speed_error and ripple_rms are both <= B's. --offline adds the offline
+reference (Nu = 5, exact, no time limit; ~20 s per run). Every number is computed here from
+enmpc's outputs; nothing is typed in. It stands in for `enmpc sweep`/`enmpc pareto` (issue 9),
+which had not landed when this study was made.
+"""
+import argparse
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import tradeoff_lib as L  # noqa: E402
+
+SPEEDS = (2.0, 0.1)
+DTC_PERIODS = (10e-6, 25e-6, 50e-6, 100e-6)
+FOC_CARRIERS = (2000.0, 5000.0, 10000.0)
+PJ = (1.0, 10.0, 100.0, 300.0, 1e3, 3e3, 1e4, 3e4)
+NU = (1, 2, 3)
+OFFLINE_PJ = (100.0, 1e3, 3e3, 1e4)
+
+
+def baselines():
+    rows = []
+    for speed in SPEEDS:
+        for period in DTC_PERIODS:
+            m = L.run(L.experiment(speed), {"type": "dtc", "period": period})
+            rows.append((speed, f"DTC {period * 1e6:g} us", m))
+        for carrier in FOC_CARRIERS:
+            m = L.run(L.experiment(speed), {"type": "foc", "carrier_frequency": carrier})
+            rows.append((speed, f"FOC {carrier / 1000:g} kHz", m))
+    return rows
+
+
+def enmpc_family(nus=NU, pjs=PJ, extra=None):
+    rows = []
+    for speed in SPEEDS:
+        for nu in nus:
+            for pj in pjs:
+                c = {"type": "enmpc", "nu": nu, "pj": pj}
+                c.update(extra or {})
+                rows.append((speed, nu, pj, L.run(L.experiment(speed), c)))
+    return rows
+
+
+def fmt_m(m):
+    return (f"{m['transitions_per_s']:.0f} | {m['rms_speed_error']:.4f} | {m['ripple_rms']:.4f} | "
+            f"{m['load_dip']:.4f} | {m['load_recovery_time'] * 1e3:.1f}")
+
+
+def print_baselines(rows):
+    print("| speed [m/s] | baseline | transitions/s | rms [m/s] | ripple_rms [m/s] | load_dip [m/s] "
+          "| load_recovery [ms] |")
+    print("|---|---|---|---|---|---|---|")
+    for speed, label, m in rows:
+        print(f"| {speed:g} | {label} | {fmt_m(m)} |")
+
+
+def print_knob(family):
+    print("| speed [m/s] | Nu | Pj | transitions/s | rms [m/s] | ripple_rms [m/s] | load_dip [m/s] "
+          "| load_recovery [ms] |")
+    print("|---|---|---|---|---|---|---|---|")
+    for speed, nu, pj, m in family:
+        print(f"| {speed:g} | {nu} | {pj:g} | {fmt_m(m)} |")
+
+
+def best_for(b, candidates):
+    ok = [c for c in candidates
+          if c[-1]["rms_speed_error"] <= b["rms_speed_error"] and
+          c[-1]["ripple_rms"] <= b["ripple_rms"]]
+    return min(ok, key=lambda c: c[-1]["transitions_per_s"]) if ok else None
+
+
+def print_front(base, family, offline):
+    print("| speed [m/s] | B | B transitions/s | B rms | B ripple | best ENMPC (Nu, Pj) | its "
+          "transitions/s | rms | ripple | ratio | offline (Nu 5) transitions/s | offline ratio |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for speed, label, b in base:
+        fam = [c for c in family if c[0] == speed]
+        best = best_for(b, fam)
+        off = best_for(b, [c for c in offline if c[0] == speed]) if offline else None
+        cells = [f"{speed:g}", label, f"{b['transitions_per_s']:.0f}",
+                 f"{b['rms_speed_error']:.4f}", f"{b['ripple_rms']:.4f}"]
+        if best:
+            m = best[-1]
+            cells += [f"Nu {best[1]}, Pj {best[2]:g}", f"{m['transitions_per_s']:.0f}",
+                      f"{m['rms_speed_error']:.4f}", f"{m['ripple_rms']:.4f}",
+                      f"{100 * m['transitions_per_s'] / b['transitions_per_s']:.0f} %"]
+        else:
+            cells += ["none", "–", "–", "–", "not reached"]
+        if offline:
+            cells += ([f"{off[-1]['transitions_per_s']:.0f}",
+                       f"{100 * off[-1]['transitions_per_s'] / b['transitions_per_s']:.0f} %"]
+                      if off else ["none", "not reached"])
+        else:
+            cells += ["–", "–"]
+        print("| " + " | ".join(cells) + " |")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--enmpc", default=L.ENMPC)
+    ap.add_argument("--offline", action="store_true")
+    ap.add_argument("--only", choices=("baselines", "knob", "front"))
+    a = ap.parse_args()
+    L.ENMPC = a.enmpc
+    base = baselines() if a.only in (None, "baselines", "front") else []
+    if a.only in (None, "baselines"):
+        print("### Tuned baselines\n")
+        print_baselines(base)
+        print()
+    family = enmpc_family() if a.only in (None, "knob", "front") else []
+    if a.only in (None, "knob"):
+        print("### ENMPC (trade-off formulation): the knob curve\n")
+        print_knob(family)
+        print()
+    offline = []
+    if a.offline:
+        offline = enmpc_family(nus=(5,), pjs=OFFLINE_PJ)
+        print("### Offline reference: Nu = 5, exact, schedule 5 x Ts, 4Ts, 4Ts, 8Ts\n")
+        print_knob(offline)
+        print()
+    if a.only in (None, "front"):
+        print("### Fewest ENMPC transitions at or below each baseline's rms and ripple\n")
+        print_front(base, family, offline)
+
+
+if __name__ == "__main__":
+    main()
