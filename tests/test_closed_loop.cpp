@@ -10,8 +10,11 @@
 namespace enmpc::sim {
 namespace {
 
+// The paper's objective (13); the trade-off formulation has its own tests (test_tradeoff.cpp).
 Scenario at_speed(double speed) {
   Scenario s;
+  s.controller.formulation = CostFormulation::kPaper;
+  set_default_schedule(s.controller);
   s.reference = ramp_then_hold(speed, 0.2);
   return s;
 }

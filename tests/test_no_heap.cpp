@@ -144,6 +144,12 @@ TEST(NoHeap, SimulatorStepEveryController) {
       sim::Scenario s;
       s.controller_kind = kind;
       s.flux_estimator = estimator;
+      // The trade-off formulation does not start from rest on the low-pass estimate
+      // (docs/TRADEOFF.md); this test is about allocations, so it runs objective (13) there.
+      if (estimator == sim::FluxEstimatorKind::kLowPass) {
+        s.controller.formulation = CostFormulation::kPaper;
+        set_default_schedule(s.controller);
+      }
       s.label =
           std::string(sim::controller_kind_name(kind)) + " " + sim::flux_estimator_name(estimator);
       expect_loop_step_allocates_nothing(s);
