@@ -52,6 +52,12 @@ void expect_as_before(const nlohmann::json& expected, const Scenario& run) {
   const nlohmann::json summary = summary_json(run, result, compute_metrics(run, result));
   for (const auto& [key, value] : expected.at("summary").items()) {
     ASSERT_TRUE(summary.contains(key)) << run.label << ": " << key;
+    if (key == "controller") {
+      // Settings added since (the trade-off formulation's) are extra keys: compare the old ones.
+      for (const auto& [name, setting] : value.items())
+        EXPECT_EQ(summary[key][name].dump(), setting.dump()) << run.label << ": " << name;
+      continue;
+    }
     EXPECT_EQ(summary[key].dump(), value.dump()) << run.label << ": " << key;
   }
   const std::string trace_text = trace.text(), switching_text = switching.text();
@@ -64,6 +70,9 @@ void expect_as_before(const nlohmann::json& expected, const Scenario& run) {
 TEST(Streaming, DefaultRunGivesTheSameSummaryAndTraceAsBefore) {
   Scenario s;
   s.name = "run";  // as `enmpc run` names the default experiment
+  // The baseline was recorded with objective (13), the default before the trade-off one.
+  s.controller.formulation = CostFormulation::kPaper;
+  set_default_schedule(s.controller);
   expect_as_before(baseline().at("default"), s);
 }
 
@@ -127,8 +136,8 @@ TEST(Streaming, HistogramQuantilesAreExactBelow2048NsAndWithinATenthOfAPercentAb
 TEST(Streaming, CommandLineDefaultRunTraceIsByteIdentical) {
   const fs::path out = fs::temp_directory_path() / fmt::format("enmpc_streaming_{}", ::getpid());
   fs::remove_all(out);
-  const std::string command =
-      fmt::format("'{}' run --quiet --out '{}'", ENMPC_EXECUTABLE, out.string());
+  const std::string command = fmt::format("'{}' run --quiet --formulation paper --out '{}'",
+                                          ENMPC_EXECUTABLE, out.string());
   ASSERT_EQ(std::system(command.c_str()), 0);
   std::ifstream in(out / "trace.csv", std::ios::binary);
   std::stringstream text;
