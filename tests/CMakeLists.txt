@@ -24,6 +24,8 @@ add_dependencies(test_cli enmpc)
 
 enmpc_add_test(test_search_exact test_search_exact.cpp)
 target_include_directories(test_search_exact PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+enmpc_add_test(test_tradeoff test_tradeoff.cpp)
+target_include_directories(test_tradeoff PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 
 # Baselines of issue 3: DTC, FOC with SVPWM, flux estimators.
 enmpc_add_test(test_dtc test_dtc.cpp)

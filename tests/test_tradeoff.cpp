@@ -1,0 +1,286 @@
+// The trade-off formulation (docs/TRADEOFF.md): its exact search against an exhaustive
+// enumeration of its cost written here, Pj as a monotone knob with start-up from rest over the
+// documented range, the tuned baselines' load-step dip, and the recommended setting's ratio
+// against DTC at 100 us.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "enmpc/control/enmpc.hpp"
+#include "recorded_states.hpp"
+#include "sim/metrics.hpp"
+#include "sim/simulation.hpp"
+#include "sim/trace_sink.hpp"
+
+namespace enmpc {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The trade-off cost of one sequence, from the definitions of docs/TRADEOFF.md: per step the
+// switching term (j < Nu), then Q e^2; a zero vector after the control horizon; at the end the
+// cost-to-go Q_T (e + T_c (dv/dt - dw/dt))^2 + Q_lambda (|lambda + T_lambda dlambda/dt| -
+// lambda*)^2. Infinity if a predicted state breaks a limit. `w` already holds the shift s.
+double tradeoff_cost(const EnmpcParams<double>& p, LimState<double> x, int previous,
+                     const std::vector<int>& sequence, const double* w, double load) {
+  const auto model = LimCoefficients<double>::from(p.model);
+  double cost = 0;
+  int u_prev = previous;
+  const int N = p.prediction_steps;
+  for (int j = 0; j < N; ++j) {
+    const int u = j < p.control_horizon ? sequence[j] : kZeroLow;  // (0,0,0) after the horizon
+    if (j < p.control_horizon)
+      cost += p.P[j] * transitions(kSwitchStates[u_prev], kSwitchStates[u]);
+    x = euler_step(model, x, primary_voltage(kSwitchStates[u], p.vdc), load,
+                   p.step_multiples[j] * p.Ts);
+    if (std::hypot(x.lambda_alpha, x.lambda_beta) > p.flux_max ||
+        std::hypot(x.i_alpha, x.i_beta) > p.current_max)
+      return kInf;
+    cost += p.Q * (x.v - w[j + 1]) * (x.v - w[j + 1]);
+    u_prev = u;
+  }
+  const LimState<double> rate = derivative(model, x, AlphaBeta<double>{}, load);
+  const double slope = (w[N] - w[N - 1]) / (p.step_multiples[N - 1] * p.Ts);
+  const double speed_error = x.v + p.cost_to_go_time * rate.v - (w[N] + p.cost_to_go_time * slope);
+  const double la = x.lambda_alpha + p.flux_time * rate.lambda_alpha;
+  const double lb = x.lambda_beta + p.flux_time * rate.lambda_beta;
+  const double flux_error = std::sqrt(la * la + lb * lb) - p.flux_reference;
+  cost +=
+      p.Q * p.terminal_weight * speed_error * speed_error + p.flux_weight * flux_error * flux_error;
+  return cost;
+}
+
+struct Optimum {
+  std::vector<int> sequence;
+  double cost = kInf;
+};
+
+Optimum enumerate_all(const EnmpcParams<double>& p, const LimState<double>& x, int previous,
+                      const double* w, double load) {
+  Optimum best;
+  int count = 1;
+  for (int j = 0; j < p.control_horizon; ++j) count *= 8;
+  std::vector<int> sequence(p.control_horizon);
+  for (int index = 0; index < count; ++index) {
+    for (int j = p.control_horizon - 1, rest = index; j >= 0; --j, rest /= 8)
+      sequence[j] = rest % 8;
+    const double cost = tradeoff_cost(p, x, previous, sequence, w, load);
+    if (cost < best.cost) best = {sequence, cost};  // strict: the first minimum stays
+  }
+  return best;
+}
+
+EnmpcParams<double> params_for(int nu, double pj) {
+  EnmpcParams<double> p = tradeoff_params<double>();
+  p.control_horizon = nu;
+  set_default_schedule(p);
+  p.P.fill(pj);
+  p.P[0] = 2 * pj;  // unequal weights, so the per-step weights matter
+  return p;
+}
+
+// One decision against the enumeration; the shift and load are what the controller used.
+void expect_exact(Enmpc<double>& controller, const EnmpcInput<double>& input, const char* what,
+                  int n) {
+  const EnmpcParams<double>& p = controller.params();
+  const double shift = controller.reference_offset();
+  const SwitchIndex previous = controller.applied();
+  const EnmpcDecision<double> d = controller.step(input);
+  std::array<double, kMaxPredictionSteps + 1> w{};
+  for (int j = 0; j <= p.prediction_steps; ++j) w[j] = input.w[j] + shift;
+  const Optimum best =
+      enumerate_all(p, input.measured, previous, w.data(), controller.load_estimate());
+  ASSERT_FALSE(d.fault);
+  if (best.cost == kInf) {
+    EXPECT_FALSE(d.feasible) << what << " case " << n;
+    return;
+  }
+  ASSERT_TRUE(d.feasible) << what << " case " << n;
+  EXPECT_EQ(d.cost, best.cost) << what << " case " << n;  // bit for bit
+  for (int j = 0; j < p.control_horizon; ++j)
+    ASSERT_EQ(d.sequence[j], best.sequence[j]) << what << " case " << n << " j " << j;
+}
+
+EnmpcInput<double> random_input(std::mt19937_64& rng, const Enmpc<double>& controller) {
+  std::uniform_real_distribution<double> unit(0, 1);
+  const double current = 48 * std::sqrt(unit(rng)), current_angle = 2 * M_PI * unit(rng);
+  const double flux = 0.445 * std::sqrt(unit(rng)), flux_angle = 2 * M_PI * unit(rng);
+  EnmpcInput<double> input;
+  input.measured = {current * std::cos(current_angle), current * std::sin(current_angle),
+                    flux * std::cos(flux_angle), flux * std::sin(flux_angle), -0.5 + 3 * unit(rng)};
+  const double w0 = input.measured.v + 0.1 * (unit(rng) - 0.5);
+  const double slope = 20 * (unit(rng) - 0.5);  // [m/s^2]
+  for (int i = 0; i < controller.reference_count(); ++i)
+    input.w[i] = w0 + slope * controller.reference_time(i) * controller.params().Ts;
+  return input;
+}
+
+void random_states(EnmpcParams<double> p, int cases, std::uint64_t seed) {
+  Enmpc<double> controller(p);
+  std::mt19937_64 rng(seed);
+  for (int n = 0; n < cases; ++n) {
+    const EnmpcInput<double> input = random_input(rng, controller);
+    controller.reset(static_cast<SwitchIndex>(rng() % 8));
+    expect_exact(controller, input, "random", n);
+  }
+}
+
+TEST(TradeoffExact, RandomStatesNu1To5) {
+  const int cases[] = {3000, 1500, 300, 40, 6};
+  for (int nu = 1; nu <= 5; ++nu) random_states(params_for(nu, 300), cases[nu - 1], 40 + nu);
+}
+
+TEST(TradeoffExact, RandomStatesWithTheSpeedCostToGoAndFluxExtrapolation) {
+  for (int nu = 1; nu <= 3; ++nu) {
+    EnmpcParams<double> p = params_for(nu, 1000);
+    p.terminal_weight = 0.5;
+    p.cost_to_go_time = 2e-3;
+    p.flux_time = 3e-3;
+    random_states(p, 300, 50 + nu);
+  }
+}
+
+TEST(TradeoffExact, TiesGoToTheFirstSequenceInUOrder) {
+  // With Q = Q_lambda = 0 only switchings cost: ties everywhere.
+  EnmpcParams<double> p = params_for(3, 1);
+  p.Q = 0;
+  p.flux_weight = 0;
+  random_states(p, 50, 5);
+}
+
+// The controller as it ran in the loop (observer, shift and J_opt seed carried over), every
+// `stride`-th step compared with the enumeration.
+void recorded_states(int nu, double speed, double pj, int stride, double duration = 1.0) {
+  sim::Scenario scenario = bench::experiment(speed, nu, CostFormulation::kTradeoff, pj);
+  scenario.duration = duration;  // the start-up and ramp for the long horizons (test time)
+  const std::vector<bench::RecordedStep> steps = bench::record_steps(scenario);
+  ASSERT_EQ(steps.size(), static_cast<std::size_t>(std::lround(duration / 100e-6)));
+  Enmpc<double> controller(bench::controller_params(scenario));
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    ASSERT_EQ(controller.applied(), steps[k].previous);  // the replay is the recorded run
+    if (k % static_cast<std::size_t>(stride) == 0) {
+      expect_exact(controller, steps[k].input, "recorded", static_cast<int>(k));
+    } else {
+      controller.step(steps[k].input);
+    }
+  }
+}
+
+TEST(TradeoffExact, RecordedStatesNu1To5) {
+  recorded_states(1, 2.0, 1000, 7);
+  recorded_states(1, 0.1, 1000, 7);
+  recorded_states(2, 2.0, 3000, 31);
+  recorded_states(2, 0.1, 3000, 31);
+  recorded_states(3, 2.0, 1000, 401);
+  recorded_states(4, 0.1, 1000, 97, 0.05);
+  recorded_states(5, 2.0, 1000, 199, 0.02);
+}
+
+// Closed loop.
+
+struct Figures {
+  double transitions_per_s, rms, ripple_rms, load_dip;
+};
+
+// ripple_rms and load_dip as docs/TRADEOFF.md defines them (and tools/tradeoff_lib.py).
+Figures run(const sim::Scenario& s) {
+  sim::TraceRecorder rows;
+  const sim::SimulationResult r = sim::simulate(s, &rows);
+  EXPECT_FALSE(r.failed) << r.failure;
+  const sim::Metrics m = sim::compute_metrics(s, r);
+  const double corners[] = {0.0, 0.2, 0.5};
+  double sum = 0, dip = 0;
+  long count = 0;
+  for (const sim::TraceRow& row : rows.rows) {
+    const double e = row.x.v - row.w;
+    if (row.t >= 0.5) dip = std::max(dip, std::abs(e));
+    if (row.t < 0.2) continue;
+    bool excluded = false;
+    for (double c : corners) excluded = excluded || (row.t >= c && row.t < c + 0.05);
+    if (excluded) continue;
+    sum += e * e;
+    ++count;
+  }
+  return {m.transitions_per_s, m.rms_speed_error, std::sqrt(sum / static_cast<double>(count)), dip};
+}
+
+sim::Scenario enmpc_at(double speed, int nu, double pj) {
+  sim::Scenario s;
+  s.reference = sim::ramp_then_hold(speed, 0.2);
+  s.controller.control_horizon = nu;
+  set_default_schedule(s.controller);
+  s.controller.P.fill(pj);
+  return s;
+}
+
+// Over the documented range Pj = 1 .. 1e4 (Nu = 1, 2): each tenfold increase lowers the
+// transitions (or leaves them within 2 %), and every setting starts from rest and tracks.
+void expect_knob(int nu, double speed) {
+  double previous = kInf;
+  for (double pj : {1.0, 10.0, 100.0, 1e3, 1e4}) {
+    const Figures f = run(enmpc_at(speed, nu, pj));
+    EXPECT_LE(f.transitions_per_s, 1.02 * previous) << "Nu " << nu << " Pj " << pj;
+    EXPECT_LE(f.rms, 0.1) << "Nu " << nu << " Pj " << pj;
+    previous = f.transitions_per_s;
+  }
+}
+
+TEST(TradeoffKnob, TransitionsFallWithPjAtBothSpeedsNu1) {
+  expect_knob(1, 2.0);
+  expect_knob(1, 0.1);
+}
+TEST(TradeoffKnob, TransitionsFallWithPjAtBothSpeedsNu2) {
+  expect_knob(2, 2.0);
+  expect_knob(2, 0.1);
+}
+
+TEST(TradeoffKnob, StartsFromRestAtTheTopOfTheRange) {
+  for (int nu : {1, 2, 3})
+    for (double speed : {2.0, 0.1}) {
+      sim::Scenario s = enmpc_at(speed, nu, 1e4);
+      s.duration = 0.3;
+      sim::TraceRecorder rows;
+      sim::simulate(s, &rows);
+      // At the end of the ramp (0.2 s) the mover is within 0.1 m/s of the reference.
+      const sim::TraceRow& at_ramp_end = rows.rows[2000];
+      EXPECT_NEAR(at_ramp_end.x.v, speed, 0.1) << "Nu " << nu << " at " << speed << " m/s";
+    }
+}
+
+sim::Scenario dtc_at(double speed, double period) {
+  sim::Scenario s;
+  s.reference = sim::ramp_then_hold(speed, 0.2);
+  s.controller_kind = sim::ControllerKind::kDtc;
+  s.dtc.Ts = period;
+  return s;
+}
+
+TEST(TunedBaselines, LoadStepDipStaysBelowTheMeasuredBound) {
+  // Measured (docs/TRADEOFF.md): DTC 100 us 0.080 / 0.090 m/s, FOC 5 kHz 0.032 m/s; with the
+  // former speed loops 0.171 / 0.157 and 0.103 / 0.101 m/s.
+  for (double speed : {2.0, 0.1}) {
+    EXPECT_LT(run(dtc_at(speed, 100e-6)).load_dip, 0.1) << speed;
+    sim::Scenario foc = dtc_at(speed, 100e-6);
+    foc.controller_kind = sim::ControllerKind::kFoc;
+    EXPECT_LT(run(foc).load_dip, 0.04) << speed;
+  }
+}
+
+TEST(TradeoffFront, RecommendedSettingKeepsItsRatioAgainstDtc100us) {
+  // Reported in docs/TRADEOFF.md: Nu = 2, Pj = 3000 at 2 m/s: 2918 transitions/s against
+  // DTC's 8269 (35.3 %), with rms and ripple at or below DTC's.
+  const Figures dtc = run(dtc_at(2.0, 100e-6));
+  const Figures enmpc = run(enmpc_at(2.0, 2, 3000));
+  EXPECT_LE(enmpc.rms, dtc.rms);
+  EXPECT_LE(enmpc.ripple_rms, dtc.ripple_rms);
+  const double ratio = enmpc.transitions_per_s / dtc.transitions_per_s;
+  EXPECT_NEAR(ratio, 0.353, 0.1 * 0.353);
+}
+
+}  // namespace
+}  // namespace enmpc
