@@ -96,6 +96,11 @@ std::string reproduction_report(const Reproduction& r) {
   if (r.quick)
     s += "**This report was made with `--quick` (50 ms runs): its figures are not the "
          "paper's experiments.**\n\n";
+  s += "The paper scenarios and this command use the paper's objective (13) "
+       "(`formulation = \"paper\"`) and the baselines' former speed loops (DTC Kp = 700, "
+       "Ki = 50,000; FOC Kp = 1076, Ki = 111,200), pinned in `scenarios/fig*.toml` and in "
+       "`enmpc reproduce`'s probes, so the numbers below did not move when the defaults changed; "
+       "the trade-off formulation and the tuned baselines are compared in `docs/TRADEOFF.md`.\n\n";
   s += "Common settings: plant of Table 2 with np = 4, Vdc = 400 V (eq-9 amplitude, "
        "`docs/model.md`), Ts = 100 µs, ENMPC with Nu = 1, schedule Ts, Ts, 4Ts, 4Ts, Q = 1e6, "
        "Pi = 500, K = 150, Pj = 1, flux from the eq-15 estimator, load unknown to the predictor "
