@@ -1,8 +1,9 @@
 """Helpers of the switching/tracking trade-off study (docs/TRADEOFF.md).
 
 Runs `enmpc run` on generated scenario files and reads summary.json; ripple_rms, load_dip and
-load_recovery_time are recomputed from trace.csv here with the definitions of docs/metrics.md so
-the study does not depend on which build wrote the summary. Debian's /usr/bin/python3 (numpy).
+load_recovery_time come from summary.json, or, from a build that does not write them, are
+recomputed from trace.csv with the definitions of docs/metrics.md. Debian's /usr/bin/python3
+(numpy).
 """
 import json
 import os
@@ -59,8 +60,11 @@ def metrics_from_trace(trace, exp):
     n = max(1, int(round(0.005 / dt)))
     mean = np.convolve(e, np.ones(n) / n, mode="full")[: len(e)]  # trailing mean
     outside = after & (np.abs(mean) > max(0.1 * dip, BAND, 2 * ripple))
+    outside &= t < exp["step_time"] + 0.25  # the recovery window of docs/metrics.md
     idx = np.nonzero(outside)[0]
     recovery = float(t[idx[-1]] + dt - exp["step_time"]) if len(idx) else 0.0
+    if len(idx) and t[idx[-1]] + dt >= exp["step_time"] + 0.25 - 1e-12:
+        recovery = -1.0
     return {"ripple_rms": ripple, "load_dip": dip, "load_recovery_time": recovery}
 
 
@@ -84,5 +88,5 @@ def run(exp, controller, extra_args=()):
     m.update(metrics_from_trace(trace, exp))
     for k in ("ripple_rms", "load_dip", "load_recovery_time"):
         if k in s:
-            m[k + "_summary"] = s[k]
+            m[k] = s[k]
     return m

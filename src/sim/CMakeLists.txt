@@ -15,6 +15,7 @@ add_library(enmpc_sim STATIC
   writers.cpp
   duration_histogram.cpp
   run_statistics.cpp
+  disturbance_metrics.cpp
   csv_stream.cpp
   trace_writers.cpp
   run_writer.cpp)

@@ -24,6 +24,9 @@ Metrics compute_metrics(const Scenario& scenario, const SimulationResult& result
   m.settle_band = scenario.settle_band;
   m.settling_time_start = s.settling_time_start;
   m.settling_time_load = s.settling_time_load;
+  m.ripple_rms = s.disturbance.ripple_rms;
+  m.load_dip = s.disturbance.load_dip;
+  m.load_recovery_time = s.disturbance.load_recovery_time;
   m.max_flux_estimate_error = s.max_flux_estimate_error;
   m.max_flux = result.peak_flux;
   m.max_current = result.peak_current;

@@ -27,6 +27,9 @@ struct Metrics {
   long fault_steps = 0;
   long budget_exhausted_steps = 0;  // ENMPC steps cut short by the node budget
   double nodes_per_step = 0;
+  double ripple_rms = 0;          // [m/s] (docs/metrics.md)
+  double load_dip = 0;            // [m/s]
+  double load_recovery_time = 0;  // [s]; -1 if not recovered within 0.25 s
   TimingStats controller_ns;  // mean and max exact, p50 and p99 to 0.1 % (duration_histogram.hpp)
 };
 

@@ -9,7 +9,8 @@ namespace enmpc::sim {
 StatisticsAccumulator::StatisticsAccumulator(const Scenario& scenario)
     : evaluation_start_(scenario.reference.settled_from()),
       band_(scenario.settle_band),
-      has_load_step_(!scenario.load.steps().empty()) {
+      has_load_step_(!scenario.load.steps().empty()),
+      disturbance_(scenario) {
   const double Ts = control_period(scenario);
   window_.assign(static_cast<std::size_t>(std::max(1L, std::lround(scenario.settle_window / Ts))),
                  0.0);
@@ -39,6 +40,7 @@ void StatisticsAccumulator::add(const TraceRow& row, std::int64_t controller_ns)
   const double mean = window_sum_ / static_cast<double>(std::min(i + 1, window));
   start_.add(row.t, mean, band_);
   load_.add(row.t, mean, band_);
+  disturbance_.add(row.t, e, mean);
 
   stats_.max_flux_estimate_error =
       std::max(stats_.max_flux_estimate_error, std::hypot(row.lambda_est.alpha - row.x.lambda_alpha,
@@ -71,6 +73,7 @@ RunStatistics StatisticsAccumulator::finish() const {
   RunStatistics s = stats_;
   s.settling_time_start = start_.result();
   s.settling_time_load = has_load_step_ ? load_.result() : 0.0;
+  s.disturbance = disturbance_.finish();
   s.controller_ns = {timing_.mean(), timing_.quantile(0.50), timing_.quantile(0.99), timing_.max()};
   return s;
 }

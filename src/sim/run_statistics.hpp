@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "disturbance_metrics.hpp"
 #include "duration_histogram.hpp"
 #include "scenario.hpp"
 #include "trace_sink.hpp"
@@ -27,6 +28,7 @@ struct RunStatistics {
   double settling_time_load = 0;       // [s]
   double max_flux_estimate_error = 0;  // [Wb]
   TimingStats controller_ns;
+  DisturbanceFigures disturbance;  // ripple_rms, load_dip, load_recovery_time
 };
 
 class StatisticsAccumulator {
@@ -55,6 +57,7 @@ class StatisticsAccumulator {
   bool has_load_step_;
   RunStatistics stats_;
   DurationHistogram timing_;
+  DisturbanceAccumulator disturbance_;
 };
 
 }  // namespace enmpc::sim

@@ -131,6 +131,9 @@ nlohmann::json summary_json(const Scenario& scenario, const SimulationResult& re
   j["error_evaluation_start"] = m.evaluation_start;
   j["settling_time_start"] = m.settling_time_start;
   j["settling_time_load"] = m.settling_time_load;
+  j["ripple_rms"] = m.ripple_rms;
+  j["load_dip"] = m.load_dip;
+  j["load_recovery_time"] = m.load_recovery_time;
   j["max_flux"] = m.max_flux;
   j["max_current"] = m.max_current;
   j["max_flux_estimate_error"] = m.max_flux_estimate_error;

@@ -1,0 +1,43 @@
+#pragma once
+// ripple_rms, load_dip and load_recovery_time (docs/metrics.md), accumulated row by row in
+// memory bounded by the recovery window (kRecoveryWindow / Tc rows), whatever the duration.
+
+#include <vector>
+
+#include "scenario.hpp"
+
+namespace enmpc::sim {
+
+struct DisturbanceFigures {
+  double ripple_rms = 0;          // [m/s]; 0 if no row is left outside the exclusions
+  double load_dip = 0;            // [m/s]; 0 without a load step
+  double load_recovery_time = 0;  // [s]; 0 without a load step, -1 if not recovered in time
+};
+
+class DisturbanceAccumulator {
+ public:
+  static constexpr double kExclusion = 0.05;       // [s] after each reference corner, load step
+  static constexpr double kRecoveryWindow = 0.25;  // [s] after the load step
+  static constexpr double kBandFloor = 0.003;      // [m/s]
+
+  explicit DisturbanceAccumulator(const Scenario& scenario);
+  // One row: its time, speed error v - w and the trailing windowed mean of that error.
+  void add(double t, double error, double windowed_error);
+  DisturbanceFigures finish() const;
+
+ private:
+  // The scenario's reference breakpoints and load steps (not copied: the accumulator lives
+  // within simulate(scenario)); rows come in time order, so one index into each suffices.
+  const Scenario& scenario_;
+  double evaluation_start_;
+  std::size_t next_point_ = 0, next_step_ = 0;
+  double excluded_until_ = -1;  // [s]
+  bool has_load_step_ = false;
+  double load_time_ = 0;
+  double sum_sq_ = 0;
+  long count_ = 0;
+  double dip_ = 0;
+  std::vector<double> t_, mean_;  // windowed error over the recovery window
+};
+
+}  // namespace enmpc::sim
