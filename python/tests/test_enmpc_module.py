@@ -100,7 +100,8 @@ def test_controller_rejects_bad_params_with_the_c_interface_message():
 @pytest.mark.parametrize("nu", [1, 2])
 def test_python_closed_loop_matches_enmpc_run_step_for_step(nu):
     duration = 0.1
-    result, out = cli_run("--duration", str(duration), "--nu", str(nu))
+    # The C interface runs objective (13): compare with the CLI on the same objective.
+    result, out = cli_run("--duration", str(duration), "--nu", str(nu), "--formulation", "paper")
     assert result.returncode == 0, result.stderr
     with open(os.path.join(out, "trace.csv")) as f:
         rows = list(csv.DictReader(f))
@@ -124,5 +125,5 @@ def test_python_closed_loop_matches_enmpc_run_step_for_step(nu):
     assert first_difference is None, f"step {first_difference}: {legs[first_difference]} vs CLI"
     np.testing.assert_allclose(speeds, [float(r["v"]) for r in rows], rtol=1e-8, atol=1e-12)
     # and bit for bit against the same run in full precision
-    same = enmpc.run(None, duration=duration, nu=nu)
+    same = enmpc.run(None, duration=duration, nu=nu, formulation="paper")
     np.testing.assert_array_equal(np.array(speeds), same["trace"]["v"])

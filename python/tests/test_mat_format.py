@@ -21,7 +21,7 @@ def run(*arguments):
 
 
 def test_mat_file_holds_the_trace_and_the_summary():
-    flags = ["--duration", "0.05", "--speed", "0.5", "--trace-every", "2"]
+    flags = ["--duration", "0.05", "--speed", "0.5", "--trace-every", "2", "--formulation", "paper"]
     mat_result, mat_out = run(*flags, "--format", "mat")
     assert mat_result.returncode == 0, mat_result.stderr
     csv_result, csv_out = run(*flags)

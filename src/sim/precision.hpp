@@ -26,7 +26,9 @@ LimParameters<Scalar> with_scalar(const LimParameters<double>& p) {
 
 // Every field is copied by name below (and in src/capi/enmpc_c.cpp): a field added to
 // EnmpcParams changes its size and stops the build here until it is copied too.
-static_assert(sizeof(EnmpcParams<double>) == 224,
+// (The trade-off formulation's fields are copied here but not in the C interface, which runs
+// objective (13) with their defaults: docs/TRADEOFF.md.)
+static_assert(sizeof(EnmpcParams<double>) == 288,
               "EnmpcParams changed: copy the new fields in with_scalar() and in the C interface "
               "(include/enmpc/enmpc.h, src/capi/enmpc_c.cpp), then update this size");
 
@@ -51,6 +53,14 @@ EnmpcParams<Scalar> with_scalar(const EnmpcParams<double>& p) {
   q.reference_preview = p.reference_preview;
   q.computation_delay = p.computation_delay;
   q.node_budget = p.node_budget;
+  q.formulation = p.formulation;
+  q.flux_weight = Scalar(p.flux_weight);
+  q.flux_reference = Scalar(p.flux_reference);
+  q.flux_time = Scalar(p.flux_time);
+  q.terminal_weight = Scalar(p.terminal_weight);
+  q.cost_to_go_time = Scalar(p.cost_to_go_time);
+  q.load_observer_time = Scalar(p.load_observer_time);
+  q.offset_time = Scalar(p.offset_time);
   return q;
 }
 
