@@ -212,6 +212,7 @@ Figures run(const sim::Scenario& s) {
 sim::Scenario enmpc_at(double speed, int nu, double pj) {
   sim::Scenario s;
   s.reference = sim::ramp_then_hold(speed, 0.2);
+  s.controller = tradeoff_params<double>();
   s.controller.control_horizon = nu;
   set_default_schedule(s.controller);
   s.controller.P.fill(pj);

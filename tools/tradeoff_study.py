@@ -44,7 +44,7 @@ def enmpc_family(nus=NU, pjs=PJ, extra=None):
     for speed in SPEEDS:
         for nu in nus:
             for pj in pjs:
-                c = {"type": "enmpc", "nu": nu, "pj": pj}
+                c = {"type": "enmpc", "formulation": "tradeoff", "nu": nu, "pj": pj}
                 c.update(extra or {})
                 rows.append((speed, nu, pj, L.run(L.experiment(speed), c)))
     return rows

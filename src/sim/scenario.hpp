@@ -41,9 +41,9 @@ struct Scenario {
   ControllerKind controller_kind = ControllerKind::kEnmpc;
   // ENMPC settings, with the controller's own nominal model. Its flux and current limits are
   // the drive's: every run's plant is checked against them.
-  // The simulator's default objective is the trade-off one (docs/TRADEOFF.md); a scenario
-  // selects the paper's literal objective (13) with formulation = "paper".
-  EnmpcParams<double> controller = tradeoff_params<double>();
+  // The default objective is the paper's (13); formulation = "tradeoff" selects the one of
+  // docs/TRADEOFF.md, which is not the default until it tracks as well at low speed.
+  EnmpcParams<double> controller{};
   DtcParams<double> dtc{};  // used when controller_kind == kDtc
   FocParams<double> foc{};  // used when controller_kind == kFoc
   // 0 -> 2 m/s in 0.2 s, then hold (Fig. 3).

@@ -254,9 +254,9 @@ const ChoiceSetting kChoices[] = {
     {"controller.formulation",
      "--formulation",
      SettingScope::kEnmpc,
-     {"tradeoff", "paper"},
-     "ENMPC objective: tradeoff (Q e^2 + terminal cost + estimated load, docs/TRADEOFF.md) or "
-     "paper (objective 13 as printed, with Pi E-hat^2)",
+     {"paper", "tradeoff"},
+     "ENMPC objective: paper (objective 13 as printed, with Pi E-hat^2; the default) or "
+     "tradeoff (Q e^2 + terminal flux cost + estimated load, docs/TRADEOFF.md)",
      [](S& s, const std::string& x) {
        s.controller.formulation =
            x == "paper" ? CostFormulation::kPaper : CostFormulation::kTradeoff;
