@@ -14,6 +14,8 @@ struct BenchOptions {
   int anytime_nu = 5;
   long lmpc_ipopt_steps = 200;  // steps per experiment timed with Ipopt (docs/lmpc.md)
   bool no_lmpc = false;         // skip the linearised MPC's rows
+  std::string formulation = "paper";  // objective timed: paper or tradeoff (docs/TRADEOFF.md)
+  double pj = 1;                      // switching weight P_j of the timed runs
 };
 
 void add_bench_options(CLI::App& command, BenchOptions& options);

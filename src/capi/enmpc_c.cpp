@@ -65,6 +65,8 @@ const char* field_of(enmpc::EnmpcParamError error) {
       return "params.integral_limit";
     case E::kDelayRange:
       return "params.computation_delay";
+    case E::kTradeoffSetting:  // the C ABI runs objective (13): its trade-off fields keep defaults
+      return "params";
   }
   return "params";
 }

@@ -43,6 +43,8 @@ struct Scenario {
   ControllerKind controller_kind = ControllerKind::kEnmpc;
   // ENMPC settings, with the controller's own nominal model. Its flux and current limits are
   // the drive's: every run's plant is checked against them.
+  // The default objective is the paper's (13); formulation = "tradeoff" selects the one of
+  // docs/TRADEOFF.md, which is not the default until it tracks as well at low speed.
   EnmpcParams<double> controller{};
   DtcParams<double> dtc{};  // used when controller_kind == kDtc
   FocParams<double> foc{};  // used when controller_kind == kFoc

@@ -89,6 +89,14 @@ nlohmann::json controller_json(const Scenario& s) {
           {"reference_preview", c.reference_preview},
           {"computation_delay_periods", c.computation_delay},
           {"node_budget", c.node_budget ? static_cast<double>(*c.node_budget) : 0.0},
+          {"formulation", c.tradeoff() ? "tradeoff" : "paper"},
+          {"terminal_weight", c.terminal_weight},
+          {"flux_weight", c.flux_weight},
+          {"flux_reference", c.flux_reference},
+          {"flux_time", c.flux_time},
+          {"cost_to_go_time", c.cost_to_go_time},
+          {"load_observer_time", c.load_observer_time},
+          {"offset_time", c.offset_time},
           {"flux_source", s.flux_source == FluxSource::kTrue ? "true" : "estimated"},
           {"model", parameters_json(c.model)}};
 }
@@ -131,6 +139,9 @@ nlohmann::json summary_json(const Scenario& scenario, const SimulationResult& re
   j["error_evaluation_start"] = m.evaluation_start;
   j["settling_time_start"] = m.settling_time_start;
   j["settling_time_load"] = m.settling_time_load;
+  j["ripple_rms"] = m.ripple_rms;
+  j["load_dip"] = m.load_dip;
+  j["load_recovery_time"] = m.load_recovery_time;
   j["max_flux"] = m.max_flux;
   j["max_current"] = m.max_current;
   j["max_flux_estimate_error"] = m.max_flux_estimate_error;
