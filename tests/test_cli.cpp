@@ -167,7 +167,9 @@ TEST(CliScenario, BadFileIsRefusedWithFileLineAndKeyAndNothingWritten) {
   EXPECT_FALSE(fs::exists(out));
   const Outcome missing = run("run " + (dir / "nope.toml").string() + " --out " + out.string());
   EXPECT_EQ(missing.exit_code, 2);
-  EXPECT_NE(missing.err.find("nope.toml: cannot read the file"), std::string::npos) << missing.err;
+  EXPECT_NE(missing.err.find("nope.toml: cannot read the scenario file: No such file"),
+            std::string::npos)
+      << missing.err;
   EXPECT_FALSE(fs::exists(out));
 }
 
@@ -175,28 +177,34 @@ TEST(CliScenario, BadFileIsRefusedWithFileLineAndKeyAndNothingWritten) {
 
 namespace {
 
-TEST(CliReproduce, QuickReproductionWritesTheReportAndSaysSoWithoutGnuplot) {
+// --quick runs last 50 ms, which holds no load step: the figures adapt (issue 8) and all six
+// sets are drawn. Without gnuplot the command is refused up front, writing nothing.
+TEST(CliReproduce, QuickReproductionDrawsEveryFigureAndRefusesWithoutGnuplot) {
   const fs::path dir = scratch("reproduce");
   fs::remove_all(dir);
   const std::string scenarios = std::string(ENMPC_SOURCE_DIR) + "/scenarios";
-  // PATH without gnuplot: the report is still written and says the figures are missing.
   const Outcome o = run("reproduce --quick --scenarios " + scenarios + " --docs " +
                         (dir / "docs").string() + " --out " + (dir / "out").string());
   EXPECT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_EQ(o.err, "");
+  const std::string report = slurp(dir / "docs" / "REPRODUCTION.md");
+  EXPECT_NE(report.find("| claim | paper | ours |"), std::string::npos);
+  EXPECT_NE(report.find("--quick"), std::string::npos);
+  EXPECT_NE(report.find("1542 /s"), std::string::npos);
+  EXPECT_EQ(report.find("figures not drawn"), std::string::npos);
+  for (const char* name : {"fig3_high_speed", "fig4_low_speed", "fig5_rs_plus50", "fig5_rs_minus50",
+                           "fig6_switching_weight", "fig7_constraints"})
+    for (const char* figure : {"speed.png", "currents.svg", "switching.png"})
+      EXPECT_GT(fs::file_size(dir / "docs" / "figures" / name / figure), 1000u) << name;
+  EXPECT_TRUE(fs::exists(dir / "out" / "fig3_high_speed" / "enmpc" / "summary.json"));
   const Outcome bare = run("reproduce --quick --scenarios " + scenarios + " --docs " +
                                (dir / "bare").string() + " --out " + (dir / "out2").string(),
                            "PATH=/nonexistent");
-  EXPECT_EQ(bare.exit_code, 0) << bare.err;
-  EXPECT_NE(bare.out.find("gnuplot not found"), std::string::npos) << bare.out;
-  for (const char* docs : {"docs", "bare"}) {
-    const std::string report = slurp(dir / docs / "REPRODUCTION.md");
-    EXPECT_NE(report.find("| claim | paper | ours |"), std::string::npos) << docs;
-    EXPECT_NE(report.find("--quick"), std::string::npos) << docs;
-    EXPECT_NE(report.find("1542 /s"), std::string::npos) << docs;
-  }
-  EXPECT_NE(slurp(dir / "bare" / "REPRODUCTION.md").find("gnuplot was not available"),
-            std::string::npos);
-  EXPECT_TRUE(fs::exists(dir / "out" / "fig3_high_speed" / "enmpc" / "summary.json"));
+  EXPECT_EQ(bare.exit_code, 2) << bare.err;
+  EXPECT_NE(bare.err.find("gnuplot"), std::string::npos) << bare.err;
+  EXPECT_EQ(std::count(bare.err.begin(), bare.err.end(), '\n'), 1) << bare.err;
+  EXPECT_FALSE(fs::exists(dir / "bare"));
+  EXPECT_FALSE(fs::exists(dir / "out2"));
 }
 
 TEST(CliReproduce, MissingScenarioFolderIsRefused) {
@@ -204,7 +212,8 @@ TEST(CliReproduce, MissingScenarioFolderIsRefused) {
   const Outcome o = run("reproduce --quick --scenarios " + (dir / "none").string() + " --docs " +
                         (dir / "docs").string() + " --out " + (dir / "out").string());
   EXPECT_EQ(o.exit_code, 2);
-  EXPECT_NE(o.err.find("fig3_high_speed.toml: cannot read the file"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("fig3_high_speed.toml: cannot read the scenario file"), std::string::npos)
+      << o.err;
   EXPECT_FALSE(fs::exists(dir / "docs"));
 }
 

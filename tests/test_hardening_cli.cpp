@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -73,7 +74,17 @@ int expect_same_tree(const fs::path& a, const fs::path& b) {
     if (!entry.is_regular_file()) continue;
     const fs::path twin = b / fs::relative(entry.path(), a);
     EXPECT_TRUE(fs::exists(twin)) << twin;
-    if (entry.path().filename() == "summary.json") {
+    if (entry.path().filename() == "enmpc-manifest.json") {
+      // Its run id is per run and it hashes summary.json, timings included: the same files
+      // must be listed.
+      nlohmann::json x = nlohmann::json::parse(slurp(entry.path()));
+      nlohmann::json y = nlohmann::json::parse(slurp(twin));
+      EXPECT_NE(x["run_id"], y["run_id"]);
+      std::vector<std::string> xs, ys;
+      for (const auto& [file, digest] : x["files"].items()) xs.push_back(file);
+      for (const auto& [file, digest] : y["files"].items()) ys.push_back(file);
+      EXPECT_EQ(xs, ys) << entry.path();
+    } else if (entry.path().filename() == "summary.json") {
       nlohmann::json x = nlohmann::json::parse(slurp(entry.path()));
       nlohmann::json y = nlohmann::json::parse(slurp(twin));
       EXPECT_TRUE(x.contains("controller_ns"));

@@ -115,7 +115,9 @@ TEST(ScenarioFile, ErrorsNameFileLineAndKey) {
   EXPECT_EQ(error_of("duration = 1\n"),
             "bad.toml:1: controller: a scenario needs at least one [[controller]] table");
   EXPECT_EQ(error_of("[[controller]]\ntype = \"enmpc\"\n[[controller]]\ntype = \"enmpc\"\n"),
-            "bad.toml:3: controller[1].label: 'ENMPC' is used twice; labels name output folders");
+            "bad.toml:3: controller[1].label: 'ENMPC' and controller[0].label 'ENMPC' both name "
+            "the output folder 'enmpc' (a label's letters and digits in lower case): make them "
+            "differ in letters or digits");
   EXPECT_EQ(error_of("[[controller]]\ntype = \"enmpc\"\nload_knowledge = \"psychic\"\n"),
             "bad.toml:3: controller[0].load_knowledge: must be none or measured (got psychic)");
   EXPECT_EQ(error_of("[plant]\nLm = 0.03\n[[controller]]\ntype = \"enmpc\"\n"),

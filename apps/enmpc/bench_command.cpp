@@ -10,7 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include "algorithm1_baseline.hpp"
+#include "flag_checks.hpp"
 #include "recorded_states.hpp"
+#include "sim/settings.hpp"
 
 namespace enmpc::app {
 namespace {
@@ -178,25 +180,34 @@ int anytime_command(const BenchOptions& o) {
 }  // namespace
 
 void add_bench_options(CLI::App& cmd, BenchOptions& o) {
+  // Nu has the range of `enmpc run --nu` (sim/settings.hpp).
+  const sim::NumberSetting& nu = sim::number_setting_of_flag("--nu");
   cmd.add_flag("--json", o.json, "Print {\"rows\": [...]} as JSON instead of a table");
-  cmd.add_option("--max-nu", o.max_nu, "Largest control horizon Nu timed, in [1, 5]")
-      ->capture_default_str();
+  cmd.add_option("--max-nu", o.max_nu,
+                 fmt::format("Largest control horizon Nu timed, in {}", sim::range_text(nu)))
+      ->capture_default_str()
+      ->type_name("INT")
+      ->check(number_check(nu));
   cmd.add_option("--repeats", o.repeats,
-                 "Replays of each recorded experiment (2 x 10,000 steps), in [1, 20]")
-      ->capture_default_str();
+                 "Replays of each recorded experiment (2 x 10,000 steps), in 1..20")
+      ->capture_default_str()
+      ->type_name("INT")
+      ->check(integer_check("--repeats", 1, 20));
   cmd.add_flag("--anytime", o.anytime,
                "Instead: the anytime mode in closed loop for node budgets none, 8000 ... 500");
-  cmd.add_option("--anytime-nu", o.anytime_nu, "Control horizon of --anytime, in [1, 5]")
-      ->capture_default_str();
+  cmd.add_option("--anytime-nu", o.anytime_nu,
+                 fmt::format("Control horizon of --anytime, in {}", sim::range_text(nu)))
+      ->capture_default_str()
+      ->type_name("INT")
+      ->check(number_check(nu));
 }
 
 std::string check_bench_options(const BenchOptions& o) {
-  if (o.max_nu < 1 || o.max_nu > 5)
-    return fmt::format("--max-nu must be an integer in [1, 5] (got {})", o.max_nu);
+  const sim::NumberSetting& nu = sim::number_setting_of_flag("--nu");
+  if (std::string e = sim::check_number(nu, o.max_nu); !e.empty()) return "--max-nu " + e;
   if (o.repeats < 1 || o.repeats > 20)
-    return fmt::format("--repeats must be an integer in [1, 20] (got {})", o.repeats);
-  if (o.anytime_nu < 1 || o.anytime_nu > 5)
-    return fmt::format("--anytime-nu must be an integer in [1, 5] (got {})", o.anytime_nu);
+    return fmt::format("--repeats must be an integer in 1..20 (got {})", o.repeats);
+  if (std::string e = sim::check_number(nu, o.anytime_nu); !e.empty()) return "--anytime-nu " + e;
   return {};
 }
 

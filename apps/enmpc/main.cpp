@@ -1,5 +1,8 @@
 // enmpc: speed control of a linear induction motor by enumerative nonlinear MPC.
 
+#include <exception>
+#include <new>
+
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
@@ -34,7 +37,7 @@ int main(int argc, char** argv) {
 
   enmpc::app::BenchOptions bench_options;
   CLI::App* bench = app.add_subcommand(
-      "bench", "Time the exact ENMPC search per step for Nu = 1..5 against Algorithm 1");
+      "bench", "Time the exact ENMPC search per step for Nu = 1..max-nu against Algorithm 1");
   enmpc::app::add_bench_options(*bench, bench_options);
   enmpc::app::RtOptions rt_options;
   CLI::App* rt = app.add_subcommand(
@@ -48,20 +51,43 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    fmt::print(stderr, "enmpc: error: {} (see enmpc --help)\n", enmpc::sim::one_line(e.what()));
+    // CLI11 says "A subcommand is required" also for a misspelt one: name it.
+    std::string message = e.what();
+    if (app.get_subcommands().empty()) {
+      std::string first;
+      for (int i = 1; i < argc && first.empty(); ++i)
+        if (argv[i][0] != '-') first = argv[i];
+      message = first.empty() ? "a subcommand is required: run, reproduce, bench or rt"
+                              : fmt::format(
+                                    "unknown subcommand '{}': must be run, reproduce, "
+                                    "bench or rt",
+                                    first);
+    }
+    fmt::print(stderr, "enmpc: error: {} (see enmpc --help)\n", enmpc::sim::one_line(message));
     return 2;
   }
-
-  if (run->parsed()) return enmpc::app::run_command(run_options);
-  if (reproduce->parsed()) return enmpc::app::reproduce_command(reproduce_options);
-  for (auto [command, error] : {std::pair{bench, enmpc::app::check_bench_options(bench_options)},
-                                std::pair{rt, enmpc::app::check_rt_options(rt_options)}}) {
-    if (command->parsed() && !error.empty()) {
-      fmt::print(stderr, "enmpc {}: error: {}\n", command->get_name(), error);
-      return 2;
+  // Whatever escapes (an allocation that fails) still ends in one line, not an abort.
+  try {
+    if (run->parsed()) return enmpc::app::run_command(run_options);
+    if (reproduce->parsed()) return enmpc::app::reproduce_command(reproduce_options);
+    for (auto [command, error] : {std::pair{bench, enmpc::app::check_bench_options(bench_options)},
+                                  std::pair{rt, enmpc::app::check_rt_options(rt_options)}}) {
+      if (command->parsed() && !error.empty()) {
+        fmt::print(stderr, "enmpc {}: error: {}\n", command->get_name(),
+                   enmpc::sim::one_line(error));
+        return 2;
+      }
     }
+    if (bench->parsed()) return enmpc::app::bench_command(bench_options);
+    if (rt->parsed()) return enmpc::app::rt_command(rt_options);
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr,
+               "enmpc: error: out of memory (please report the command: every run "
+               "should fit in bounded memory)\n");
+    return 1;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "enmpc: error: {}\n", enmpc::sim::one_line(e.what()));
+    return 1;
   }
-  if (bench->parsed()) return enmpc::app::bench_command(bench_options);
-  if (rt->parsed()) return enmpc::app::rt_command(rt_options);
   return 2;
 }

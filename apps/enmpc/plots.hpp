@@ -1,34 +1,30 @@
 #pragma once
-// Figures like the paper's (speed, force, currents, flux and current against the limits,
-// switching), PNG and SVG, drawn by gnuplot from the runs' CSV files.
+// Draws the figures of a result set with gnuplot (script: sim/plot_script.hpp). gnuplot is
+// started with an argument vector (posix_spawnp), never through a shell, in the set's folder,
+// and its script is a file: no text of the user's is ever a command.
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include "sim/scenario.hpp"
+#include "sim/plot_script.hpp"
 
 namespace enmpc::app {
 
-struct PlotRun {
-  std::string label;
-  std::filesystem::path dir;  // holds trace.csv and switching.csv
-  sim::Scenario scenario;
-};
+using sim::PlotRun;
 
 struct PlotOutcome {
   bool ok = false;
-  std::string message;  // what was drawn and where, or why not
+  std::string message;  // what was drawn and where, or why not (one line)
 };
 
-// The gnuplot script that draws every figure into `figures` (no I/O: testable).
-std::string plot_script(const std::filesystem::path& figures, const std::string& title,
-                        const std::vector<PlotRun>& runs);
+// Whether an executable gnuplot is on PATH.
+bool gnuplot_available();
 
-// Writes the script into `script_dir`/plots.gp and runs gnuplot on it, if gnuplot is
-// installed, drawing into `figures`.
-PlotOutcome make_plots(const std::filesystem::path& script_dir,
-                       const std::filesystem::path& figures, const std::string& title,
+// Writes `set_dir`/figures/plots.gp and runs gnuplot on it in `set_dir`, drawing into
+// `set_dir`/figures. A failure (gnuplot's exit status, or a figure it did not draw) is not ok,
+// names gnuplot's first error line, and leaves no figures folder behind.
+PlotOutcome make_plots(const std::filesystem::path& set_dir, const std::string& title,
                        const std::vector<PlotRun>& runs);
 
 }  // namespace enmpc::app

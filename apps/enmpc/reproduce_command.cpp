@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "messages.hpp"
 #include "reproduction.hpp"
 #include "sim/simulation.hpp"
 #include "sim/writers.hpp"
@@ -139,24 +140,61 @@ int reproduce_command(const ReproduceOptions& o) {
     std::string error;
     if (!sim::load_scenario_file(fs::path(o.scenarios) / (std::string(name) + ".toml"), file,
                                  error)) {
-      fmt::print(stderr, "enmpc: error: {}\n", error);
+      print_error(error);
       return 2;
     }
     if (o.quick)
       for (sim::Scenario& run : file.runs) run.duration = 0.05;
     r.files[name] = file;
   }
+  if (!gnuplot_available()) {
+    print_error(
+        "reproduce draws figures with gnuplot, which is not on PATH (Debian package "
+        "gnuplot-nox)");
+    return 2;
+  }
   const fs::path docs = o.docs, out = o.out;
+  bool figures_failed = false;
   for (const auto& [name, file] : r.files) {
     fmt::print("running {} ({} controllers)\n", name, file.runs.size());
-    FileOutcome outcome = run_file(file, out / name, true);
+    // Two output sets a scenario: its runs under --out, its figures under --docs/figures;
+    // each is swapped in whole (sim/output_set.hpp).
+    sim::OutputSet runs, figures;
+    if (std::string e = runs.open(out / name, "--out " + o.out); !e.empty()) {
+      print_error(e);
+      return 2;
+    }
+    if (std::string e = figures.open(docs / "figures" / name, "--docs " + o.docs); !e.empty()) {
+      print_error(e);
+      return 2;
+    }
+    FileOutcome outcome = run_file(file, runs, true);
     if (!outcome.error.empty()) {
-      fmt::print(stderr, "enmpc: error: {}\n", outcome.error);
+      print_error(outcome.error);
       return 1;
     }
-    const PlotOutcome plots =
-        make_plots(out / name, docs / "figures" / name, file.title, outcome.plot_runs());
-    if (!plots.ok) fmt::print("  {}\n", plots.message);
+    const PlotOutcome plots = make_plots(runs.staging(), file.title, outcome.plot_runs());
+    if (plots.ok) {
+      std::error_code copied;
+      for (const std::string& figure : sim::plot_files()) {
+        fs::copy_file(runs.staging() / "figures" / figure, figures.staging() / figure, copied);
+        if (copied) break;
+      }
+      if (copied) {
+        print_error(fmt::format("cannot copy the figures of {} into {}: {}", name,
+                                figures.folder().string(), copied.message()));
+        return 1;
+      }
+    } else {
+      // The old figures go too (an empty set): none may stand beside new results.
+      print_error(fmt::format("{}: figures not drawn: {}", name, plots.message));
+      figures_failed = true;
+    }
+    for (sim::OutputSet* set : {&runs, &figures})
+      if (std::string e = set->commit(); !e.empty()) {
+        print_error(e);
+        return 1;
+      }
     r.plotted[name] = plots.ok;
     r.outcomes[name] = std::move(outcome);
   }
@@ -166,12 +204,12 @@ int reproduce_command(const ReproduceOptions& o) {
   std::error_code made;
   fs::create_directories(docs, made);
   if (std::string e = sim::write_file_atomically(report, reproduction_report(r)); !e.empty()) {
-    fmt::print(stderr, "enmpc: error: {}\n", e);
+    print_error(e);
     return 1;
   }
   fmt::print("Report: {} (figures in {}, runs in {})\n", report.string(),
              (docs / "figures").string(), out.string());
-  return 0;
+  return figures_failed ? 1 : 0;
 }
 
 }  // namespace enmpc::app

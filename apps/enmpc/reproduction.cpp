@@ -59,7 +59,7 @@ bool tracks(const sim::Metrics& m) {
 std::string figure_block(const Reproduction& r, const std::string& name) {
   const auto plotted = r.plotted.find(name);
   if (plotted == r.plotted.end() || !plotted->second)
-    return "(figures not drawn: gnuplot was not available)\n";
+    return "(figures not drawn: gnuplot failed, see the error `enmpc reproduce` printed)\n";
   std::string text;
   for (const char* figure : {"speed", "force", "currents", "limits", "switching"})
     text += fmt::format("![{} {}](figures/{}/{}.png)\n", name, figure, name, figure);

@@ -16,8 +16,11 @@
 
 #include "enmpc/control/enmpc.hpp"
 #include "enmpc/estimation/voltage_model_flux_estimator.hpp"
+#include "flag_checks.hpp"
 #include "recorded_states.hpp"
+#include "sim/duration_histogram.hpp"
 #include "sim/plant.hpp"
+#include "sim/settings.hpp"
 
 namespace enmpc::app {
 namespace {
@@ -42,30 +45,49 @@ constexpr int kBins = 11;  // [0,10) ... [90,100), >= 100 us
 }  // namespace
 
 void add_rt_options(CLI::App& cmd, RtOptions& o) {
-  cmd.add_option("--duration", o.duration, "Wall time to run [s], in (0, 3600]")
-      ->capture_default_str();
+  // The ranges of `enmpc run`'s flags of the same names (sim/settings.hpp).
+  const sim::NumberSetting& duration = sim::number_setting_of_flag("--duration");
+  const sim::NumberSetting& nu = sim::number_setting_of_flag("--nu");
+  const sim::NumberSetting& speed = sim::number_setting_of_flag("--speed");
+  const sim::NumberSetting& budget = sim::number_setting_of_flag("--node-budget");
+  cmd.add_option("--duration", o.duration,
+                 fmt::format("Wall time to run, in {}, at least one period Ts = 100 us",
+                             sim::range_text(duration)))
+      ->capture_default_str()
+      ->check(number_check(duration));
   cmd.add_option("--nu", o.nu,
-                 "Control horizon Nu, in [1, 5]; schedule Ts,Ts,4Ts,4Ts for Nu <= 2, else "
-                 "Nu x Ts then 4Ts,4Ts")
-      ->capture_default_str();
-  cmd.add_option("--speed", o.speed, "Final speed reference w [m/s] (0.2 s ramp), in [-10, 10]")
-      ->capture_default_str();
+                 fmt::format("Control horizon Nu, in {}; schedule Ts,Ts,4Ts,4Ts for Nu <= 2, "
+                             "else Nu x Ts then 4Ts,4Ts",
+                             sim::range_text(nu)))
+      ->capture_default_str()
+      ->type_name("INT")
+      ->check(number_check(nu));
+  cmd.add_option("--speed", o.speed,
+                 fmt::format("Final speed reference w (0.2 s ramp), in {}", sim::range_text(speed)))
+      ->capture_default_str()
+      ->check(number_check(speed));
   cmd.add_option("--node-budget", o.node_budget,
-                 "Anytime mode: at most this many prediction steps per decision, in [1, "
-                 "100000000]; absent = exact search");
+                 fmt::format("Anytime mode: at most this many prediction steps per decision, in "
+                             "{}; 0 = exact search",
+                             sim::range_text(budget)))
+      ->capture_default_str()
+      ->type_name("INT")
+      ->check(number_check(budget));
   cmd.add_flag("--fifo", o.fifo, "Run under SCHED_FIFO priority 80 (needs CAP_SYS_NICE)");
   cmd.add_flag("--json", o.json, "Print the results as JSON");
 }
 
 std::string check_rt_options(const RtOptions& o) {
-  if (!(std::isfinite(o.duration) && o.duration > 0 && o.duration <= 3600))
-    return fmt::format("--duration must be a finite number in (0, 3600] s (got {})", o.duration);
-  if (o.nu < 1 || o.nu > 5) return fmt::format("--nu must be an integer in [1, 5] (got {})", o.nu);
-  if (!(std::isfinite(o.speed) && o.speed >= -10 && o.speed <= 10))
-    return fmt::format("--speed must be a finite number in [-10, 10] m/s (got {})", o.speed);
-  if (o.node_budget != 0 && (o.node_budget < 1 || o.node_budget > 100'000'000))
-    return fmt::format("--node-budget must be an integer in [1, 100000000] (got {})",
-                       o.node_budget);
+  for (const auto& [flag, value] :
+       {std::pair{"--duration", o.duration}, std::pair{"--nu", static_cast<double>(o.nu)},
+        std::pair{"--speed", o.speed},
+        std::pair{"--node-budget", static_cast<double>(o.node_budget)}})
+    if (std::string e = sim::check_number(sim::number_setting_of_flag(flag), value); !e.empty())
+      return fmt::format("{} {}", flag, e);
+  const double Ts = bench::controller_params(bench::experiment(o.speed, o.nu)).Ts;
+  if (o.duration < Ts * (1 - 1e-9) || std::llround(o.duration / Ts) < 1)
+    return fmt::format("--duration must cover at least one period Ts: in [{}, 3600] s (got {} s)",
+                       Ts, o.duration);
   return {};
 }
 
@@ -83,9 +105,8 @@ int rt_command(const RtOptions& o) {
   VoltageModelFluxEstimator<double> estimator(params.model, Ts);  // eq 15
   estimator.reset({plant.state().i_alpha, plant.state().i_beta});
   const auto voltages = voltage_table(params.vdc);
-  std::vector<std::int64_t> response(static_cast<std::size_t>(periods));
-  std::vector<std::int64_t> wake(static_cast<std::size_t>(periods));
-  std::vector<std::int64_t> compute(static_cast<std::size_t>(periods));
+  // Histograms, not one value a period: memory does not grow with the duration.
+  sim::DurationHistogram response, wake, compute;
   const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
   // A normal thread's timer slack (50 us by default) would delay every wake-up by half a
   // period; 1 ns asks for the deadline itself.
@@ -97,6 +118,7 @@ int rt_command(const RtOptions& o) {
     fifo = sched_setscheduler(0, SCHED_FIFO, &sp) == 0;
   }
 
+  std::array<long, kBins> histogram{};
   long misses = 0, budget_steps = 0;
   double sq_error = 0;
   std::int64_t release = now_ns() + 10 * period_ns;
@@ -121,20 +143,18 @@ int rt_command(const RtOptions& o) {
     estimator.update(voltages[applied], {plant.state().i_alpha, plant.state().i_beta});
     if (t >= 0.2) sq_error += (input.w[0] - input.measured.v) * (input.w[0] - input.measured.v);
     const std::int64_t done = now_ns();
-    const auto i = static_cast<std::size_t>(k);
-    wake[i] = woke - release;
-    compute[i] = decided - woke;
-    response[i] = done - release;
+    wake.add(woke - release);
+    compute.add(decided - woke);
+    response.add(done - release);
+    ++histogram[static_cast<std::size_t>(
+        std::clamp<std::int64_t>((done - release) / 1000 / kBinUs, 0, kBins - 1))];
     misses += done > release + period_ns;  // the work of period k must end by release k+1
     release += period_ns;
   }
 
-  std::array<long, kBins> histogram{};
-  for (std::int64_t r : response)
-    ++histogram[static_cast<std::size_t>(std::min<std::int64_t>(r / 1000 / kBinUs, kBins - 1))];
-  const auto pct = [](std::vector<std::int64_t> v, double q) {
-    std::sort(v.begin(), v.end());
-    return static_cast<double>(v[static_cast<std::size_t>(q * double(v.size() - 1))]) / 1e3;
+  // [us]; the ceil(q n)-th smallest value, to 0.1 % (sim/duration_histogram.hpp).
+  const auto pct = [](const sim::DurationHistogram& h, double q) {
+    return (q >= 1 ? h.max() : h.quantile(q)) / 1e3;
   };
   const double held = std::max(0.0, o.duration - 0.2);
   const double rms = held > 0 ? std::sqrt(sq_error / (held / Ts)) : 0.0;

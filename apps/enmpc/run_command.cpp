@@ -1,17 +1,15 @@
 #include "run_command.hpp"
 
 #include <filesystem>
-#include <system_error>
 
 #include <fmt/format.h>
 
+#include "messages.hpp"
 #include "plots.hpp"
 #include "scenario_runner.hpp"
 #include "sim/comparison.hpp"
 #include "sim/metrics.hpp"
-#include "sim/one_line.hpp"
-#include "sim/simulation.hpp"
-#include "sim/writers.hpp"
+#include "sim/output_set.hpp"
 
 namespace enmpc::app {
 namespace {
@@ -19,7 +17,10 @@ namespace {
 namespace fs = std::filesystem;
 
 void print_figures(const sim::Scenario& run, const sim::Metrics& m) {
-  fmt::print("{}: Vdc = {} V, {:.3f} s simulated\n", run.label, run.vdc, m.simulated_time);
+  fmt::print("{}: Vdc = {} V, {:.3f} s simulated\n", sim::one_line(run.label), run.vdc,
+             m.simulated_time);
+  if (!m.tracking)
+    fmt::print("  NOT TRACKING: the inverter never switched; these figures describe no control\n");
   fmt::print("  transitions              {:10.0f} /s  (all 3 legs; device {:.0f} Hz)\n",
              m.transitions_per_s, m.device_switching_hz);
   fmt::print("  speed error after ramp   {:10.5f} m/s rms, {:.5f} m/s max\n", m.rms_speed_error,
@@ -42,33 +43,56 @@ void print_figures(const sim::Scenario& run, const sim::Metrics& m) {
 int run_command(const RunOptions& options) {
   sim::ScenarioFile file;
   if (std::string error = runs_from(options, file); !error.empty()) {
-    fmt::print(stderr, "enmpc: error: {}\n", sim::one_line(error));
+    print_error(error);
     return 2;
   }
-  const fs::path out = options.out;
-  std::error_code made;
-  fs::create_directories(out, made);
-  if (made) {
-    fmt::print(stderr, "enmpc: error: --out {}: cannot create folder: {}\n", out.string(),
-               made.message());
+  if (options.plot && !gnuplot_available()) {
+    print_error("--plot needs gnuplot on PATH (Debian package gnuplot-nox)");
+    return 2;
+  }
+  // Everything of the run goes into a staging folder beside --out and is swapped in whole at
+  // the end (sim/output_set.hpp): the lock, the folder's writability and the free space are
+  // checked before simulating.
+  const std::string what = "--out " + options.out;
+  sim::OutputSet set;
+  if (std::string error = set.open(options.out, what); !error.empty()) {
+    print_error(error);
+    return 2;
+  }
+  const sim::TraceOptions trace{!options.no_trace, options.trace_every};
+  if (std::string error = check_room(set, estimated_bytes(file, trace, options.plot), what);
+      !error.empty()) {
+    print_error(error);
     return 2;
   }
 
   // Without a scenario file the single run writes straight into --out (trace.csv,
   // summary.json); with one, every controller gets its own folder and a comparison table.
   const bool folders = !options.scenario_file.empty();
-  const FileOutcome outcome =
-      run_file(file, out, folders, {!options.no_trace, options.trace_every});
+  const FileOutcome outcome = run_file(file, set, folders, trace);
   if (!outcome.error.empty()) {
-    fmt::print(stderr, "enmpc: error: {}\n", outcome.error);
+    print_error(outcome.error + "; " + set.folder().string() + " is left as it was");
     return 1;
   }
+  std::string plot_error;
+  const std::vector<PlotRun> plotted = outcome.plot_runs();
+  if (options.plot && !plotted.empty()) {
+    const PlotOutcome plots =
+        make_plots(set.staging(), file.title.empty() ? file.name : file.title, plotted);
+    if (!plots.ok) plot_error = plots.message;
+  }
+  if (std::string error = set.commit(); !error.empty()) {
+    print_error(error);
+    return 1;
+  }
+
   for (const RunOutcome& r : outcome.runs) {
     if (r.failed) {
-      fmt::print(stderr, "enmpc: error: {}: {}; {} marks the run as failed\n", r.scenario.label,
-                 r.failure, (r.dir / "summary.json").string());
+      print_error(fmt::format("{}: {}; {} marks the run as failed", r.scenario.label, r.failure,
+                              (r.dir / "summary.json").string()));
       continue;
     }
+    if (!r.metrics.tracking) print_warning(not_tracking_warning(r));
     if (options.quiet) continue;
     print_figures(r.scenario, r.metrics);
     if (options.no_trace)
@@ -79,14 +103,16 @@ int run_command(const RunOptions& options) {
   }
   if (folders && !options.quiet) {
     fmt::print("\n{}", sim::comparison_markdown(file, outcome.comparison()));
-    fmt::print("Comparison: {}\n", (out / "comparison.md").string());
+    fmt::print("Comparison: {}\n", (set.folder() / "comparison.md").string());
   }
-  const std::vector<PlotRun> plotted = outcome.plot_runs();
-  if (options.plot && !plotted.empty()) {
-    const PlotOutcome plots = make_plots(out / "figures", out / "figures",
-                                         file.title.empty() ? file.name : file.title, plotted);
-    if (!options.quiet || !plots.ok) fmt::print("{}\n", plots.message);
+  if (options.plot && plotted.empty()) plot_error = "no run to draw: every run failed";
+  if (!plot_error.empty()) {
+    print_error(fmt::format("--plot: {}; the results in {} are complete but have no figures",
+                            plot_error, set.folder().string()));
+    return 1;
   }
+  if (options.plot && !options.quiet)
+    fmt::print("Figures (PNG and SVG): {}\n", (set.folder() / "figures").string());
   return outcome.any_failed ? 1 : 0;
 }
 

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "flag_checks.hpp"
 #include "sim/settings.hpp"
 
 namespace enmpc::app {
@@ -14,18 +15,22 @@ bool given(const RunOptions& o, const std::string& flag) {
   return it != o.options.end() && it->second->count() > 0;
 }
 
+// Step lengths in Ts separated by commas; each checked on its 64-bit value, before it is
+// narrowed to int.
 bool parse_schedule(const std::string& text, std::vector<int>& steps) {
   std::stringstream stream(text);
   std::string item;
   steps.clear();
   while (std::getline(stream, item, ',')) {
     std::size_t used = 0;
+    long long n = 0;
     try {
-      steps.push_back(std::stoi(item, &used));
+      n = std::stoll(item, &used);
     } catch (...) {
       return false;
     }
-    if (used != item.size()) return false;
+    if (used != item.size() || n < 1 || n > kMaxStepMultiple) return false;
+    steps.push_back(static_cast<int>(n));
   }
   return !steps.empty();
 }
@@ -37,14 +42,18 @@ void add_run_options(CLI::App& cmd, RunOptions& o) {
   cmd.add_option("scenario", o.scenario_file,
                  "Scenario file (TOML, see scenarios/ and docs/scenarios.md); flags override it. "
                  "Without it: the paper's 2 m/s experiment with ENMPC");
-  cmd.add_option("--out", o.out, "Folder for the results")->capture_default_str();
+  cmd.add_option("--out", o.out,
+                 "Folder for the results, replaced whole by each run (it must be new, empty or "
+                 "hold earlier results only)")
+      ->capture_default_str();
   cmd.add_flag("--quiet", o.quiet, "Print nothing but errors");
   o.options["--trace-every"] =
       cmd.add_option("--trace-every", o.trace_every,
                      "Write every N-th control step to trace.csv, in 1..1000000000 (switching.csv "
                      "and summary.json always use every step)")
           ->capture_default_str()
-          ->type_name("INT");
+          ->type_name("INT")
+          ->check(integer_check("--trace-every", 1, 1e9));
   cmd.add_flag("--no-trace", o.no_trace,
                "Write neither trace.csv nor switching.csv, only summary.json (and the "
                "comparison)");
@@ -59,7 +68,8 @@ void add_run_options(CLI::App& cmd, RunOptions& o) {
         cmd.add_option(s.flag, value,
                        fmt::format("{}, in {} (file key {})", s.help, sim::range_text(s), s.key))
             ->capture_default_str()
-            ->type_name(s.integer ? "INT" : "FLOAT");
+            ->type_name(s.integer ? "INT" : "FLOAT")
+            ->check(number_check(s));
   }
   for (const sim::ChoiceSetting& s : sim::choice_settings()) {
     if (!s.flag) continue;
@@ -93,8 +103,9 @@ std::string runs_from(const RunOptions& o, sim::ScenarioFile& file) {
         return fmt::format("{} {}", s.flag, e);
   std::vector<int> schedule;
   if (given(o, "--schedule") && !parse_schedule(o.schedule, schedule))
-    return fmt::format("--schedule must be step lengths in Ts separated by commas (got {})",
-                       o.schedule);
+    return fmt::format(
+        "--schedule must be step lengths of 1..{} Ts separated by commas, e.g. 1,1,4,4 (got {})",
+        kMaxStepMultiple, o.schedule);
   if (o.out.empty()) return "--out must name a folder";
   if (o.trace_every < 1 || o.trace_every > 1'000'000'000)
     return fmt::format("--trace-every must be an integer in 1..1000000000 (got {})", o.trace_every);

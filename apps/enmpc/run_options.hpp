@@ -13,8 +13,8 @@
 namespace enmpc::app {
 
 struct RunOptions {
-  std::string scenario_file;  // optional positional argument
-  std::string out = "out";
+  std::string scenario_file;    // optional positional argument
+  std::string out = "out/run";  // a folder of its own: the set replaces it whole
   bool quiet = false;
   bool plot = false;
   bool true_flux = false;

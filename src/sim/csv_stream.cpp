@@ -24,6 +24,7 @@ void CsvStream::fail(const char* what, int error) {
 }
 
 void CsvStream::flush() {
+  hash_.add(buffer_.data(), buffer_.size());
   const char* data = buffer_.data();
   std::size_t left = buffer_.size();
   while (left > 0) {

@@ -9,6 +9,8 @@
 
 #include <fmt/format.h>
 
+#include "file_digest.hpp"
+
 namespace enmpc::sim {
 
 struct OutputError : std::runtime_error {
@@ -32,6 +34,8 @@ class CsvStream {
   void close();
   std::string text() const { return fmt::to_string(buffer_); }
   std::uint64_t bytes() const { return written_ + buffer_.size(); }
+  // Size and hash of what was written (after close()).
+  FileDigest digest() const { return {written_, hash_.value()}; }
 
  private:
   static constexpr std::size_t kBlock = 1 << 20;
@@ -41,6 +45,7 @@ class CsvStream {
   std::filesystem::path path_;
   int fd_ = -1;
   std::uint64_t written_ = 0;
+  Fnv1a64 hash_;
 };
 
 }  // namespace enmpc::sim

@@ -34,6 +34,8 @@ Metrics compute_metrics(const Scenario& scenario, const SimulationResult& result
   m.nodes_per_step =
       s.steps == 0 ? 0 : static_cast<double>(result.nodes) / static_cast<double>(s.steps);
   m.controller_ns = s.controller_ns;
+  m.largest_speed_error = s.max_any_error;
+  m.tracking = !(result.leg_transitions == 0 && s.max_any_error > scenario.settle_band);
   return m;
 }
 

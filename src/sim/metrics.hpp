@@ -27,6 +27,11 @@ struct Metrics {
   long fault_steps = 0;
   long budget_exhausted_steps = 0;  // ENMPC steps cut short by the node budget
   double nodes_per_step = 0;
+  double largest_speed_error = 0;  // max |v - w| over the whole run, ramp included [m/s]
+  // False when the inverter never switched although the speed error left the settling band:
+  // the controller did nothing (Ts too short, Vdc or the limits out of reach), so the figures
+  // above describe no control at all (docs/metrics.md).
+  bool tracking = true;
   TimingStats controller_ns;  // mean and max exact, p50 and p99 to 0.1 % (duration_histogram.hpp)
 };
 

@@ -28,14 +28,21 @@ RunRecord simulate_into(const Scenario& run, const std::filesystem::path& dir,
     }
     TraceTee tee(sinks);
     record.result = simulate(run, sinks.empty() ? nullptr : &tee);
-    if (trace_csv) trace_csv->close();
-    if (switching_csv) switching_csv->close();
+    if (trace_csv) {
+      trace_csv->close();
+      record.digests["trace.csv"] = trace_csv->digest();
+    }
+    if (switching_csv) {
+      switching_csv->close();
+      record.digests["switching.csv"] = switching_csv->digest();
+    }
   } catch (const OutputError& e) {
     record.error = e.what();
     return record;
   }
   record.metrics = compute_metrics(run, record.result);
   if (record.result.failed) {
+    record.digests.clear();
     fs::remove(trace_path, ignored);
     fs::remove(switching_path, ignored);
   }

@@ -3,8 +3,10 @@
 // come, summary.json follows the last step. Memory does not grow with the duration.
 
 #include <filesystem>
+#include <map>
 #include <string>
 
+#include "file_digest.hpp"
 #include "metrics.hpp"
 #include "scenario.hpp"
 #include "simulation.hpp"
@@ -22,6 +24,7 @@ struct RunRecord {
   SimulationResult result;
   Metrics metrics;
   std::string error;  // writing failed (one line naming the file and the OS reason)
+  std::map<std::string, FileDigest> digests;  // of trace.csv and switching.csv, as written
 };
 
 // Simulates `run` into `dir` (which must exist). A failed run (result.failed) leaves no trace,

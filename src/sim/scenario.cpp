@@ -77,7 +77,11 @@ std::string validate(const Scenario& s) {
     return "flux and current limits must be finite and > 0";
   if (!std::isfinite(s.duration) || s.duration <= 0 || s.duration > 3600)
     return "duration must be a finite number in (0, 3600] s";
-  if (step_count(s) < 1) return "duration must cover at least one sampling period";
+  if (s.duration < control_period(s) * (1 - 1e-9) || step_count(s) < 1)
+    return fmt::format(
+        "duration (--duration) must cover at least one control period: in [{}, 3600] s here "
+        "(got {} s)",
+        control_period(s), s.duration);
   if (s.plant_substeps < 1 || s.plant_substeps > 1000)
     return "plant sub-steps per period must be in 1..1000";
   if (std::string e = s.reference.check(); !e.empty()) return "speed reference: " + e;

@@ -1,13 +1,20 @@
 #include "scenario_file.hpp"
 
-#include <fstream>
-#include <sstream>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "input_limits.hpp"
 #include "one_line.hpp"
 #include "settings.hpp"
+#include "writers.hpp"
 
 namespace enmpc::sim {
 namespace {
@@ -63,16 +70,24 @@ SettingScope scope_of(ControllerKind kind) {
   return SettingScope::kEnmpc;
 }
 
+// [time, value] pairs: times in [0, 3600] s, values within the range of the setting
+// `value_key` (reference.speed for the reference, load.initial for the load).
 std::vector<Breakpoint> pairs_of(const std::string& source, const toml::node& node,
-                                 const std::string& key) {
+                                 const std::string& key, const char* value_key) {
+  const NumberSetting* range = find_number(value_key, SettingScope::kRun);
   const toml::array* list = node.as_array();
   if (!list) fail(source, node, key, "must be a list of [time, value] pairs");
   std::vector<Breakpoint> points;
   for (const toml::node& item : *list) {
     const toml::array* pair = item.as_array();
     if (!pair || pair->size() != 2) fail(source, item, key, "each entry must be [time, value]");
-    points.push_back(
-        {number_of(source, *pair->get(0), key), number_of(source, *pair->get(1), key)});
+    const double t = number_of(source, *pair->get(0), key);
+    const double value = number_of(source, *pair->get(1), key);
+    if (!(t >= 0 && t <= 3600))
+      fail(source, item, key, fmt::format("times must be in [0, 3600] s (got {})", t));
+    if (std::string e = check_number(*range, value); !e.empty())
+      fail(source, item, key, fmt::format("values {}", e));
+    points.push_back({t, value});
   }
   return points;
 }
@@ -114,12 +129,12 @@ void apply_key(const std::string& source, const std::string& key, const toml::no
     return;
   }
   if (scope == SettingScope::kRun && key == "reference.breakpoints") {
-    run.reference = PiecewiseLinearProfile(pairs_of(source, node, key));
+    run.reference = PiecewiseLinearProfile(pairs_of(source, node, key, "reference.speed"));
     if (std::string e = run.reference.check(); !e.empty()) fail(source, node, key, e);
     return;
   }
   if (scope == SettingScope::kRun && key == "load.steps") {
-    run.load = StepProfile(run.load.initial(), pairs_of(source, node, key));
+    run.load = StepProfile(run.load.initial(), pairs_of(source, node, key, "load.initial"));
     if (std::string e = run.load.check(); !e.empty()) fail(source, node, key, e);
     return;
   }
@@ -127,9 +142,19 @@ void apply_key(const std::string& source, const std::string& key, const toml::no
     const toml::array* list = node.as_array();
     if (!list) fail(source, node, key, "must be a list of step lengths in Ts");
     schedule->clear();
+    if (list->size() > static_cast<std::size_t>(kMaxPredictionSteps))
+      fail(source, node, key,
+           fmt::format("must list at most {} step lengths (got {})", kMaxPredictionSteps,
+                       list->size()));
     for (const toml::node& item : *list) {
       if (!item.is_integer()) fail(source, item, key, "step lengths must be integers");
-      schedule->push_back(static_cast<int>(*item.value<int64_t>()));
+      // Checked on the 64-bit value, before it is narrowed to int.
+      const int64_t n = *item.value_exact<int64_t>();
+      if (n < 1 || n > kMaxStepMultiple)
+        fail(
+            source, item, key,
+            fmt::format("step lengths must be integers in 1..{} Ts (got {})", kMaxStepMultiple, n));
+      schedule->push_back(static_cast<int>(n));
     }
     return;
   }
@@ -139,8 +164,27 @@ void apply_key(const std::string& source, const std::string& key, const toml::no
            : "unknown key for this controller type (see docs/scenarios.md)");
 }
 
+// Keys that set the same thing two ways: one would silently win over the other.
+constexpr std::pair<const char*, const char*> kConflicts[] = {
+    {"reference.breakpoints", "reference.speed"},
+    {"reference.breakpoints", "reference.ramp_time"},
+    {"load.steps", "load.step"},
+    {"load.steps", "load.step_time"},
+    {"plant.rs_scale", "plant.Rs"},
+};
+
 void apply_section(const std::string& source, const std::string& section, const toml::table& table,
                    Scenario& base) {
+  for (const auto& [first, second] : kConflicts) {
+    const std::string a = first, b = second;
+    if (a.compare(0, section.size() + 1, section + ".") != 0) continue;
+    const toml::node* x = table.get(a.substr(section.size() + 1));
+    const toml::node* y = table.get(b.substr(section.size() + 1));
+    if (x && y)
+      fail(source, *y, b,
+           fmt::format("cannot be given together with {} (line {}): both set the same; keep one", a,
+                       x->source().begin.line));
+  }
   for (auto&& [name, node] : table) {
     const std::string key = section + "." + std::string(name.str());
     if (node.is_table()) fail(source, node, key, "unknown table");
@@ -170,8 +214,9 @@ Scenario controller_run(const std::string& source, const toml::table& table, con
     if (key == "type") continue;
     if (key == "label") {
       auto label = node.value_exact<std::string>();
-      if (!label || label->empty())
-        fail(source, node, context + ".label", "must be a non-empty string");
+      if (!label) fail(source, node, context + ".label", "must be a non-empty string");
+      if (std::string e = check_user_text(*label, kMaxLabelBytes); !e.empty())
+        fail(source, node, context + ".label", e);
       run.label = *label;
       continue;
     }
@@ -217,6 +262,8 @@ bool parse_scenario(const std::string& text, const std::string& source, Scenario
       if (key == "name" || key == "title") {
         auto value = node.value_exact<std::string>();
         if (!value) fail(source, node, key, "must be a string");
+        if (std::string e = check_user_text(*value, kMaxTitleBytes); !e.empty())
+          fail(source, node, key, e);
         (key == "name" ? base.name : file.title) = *value;
       } else if (key == "controller") {
         controllers = node.as_array();
@@ -242,10 +289,21 @@ bool parse_scenario(const std::string& text, const std::string& source, Scenario
       file.runs.push_back(
           controller_run(source, *controllers->get(i)->as_table(), base, static_cast<int>(i)));
     for (std::size_t i = 0; i < file.runs.size(); ++i) {
+      // Labels name output folders (folder_name: lower case, [a-z0-9-]): two that map to one
+      // folder would overwrite each other's results.
+      const std::string folder = folder_name(file.runs[i].label);
+      if (folder == "figures")
+        fail(source, *controllers->get(i), fmt::format("controller[{}].label", i),
+             fmt::format("'{}' would name the folder 'figures', which holds the plots: choose "
+                         "another label",
+                         file.runs[i].label));
       for (std::size_t j = 0; j < i; ++j)
-        if (file.runs[i].label == file.runs[j].label)
+        if (folder == folder_name(file.runs[j].label))
           fail(source, *controllers->get(i), fmt::format("controller[{}].label", i),
-               fmt::format("'{}' is used twice; labels name output folders", file.runs[i].label));
+               fmt::format("'{}' and controller[{}].label '{}' both name the output folder "
+                           "'{}' (a label's letters and digits in lower case): make them differ "
+                           "in letters or digits",
+                           file.runs[i].label, j, file.runs[j].label, folder));
       if (std::string e = validate(file.runs[i]); !e.empty())
         fail(source, *controllers->get(i), fmt::format("controller[{}]", i), e);
     }
@@ -257,14 +315,47 @@ bool parse_scenario(const std::string& text, const std::string& source, Scenario
 }
 
 bool load_scenario_file(const std::filesystem::path& path, ScenarioFile& file, std::string& error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = fmt::format("{}: cannot read the file", path.string());
+  // Only a regular file of at most kMaxScenarioFileBytes: not a device that never ends
+  // (/dev/zero), a FIFO that blocks, or a folder. O_NONBLOCK keeps open() of a FIFO from
+  // waiting for a writer; fstat() then tells what was opened.
+  const auto refuse = [&](const std::string& why) {
+    error = one_line(fmt::format("{}: {}", path.string(), why));
     return false;
+  };
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) return refuse(fmt::format("cannot read the scenario file: {}", std::strerror(errno)));
+  struct stat info {};
+  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
+    ::close(fd);
+    return refuse(S_ISDIR(info.st_mode)
+                      ? "is a folder, not a scenario file"
+                      : "is not a regular file (a device, FIFO or socket): a scenario must be a "
+                        "TOML file");
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_scenario(text.str(), path.string(), file, error);
+  if (static_cast<std::uint64_t>(info.st_size) > kMaxScenarioFileBytes) {
+    ::close(fd);
+    return refuse(fmt::format("is {} bytes; a scenario file may have at most {} bytes (1 MiB)",
+                              info.st_size, kMaxScenarioFileBytes));
+  }
+  std::string text(kMaxScenarioFileBytes + 1, '\0');
+  std::size_t used = 0;
+  while (used < text.size()) {
+    const ssize_t n = ::read(fd, text.data() + used, text.size() - used);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int e = errno;
+      ::close(fd);
+      return refuse(fmt::format("cannot read the scenario file: {}", std::strerror(e)));
+    }
+    if (n == 0) break;
+    used += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  if (used > kMaxScenarioFileBytes)  // grew since fstat()
+    return refuse(
+        fmt::format("a scenario file may have at most {} bytes (1 MiB)", kMaxScenarioFileBytes));
+  text.resize(used);
+  return parse_scenario(text, path.string(), file, error);
 }
 
 }  // namespace enmpc::sim

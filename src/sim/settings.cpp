@@ -2,7 +2,10 @@
 
 #include "one_line.hpp"
 
+#include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <optional>
 
 #include <fmt/format.h>
@@ -285,6 +288,24 @@ std::string check_number(const NumberSetting& s, double value) {
   if (inside) return {};
   return fmt::format("must be {} in {} (got {})", s.integer ? "an integer" : "a finite number",
                      range_text(s), value);
+}
+
+std::string check_number_text(const NumberSetting& s, const std::string& text, double& value) {
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  errno = 0;
+  value = std::strtod(begin, &end);
+  const bool number = !text.empty() && end == begin + text.size() && !std::isspace(text[0]);
+  if (!number)
+    return fmt::format("must be {} in {} (got {})", s.integer ? "an integer" : "a finite number",
+                       range_text(s), one_line(text));
+  return check_number(s, value);
+}
+
+const NumberSetting& number_setting_of_flag(const std::string& flag) {
+  for (const NumberSetting& s : kNumbers)
+    if (s.flag && flag == s.flag) return s;
+  std::abort();  // a programming error: the flag is not in the table
 }
 
 std::string check_choice(const ChoiceSetting& s, const std::string& value) {

@@ -49,6 +49,11 @@ std::span<const ChoiceSetting> choice_settings();
 // "" if `value` is allowed, else "must be ... (got ...)" naming range and unit.
 std::string check_number(const NumberSetting& setting, double value);
 std::string check_choice(const ChoiceSetting& setting, const std::string& value);
+// The same for a flag's text, before it is converted: "abc" is told the range as "1e9" is.
+// On success `value` holds the number.
+std::string check_number_text(const NumberSetting& setting, const std::string& text, double& value);
+// The setting a flag of `enmpc run` sets (also the range of the same flag of rt and bench).
+const NumberSetting& number_setting_of_flag(const std::string& flag);
 // "[low, high] unit" for help texts.
 std::string range_text(const NumberSetting& setting);
 

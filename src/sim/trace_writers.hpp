@@ -23,6 +23,7 @@ class TraceCsvWriter : public TraceSink {
   void row(const TraceRow& row) override;
   void close() { out_.close(); }
   std::string text() const { return out_.text(); }
+  FileDigest digest() const { return out_.digest(); }
 
  private:
   CsvStream out_;
@@ -39,6 +40,7 @@ class SwitchingCsvWriter : public TraceSink {
   SwitchingCsvWriter(const std::filesystem::path& path, double window);
   void row(const TraceRow& row) override;
   void close();
+  FileDigest digest() const { return out_.digest(); }
   std::string text() {
     close();
     return out_.text();

@@ -113,6 +113,7 @@ nlohmann::json summary_json(const Scenario& scenario, const SimulationResult& re
                             const Metrics& m) {
   nlohmann::json j = scenario_json(scenario);
   j["status"] = result.failed ? "failed" : "ok";
+  j["tracking"] = m.tracking;
   if (result.failed) j["failure"] = result.failure;
   j["simulated_time"] = m.simulated_time;
   j["transitions_per_s"] = m.transitions_per_s;

@@ -1,0 +1,35 @@
+#pragma once
+// Number flags checked on their text, before CLI11 converts it, against the settings table
+// (sim/settings.hpp): `--duration abc` and `--duration 1e9` both get the flag's range, and a
+// flag that `run`, `rt` and `bench` share has one range in all three.
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "sim/settings.hpp"
+
+namespace enmpc::app {
+
+inline CLI::Validator number_check(const sim::NumberSetting& setting) {
+  return CLI::Validator(
+      [&setting](std::string& text) {
+        double value = 0;
+        return sim::check_number_text(setting, text, value);
+      },
+      "", "range");
+}
+
+// The same for a flag only one command has (not in the settings table).
+inline CLI::Validator integer_check(const char* flag, double low, double high) {
+  return CLI::Validator(
+      [flag, low, high](std::string& text) {
+        const sim::NumberSetting setting{
+            flag, flag, sim::SettingScope::kRun, low, high, false, true, "-", "", nullptr, nullptr};
+        double value = 0;
+        return sim::check_number_text(setting, text, value);
+      },
+      "", "range");
+}
+
+}  // namespace enmpc::app
