@@ -51,3 +51,9 @@ enmpc_add_test(test_streaming test_streaming.cpp)
 target_compile_definitions(test_streaming PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
   ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_streaming enmpc)
+foreach(name test_reliability_cli test_user_input_cli)
+  enmpc_add_test(${name} ${name}.cpp)
+  target_compile_definitions(${name} PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
+    ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${name} enmpc)
+endforeach()

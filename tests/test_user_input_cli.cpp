@@ -1,0 +1,369 @@
+// Reliability round 2 (issue 8), on the enmpc executable: every input judged. Each test
+// reproduces a defect of the issue exactly and expects one line on stderr naming the flag or
+// key and what is allowed, exit code 2 and nothing written (or a clean, documented success).
+
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "child_process.hpp"
+
+namespace enmpc::test {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / fmt::format("enmpc_input_{}_{}", ::getpid(), name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+void write(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+// A scenario file whose `body` comes first, then `controllers` ([[controller]] tables).
+fs::path scenario(const fs::path& dir, const std::string& body,
+                  const std::string& controllers =
+                      "[[controller]]\ntype = "
+                      "\"enmpc\"\n") {
+  write(dir / "s.toml", "duration = 0.02\n" + body + "\n" + controllers);
+  return dir / "s.toml";
+}
+
+// Refused: exit 2, one line containing every one of `words`, no output folder.
+void expect_refused(const std::vector<std::string>& args, const std::vector<std::string>& words,
+                    const fs::path& dir) {
+  std::vector<std::string> full = args;
+  if (std::find(args.begin(), args.end(), "--out") == args.end())
+    full.insert(full.end(), {"--out", (dir / "out").string()});
+  const Finished f = run_enmpc(full, dir / "log");
+  EXPECT_EQ(f.exit_code, 2) << f.err << f.out;
+  EXPECT_EQ(f.lines(), 1) << f.err;
+  EXPECT_EQ(f.err.rfind("enmpc", 0), 0u) << f.err;
+  for (const std::string& w : words)
+    EXPECT_NE(f.err.find(w), std::string::npos) << w << ": " << f.err;
+  EXPECT_FALSE(fs::exists(dir / "out")) << f.err;
+}
+
+// --- 1: no user text reaches gnuplot as code ---------------------------------------------------
+
+TEST(PlotInjection, LabelsTitlesAndPathsAreDataForGnuplot) {
+  const fs::path dir = scratch("inject");
+  // Short marker paths: a label has at most 80 bytes.
+  const std::string m = fmt::format("/tmp/epw{}x", ::getpid());  // no _: main escaped it
+  // Backquotes, gnuplot's system(), a macro, quotes of both kinds and a backslash.
+  write(dir / "s.toml",
+        fmt::format("duration = 0.02\ntitle = \"T' . system('touch {0}1') . '\\\\ \\\" end\"\n"
+                    "[[controller]]\ntype = \"enmpc\"\nlabel = \"x `touch {0}2` @M $(touch {0}3) "
+                    "\\\" ' y\"\n[[controller]]\ntype = \"dtc\"\nlabel = \"eval('touch {0}4')\"\n",
+                    m));
+  const Finished f = run_enmpc(
+      {"run", (dir / "s.toml").string(), "--plot", "--quiet", "--out", (dir / "plain").string()},
+      dir / "log");
+  EXPECT_EQ(f.exit_code, 0) << f.err;
+  EXPECT_EQ(f.err, "");
+  for (const char* n : {"1", "2", "3", "4"}) EXPECT_FALSE(fs::exists(m + n)) << m + n;
+  EXPECT_TRUE(fs::exists(dir / "plain" / "figures" / "speed.png"));
+  // A folder name that breaks a command line built for sh.
+  const fs::path out = dir / "it's \"out\"";
+  const Finished quoted = run_enmpc(
+      {"run", (dir / "s.toml").string(), "--plot", "--quiet", "--out", out.string()}, dir / "log");
+  EXPECT_EQ(quoted.exit_code, 0) << quoted.err;
+  EXPECT_EQ(quoted.err, "");
+  EXPECT_TRUE(fs::exists(out / "figures" / "speed.png"));
+  // The title with a line break that would start a command of its own is refused at parse.
+  write(
+      dir / "nl.toml",
+      fmt::format("title = \"T\\nsystem 'touch {}5'\\n#\"\n[[controller]]\ntype = \"enmpc\"\n", m));
+  expect_refused({"run", (dir / "nl.toml").string(), "--plot"}, {"nl.toml:1: title", "one line"},
+                 dir);
+  EXPECT_FALSE(fs::exists(m + "5"));
+  for (const char* n : {"1", "2", "3", "4", "5"}) fs::remove(m + n);
+  fs::remove_all(dir);
+}
+
+// --- 2: labels that collide --------------------------------------------------------------------
+
+TEST(Labels, LabelsThatNameOneFolderAreRefusedBeforeSimulating) {
+  const fs::path dir = scratch("labels");
+  const auto two = [&](const std::string& a, const std::string& b) {
+    return scenario(dir, "",
+                    fmt::format("[[controller]]\ntype = \"enmpc\"\nlabel = \"{}\"\n"
+                                "[[controller]]\ntype = \"dtc\"\nlabel = \"{}\"\n",
+                                a, b));
+  };
+  for (const auto& [a, b] : std::vector<std::pair<std::string, std::string>>{
+           {"Fast", "fast"}, {"a b", "a/b"}, {"A-B!", "a b"}, {"é", "ü"}, {"日本", "run"}})
+    expect_refused({"run", two(a, b).string()},
+                   {"controller[1].label", "both name the output folder"}, dir);
+  expect_refused({"run", two("Figures", "x").string()}, {"controller[0].label", "figures"}, dir);
+  const auto started = std::chrono::steady_clock::now();
+  expect_refused({"run", two(std::string(5000, 'L'), "x").string(), "--duration", "5"},
+                 {"controller[0].label", "at most 80 bytes"}, dir);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(),
+            0.3);  // refused at parse time, not after simulating 5 s
+  fs::remove_all(dir);
+}
+
+// --- 7: rt and the ranges shared by run, bench and rt -------------------------------------------
+
+TEST(FlagRanges, RtRefusesAZeroPeriodRunAndSharedFlagsHaveOneRange) {
+  const fs::path dir = scratch("rt");
+  const Finished zero = run_enmpc({"rt", "--duration", "0.000049"}, dir / "rt");
+  EXPECT_EQ(zero.exit_code, 2) << zero.err;  // on main: SIGSEGV
+  EXPECT_EQ(zero.lines(), 1) << zero.err;
+  EXPECT_NE(zero.err.find("--duration"), std::string::npos);
+  EXPECT_NE(zero.err.find("[0.0001, 3600] s"), std::string::npos) << zero.err;
+  // --nu 7: the same range in all three commands.
+  for (const auto& args : std::vector<std::vector<std::string>>{{"run", "--nu", "7"},
+                                                                {"rt", "--nu", "7"},
+                                                                {"bench", "--max-nu", "7"},
+                                                                {"bench", "--anytime-nu", "7"}}) {
+    const Finished f = run_enmpc(args, dir / "nu");
+    EXPECT_EQ(f.exit_code, 2) << args[0];
+    EXPECT_NE(f.err.find("must be an integer in 1..6 (got 7)"), std::string::npos) << f.err;
+  }
+  for (const auto& args : std::vector<std::vector<std::string>>{{"run", "--node-budget", "-1"},
+                                                                {"rt", "--node-budget", "-1"}}) {
+    const Finished f = run_enmpc(args, dir / "budget");
+    EXPECT_EQ(f.exit_code, 2);
+    EXPECT_NE(f.err.find("must be an integer in 0..1000000000 nodes (got -1)"), std::string::npos)
+        << f.err;
+  }
+  fs::remove_all(dir);
+}
+
+// --- 8: 64-bit integers checked before narrowing -----------------------------------------------
+
+TEST(Integers, EveryIntegerKeyIsCheckedOnItsSixtyFourBitValue) {
+  const fs::path dir = scratch("ints");
+  expect_refused({"run", scenario(dir, "",
+                                  "[[controller]]\ntype = \"enmpc\"\nschedule = "
+                                  "[4294967297, 1, 4, 4]\n")
+                             .string()},
+                 {"controller[0].schedule", "1..100", "4294967297"}, dir);
+  expect_refused({"run", "--schedule", "4294967297,1,4,4"}, {"--schedule", "1..100"}, dir);
+  expect_refused({"run", scenario(dir, "[plant]\nsubsteps = 4294967306\n").string()},
+                 {"plant.substeps", "1..1000"}, dir);
+  expect_refused({"run", scenario(dir, "",
+                                  "[[controller]]\ntype = \"enmpc\"\nnu = "
+                                  "-9223372036854775807\n")
+                             .string()},
+                 {"controller[0].nu", "1..6"}, dir);
+  expect_refused({"run", "--trace-every", "99999999999999999999"},
+                 {"--trace-every", "1..1000000000"}, dir);
+  fs::remove_all(dir);
+}
+
+// --- 9: conflicting keys and breakpoint ranges -------------------------------------------------
+
+TEST(Keys, KeysThatSetTheSameThingTwiceAreRefusedAndBreakpointsAreRanged) {
+  const fs::path dir = scratch("keys");
+  expect_refused(
+      {"run", scenario(dir, "[reference]\nbreakpoints = [[0, 0], [0.1, 1]]\nspeed = 2\n").string()},
+      {"reference.speed", "reference.breakpoints"}, dir);
+  expect_refused({"run", scenario(dir, "[load]\nsteps = [[0.5, 500]]\nstep = 400\n").string()},
+                 {"load.step", "load.steps"}, dir);
+  expect_refused({"run", scenario(dir, "[plant]\nrs_scale = 1.5\nRs = 5\n").string()},
+                 {"plant.Rs", "plant.rs_scale"}, dir);
+  expect_refused({"run", scenario(dir, "[reference]\nbreakpoints = [[0, 1e300]]\n").string()},
+                 {"reference.breakpoints", "[-10, 10] m/s", "1e+300"}, dir);
+  expect_refused({"run", scenario(dir, "[load]\nsteps = [[1e9, 500]]\n").string()},
+                 {"load.steps", "[0, 3600] s"}, dir);
+  expect_refused({"run", scenario(dir, "[load]\nsteps = [[0.5, -1e6]]\n").string()},
+                 {"load.steps", "[-5000, 5000] N"}, dir);
+  fs::remove_all(dir);
+}
+
+// --- 10: figures follow the run and failures are loud -------------------------------------------
+
+TEST(Plots, ShortRunsGetEveryFigureAndAFailedGnuplotIsAnError) {
+  const fs::path dir = scratch("plots");
+  // 0.3 s ends before the load step at 0.5 s: no zoom on it, every figure drawn.
+  const Finished f = run_enmpc(
+      {"run", "--duration", "0.3", "--plot", "--quiet", "--out", (dir / "short").string()},
+      dir / "short");
+  EXPECT_EQ(f.exit_code, 0) << f.err;
+  EXPECT_EQ(f.err, "");
+  for (const char* figure : {"speed", "force", "currents", "limits", "switching"})
+    for (const char* format : {".png", ".svg"})
+      EXPECT_GT(fs::file_size(dir / "short" / "figures" / (std::string(figure) + format)), 1000u)
+          << figure << format;
+  // A run that never switches has no positive rate for the log scale: drawn linear.
+  EXPECT_EQ(run_enmpc({"run", "--vdc", "10000", "--duration", "0.05", "--plot", "--quiet", "--out",
+                       (dir / "still").string()},
+                      dir / "still")
+                .exit_code,
+            0);
+  EXPECT_TRUE(fs::exists(dir / "still" / "figures" / "switching.svg"));
+  // A gnuplot that fails: one line on stderr, exit 1, results kept, no figures.
+  fs::create_directories(dir / "bin");
+  write(dir / "bin" / "gnuplot",
+        "#!/bin/sh\necho 'line 3: all points y value undefined!' >&2\nexit 1\n");
+  ::chmod((dir / "bin" / "gnuplot").c_str(), 0755);
+  const std::string path = "PATH=" + (dir / "bin").string() + ":/usr/bin:/bin";
+  const Finished bad =
+      run_enmpc({"run", "--duration", "0.05", "--plot", "--quiet", "--out", (dir / "bad").string()},
+                dir / "bad", {path});
+  EXPECT_EQ(bad.exit_code, 1) << bad.err;
+  EXPECT_EQ(bad.lines(), 1) << bad.err;
+  EXPECT_NE(bad.err.find("gnuplot failed"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("all points y value undefined"), std::string::npos) << bad.err;
+  EXPECT_TRUE(fs::exists(dir / "bad" / "summary.json"));
+  EXPECT_FALSE(fs::exists(dir / "bad" / "figures"));
+  // One that exits 0 but draws nothing.
+  write(dir / "bin" / "gnuplot", "#!/bin/sh\nexit 0\n");
+  const Finished quiet = run_enmpc(
+      {"run", "--duration", "0.05", "--plot", "--quiet", "--out", (dir / "quiet").string()},
+      dir / "quiet", {path});
+  EXPECT_EQ(quiet.exit_code, 1);
+  EXPECT_NE(quiet.err.find("gnuplot drew no speed.png"), std::string::npos) << quiet.err;
+  fs::remove_all(dir);
+}
+
+// --- 11: one line, naming the flag or key and the range, on every path --------------------------
+
+TEST(Messages, EveryMessageIsOneLineNamingTheFlagAndItsRange) {
+  const fs::path dir = scratch("messages");
+  expect_refused({"run", "--duration", "1e-300"}, {"--duration", "[0.0001, 3600] s"}, dir);
+  expect_refused({"run", "--duration", "abc"}, {"--duration", "(0, 3600] s", "abc"}, dir);
+  expect_refused({"frobnicate"}, {"unknown subcommand 'frobnicate'", "run, reproduce"}, dir);
+  expect_refused({"run", "--out", "/proc/x\ny"}, {"--out /proc/x\\ny"}, dir);
+  write(dir / "nl.toml", "[[controller]]\ntype = \"enmpc\"\nlabel = \"two\\nlines\"\n");
+  expect_refused({"run", (dir / "nl.toml").string()}, {"controller[0].label", "one line"}, dir);
+  fs::remove_all(dir);
+}
+
+// --- 12: CSV and Markdown tables hold any label -------------------------------------------------
+
+// An RFC 4180 reader, written apart from the writer's quoting, for the test.
+std::vector<std::vector<std::string>> read_csv(const std::string& text) {
+  std::vector<std::vector<std::string>> rows(1);
+  std::string field;
+  bool quoted = false, in_quotes = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_quotes) {
+      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') {
+        field += '"';
+        ++i;
+      } else if (c == '"') {
+        in_quotes = false;
+      } else {
+        field += c;
+      }
+    } else if (c == '"' && field.empty() && !quoted) {
+      in_quotes = quoted = true;
+    } else if (c == ',') {
+      rows.back().push_back(field);
+      field.clear();
+      quoted = false;
+    } else if (c == '\n') {
+      rows.back().push_back(field);
+      field.clear();
+      quoted = false;
+      rows.emplace_back();
+    } else {
+      field += c;
+    }
+  }
+  if (rows.back().empty()) rows.pop_back();
+  return rows;
+}
+
+TEST(Tables, LabelsWithCommasQuotesAndPipesKeepTheirRow) {
+  const fs::path dir = scratch("tables");
+  const std::string label = "fast, \"tuned\" | v2";
+  write(dir / "s.toml",
+        "duration = 0.02\n[[controller]]\ntype = \"enmpc\"\nlabel = \"fast, \\\"tuned\\\" | v2\"\n"
+        "[[controller]]\ntype = \"dtc\"\nlabel = \"plain\"\n");
+  ASSERT_EQ(
+      run_enmpc({"run", (dir / "s.toml").string(), "--quiet", "--out", (dir / "out").string()},
+                dir / "log")
+          .exit_code,
+      0);
+  const auto rows = read_csv(slurp(dir / "out" / "comparison.csv"));
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[1].size(), rows[0].size());
+  EXPECT_EQ(rows[1][0], label);
+  EXPECT_EQ(rows[2][0], "plain");
+  // Markdown: every table row has as many unescaped pipes as the header.
+  const std::string md = slurp(dir / "out" / "comparison.md");
+  std::vector<int> pipes;
+  std::size_t start = 0;
+  for (std::size_t end; (end = md.find('\n', start)) != std::string::npos; start = end + 1) {
+    const std::string line = md.substr(start, end - start);
+    if (line.empty() || line[0] != '|') continue;
+    int n = 0;
+    for (std::size_t i = 0; i < line.size(); ++i)
+      n += line[i] == '|' && (i == 0 || line[i - 1] != '\\');
+    pipes.push_back(n);
+  }
+  ASSERT_EQ(pipes.size(), 4u);
+  for (int n : pipes) EXPECT_EQ(n, pipes[0]);
+  fs::remove_all(dir);
+}
+
+// --- 13: only regular files of at most 1 MiB ---------------------------------------------------
+
+TEST(Files, DevicesFifosFoldersAndHugeFilesAreRefused) {
+  const fs::path dir = scratch("files");
+  expect_refused({"run", "/dev/zero"}, {"/dev/zero", "not a regular file"}, dir);
+  ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0644), 0);
+  {
+    // On main the read blocks for ever: give it 5 s.
+    Child child({"run", (dir / "fifo").string(), "--out", (dir / "out").string()}, dir / "fifo");
+    bool blocked = false;
+    const Finished f = child.wait_for(5, &blocked);
+    EXPECT_FALSE(blocked) << "enmpc run FIFO still reading after 5 s";
+    EXPECT_EQ(f.exit_code, 2);
+    EXPECT_NE(f.err.find("not a regular file"), std::string::npos) << f.err;
+    EXPECT_FALSE(fs::exists(dir / "out"));
+  }
+  expect_refused({"run", dir.string()}, {"is a folder"}, dir);
+  write(dir / "big.toml", "# " + std::string(2 << 20, 'x') + "\n");
+  expect_refused({"run", (dir / "big.toml").string()}, {"big.toml", "at most 1048576 bytes"}, dir);
+  fs::remove_all(dir);
+}
+
+// --- 15: runs that never track are flagged ------------------------------------------------------
+
+TEST(Tracking, ARunWhoseInverterNeverSwitchesIsFlagged) {
+  const fs::path dir = scratch("tracking");
+  for (const auto& flags :
+       std::vector<std::vector<std::string>>{{"--vdc", "10000"}, {"--current-max", "1e-300"}}) {
+    std::vector<std::string> args = {"run", "--duration", "0.05", "--out", (dir / "out").string()};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const Finished f = run_enmpc(args, dir / "log");
+    EXPECT_EQ(f.exit_code, 0) << f.err;
+    EXPECT_EQ(f.lines(), 1) << f.err;
+    EXPECT_NE(f.err.find("warning"), std::string::npos) << f.err;
+    EXPECT_NE(f.err.find("did not track"), std::string::npos) << f.err;
+    EXPECT_NE(f.out.find("NOT TRACKING"), std::string::npos) << f.out;
+    EXPECT_EQ(json::parse(slurp(dir / "out" / "summary.json"))["tracking"], false);
+  }
+  const Finished good =
+      run_enmpc({"run", "--duration", "0.05", "--out", (dir / "good").string()}, dir / "good");
+  EXPECT_EQ(good.err, "");
+  EXPECT_EQ(json::parse(slurp(dir / "good" / "summary.json"))["tracking"], true);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace enmpc::test
