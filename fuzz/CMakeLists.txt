@@ -33,7 +33,7 @@ add_library(tomlplusplus::tomlplusplus ALIAS tomlplusplus_header_only)
 
 add_subdirectory(${root}/src/sim ${CMAKE_CURRENT_BINARY_DIR}/sim)
 
-foreach(target fuzz_scenario_file fuzz_controllers)
+foreach(target fuzz_scenario_file fuzz_controllers fuzz_user_text)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE enmpc::sim)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)

@@ -1,6 +1,10 @@
 // libFuzzer target: the scenario-file reader (sim::parse_scenario) on arbitrary text, and every
 // run it accepts simulated for at most 20 control periods, with metrics, trace and summary
 // formatted in memory, so that a setting the reader lets through but the loop cannot take shows.
+// Whole files also go through output naming (issue 8): every accepted file's runs get distinct
+// folder names of [a-z0-9-] that are not "figures", and its labels and title reach the gnuplot
+// script only as strings (its code is that of the same file with plain labels) and the
+// comparison CSV only as fields that read back as written.
 
 #include <algorithm>
 #include <cstddef>
@@ -9,11 +13,19 @@
 #include <cstdlib>
 #include <string>
 
+#include <set>
+#include <vector>
+
+#include "sim/comparison.hpp"
+#include "sim/input_limits.hpp"
 #include "sim/metrics.hpp"
+#include "sim/plot_script.hpp"
 #include "sim/scenario_file.hpp"
 #include "sim/simulation.hpp"
 #include "sim/writers.hpp"
 
+#include "../tests/gnuplot_skeleton.hpp"
+#include "../tests/rfc4180_reader.hpp"
 #include "fuzz_check.hpp"
 
 namespace {
@@ -52,6 +64,32 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   require(!file.runs.empty());
+  {
+    std::set<std::string> folders;
+    std::vector<enmpc::sim::PlotRun> plotted, plain;
+    std::vector<enmpc::sim::ComparisonRow> rows;
+    for (std::size_t i = 0; i < file.runs.size(); ++i) {
+      const enmpc::sim::Scenario& run = file.runs[i];
+      require(enmpc::sim::check_user_text(run.label, enmpc::sim::kMaxLabelBytes).empty());
+      const std::string folder = enmpc::sim::folder_name(run.label);
+      require(!folder.empty() && folder != "figures");
+      require(folder.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-") ==
+              std::string::npos);
+      require(folders.insert(folder).second);  // no two runs share a folder
+      plotted.push_back({run.label, folder, run, 1, 1});
+      plain.push_back({"L" + std::to_string(i), "f" + std::to_string(i), run, 1, 1});
+      rows.push_back({run.label, {}, false});
+    }
+    require(
+        enmpc::test::gnuplot_skeleton(enmpc::sim::plot_script("figures", file.title, plotted)) ==
+        enmpc::test::gnuplot_skeleton(enmpc::sim::plot_script("figures", "T", plain)));
+    const auto csv = enmpc::test::read_csv(enmpc::sim::comparison_csv(rows));
+    require(csv.size() == rows.size() + 1);
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      require(csv[i + 1].size() == csv[0].size());
+      require(csv[i + 1][0] == rows[i].label);
+    }
+  }
   for (enmpc::sim::Scenario run : file.runs) {
     require(enmpc::sim::validate(run).empty());  // the reader hands out only valid runs
     // Short runs keep the fuzzer fast; Nu > 2 costs 8^Nu sequences a step.

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "child_process.hpp"
+#include "rfc4180_reader.hpp"
 
 namespace enmpc::test {
 namespace {
@@ -251,41 +252,6 @@ TEST(Messages, EveryMessageIsOneLineNamingTheFlagAndItsRange) {
 }
 
 // --- 12: CSV and Markdown tables hold any label -------------------------------------------------
-
-// An RFC 4180 reader, written apart from the writer's quoting, for the test.
-std::vector<std::vector<std::string>> read_csv(const std::string& text) {
-  std::vector<std::vector<std::string>> rows(1);
-  std::string field;
-  bool quoted = false, in_quotes = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (in_quotes) {
-      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') {
-        field += '"';
-        ++i;
-      } else if (c == '"') {
-        in_quotes = false;
-      } else {
-        field += c;
-      }
-    } else if (c == '"' && field.empty() && !quoted) {
-      in_quotes = quoted = true;
-    } else if (c == ',') {
-      rows.back().push_back(field);
-      field.clear();
-      quoted = false;
-    } else if (c == '\n') {
-      rows.back().push_back(field);
-      field.clear();
-      quoted = false;
-      rows.emplace_back();
-    } else {
-      field += c;
-    }
-  }
-  if (rows.back().empty()) rows.pop_back();
-  return rows;
-}
 
 TEST(Tables, LabelsWithCommasQuotesAndPipesKeepTheirRow) {
   const fs::path dir = scratch("tables");

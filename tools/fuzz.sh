@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets of fuzz/ with clang (ASan + UBSan) into build/fuzz and runs each,
-# the two in parallel, from the seed corpus in fuzz/corpus/<target>/ (new inputs go to
+# in parallel, from the seed corpus in fuzz/corpus/<target>/ (new inputs go to
 # build/fuzz/corpus/<target>/, crashes to build/fuzz/artifacts/). docs/HARDENING.md.
 #   bash tools/fuzz.sh                    60 s per target
 #   bash tools/fuzz.sh --ci               what CI runs: 300,000 executions per target from seed 1,
@@ -21,7 +21,7 @@ while [ $# -gt 0 ]; do
     *) targets+=("$1"); shift ;;
   esac
 done
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_scenario_file fuzz_controllers)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_scenario_file fuzz_controllers fuzz_user_text)
 cxx=$(command -v clang++-14 || command -v clang++)
 cmake -S fuzz -B build/fuzz -DCMAKE_CXX_COMPILER="$cxx" >/dev/null
 cmake --build build/fuzz -j2 >/dev/null

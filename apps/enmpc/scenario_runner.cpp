@@ -59,6 +59,15 @@ FileOutcome run_file(const sim::ScenarioFile& file, sim::OutputSet& set, bool fo
   return outcome;
 }
 
+FileOutcome run_file(const sim::ScenarioFile& file, const fs::path& out, bool folders,
+                     const sim::TraceOptions& trace) {
+  sim::OutputSet set;
+  if (std::string e = set.open(out, out.string()); !e.empty()) return {{}, e, false};
+  FileOutcome outcome = run_file(file, set, folders, trace);
+  if (outcome.error.empty()) outcome.error = set.commit();
+  return outcome;
+}
+
 std::uint64_t estimated_bytes(const sim::ScenarioFile& file, const sim::TraceOptions& trace,
                               bool plots) {
   // A trace row takes 120-140 bytes in the paper's runs; 160 leaves room for longer numbers.

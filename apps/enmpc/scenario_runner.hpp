@@ -39,6 +39,11 @@ struct FileOutcome {
 FileOutcome run_file(const sim::ScenarioFile& file, sim::OutputSet& set, bool folders,
                      const sim::TraceOptions& trace = {});
 
+// The same into the folder `out` as an output set of its own: opened (lock, checks), written
+// and committed here; outcome.error says why not (the folder is then left as it was).
+FileOutcome run_file(const sim::ScenarioFile& file, const std::filesystem::path& out, bool folders,
+                     const sim::TraceOptions& trace = {});
+
 // Bytes the set will take on disk, estimated before simulating (docs/HARDENING.md).
 std::uint64_t estimated_bytes(const sim::ScenarioFile& file, const sim::TraceOptions& trace,
                               bool plots);

@@ -303,7 +303,7 @@ std::string check_number_text(const NumberSetting& s, const std::string& text, d
 }
 
 const NumberSetting& number_setting_of_flag(const std::string& flag) {
-  for (const NumberSetting& s : kNumbers)
+  for (const NumberSetting& s : number_settings())
     if (s.flag && flag == s.flag) return s;
   std::abort();  // a programming error: the flag is not in the table
 }
