@@ -46,11 +46,35 @@ add_executable(test_soak test_soak.cpp)
 target_link_libraries(test_soak PRIVATE enmpc::sim GTest::gtest_main)
 gtest_discover_tests(test_soak DISCOVERY_TIMEOUT 60 PROPERTIES LABELS soak)
 
+# C interface (issue 13): a strict C99 program against the double and the float library.
+foreach(lib enmpc_c enmpc_c_float)
+  add_executable(test_${lib} c/test_capi.c)
+  target_link_libraries(test_${lib} PRIVATE ${lib} m)
+  set_target_properties(test_${lib} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+    C_EXTENSIONS OFF LINKER_LANGUAGE CXX)
+  target_compile_options(test_${lib} PRIVATE -Wall -Wextra -Werror -pedantic)
+  add_test(NAME test_${lib} COMMAND test_${lib})
+endforeach()
+# float32 decisions and closed loop against double (issue 13).
+enmpc_add_test(test_float_precision test_float_precision.cpp)
+target_include_directories(test_float_precision PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+
 # Reliability round 2 (issue 8): streaming simulation against outputs captured before it.
 enmpc_add_test(test_streaming test_streaming.cpp)
 target_compile_definitions(test_streaming PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
   ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_streaming enmpc)
+
+# Sweeps (issue 9).
+enmpc_add_test(test_sweep test_sweep.cpp)
+enmpc_add_test(test_sweep_cli test_sweep_cli.cpp)
+target_compile_definitions(test_sweep_cli PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>")
+if(ENMPC_WITH_MPI AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(test_sweep_cli PRIVATE ENMPC_MPIRUN="${MPIEXEC_EXECUTABLE}")
+endif()
+add_dependencies(test_sweep_cli enmpc)
+
+# Reliability round 2 (issue 8): the executable under hostile use.
 foreach(name test_reliability_cli test_user_input_cli)
   enmpc_add_test(${name} ${name}.cpp)
   target_compile_definitions(${name} PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"

@@ -7,11 +7,13 @@
 #include <CLI/CLI.hpp>
 
 #include "bench_command.hpp"
+#include "pareto_command.hpp"
 #include "reproduce_command.hpp"
 #include "rt_command.hpp"
 #include "run_command.hpp"
 #include "run_options.hpp"
 #include "sim/one_line.hpp"
+#include "sweep_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -44,6 +46,19 @@ int main(int argc, char** argv) {
       "rt", "Run controller and simulated plant in a 10 kHz loop on absolute deadlines");
   enmpc::app::add_rt_options(*rt, rt_options);
 
+  enmpc::app::SweepOptions sweep_options;
+  CLI::App* sweep = app.add_subcommand(
+      "sweep",
+      "Run every point of a sweep spec (sweeps/*.toml: axes, grids, random/LHS designs, "
+      "Monte-Carlo plants) on threads or MPI ranks into OUT/results.sqlite and results.csv");
+  enmpc::app::add_sweep_options(*sweep, sweep_options);
+  enmpc::app::ParetoOptions pareto_options;
+  CLI::App* pareto =
+      app.add_subcommand("pareto",
+                         "Pareto fronts of a sweep per controller (pareto.csv, .png, .svg), or the "
+                         "distributions of a Monte-Carlo sweep");
+  enmpc::app::add_pareto_options(*pareto, pareto_options);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -57,11 +72,12 @@ int main(int argc, char** argv) {
       std::string first;
       for (int i = 1; i < argc && first.empty(); ++i)
         if (argv[i][0] != '-') first = argv[i];
-      message = first.empty() ? "a subcommand is required: run, reproduce, bench or rt"
-                              : fmt::format(
-                                    "unknown subcommand '{}': must be run, reproduce, "
-                                    "bench or rt",
-                                    first);
+      message = first.empty()
+                    ? "a subcommand is required: run, reproduce, sweep, pareto, bench or rt"
+                    : fmt::format(
+                          "unknown subcommand '{}': must be run, reproduce, "
+                          "sweep, pareto, bench or rt",
+                          first);
     }
     fmt::print(stderr, "enmpc: error: {} (see enmpc --help)\n", enmpc::sim::one_line(message));
     return 2;
@@ -70,6 +86,8 @@ int main(int argc, char** argv) {
   try {
     if (run->parsed()) return enmpc::app::run_command(run_options);
     if (reproduce->parsed()) return enmpc::app::reproduce_command(reproduce_options);
+    if (sweep->parsed()) return enmpc::app::sweep_command(sweep_options);
+    if (pareto->parsed()) return enmpc::app::pareto_command(pareto_options);
     for (auto [command, error] : {std::pair{bench, enmpc::app::check_bench_options(bench_options)},
                                   std::pair{rt, enmpc::app::check_rt_options(rt_options)}}) {
       if (command->parsed() && !error.empty()) {

@@ -59,7 +59,9 @@ int run_command(const RunOptions& options) {
     print_error(error);
     return 2;
   }
-  const sim::TraceOptions trace{!options.no_trace, options.trace_every};
+  const sim::TraceOptions trace{
+      !options.no_trace, options.trace_every,
+      options.format == "mat" ? sim::TraceOptions::Format::kMat : sim::TraceOptions::Format::kCsv};
   if (std::string error = check_room(set, estimated_bytes(file, trace, options.plot), what);
       !error.empty()) {
     print_error(error);
@@ -97,6 +99,9 @@ int run_command(const RunOptions& options) {
     print_figures(r.scenario, r.metrics);
     if (options.no_trace)
       fmt::print("  results: {}\n", (r.dir / "summary.json").string());
+    else if (options.format == "mat")
+      fmt::print("  results: {}, {}, {}\n", (r.dir / "results.mat").string(),
+                 (r.dir / "summary.json").string(), (r.dir / "switching.csv").string());
     else
       fmt::print("  results: {}, {}, {}\n", (r.dir / "trace.csv").string(),
                  (r.dir / "summary.json").string(), (r.dir / "switching.csv").string());

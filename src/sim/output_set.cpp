@@ -86,7 +86,7 @@ bool hash_file(const fs::path& path, FileDigest& digest) {
 
 // Files enmpc wrote before sets had manifests (kept replaceable so that upgrading works).
 bool legacy_file(const fs::path& path) {
-  static const std::set<std::string> kExtensions = {".csv", ".json", ".md",  ".png",
+  static const std::set<std::string> kExtensions = {".csv", ".json", ".md",  ".png",    ".mat",
                                                     ".svg", ".gp",   ".log", ".partial"};
   return kExtensions.count(path.extension().string()) > 0;
 }
