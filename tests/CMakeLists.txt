@@ -85,3 +85,12 @@ gtest_discover_tests(test_lmpc_agreement DISCOVERY_TIMEOUT 60 PROPERTIES LABELS 
 enmpc_add_test(test_lmpc_cli test_lmpc_cli.cpp)
 target_compile_definitions(test_lmpc_cli PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>")
 add_dependencies(test_lmpc_cli enmpc)
+
+# Reliability round 2 (issue 8): the executable under hostile use.
+foreach(name test_reliability_cli test_user_input_cli)
+  enmpc_add_test(${name} ${name}.cpp)
+  target_compile_definitions(${name} PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
+    ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${name} enmpc)
+endforeach()
+enmpc_add_test(test_user_text test_user_text.cpp)

@@ -13,12 +13,16 @@ add_library(enmpc_sim STATIC
   comparison.cpp
   metrics.cpp
   writers.cpp
+  output_set.cpp
+  table_text.cpp
+  plot_script.cpp
   duration_histogram.cpp
   run_statistics.cpp
   disturbance_metrics.cpp
   csv_stream.cpp
   trace_writers.cpp
   run_writer.cpp
+  input_limits.cpp
   mat_writer.cpp
   lmpc_settings.cpp
   lmpc_loop.cpp

@@ -31,6 +31,11 @@ struct Metrics {
   double ripple_rms = 0;          // [m/s] (docs/metrics.md)
   double load_dip = 0;            // [m/s]
   double load_recovery_time = 0;  // [s]; -1 if not recovered within 0.25 s
+  double largest_speed_error = 0;  // max |v - w| over the whole run, ramp included [m/s]
+  // False when the inverter never switched although the speed error left the settling band:
+  // the controller did nothing (Ts too short, Vdc or the limits out of reach), so the figures
+  // above describe no control at all (docs/metrics.md).
+  bool tracking = true;
   TimingStats controller_ns;  // mean and max exact, p50 and p99 to 0.1 % (duration_histogram.hpp)
 };
 
