@@ -381,7 +381,8 @@ TEST(OutputSet, ConcurrentRunsIntoOneFolderNeverMix) {
   EXPECT_EQ(ok + refused, 4);
   EXPECT_EQ(set_problem(out), "");
   // A run started while another holds the folder is refused.
-  Child first({"run", "--quiet", "--duration", "3", "--out", out.string()}, dir / "long");
+  // Long enough (about 0.5 s on an idle machine) that it still holds the folder 100 ms later.
+  Child first({"run", "--quiet", "--duration", "30", "--out", out.string()}, dir / "long");
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   const Finished second = run_enmpc({"run", "--quiet", "--out", out.string()}, dir / "second");
   EXPECT_EQ(second.exit_code, 2) << second.err;

@@ -331,5 +331,18 @@ TEST(Tracking, ARunWhoseInverterNeverSwitchesIsFlagged) {
   fs::remove_all(dir);
 }
 
+// --format mat cannot stream (MAT v5 is written whole): a trace that would not fit the memory
+// bound is refused before simulating, and thinning it makes the same run acceptable.
+TEST(MatFormat, ATraceTooLongForMemoryIsRefusedUpFront) {
+  const fs::path dir = scratch("mat");
+  expect_refused({"run", "--format", "mat", "--duration", "100"},
+                 {"--format mat", "500000", "--trace-every"}, dir);
+  const Finished thinned =
+      run_enmpc({"run", "--format", "mat", "--duration", "100", "--trace-every", "1000", "--quiet",
+                 "--out", (dir / "ok").string()},
+                dir / "ok-log");
+  EXPECT_EQ(thinned.exit_code, 0) << thinned.err;
+}
+
 }  // namespace
 }  // namespace enmpc::test

@@ -71,7 +71,11 @@ int run_command(const RunOptions& options) {
   // Without a scenario file the single run writes straight into --out (trace.csv,
   // summary.json); with one, every controller gets its own folder and a comparison table.
   const bool folders = !options.scenario_file.empty();
-  const FileOutcome outcome = run_file(file, set, folders, trace);
+  double total_s = 0;
+  for (const sim::Scenario& run : file.runs) total_s += run.duration;
+  RunProgress progress(total_s, options.quiet);
+  const FileOutcome outcome = run_file(file, set, folders, trace, &progress);
+  progress.finish();
   if (!outcome.error.empty()) {
     print_error(outcome.error + "; " + set.folder().string() + " is left as it was");
     return 1;

@@ -176,6 +176,18 @@ std::string runs_from(const RunOptions& o, sim::ScenarioFile& file) {
   for (const sim::Scenario& run : file.runs)
     if (std::string e = sim::validate(run); !e.empty())
       return fmt::format("{}{}", o.scenario_file.empty() ? "" : o.scenario_file + ": ", e);
+  // A MAT v5 file cannot be appended to, so --format mat holds the kept rows in memory until the
+  // end (about 240 B a row with matio's copy): bounded here, as CSV is bounded by streaming.
+  constexpr long kMatMaxRows = 500'000;
+  if (o.format == "mat" && !o.no_trace)
+    for (const sim::Scenario& run : file.runs) {
+      const long rows = (sim::step_count(run) + o.trace_every - 1) / o.trace_every;
+      if (rows > kMatMaxRows)
+        return fmt::format(
+            "--format mat keeps the trace in memory: at most {} rows (got {} for {}); raise "
+            "--trace-every, give --no-trace or use --format csv",
+            kMatMaxRows, rows, sim::one_line(run.label));
+    }
   return {};
 }
 

@@ -27,8 +27,9 @@ std::vector<PlotRun> FileOutcome::plot_runs() const {
 }
 
 FileOutcome run_file(const sim::ScenarioFile& file, sim::OutputSet& set, bool folders,
-                     const sim::TraceOptions& trace) {
+                     const sim::TraceOptions& trace, RunProgress* progress) {
   FileOutcome outcome;
+  double simulated_s = 0;  // by the runs before this one
   for (const sim::Scenario& run : file.runs) {
     RunOutcome r;
     r.scenario = run;
@@ -42,7 +43,9 @@ FileOutcome run_file(const sim::ScenarioFile& file, sim::OutputSet& set, bool fo
       outcome.error = fmt::format("cannot create {}: {}", dir.string(), made.message());
       return outcome;
     }
-    const sim::RunRecord record = sim::simulate_into(run, dir, trace);
+    if (progress) progress->start_run(simulated_s);
+    simulated_s += run.duration;
+    const sim::RunRecord record = sim::simulate_into(run, dir, trace, progress);
     if (!record.error.empty()) {
       outcome.error = record.error;
       return outcome;

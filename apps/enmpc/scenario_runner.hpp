@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "plots.hpp"
+#include "run_progress.hpp"
 #include "sim/comparison.hpp"
 #include "sim/output_set.hpp"
 #include "sim/run_writer.hpp"
@@ -36,8 +37,9 @@ struct FileOutcome {
 // Simulates each run into set.staging(): with `folders` each into <label folder>/ and a
 // comparison table beside them, else the single run at the set's root. Rows stream to
 // trace.csv and switching.csv as they are produced (memory does not grow with the duration).
+// `progress`, if given, sees every row of every run (the progress line of `enmpc run`).
 FileOutcome run_file(const sim::ScenarioFile& file, sim::OutputSet& set, bool folders,
-                     const sim::TraceOptions& trace = {});
+                     const sim::TraceOptions& trace = {}, RunProgress* progress = nullptr);
 
 // The same into the folder `out` as an output set of its own: opened (lock, checks), written
 // and committed here; outcome.error says why not (the folder is then left as it was).

@@ -11,7 +11,7 @@
 namespace enmpc::sim {
 
 RunRecord simulate_into(const Scenario& run, const std::filesystem::path& dir,
-                        const TraceOptions& trace) {
+                        const TraceOptions& trace, TraceSink* observer) {
   namespace fs = std::filesystem;
   const fs::path trace_path = dir / "trace.csv", switching_path = dir / "switching.csv";
   const fs::path mat_path = dir / "results.mat";
@@ -35,6 +35,7 @@ RunRecord simulate_into(const Scenario& run, const std::filesystem::path& dir,
       switching_csv.emplace(switching_path, 1e-3);
       sinks = {&*trace_csv, &*switching_csv};
     }
+    if (observer) sinks.push_back(observer);
     TraceTee tee(sinks);
     record.result = simulate(run, sinks.empty() ? nullptr : &tee);
     if (trace_csv) {

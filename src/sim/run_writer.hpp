@@ -31,7 +31,8 @@ struct RunRecord {
 
 // Simulates `run` into `dir` (which must exist). A failed run (result.failed) leaves no trace,
 // only a summary marked "failed".
+// `observer`, if given, also sees every row (progress reports); it writes nothing.
 RunRecord simulate_into(const Scenario& run, const std::filesystem::path& dir,
-                        const TraceOptions& trace = {});
+                        const TraceOptions& trace = {}, TraceSink* observer = nullptr);
 
 }  // namespace enmpc::sim

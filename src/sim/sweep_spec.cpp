@@ -47,32 +47,15 @@ std::string string_of(const std::string& source, const toml::node& node, const s
   return *s;
 }
 
-SettingScope scope_of(ControllerKind kind) {
-  switch (kind) {
-    case ControllerKind::kDtc:
-      return SettingScope::kDtc;
-    case ControllerKind::kFoc:
-      return SettingScope::kFoc;
-    case ControllerKind::kEnmpc:
-      break;
-  }
-  return SettingScope::kEnmpc;
-}
-
-bool applies(SettingScope setting, SettingScope scope) {
-  return setting == SettingScope::kRun || setting == scope ||
-         setting == SettingScope::kAnyController;
-}
-
 const NumberSetting* find_number(const std::string& key, const Scenario& run) {
   for (const NumberSetting& s : number_settings())
-    if (key == s.key && applies(s.scope, scope_of(run.controller_kind))) return &s;
+    if (key == s.key && in_scope(run, s.scope)) return &s;
   return nullptr;
 }
 
 const ChoiceSetting* find_choice(const std::string& key, const Scenario& run) {
   for (const ChoiceSetting& s : choice_settings())
-    if (key == s.key && applies(s.scope, scope_of(run.controller_kind))) return &s;
+    if (key == s.key && in_scope(run, s.scope)) return &s;
   return nullptr;
 }
 
