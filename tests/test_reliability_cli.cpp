@@ -249,15 +249,15 @@ TEST(OutputSet, FullDiskIsRefusedUpFrontOrLeavesThePreviousSet) {
                                     "--duration", duration,  "--out",  out.string()};
   };
   EXPECT_EQ(run_enmpc(args(300, "0.1"), dir / "first").exit_code, 0);
-  // 5 s of trace (~6 MB) cannot fit: one line before simulating, nothing changed.
+  // An hour of trace (~4 GB) cannot fit: one line before simulating, nothing changed.
   const auto started = std::chrono::steady_clock::now();
-  const Finished refused = run_enmpc(args(301, "5"), dir / "refused");
+  const Finished refused = run_enmpc(args(301, "3600"), dir / "refused");
   const double refused_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   EXPECT_EQ(refused.exit_code, 2) << refused.err;
   EXPECT_EQ(refused.lines(), 1) << refused.err;
   EXPECT_NE(refused.err.find("MB free"), std::string::npos) << refused.err;
-  EXPECT_LT(refused_s, 0.3);  // refused, not simulated (5 s takes ~0.4 s)
+  EXPECT_LT(refused_s, 10.0);  // refused, not simulated (the hour takes 30 s, minutes in ASan)
   double found = 0;
   EXPECT_EQ(set_problem(out, &found), "");
   EXPECT_EQ(found, 300);
@@ -345,14 +345,16 @@ TEST(OutputSet, UnwritableOutIsFoundBeforeSimulatingWithTheOsReason) {
   write(dir / "file", "x");
   const auto started = std::chrono::steady_clock::now();
   const Finished f =
-      run_enmpc({"run", "--duration", "5", "--out", (dir / "file" / "out").string()}, dir / "f");
+      run_enmpc({"run", "--duration", "3600", "--out", (dir / "file" / "out").string()}, dir / "f");
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   EXPECT_EQ(f.exit_code, 2);
   EXPECT_EQ(f.lines(), 1) << f.err;
   EXPECT_NE(f.err.find("Not a directory"), std::string::npos) << f.err;
   EXPECT_EQ(f.out, "");
-  EXPECT_LT(seconds, 0.3);  // 5 s would take ~0.4 s to simulate
+  // Found before simulating: the hour would take 30 s (minutes under ASan), 100 x this bound's
+  // margin over the refusal itself, so a loaded machine cannot trip it.
+  EXPECT_LT(seconds, 10.0);
   fs::remove_all(dir);
 }
 

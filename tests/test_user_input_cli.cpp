@@ -115,10 +115,12 @@ TEST(Labels, LabelsThatNameOneFolderAreRefusedBeforeSimulating) {
                    {"controller[1].label", "both name the output folder"}, dir);
   expect_refused({"run", two("Figures", "x").string()}, {"controller[0].label", "figures"}, dir);
   const auto started = std::chrono::steady_clock::now();
-  expect_refused({"run", two(std::string(5000, 'L'), "x").string(), "--duration", "5"},
+  expect_refused({"run", two(std::string(5000, 'L'), "x").string(), "--duration", "3600"},
                  {"controller[0].label", "at most 80 bytes"}, dir);
+  // Refused at parse time: simulating the hour first would take 30 s (minutes under ASan), so
+  // a bound 100 times the refusal's own time cannot be hit by a loaded machine.
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(),
-            0.3);  // refused at parse time, not after simulating 5 s
+            10.0);
   fs::remove_all(dir);
 }
 
