@@ -2,6 +2,7 @@
 /// @file
 /// State of the LIM in the stationary alpha-beta frame (eqs 1-5).
 
+#include <array>
 #include <cmath>
 
 namespace enmpc {
@@ -14,6 +15,15 @@ struct LimState {
   Scalar lambda_alpha{};  ///< secondary flux, alpha component [Wb]
   Scalar lambda_beta{};   ///< secondary flux, beta component [Wb]
   Scalar v{};             ///< mover linear velocity [m/s]
+
+  static constexpr int kSize = 5;
+  /// (i_alpha, i_beta, lambda_alpha, lambda_beta, v), for the generic integrators.
+  constexpr std::array<Scalar, kSize> to_array() const {
+    return {i_alpha, i_beta, lambda_alpha, lambda_beta, v};
+  }
+  static constexpr LimState from_array(const std::array<Scalar, kSize>& a) {
+    return {a[0], a[1], a[2], a[3], a[4]};
+  }
 
   constexpr Scalar current_magnitude() const {
     return std::sqrt(i_alpha * i_alpha + i_beta * i_beta);
