@@ -94,3 +94,6 @@ foreach(name test_reliability_cli test_user_input_cli)
   add_dependencies(${name} enmpc)
 endforeach()
 enmpc_add_test(test_user_text test_user_text.cpp)
+
+# Machines of issue 12: lim-end-effects, induction, pmsm (+ the PMSM FOC).
+enmpc_add_test(test_machines test_machines.cpp)

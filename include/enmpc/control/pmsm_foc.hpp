@@ -1,0 +1,229 @@
+#pragma once
+/// @file
+/// Field-oriented control of the PMSM (pmsm_machine.hpp) with space-vector PWM: the FOC
+/// baseline of a permanent-magnet drive (the textbook scheme: i_d* = 0 or maximum torque per
+/// ampere, PI current loops in the rotor frame with decoupling; docs/machines.md). The rotor
+/// angle comes from a position sensor.
+///
+/// Once per carrier period Tc, at its start:
+///   T*   = PI_speed(w - omega_m)                          (torque limit, anti-windup)
+///   surface (Ld = Lq), or mtpa off:  i_d* = 0,  i_q* = T* / ((3/2) p psi_PM)
+///   interior with MTPA (Ld < Lq): the minimum-current solution of
+///        T* = (3/2) p (psi_PM - dL i_d) i_q,  i_d = psi_PM/(2 dL) - sqrt(psi_PM^2/(4 dL^2) +
+///        i_q^2) (dL = Lq - Ld; the second equation is dT/d(angle) = 0 at fixed |i|), solved by a
+///        few fixed-point sweeps from i_q = T*/((3/2) p psi_PM)
+///   |i*| <= current_max (i_d* first, i_q* the rest)
+///   v_d = PI_d(i_d* - i_d) - omega_e Lq i_q*,   v_q = PI_q(i_q* - i_q) + omega_e (Ld i_d* +
+///   psi_PM) V* = inverse Park of (v_d, v_q) at theta_e + omega_e Tc/2 (the middle of the period)
+///   pattern = space_vector_pwm(V*, Vdc, Tc)
+/// Gains from bandwidths: current PIs by pole-zero cancellation, Kp = L omega_c, Ki = Rs omega_c
+/// (each axis its own L); the speed PI places the double pole of J s^2 + (B + Kp) s + Ki at
+/// omega_s: Kp = 2 J omega_s - B, Ki = J omega_s^2. The current PIs are limited to the linear
+/// range sqrt(3)/2 Vdc, d axis first. No field weakening: above base speed the q loop saturates.
+
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+#include "enmpc/control/pi_controller.hpp"
+#include "enmpc/inverter/space_vector_pwm.hpp"
+#include "enmpc/inverter/switching_pattern.hpp"
+#include "enmpc/model/pmsm_machine.hpp"
+
+namespace enmpc {
+
+enum class PmsmFocParamError : std::uint8_t {
+  kNone,
+  kModel,                 ///< the controller's motor model is not physical (PmsmParameterError)
+  kNonPositiveVdc,        ///< Vdc <= 0 or not finite
+  kNonPositiveCarrier,    ///< carrier frequency or its period <= 0 or not finite
+  kNonPositiveBandwidth,  ///< a loop bandwidth <= 0 or not finite
+  kNonPositiveLimit,      ///< torque or current limit <= 0 or not finite
+  kNoMagnet,              ///< psi_PM = 0: i_d = 0 control gives no torque
+};
+
+constexpr const char* describe(PmsmFocParamError error) {
+  switch (error) {
+    case PmsmFocParamError::kNone:
+      return "valid";
+    case PmsmFocParamError::kModel:
+      return "the controller's PMSM model is not physical";
+    case PmsmFocParamError::kNonPositiveVdc:
+      return "Vdc must be a finite number > 0 V";
+    case PmsmFocParamError::kNonPositiveCarrier:
+      return "PMSM FOC carrier frequency must be a finite number > 0 Hz with a finite period";
+    case PmsmFocParamError::kNonPositiveBandwidth:
+      return "PMSM FOC current and speed bandwidths must be finite and > 0 rad/s";
+    case PmsmFocParamError::kNonPositiveLimit:
+      return "PMSM FOC torque and current limits must be finite and > 0";
+    case PmsmFocParamError::kNoMagnet:
+      return "PMSM FOC needs a magnet flux psi_pm > 0 Wb";
+  }
+  return "unknown";
+}
+
+template <typename Scalar>
+struct PmsmFocParams {
+  PmsmParameters<Scalar> model{};           ///< nominal motor model (surface machine defaults)
+  Scalar vdc = Scalar(400);                 ///< DC-link voltage [V] (eq 9 scaling)
+  Scalar carrier_frequency = Scalar(5000);  ///< PWM carrier and sampling frequency [Hz]
+  Scalar current_bandwidth = Scalar(2000);  ///< omega_c of the d/q current loops [rad/s]
+  /// omega_s of the speed loop [rad/s]; a tenth of the current loop's.
+  Scalar speed_bandwidth = Scalar(200);
+  Scalar torque_max = Scalar(400);   ///< |T*| limit [N m] (about twice nominal, default machine)
+  Scalar current_max = Scalar(300);  ///< |i*| limit [A] (peak, about 2x the 141 A nominal)
+  bool mtpa = true;                  ///< MTPA on an interior machine (Ld < Lq); else i_d* = 0
+
+  constexpr Scalar carrier_period() const { return Scalar(1) / carrier_frequency; }
+
+  PmsmFocParamError validate() const {
+    const auto finite_pos = [](Scalar x) { return std::isfinite(x) && x > 0; };
+    if (model.validate() != PmsmParameterError::kNone) return PmsmFocParamError::kModel;
+    if (!(model.psi_pm > 0)) return PmsmFocParamError::kNoMagnet;
+    if (!finite_pos(vdc)) return PmsmFocParamError::kNonPositiveVdc;
+    if (!finite_pos(carrier_frequency) || !finite_pos(carrier_period()))
+      return PmsmFocParamError::kNonPositiveCarrier;
+    if (!finite_pos(current_bandwidth) || !finite_pos(speed_bandwidth))
+      return PmsmFocParamError::kNonPositiveBandwidth;
+    if (!finite_pos(torque_max) || !finite_pos(current_max))
+      return PmsmFocParamError::kNonPositiveLimit;
+    return PmsmFocParamError::kNone;
+  }
+};
+
+template <typename Scalar>
+struct PmsmFocInput {
+  AlphaBeta<Scalar> current{};  ///< measured stator current at the start of the period [A]
+  Scalar speed{};               ///< measured shaft speed omega_m [rad/s]
+  Scalar rotor_angle{};         ///< measured electrical rotor angle theta_e [rad]
+  Scalar speed_reference{};     ///< w(k) [rad/s]
+};
+
+template <typename Scalar>
+struct PmsmFocDecision {
+  SwitchingPattern<Scalar> pattern{};       ///< switch states over the coming carrier period
+  AlphaBeta<Scalar> voltage_command{};      ///< V* before the modulator [V]
+  AlphaBeta<Scalar> voltage_applied{};      ///< the pattern's average voltage [V]
+  Scalar torque_reference{};                ///< T* [N m]
+  Scalar i_d_reference{}, i_q_reference{};  ///< [A]
+  Scalar i_d{}, i_q{};                      ///< measured, rotor frame [A]
+  bool overmodulated = false;               ///< V* was outside the hexagon and was scaled
+  bool fault = false;  ///< input or settings unusable: 000 over the period, loops held
+};
+
+template <typename Scalar>
+class PmsmFoc {
+ public:
+  PmsmFoc() = default;
+  explicit PmsmFoc(const PmsmFocParams<Scalar>& params) { configure(params); }
+
+  PmsmFocParamError configure(const PmsmFocParams<Scalar>& params) {
+    params_ = params;
+    error_ = params.validate();
+    if (error_ != PmsmFocParamError::kNone) return error_;
+    const PmsmParameters<Scalar>& m = params.model;
+    period_ = params.carrier_period();
+    voltage_max_ = std::numbers::sqrt3_v<Scalar> / Scalar(2) * params.vdc;
+    torque_per_iq_ = Scalar(1.5) * m.pole_pairs * m.psi_pm;
+    saliency_ = m.Lq - m.Ld;
+
+    PiParams<Scalar> speed;
+    speed.kp = std::fmax(Scalar(2) * m.J * params.speed_bandwidth - m.B, Scalar(0));
+    speed.ki = m.J * params.speed_bandwidth * params.speed_bandwidth;
+    speed.output_min = -params.torque_max;
+    speed.output_max = params.torque_max;
+    speed_loop_.configure(speed);
+    PiParams<Scalar> current;
+    current.ki = m.Rs * params.current_bandwidth;
+    current.output_min = -voltage_max_;
+    current.output_max = voltage_max_;
+    current.kp = m.Ld * params.current_bandwidth;
+    d_loop_.configure(current);
+    current.kp = m.Lq * params.current_bandwidth;
+    q_loop_.configure(current);
+    reset();
+    return error_;
+  }
+
+  void reset() {
+    speed_loop_.reset();
+    d_loop_.reset();
+    q_loop_.reset();
+    fault_steps_ = 0;
+  }
+
+  PmsmFocDecision<Scalar> step(const PmsmFocInput<Scalar>& input) {
+    PmsmFocDecision<Scalar> decision;
+    if (error_ != PmsmFocParamError::kNone || !is_finite(input)) return fault();
+    const PmsmParameters<Scalar>& m = params_.model;
+    const Scalar theta = input.rotor_angle;
+    const Scalar c = std::cos(theta), s = std::sin(theta);
+    decision.i_d = c * input.current.alpha + s * input.current.beta;  // Park
+    decision.i_q = -s * input.current.alpha + c * input.current.beta;
+
+    decision.torque_reference = speed_loop_.step(input.speed_reference - input.speed, period_);
+    Scalar id_ref = 0, iq_ref = decision.torque_reference / torque_per_iq_;
+    if (params_.mtpa && saliency_ > 0) {
+      const Scalar a = m.psi_pm / (Scalar(2) * saliency_);
+      for (int sweep = 0; sweep < 8; ++sweep) {
+        id_ref = a - std::sqrt(a * a + iq_ref * iq_ref);  // MTPA: dT/d(angle) = 0
+        iq_ref = decision.torque_reference /
+                 (Scalar(1.5) * m.pole_pairs * (m.psi_pm - saliency_ * id_ref));
+      }
+    }
+    // |i*| <= current_max, the d axis first.
+    const Scalar imax = params_.current_max;
+    id_ref = std::fmax(-imax, std::fmin(imax, id_ref));
+    const Scalar iq_max = std::sqrt(std::fmax(imax * imax - id_ref * id_ref, Scalar(0)));
+    iq_ref = std::fmax(-iq_max, std::fmin(iq_max, iq_ref));
+    decision.i_d_reference = id_ref;
+    decision.i_q_reference = iq_ref;
+
+    const Scalar omega_e = m.pole_pairs * input.speed;
+    const Scalar feedforward_d = -omega_e * m.Lq * iq_ref;
+    const Scalar feedforward_q = omega_e * (m.Ld * id_ref + m.psi_pm);
+    const Scalar vd = d_loop_.step(id_ref - decision.i_d, period_, feedforward_d);
+    const Scalar vq_max = std::sqrt(std::fmax(voltage_max_ * voltage_max_ - vd * vd, Scalar(0)));
+    q_loop_.set_output_limits(-vq_max, vq_max);
+    const Scalar vq = q_loop_.step(iq_ref - decision.i_q, period_, feedforward_q);
+
+    const Scalar middle = theta + omega_e * period_ / Scalar(2);
+    if (!std::isfinite(middle)) return fault();
+    const Scalar cm = std::cos(middle), sm = std::sin(middle);
+    decision.voltage_command = {cm * vd - sm * vq, sm * vd + cm * vq};  // inverse Park
+    const SpaceVectorPwmResult<Scalar> pwm =
+        space_vector_pwm(decision.voltage_command, params_.vdc, period_);
+    decision.pattern = pwm.pattern;
+    decision.voltage_applied = pwm.applied;
+    decision.overmodulated = pwm.overmodulated;
+    return decision;
+  }
+
+  const PmsmFocParams<Scalar>& params() const { return params_; }
+  PmsmFocParamError error() const { return error_; }
+  Scalar carrier_period() const { return period_; }
+  std::uint32_t fault_steps() const { return fault_steps_; }
+
+ private:
+  PmsmFocDecision<Scalar> fault() {
+    ++fault_steps_;
+    PmsmFocDecision<Scalar> decision;
+    decision.fault = true;
+    decision.pattern = SwitchingPattern<Scalar>::hold(
+        kZeroLow, error_ == PmsmFocParamError::kNone ? period_ : Scalar(0));
+    return decision;
+  }
+  static bool is_finite(const PmsmFocInput<Scalar>& in) {
+    return std::isfinite(in.current.alpha) && std::isfinite(in.current.beta) &&
+           std::isfinite(in.speed) && std::isfinite(in.rotor_angle) &&
+           std::isfinite(in.speed_reference);
+  }
+
+  PmsmFocParams<Scalar> params_{};
+  PmsmFocParamError error_ = PmsmFocParamError::kNone;
+  Scalar period_{}, voltage_max_{}, torque_per_iq_{}, saliency_{};
+  PiController<Scalar> speed_loop_{}, d_loop_{}, q_loop_{};
+  std::uint32_t fault_steps_ = 0;
+};
+
+}  // namespace enmpc

@@ -1,0 +1,174 @@
+#pragma once
+/// @file
+/// The rotary squirrel-cage induction machine (machine "induction") in the stationary
+/// alpha-beta frame, amplitude-invariant (the scaling of eq 9), rotor quantities referred to
+/// the stator (Krause, Wasynczuk & Sudhoff, "Analysis of Electric Machinery and Drive
+/// Systems", 2nd ed., Wiley-IEEE 2002, Ch. 6; docs/machines.md):
+///   d i_s/dt   = -(Rs/(sigma Ls) + (1-sigma)/(sigma Tr)) i_s + Lm/(sigma Ls Lr Tr) psi_r
+///                - j p omega_m Lm/(sigma Ls Lr) psi_r + V_s/(sigma Ls)
+///   d psi_r/dt = (Lm/Tr) i_s - psi_r/Tr + j p omega_m psi_r
+///   d omega_m/dt = (T_e - B omega_m - T_L)/J,   T_e = (3/2) p (Lm/Lr)(psi_ra i_sb - psi_rb i_sa)
+/// These are eqs (1-7) of the LIM with the electrical speed p omega_m for (np pi/h) v, torque
+/// for force and J, B for M, D: the state is a LimState read as (i_s alpha, i_s beta [A],
+/// psi_r alpha, psi_r beta [Wb], omega_m [rad/s, mechanical]) and the load is a torque [N m].
+/// So the LIM's expressions evaluate it, and every controller written for the LIM's structure
+/// (the fast ENMPC search of enmpc_search.hpp above all) controls it through
+/// InductionParameters::as_lim_parameters(), unchanged.
+
+#include <cmath>
+#include <numbers>
+
+#include "enmpc/model/lim_dynamics.hpp"
+#include "enmpc/model/machine.hpp"
+
+namespace enmpc {
+
+/// Why a parameter set cannot describe an induction machine.
+enum class InductionParameterError {
+  kNone,
+  kNotFinite,                    ///< a field is NaN or infinite
+  kNonPositiveResistance,        ///< Rs or Rr <= 0
+  kNonPositiveInductance,        ///< Ls, Lr or Lm <= 0
+  kMagnetizingNotBelowCoupling,  ///< Lm >= sqrt(Ls Lr), so sigma <= 0
+  kNonPositivePolePairs,         ///< p <= 0
+  kNonPositiveInertia,           ///< J <= 0
+  kNegativeFriction,             ///< B < 0
+};
+
+constexpr const char* describe(InductionParameterError error) {
+  switch (error) {
+    case InductionParameterError::kNone:
+      return "valid";
+    case InductionParameterError::kNotFinite:
+      return "every induction-machine parameter must be a finite number";
+    case InductionParameterError::kNonPositiveResistance:
+      return "Rs and Rr must be > 0 ohm";
+    case InductionParameterError::kNonPositiveInductance:
+      return "Ls, Lr and Lm must be > 0 H";
+    case InductionParameterError::kMagnetizingNotBelowCoupling:
+      return "Lm must be < sqrt(Ls*Lr) (leakage coefficient sigma > 0)";
+    case InductionParameterError::kNonPositivePolePairs:
+      return "pole pairs p must be > 0";
+    case InductionParameterError::kNonPositiveInertia:
+      return "inertia J must be > 0 kg m^2";
+    case InductionParameterError::kNegativeFriction:
+      return "friction coefficient B must be >= 0 N m s";
+  }
+  return "unknown";
+}
+
+namespace detail {
+/// Inductance [H] of a reactance [ohm] given at 60 Hz.
+template <typename Scalar>
+constexpr Scalar henry_at_60hz(double reactance) {
+  return Scalar(reactance / (2 * std::numbers::pi * 60));
+}
+}  // namespace detail
+
+/// Per-phase data of the machine, referred to the stator, SI units. Defaults: the 3-hp,
+/// 4-pole, 220-V, 60-Hz machine of Krause, Wasynczuk & Sudhoff (2nd ed., 2002, Sec. 6.10,
+/// Table 6.10-1): rs = 0.435 ohm, Xls = X'lr = 0.754 ohm, XM = 26.13 ohm, r'r = 0.816 ohm,
+/// J = 0.089 kg m^2 (recalled from the book; the table number is not verified offline,
+/// docs/machines.md). The book gives no friction; B = 0.
+template <typename Scalar>
+struct InductionParameters {
+  Scalar Rs = Scalar(0.435);  ///< stator resistance [ohm]
+  Scalar Rr = Scalar(0.816);  ///< rotor resistance referred to the stator [ohm]
+  Scalar Ls = detail::henry_at_60hz<Scalar>(0.754 + 26.13);  ///< Lls + Lm [H]
+  Scalar Lr = detail::henry_at_60hz<Scalar>(0.754 + 26.13);  ///< Llr + Lm [H]
+  Scalar Lm = detail::henry_at_60hz<Scalar>(26.13);          ///< magnetising inductance [H]
+  Scalar pole_pairs = Scalar(2);                             ///< p [-] (4 poles)
+  Scalar J = Scalar(0.089);                                  ///< rotor inertia [kg m^2]
+  Scalar B = Scalar(0);  ///< viscous friction [N m s] (not given: 0)
+
+  constexpr Scalar sigma() const { return Scalar(1) - Lm * Lm / (Ls * Lr); }
+  constexpr Scalar Tr() const { return Lr / Rr; }
+  /// Torque constant (3/2) p Lm/Lr [N m/(Wb A)] (eq 7 with p for np pi/h).
+  constexpr Scalar torque_constant() const { return Scalar(1.5) * pole_pairs * Lm / Lr; }
+
+  /// The same machine as LimParameters: np = p and pole pitch h = pi, so that np pi/h = p
+  /// [rad electrical per rad mechanical], M = J, D = B. LimCoefficients::from() of it gives
+  /// flux_rotation = p, kf = 3 p Lm/(2 Lr), inverse_mass = 1/J, friction_per_mass = B/J: what
+  /// Enmpc, Dtc and Foc take as EnmpcParams::model etc. (speeds then read as rad/s, forces as
+  /// N m).
+  constexpr LimParameters<Scalar> as_lim_parameters() const {
+    return {Rs, Rr, Ls, Lr, Lm, std::numbers::pi_v<Scalar>, J, B, pole_pairs};
+  }
+
+  InductionParameterError validate() const {
+    const Scalar all[] = {Rs, Rr, Ls, Lr, Lm, pole_pairs, J, B};
+    for (Scalar value : all)
+      if (!std::isfinite(value)) return InductionParameterError::kNotFinite;
+    if (!(Rs > 0) || !(Rr > 0)) return InductionParameterError::kNonPositiveResistance;
+    if (!(Ls > 0) || !(Lr > 0) || !(Lm > 0)) return InductionParameterError::kNonPositiveInductance;
+    if (!(Lm * Lm < Ls * Lr)) return InductionParameterError::kMagnetizingNotBelowCoupling;
+    if (!(pole_pairs > 0)) return InductionParameterError::kNonPositivePolePairs;
+    if (!(J > 0)) return InductionParameterError::kNonPositiveInertia;
+    if (!(B >= 0)) return InductionParameterError::kNegativeFriction;
+    return InductionParameterError::kNone;
+  }
+};
+
+/// The coefficients of the LIM's eqs (1-5) for the rotary machine, written in its own terms.
+template <typename Scalar>
+constexpr LimCoefficients<Scalar> induction_coefficients(const InductionParameters<Scalar>& p) {
+  const Scalar sigma_ls = p.sigma() * p.Ls;
+  const Scalar tr = p.Tr();
+  LimCoefficients<Scalar> c;
+  c.current_decay = p.Rs / sigma_ls + (Scalar(1) - p.sigma()) / (p.sigma() * tr);
+  c.flux_to_current = p.Lm / (sigma_ls * p.Lr * tr);
+  c.speed_to_current = p.pole_pairs * p.Lm / (sigma_ls * p.Lr);  // p omega_m for np pi v/h
+  c.voltage_gain = Scalar(1) / sigma_ls;
+  c.current_to_flux = p.Lm / tr;
+  c.flux_decay = Scalar(1) / tr;
+  c.flux_rotation = p.pole_pairs;  // electrical rad/s per mechanical rad/s
+  c.kf = p.torque_constant();      // (3/2) p Lm/Lr
+  c.inverse_mass = Scalar(1) / p.J;
+  c.friction_per_mass = p.B / p.J;
+  return c;
+}
+
+template <typename ScalarT>
+class InductionMachine {
+ public:
+  using Scalar = ScalarT;
+  using Parameters = InductionParameters<Scalar>;
+  /// (i_s alpha [A], i_s beta [A], psi_r alpha [Wb], psi_r beta [Wb], omega_m [rad/s]).
+  using State = LimState<Scalar>;
+  static constexpr const char* kName = "induction";
+  static constexpr bool kFluxLimited = true;
+
+  constexpr InductionMachine() : InductionMachine(Parameters{}) {}
+  constexpr explicit InductionMachine(const Parameters& p) { configure(p); }
+  constexpr void configure(const Parameters& p) {
+    parameters_ = p;
+    coefficients_ = induction_coefficients(p);
+  }
+  constexpr const Parameters& parameters() const { return parameters_; }
+  constexpr const LimCoefficients<Scalar>& coefficients() const { return coefficients_; }
+
+  /// dx/dt for stator voltage V [V] and load torque T_L [N m].
+  constexpr State derivative(const State& x, AlphaBeta<Scalar> voltage, Scalar load) const {
+    return enmpc::derivative(coefficients_, x, voltage, load);
+  }
+  /// omega_m [rad/s].
+  constexpr Scalar speed(const State& x) const { return x.v; }
+  /// T_e = (3/2) p (Lm/Lr)(psi_ra i_sb - psi_rb i_sa) [N m].
+  constexpr Scalar thrust(const State& x) const { return electromagnetic_force(coefficients_, x); }
+  constexpr AlphaBeta<Scalar> primary_current(const State& x) const {
+    return {x.i_alpha, x.i_beta};
+  }
+  /// Rotor flux psi_r [Wb].
+  constexpr AlphaBeta<Scalar> flux(const State& x) const { return {x.lambda_alpha, x.lambda_beta}; }
+  constexpr Scalar current_magnitude(const State& x) const { return x.current_magnitude(); }
+  constexpr Scalar flux_magnitude(const State& x) const { return x.flux_magnitude(); }
+
+ private:
+  Parameters parameters_{};
+  LimCoefficients<Scalar> coefficients_{};
+};
+
+static_assert(Machine<InductionMachine<double>>);
+static_assert(Machine<InductionMachine<float>>);
+
+}  // namespace enmpc
