@@ -548,6 +548,37 @@ TEST(Pmsm, MtpaIsTheMinimumCurrentForTheTorque) {
   EXPECT_NEAR(std::hypot(d.i_d_reference, d.i_q_reference), best, 1e-3 * best);
 }
 
+// At speed with no torque asked and no current flowing, the decoupling feed-forward alone must
+// hold the current at zero over the period: the voltage is the back EMF j omega_e psi_PM at the
+// rotor angle of the middle of the period. Without the feed-forward, or with the angle of the
+// wrong instant, the current leaves zero within one period (the PIs catch up only later).
+TEST(Pmsm, FeedForwardHoldsZeroCurrentForOnePeriod) {
+  for (const PmsmParameters<double>& model :
+       {surface_pmsm_parameters<double>(), interior_pmsm_parameters<double>()}) {
+    PmsmFocParams<double> params;
+    params.model = model;
+    params.vdc = 400;
+    PmsmFoc<double> foc(params);
+    PmsmParameters<double> held = model;
+    held.J = 1e12;
+    const PmsmMachine<double> plant(held);
+    const double omega_m = model.surface() ? 150.0 : 300.0;
+    PmsmState<double> x{0, 0, omega_m, 0.7};
+    const PmsmFocDecision<double> d = foc.step({plant.primary_current(x), omega_m, 0.7, omega_m});
+    ASSERT_FALSE(d.fault);
+    for (int s = 0; s < d.pattern.count; ++s) {
+      const auto& seg = d.pattern.segments[s];
+      const AlphaBeta<double> v = primary_voltage(kSwitchStates[seg.state], params.vdc);
+      for (int i = 0; i < 50; ++i) x = rk4_step(plant, x, v, 0.0, seg.duration / 50);
+    }
+    const double emf = model.pole_pairs * omega_m * model.psi_pm;   // [V]
+    const double drift = emf * params.carrier_period() / model.Lq;  // current without it [A]
+    std::printf("feed-forward: |i| after one period %.3f A (%.1f A without)\n",
+                plant.current_magnitude(x), drift);
+    EXPECT_LT(plant.current_magnitude(x), 0.03 * drift);
+  }
+}
+
 TEST(Pmsm, FocGivenNonsenseReturnsAZeroVectorAndAFault) {
   PmsmFoc<double> foc(PmsmFocParams<double>{});
   const PmsmFocDecision<double> d = foc.step({{std::nan(""), 0}, 0, 0, 10});
