@@ -247,7 +247,7 @@ TEST(Induction, MapsOntoTheLimStructure) {
   EXPECT_EQ(bad.validate(), InductionParameterError::kNegativeFriction);
 }
 
-// Torque at slip s from the per-phase equivalent circuit (Krause Sec. 6.9, with peak phasors
+// Torque at slip s from the per-phase equivalent circuit (with peak phasors
 // and the 3/2 of the amplitude-invariant frame): T = (3/2) p |I_r|^2 Rr / (s omega).
 double circuit_torque(const InductionParameters<double>& p, double s, double omega,
                       double amplitude) {

@@ -3,7 +3,7 @@
 /// The rotary squirrel-cage induction machine (machine "induction") in the stationary
 /// alpha-beta frame, amplitude-invariant (the scaling of eq 9), rotor quantities referred to
 /// the stator (Krause, Wasynczuk & Sudhoff, "Analysis of Electric Machinery and Drive
-/// Systems", 2nd ed., Wiley-IEEE 2002, Ch. 6; docs/machines.md):
+/// Systems", Wiley-IEEE, the symmetrical induction machine; docs/machines.md):
 ///   d i_s/dt   = -(Rs/(sigma Ls) + (1-sigma)/(sigma Tr)) i_s + Lm/(sigma Ls Lr Tr) psi_r
 ///                - j p omega_m Lm/(sigma Ls Lr) psi_r + V_s/(sigma Ls)
 ///   d psi_r/dt = (Lm/Tr) i_s - psi_r/Tr + j p omega_m psi_r
@@ -66,10 +66,11 @@ constexpr Scalar henry_at_60hz(double reactance) {
 }  // namespace detail
 
 /// Per-phase data of the machine, referred to the stator, SI units. Defaults: the 3-hp,
-/// 4-pole, 220-V, 60-Hz machine of Krause, Wasynczuk & Sudhoff (2nd ed., 2002, Sec. 6.10,
-/// Table 6.10-1): rs = 0.435 ohm, Xls = X'lr = 0.754 ohm, XM = 26.13 ohm, r'r = 0.816 ohm,
-/// J = 0.089 kg m^2 (recalled from the book; the table number is not verified offline,
-/// docs/machines.md). The book gives no friction; B = 0.
+/// 4-pole, 220-V, 60-Hz machine of Krause, Wasynczuk & Sudhoff (the induction-machine
+/// parameter table of the free-acceleration section): rs = 0.435 ohm, Xls = X'lr = 0.754 ohm,
+/// XM = 26.13 ohm, r'r = 0.816 ohm, J = 0.089 kg m^2. Recalled, not read: no copy of the book
+/// was available offline to check the values or the table number (docs/machines.md). The book
+/// gives no friction; B = 0.
 template <typename Scalar>
 struct InductionParameters {
   Scalar Rs = Scalar(0.435);  ///< stator resistance [ohm]

@@ -6,8 +6,8 @@
 ///   Lq d i_q/dt = v_q - Rs i_q - omega_e (Ld i_d + psi_PM)
 ///   J d omega_m/dt = T_e - B omega_m - T_L,   T_e = (3/2) p (psi_PM i_q + (Ld - Lq) i_d i_q)
 ///   d theta_e/dt = omega_e = p omega_m
-/// (Krause, Wasynczuk & Sudhoff, "Analysis of Electric Machinery and Drive Systems", 2nd ed.,
-/// 2002, Ch. 15; the same equations as GEM's PermanentMagnetSynchronousMotor). The voltage
+/// (the textbook permanent-magnet ac machine; the same equations as GEM's
+/// PermanentMagnetSynchronousMotor). The voltage
 /// arrives in alpha-beta and is turned into (d, q) by the rotor angle theta_e; the current a
 /// drive measures and the stator flux the estimators estimate are turned back.
 /// No flux limit applies (kFluxLimited = false): the magnet sets the flux; the current limit
