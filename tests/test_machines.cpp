@@ -9,7 +9,10 @@
 #include <complex>
 #include <numbers>
 
+#include "enmpc/control/dtc.hpp"
 #include "enmpc/control/enmpc.hpp"
+#include "enmpc/control/foc.hpp"
+#include "enmpc/control/induction_tuning.hpp"
 #include "enmpc/control/pmsm_foc.hpp"
 #include "enmpc/inverter/switch_state.hpp"
 #include "enmpc/model/induction_machine.hpp"
@@ -333,19 +336,20 @@ LoopFigures enmpc_loop(const M& plant, const EnmpcParams<double>& params, Refere
   return out;
 }
 
-// scenarios/induction.toml: 0 -> 100 rad/s in 0.5 s, load 5 -> 10 N m at 0.7 s.
+// scenarios/machines/induction.toml: 0 -> 100 rad/s in 0.5 s, load 5 -> 10 N m at 0.7 s.
+double induction_speed(double t) {
+  return t < 0.5 ? 200.0 * t : 100.0;
+}
+double induction_load(double t) {
+  return t < 0.7 ? 5.0 : 10.0;
+}
+
 TEST(Induction, EnmpcThroughLimCoefficientsTracks) {
   const InductionMachine<double> plant;
-  EnmpcParams<double> params = tradeoff_params<double>();
-  params.model = plant.parameters().as_lim_parameters();
-  params.vdc = 400;
-  params.Q = 1e3;  // [1/(rad/s)^2]: the speed is in rad/s (the LIM's Q = 1e6 is per (m/s)^2)
-  params.flux_reference = 0.4;  // ~ the 3-hp machine's rated rotor flux (180 V / 377 rad/s)
-  params.flux_max = 0.6;
-  params.current_max = 30;
-  const auto w = [](double t) { return t < 0.5 ? 200.0 * t : 100.0; };
-  const auto load = [](double t) { return t < 0.7 ? 5.0 : 10.0; };
-  const LoopFigures f = enmpc_loop(plant, params, w, load, 1.0, 0.1);  // after magnetising
+  const EnmpcParams<double> params = induction_enmpc_params(plant.parameters(), 400.0);
+  EXPECT_EQ(params.Q, 1e3);  // [1/(rad/s)^2]: the speed is in rad/s
+  const LoopFigures f =
+      enmpc_loop(plant, params, induction_speed, induction_load, 1.0, 0.1);  // after magnetising
   EXPECT_EQ(f.faults, 0u);
   EXPECT_LT(f.rms_error, 0.5) << "rad/s";
   EXPECT_LT(f.max_error, 2.0) << "rad/s";
@@ -355,7 +359,67 @@ TEST(Induction, EnmpcThroughLimCoefficientsTracks) {
               f.rms_error, f.max_error, f.switchings_per_s, f.max_current);
 }
 
-// scenarios/end_effects.toml at 2 m/s: the controller predicts with the plain LIM.
+// The LIM's FOC and DTC on the rotary machine through the same mapping, with gains from
+// induction_tuning.hpp.
+TEST(Induction, FocThroughLimParametersTracks) {
+  const InductionMachine<double> plant;
+  const FocParams<double> params = induction_foc_params(plant.parameters(), 400.0);
+  Foc<double> foc;
+  ASSERT_EQ(foc.configure(params), FocParamError::kNone);
+  LimState<double> x{};
+  const double tc = params.carrier_period();
+  double sum = 0, worst = 0, peak = 0;
+  int count = 0;
+  for (int k = 0; k < int(std::lround(1.0 / tc)); ++k) {
+    const double t = k * tc;
+    const FocDecision<double> d = foc.step({{x.i_alpha, x.i_beta}, x.v, induction_speed(t)});
+    for (int s = 0; s < d.pattern.count; ++s) {
+      const auto& seg = d.pattern.segments[s];
+      const AlphaBeta<double> v = primary_voltage(kSwitchStates[seg.state], params.vdc);
+      for (int i = 0; i < 5; ++i) x = rk4_step(plant, x, v, induction_load(t), seg.duration / 5);
+    }
+    peak = std::fmax(peak, x.current_magnitude());
+    if (t >= 0.1) {
+      const double e = induction_speed(t + tc) - x.v;
+      sum += e * e, worst = std::fmax(worst, std::fabs(e)), ++count;
+    }
+  }
+  EXPECT_EQ(foc.fault_steps(), 0u);
+  EXPECT_LT(std::sqrt(sum / count), 0.2) << "rad/s";
+  EXPECT_LT(worst, 1.0) << "rad/s";
+  EXPECT_LE(peak, params.current_max * 1.1);
+  EXPECT_NEAR(x.flux_magnitude(), params.rotor_flux_reference, 0.02);  // indirect orientation
+  std::printf("induction FOC: rms %.3f rad/s, max %.3f rad/s, |i| %.1f A\n", std::sqrt(sum / count),
+              worst, peak);
+}
+
+TEST(Induction, DtcThroughLimParametersTracks) {
+  const InductionMachine<double> plant;
+  const DtcParams<double> params = induction_dtc_params(plant.parameters(), 400.0);
+  Dtc<double> dtc;
+  ASSERT_EQ(dtc.configure(params), DtcParamError::kNone);
+  LimState<double> x{};
+  double sum = 0, worst = 0, peak = 0;
+  int count = 0;
+  for (int k = 0; k < int(std::lround(1.0 / params.Ts)); ++k) {
+    const double t = k * params.Ts;
+    const DtcDecision<double> d = dtc.step({{x.i_alpha, x.i_beta}, x.v, induction_speed(t)});
+    const AlphaBeta<double> v = primary_voltage(kSwitchStates[d.switch_state], params.vdc);
+    for (int i = 0; i < 5; ++i) x = rk4_step(plant, x, v, induction_load(t), params.Ts / 5);
+    peak = std::fmax(peak, x.current_magnitude());
+    if (t >= 0.1) {
+      const double e = induction_speed(t + params.Ts) - x.v;
+      sum += e * e, worst = std::fmax(worst, std::fabs(e)), ++count;
+    }
+  }
+  EXPECT_EQ(dtc.fault_steps(), 0u);
+  EXPECT_LT(std::sqrt(sum / count), 0.3) << "rad/s";
+  EXPECT_LT(worst, 1.5) << "rad/s";
+  std::printf("induction DTC: rms %.3f rad/s, max %.3f rad/s, |i| %.1f A (no current limit)\n",
+              std::sqrt(sum / count), worst, peak);
+}
+
+// scenarios/machines/end_effects.toml at 2 m/s: the controller predicts with the plain LIM.
 TEST(EndEffects, EnmpcWithThePlainLimModelTracks) {
   const LimEndEffectsMachine<double> plant;
   EnmpcParams<double> params = tradeoff_params<double>();
@@ -484,7 +548,7 @@ FocFigures foc_loop(const PmsmMachine<double>& plant, const PmsmFocParams<double
   return out;
 }
 
-// scenarios/pmsm.toml: 0 -> 100 rad/s in 0.2 s, load 100 -> 200 N m at 0.5 s.
+// scenarios/machines/pmsm.toml: 0 -> 100 rad/s in 0.2 s, load 100 -> 200 N m at 0.5 s.
 TEST(Pmsm, FocTracksSurfaceMachine) {
   PmsmFocParams<double> params;
   const PmsmMachine<double> plant(params.model);
