@@ -7,8 +7,11 @@
 
 #include <cmath>
 #include <complex>
+#include <memory>
 #include <numbers>
+#include <vector>
 
+#include "counting_allocator.hpp"
 #include "enmpc/control/dtc.hpp"
 #include "enmpc/control/enmpc.hpp"
 #include "enmpc/control/foc.hpp"
@@ -652,6 +655,53 @@ TEST(Pmsm, FocGivenNonsenseReturnsAZeroVectorAndAFault) {
   PmsmFocParams<double> bad;
   bad.model.psi_pm = 0;
   EXPECT_EQ(PmsmFoc<double>().configure(bad), PmsmFocParamError::kNoMagnet);
+}
+
+// The float instantiations (microcontroller) evaluate the same equations.
+TEST(Machines, FloatAgreesWithDouble) {
+  const auto close = [](const auto& a, const auto& b, double tol) {
+    const auto x = a.to_array();
+    const auto y = b.to_array();
+    for (std::size_t i = 0; i < x.size(); ++i)
+      EXPECT_NEAR(double(x[i]), y[i], tol * (1 + std::fabs(y[i]))) << i;
+  };
+  close(LimEndEffectsMachine<float>().derivative({3, -2, 0.1f, 0.05f, 2}, {100, -50}, 350),
+        LimEndEffectsMachine<double>().derivative({3, -2, 0.1, 0.05, 2}, {100, -50}, 350), 1e-5);
+  close(InductionMachine<float>().derivative({3, -2, 0.3f, 0.2f, 80}, {100, -50}, 5),
+        InductionMachine<double>().derivative({3, -2, 0.3, 0.2, 80}, {100, -50}, 5), 1e-5);
+  close(PmsmMachine<float>().derivative({-10, 80, 100, 0.5f}, {100, -50}, 50),
+        PmsmMachine<double>().derivative({-10, 80, 100, 0.5}, {100, -50}, 50), 1e-5);
+}
+
+// ---------------------------------------------------------------- no heap in the loop
+
+TEST(NoHeap, CounterSeesAnAllocation) {  // the test below can fail
+  test::CountAllocations count;
+  auto p = std::make_unique<std::vector<int>>(100);
+  EXPECT_GE(count.allocations(), 2u);
+}
+
+TEST(NoHeap, MachinesAndPmsmFocStep) {
+  const LimEndEffectsMachine<double> end_effects;
+  const InductionMachine<double> induction;
+  const PmsmMachine<double> pmsm;
+  PmsmFoc<double> foc(PmsmFocParams<double>{});
+  Enmpc<double> enmpc(induction_enmpc_params(induction.parameters(), 400.0));
+  LimState<double> a{1, 2, 0.1, 0.05, 1.5}, b{1, 2, 0.1, 0.05, 50};
+  PmsmState<double> c{0, 0, 50, 0.2};
+  test::CountAllocations count;
+  for (int k = 0; k < 200; ++k) {
+    a = rk4_step(end_effects, a, {100, 50}, 350.0, 1e-5);
+    EnmpcInput<double> input;
+    input.measured = b;
+    input.w.fill(60.0);
+    const EnmpcDecision<double> d = enmpc.step(input);
+    b = rk4_step(induction, b, primary_voltage(kSwitchStates[d.switch_state], 400.0), 5.0, 1e-4);
+    const PmsmFocDecision<double> f = foc.step({pmsm.primary_current(c), c.omega_m, c.theta_e, 60});
+    c = rk4_step(pmsm, c, f.voltage_applied, 10.0, 2e-4);
+  }
+  EXPECT_EQ(count.allocations(), 0u);
+  EXPECT_TRUE(a.is_finite() && b.is_finite() && c.is_finite());
 }
 
 }  // namespace
