@@ -25,6 +25,14 @@
 #include "enmpc/model/pmsm_machine.hpp"
 #include "machine_reference.hpp"
 
+// ENMPC on the PMSM needs the generic search of i12-npc3; Pmsm.EnmpcWithTheGenericSearchTracks is
+// skipped in a tree without it.
+#if __has_include("enmpc/control/generic_enmpc.hpp")
+#include "enmpc/control/generic_enmpc.hpp"
+#include "enmpc/inverter/two_level_converter.hpp"
+#define ENMPC_HAS_GENERIC_ENMPC 1
+#endif
+
 namespace enmpc {
 namespace {
 
@@ -585,6 +593,54 @@ TEST(Pmsm, FocWithMtpaTracksInteriorMachine) {
   EXPECT_LT(f.final_id, -5.0);
   std::printf("interior PMSM FOC (MTPA): rms %.3f rad/s, max %.3f rad/s, i_d %.1f A\n", f.rms_error,
               f.max_error, f.final_id);
+}
+
+// ENMPC on the PMSM with the generic search of i12-npc3 (control/generic_enmpc.hpp), skipped in a
+// tree without that header. Settings as
+// scenarios/machines/pmsm.toml: paper objective, three unit prediction steps (docs/machines.md
+// says why), Q = 1e3 /(rad/s)^2, Pi = 0.5, K = 1.5, current limit 300 A.
+TEST(Pmsm, EnmpcWithTheGenericSearchTracks) {
+#ifndef ENMPC_HAS_GENERIC_ENMPC
+  GTEST_SKIP() << "control/generic_enmpc.hpp (i12-npc3) is not in this tree";
+#else
+  const PmsmMachine<double> plant;
+  const TwoLevelConverter<double> converter({400.0});
+  EnmpcParams<double> params;  // the paper's objective (13)
+  params.vdc = 400;
+  params.prediction_steps = 3;
+  params.step_multiples = {1, 1, 1};
+  params.Q = 1e3;
+  params.Pi = 0.5;
+  params.K = 1.5;
+  params.current_max = 300;
+  GenericEnmpc<PmsmMachine<double>, TwoLevelConverter<double>> enmpc;
+  ASSERT_EQ(enmpc.configure(params, plant, converter), GenericSearchError::kNone);
+  const auto w = [](double t) { return t < 0.2 ? 500.0 * t : 100.0; };
+  const auto load = [](double t) { return t < 0.5 ? 100.0 : 200.0; };
+  PmsmState<double> x{};
+  double sum = 0, peak = 0;
+  int count = 0;
+  for (int k = 0; k < 10000; ++k) {
+    const double t = k * params.Ts;
+    GenericEnmpcInput<PmsmMachine<double>, TwoLevelConverter<double>> input;
+    input.measured = x;
+    for (int i = 0; i < enmpc.reference_count(); ++i)
+      input.w[i] = w(t + enmpc.reference_time(i) * params.Ts);
+    const EnmpcDecision<double> d = enmpc.step(input);
+    ASSERT_FALSE(d.fault);
+    const AlphaBeta<double> v = converter.voltage(d.switch_state, {});
+    for (int i = 0; i < 20; ++i) x = rk4_step(plant, x, v, load(t), params.Ts / 20);
+    peak = std::fmax(peak, plant.current_magnitude(x));
+    if (t >= 0.05) {
+      const double e = w(t + params.Ts) - x.omega_m;
+      sum += e * e, ++count;
+    }
+  }
+  EXPECT_LT(std::sqrt(sum / count), 0.2) << "rad/s";
+  EXPECT_LE(peak, 300 * 1.1);
+  std::printf("surface PMSM ENMPC (generic search): rms %.3f rad/s, |i| %.0f A\n",
+              std::sqrt(sum / count), peak);
+#endif
 }
 
 TEST(Pmsm, MtpaIsTheMinimumCurrentForTheTorque) {
