@@ -370,64 +370,97 @@ TEST(Induction, EnmpcThroughLimCoefficientsTracks) {
               f.rms_error, f.max_error, f.switchings_per_s, f.max_current);
 }
 
+// The LIM's FOC (SVPWM patterns) and DTC (one state per period) on a machine of the LIM's
+// structure, figures after `from`.
+template <typename M, typename Reference, typename Load>
+LoopFigures foc_lim_loop(const M& plant, const FocParams<double>& params, Reference w, Load load,
+                         double duration, double from, double* final_flux = nullptr) {
+  Foc<double> foc;
+  EXPECT_EQ(foc.configure(params), FocParamError::kNone);
+  LoopFigures out;
+  LimState<double> x{};
+  const double tc = params.carrier_period();
+  double sum = 0;
+  int count = 0;
+  for (int k = 0; k < int(std::lround(duration / tc)); ++k) {
+    const double t = k * tc;
+    const FocDecision<double> d = foc.step({{x.i_alpha, x.i_beta}, x.v, w(t)});
+    for (int s = 0; s < d.pattern.count; ++s) {
+      const auto& seg = d.pattern.segments[s];
+      const AlphaBeta<double> v = primary_voltage(kSwitchStates[seg.state], params.vdc);
+      for (int i = 0; i < 5; ++i) x = rk4_step(plant, x, v, load(t), seg.duration / 5);
+    }
+    out.max_current = std::fmax(out.max_current, x.current_magnitude());
+    out.max_flux = std::fmax(out.max_flux, x.flux_magnitude());
+    if (t >= from) {
+      const double e = w(t + tc) - x.v;
+      sum += e * e, out.max_error = std::fmax(out.max_error, std::fabs(e)), ++count;
+    }
+  }
+  out.rms_error = std::sqrt(sum / std::max(count, 1));
+  out.faults = foc.fault_steps();
+  if (final_flux) *final_flux = x.flux_magnitude();
+  return out;
+}
+
+template <typename M, typename Reference, typename Load>
+LoopFigures dtc_lim_loop(const M& plant, const DtcParams<double>& params, Reference w, Load load,
+                         double duration, double from) {
+  Dtc<double> dtc;
+  EXPECT_EQ(dtc.configure(params), DtcParamError::kNone);
+  LoopFigures out;
+  LimState<double> x{};
+  double sum = 0;
+  int count = 0, transitions_total = 0;
+  SwitchIndex previous = kZeroLow;
+  for (int k = 0; k < int(std::lround(duration / params.Ts)); ++k) {
+    const double t = k * params.Ts;
+    const DtcDecision<double> d = dtc.step({{x.i_alpha, x.i_beta}, x.v, w(t)});
+    transitions_total += transitions(previous, d.switch_state);
+    previous = d.switch_state;
+    const AlphaBeta<double> v = primary_voltage(kSwitchStates[d.switch_state], params.vdc);
+    for (int i = 0; i < 5; ++i) x = rk4_step(plant, x, v, load(t), params.Ts / 5);
+    out.max_current = std::fmax(out.max_current, x.current_magnitude());
+    out.max_flux = std::fmax(out.max_flux, x.flux_magnitude());
+    if (t >= from) {
+      const double e = w(t + params.Ts) - x.v;
+      sum += e * e, out.max_error = std::fmax(out.max_error, std::fabs(e)), ++count;
+    }
+  }
+  out.rms_error = std::sqrt(sum / std::max(count, 1));
+  out.switchings_per_s = transitions_total / duration;
+  out.faults = dtc.fault_steps();
+  return out;
+}
+
 // The LIM's FOC and DTC on the rotary machine through the same mapping, with gains from
 // induction_tuning.hpp.
 TEST(Induction, FocThroughLimParametersTracks) {
   const InductionMachine<double> plant;
   const FocParams<double> params = induction_foc_params(plant.parameters(), 400.0);
-  Foc<double> foc;
-  ASSERT_EQ(foc.configure(params), FocParamError::kNone);
-  LimState<double> x{};
-  const double tc = params.carrier_period();
-  double sum = 0, worst = 0, peak = 0;
-  int count = 0;
-  for (int k = 0; k < int(std::lround(1.0 / tc)); ++k) {
-    const double t = k * tc;
-    const FocDecision<double> d = foc.step({{x.i_alpha, x.i_beta}, x.v, induction_speed(t)});
-    for (int s = 0; s < d.pattern.count; ++s) {
-      const auto& seg = d.pattern.segments[s];
-      const AlphaBeta<double> v = primary_voltage(kSwitchStates[seg.state], params.vdc);
-      for (int i = 0; i < 5; ++i) x = rk4_step(plant, x, v, induction_load(t), seg.duration / 5);
-    }
-    peak = std::fmax(peak, x.current_magnitude());
-    if (t >= 0.1) {
-      const double e = induction_speed(t + tc) - x.v;
-      sum += e * e, worst = std::fmax(worst, std::fabs(e)), ++count;
-    }
-  }
-  EXPECT_EQ(foc.fault_steps(), 0u);
-  EXPECT_LT(std::sqrt(sum / count), 0.2) << "rad/s";
-  EXPECT_LT(worst, 1.0) << "rad/s";
-  EXPECT_LE(peak, params.current_max * 1.1);
-  EXPECT_NEAR(x.flux_magnitude(), params.rotor_flux_reference, 0.02);  // indirect orientation
-  std::printf("induction FOC: rms %.3f rad/s, max %.3f rad/s, |i| %.1f A\n", std::sqrt(sum / count),
-              worst, peak);
+  double flux = 0;
+  const LoopFigures f =
+      foc_lim_loop(plant, params, induction_speed, induction_load, 1.0, 0.1, &flux);
+  EXPECT_EQ(f.faults, 0u);
+  EXPECT_LT(f.rms_error, 0.2) << "rad/s";
+  EXPECT_LT(f.max_error, 1.0) << "rad/s";
+  EXPECT_LE(f.max_current, params.current_max * 1.1);
+  EXPECT_NEAR(flux, params.rotor_flux_reference, 0.02);  // the indirect orientation holds
+  std::printf("induction FOC: rms %.3f rad/s, max %.3f rad/s, |i| %.1f A\n", f.rms_error,
+              f.max_error, f.max_current);
 }
 
 TEST(Induction, DtcThroughLimParametersTracks) {
   const InductionMachine<double> plant;
   const DtcParams<double> params = induction_dtc_params(plant.parameters(), 400.0);
-  Dtc<double> dtc;
-  ASSERT_EQ(dtc.configure(params), DtcParamError::kNone);
-  LimState<double> x{};
-  double sum = 0, worst = 0, peak = 0;
-  int count = 0;
-  for (int k = 0; k < int(std::lround(1.0 / params.Ts)); ++k) {
-    const double t = k * params.Ts;
-    const DtcDecision<double> d = dtc.step({{x.i_alpha, x.i_beta}, x.v, induction_speed(t)});
-    const AlphaBeta<double> v = primary_voltage(kSwitchStates[d.switch_state], params.vdc);
-    for (int i = 0; i < 5; ++i) x = rk4_step(plant, x, v, induction_load(t), params.Ts / 5);
-    peak = std::fmax(peak, x.current_magnitude());
-    if (t >= 0.1) {
-      const double e = induction_speed(t + params.Ts) - x.v;
-      sum += e * e, worst = std::fmax(worst, std::fabs(e)), ++count;
-    }
-  }
-  EXPECT_EQ(dtc.fault_steps(), 0u);
-  EXPECT_LT(std::sqrt(sum / count), 0.3) << "rad/s";
-  EXPECT_LT(worst, 1.5) << "rad/s";
-  std::printf("induction DTC: rms %.3f rad/s, max %.3f rad/s, |i| %.1f A (no current limit)\n",
-              std::sqrt(sum / count), worst, peak);
+  const LoopFigures f = dtc_lim_loop(plant, params, induction_speed, induction_load, 1.0, 0.1);
+  EXPECT_EQ(f.faults, 0u);
+  EXPECT_LT(f.rms_error, 0.3) << "rad/s";
+  EXPECT_LT(f.max_error, 1.5) << "rad/s";
+  std::printf(
+      "induction DTC: rms %.3f rad/s, max %.3f rad/s, |i| %.1f A (no current limit), "
+      "%.0f transitions/s\n",
+      f.rms_error, f.max_error, f.max_current, f.switchings_per_s);
 }
 
 // scenarios/machines/end_effects.toml at 2 m/s: the controller predicts with the plain LIM.
@@ -447,6 +480,34 @@ TEST(EndEffects, EnmpcWithThePlainLimModelTracks) {
       "end effects ENMPC at 2 m/s: rms %.4f m/s (plain LIM %.4f), %.0f (%.0f) "
       "transitions/s\n",
       f.rms_error, plain.rms_error, f.switchings_per_s, plain.switchings_per_s);
+}
+
+// The LIM's DTC and FOC (their defaults, tuned for Table 2) on the end-effects plant at 2 m/s
+// under the 350 N of scenarios/machines/end_effects.toml. (Under 500 N the FOC's force
+// reference saturates at its 700 N limit: with the plain-LIM model its commanded force buys 20 %
+// less thrust, and the mover settles 0.21 m/s low; docs/machines.md.)
+TEST(EndEffects, DtcAndFocWithThePlainLimModelTrack) {
+  const LimEndEffectsMachine<double> plant;
+  const LimMachine<double> lim;
+  const auto w = [](double t) { return t < 0.2 ? 10.0 * t : 2.0; };
+  const auto load = [](double) { return 350.0; };
+  DtcParams<double> dtc;
+  dtc.model = plant.parameters().without_end_effects();
+  FocParams<double> foc;
+  foc.model = plant.parameters().without_end_effects();
+  const LoopFigures d = dtc_lim_loop(plant, dtc, w, load, 1.0, 0.3);
+  const LoopFigures d_lim = dtc_lim_loop(lim, dtc, w, load, 1.0, 0.3);
+  const LoopFigures f = foc_lim_loop(plant, foc, w, load, 1.0, 0.3);
+  const LoopFigures f_lim = foc_lim_loop(lim, foc, w, load, 1.0, 0.3);
+  EXPECT_EQ(d.faults + f.faults, 0u);
+  EXPECT_LT(d.rms_error, 0.05) << "m/s";
+  EXPECT_LT(f.rms_error, 0.01) << "m/s";
+  EXPECT_LE(f.max_current, foc.current_max * 1.1);
+  std::printf(
+      "end effects at 2 m/s, 350 N: DTC rms %.4f m/s (plain LIM %.4f), %.0f (%.0f) "
+      "transitions/s; FOC rms %.4f m/s (plain LIM %.4f)\n",
+      d.rms_error, d_lim.rms_error, d.switchings_per_s, d_lim.switchings_per_s, f.rms_error,
+      f_lim.rms_error);
 }
 
 // ---------------------------------------------------------------- PMSM
