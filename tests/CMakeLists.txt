@@ -32,6 +32,8 @@ enmpc_add_test(test_dtc test_dtc.cpp)
 enmpc_add_test(test_svpwm test_svpwm.cpp)
 enmpc_add_test(test_foc test_foc.cpp)
 enmpc_add_test(test_flux_estimators test_flux_estimators.cpp)
+# Machines of issue 12: lim-end-effects, induction, pmsm (+ the PMSM FOC).
+enmpc_add_test(test_machines test_machines.cpp)
 
 # Hardening (issue 5): no heap in the loop, controllers under nonsense, numerical faults,
 # determinism, soak.
@@ -94,6 +96,3 @@ foreach(name test_reliability_cli test_user_input_cli)
   add_dependencies(${name} enmpc)
 endforeach()
 enmpc_add_test(test_user_text test_user_text.cpp)
-
-# Machines of issue 12: lim-end-effects, induction, pmsm (+ the PMSM FOC).
-enmpc_add_test(test_machines test_machines.cpp)
