@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
 project(enmpc VERSION 0.1.0 LANGUAGES C CXX)
+include(GNUInstallDirs)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -37,7 +38,8 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-con
 # core: header-only, no heap, no exceptions, no I/O, no clock reads.
 add_library(enmpc_core INTERFACE)
 add_library(enmpc::core ALIAS enmpc_core)
-target_include_directories(enmpc_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(enmpc_core INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(enmpc_core INTERFACE cxx_std_20)
 
 add_subdirectory(src/sim)
@@ -59,3 +61,5 @@ endif()
 if(ENMPC_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+# cmake --install and find_package(enmpc) (docs/ARCHITECTURE.md).
+include(cmake/package.cmake)

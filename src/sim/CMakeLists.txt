@@ -29,7 +29,9 @@ add_library(enmpc_sim STATIC
   lmpc_solver.cpp
   lmpc_ipopt.cpp)
 add_library(enmpc::sim ALIAS enmpc_sim)
-target_include_directories(enmpc_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# Installed, its headers are <enmpc/sim/*.hpp> (cmake/package.cmake).
+target_include_directories(enmpc_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>
+  $<INSTALL_INTERFACE:include>)
 target_link_libraries(enmpc_sim PUBLIC enmpc::core fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus)
 # MAT-files for `enmpc run --format mat` (Debian libmatio-dev).
@@ -44,7 +46,7 @@ target_sources(enmpc_sim PRIVATE sweep_spec.cpp sweep_record.cpp sweep_store.cpp
 target_link_libraries(enmpc_sim PRIVATE SQLite::SQLite3)
 if(ENMPC_WITH_MPI)
   target_compile_definitions(enmpc_sim PRIVATE ENMPC_WITH_MPI=1)
-  target_link_libraries(enmpc_sim PUBLIC MPI::MPI_CXX)
+  target_link_libraries(enmpc_sim PRIVATE MPI::MPI_CXX)  # no public header includes mpi.h
 endif()
 # The linearised MPC's QP solver: Ipopt from Debian (coinor-libipopt-dev), via pkg-config.
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
