@@ -1,0 +1,30 @@
+#pragma once
+/// @file
+/// The whole header-only core in one include: the LIM model (eqs 1-7), the two-level inverter
+/// (eqs 8-10, Table 1), the controllers (ENMPC of Section III, DTC, FOC, the linearised MPC)
+/// and the flux estimators (eq 15). Nothing here allocates, throws, does I/O or reads a clock.
+/// The simulation library is apart: <enmpc/sim/*.hpp>, target enmpc::sim.
+
+#include "enmpc/model/lim_dynamics.hpp"
+#include "enmpc/model/lim_parameters.hpp"
+#include "enmpc/model/lim_state.hpp"
+
+#include "enmpc/inverter/space_vector_pwm.hpp"
+#include "enmpc/inverter/switch_state.hpp"
+#include "enmpc/inverter/switching_pattern.hpp"
+
+#include "enmpc/estimation/drift_compensated_flux_estimator.hpp"
+#include "enmpc/estimation/stator_flux_estimator.hpp"
+#include "enmpc/estimation/voltage_model_flux_estimator.hpp"
+
+#include "enmpc/control/dtc.hpp"
+#include "enmpc/control/enmpc.hpp"
+#include "enmpc/control/enmpc_params.hpp"
+#include "enmpc/control/enmpc_search.hpp"
+#include "enmpc/control/foc.hpp"
+#include "enmpc/control/foc_params.hpp"
+#include "enmpc/control/lmpc_active_set.hpp"
+#include "enmpc/control/lmpc_model.hpp"
+#include "enmpc/control/lmpc_params.hpp"
+#include "enmpc/control/lmpc_qp.hpp"
+#include "enmpc/control/pi_controller.hpp"

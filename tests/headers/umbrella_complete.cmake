@@ -1,0 +1,17 @@
+# cmake -DROOT=<source dir> -P umbrella_complete.cmake: fails naming every header under
+# include/enmpc/<folder>/ that include/enmpc/enmpc.hpp does not include.
+file(READ ${ROOT}/include/enmpc/enmpc.hpp umbrella)
+file(GLOB_RECURSE headers RELATIVE ${ROOT}/include ${ROOT}/include/enmpc/*/*.hpp)
+set(missing "")
+foreach(header IN LISTS headers)
+  string(FIND "${umbrella}" "#include \"${header}\"" at)
+  if(at EQUAL -1)
+    list(APPEND missing ${header})
+  endif()
+endforeach()
+if(missing)
+  list(JOIN missing ", " missing)
+  message(FATAL_ERROR "include/enmpc/enmpc.hpp does not include: ${missing}")
+endif()
+list(LENGTH headers count)
+message(STATUS "include/enmpc/enmpc.hpp includes all ${count} core headers")
