@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Quick start, tests: install what is missing, build everything (Release, with tests and
 # benchmarks) and run the whole suite through ctest (GoogleTest, the C99 program, pytest with
-# Debian's python3), the Cortex-M images under QEMU (tools/embedded.sh); then the suite built with
+# Debian's python3), the installed package (tools/package_check.sh), the Cortex-M images under QEMU (tools/embedded.sh); then the suite built with
 # AddressSanitizer + UndefinedBehaviorSanitizer (build/asan, soak tests skipped) and a seeded
 # libFuzzer pass of 300,000 executions per target (tools/fuzz.sh --ci). ENMPC_QUICK_TEST=1 stops
 # before the sanitizers.
@@ -11,6 +11,9 @@ bash tools/install-deps.sh
 cmake -S . -B build/test -DCMAKE_BUILD_TYPE=Release -DENMPC_BUILD_TESTS=ON -DENMPC_BUILD_BENCH=ON >/dev/null
 cmake --build build/test -j2
 ctest --test-dir build/test -j2 --output-on-failure
+# The installable package: install build/test into a temporary prefix and build and run
+# examples/consumer against it (docs/ARCHITECTURE.md).
+bash tools/package_check.sh build/test
 # Cortex-M7 and M4F images under QEMU: decisions equal to the host's, instruction counts within
 # 10 % of the committed baseline (docs/EMBEDDED.md).
 bash tools/embedded.sh
