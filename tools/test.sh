@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Quick start, tests: install what is missing, build everything (Release, with tests and
 # benchmarks) and run the whole suite through ctest (GoogleTest, the C99 program, pytest with
-# Debian's python3), the installed package (tools/package_check.sh), the Cortex-M images under QEMU (tools/embedded.sh); then the suite built with
+# Debian's python3), the Cortex-M images under QEMU (tools/embedded.sh); then the suite built with
 # AddressSanitizer + UndefinedBehaviorSanitizer (build/asan, soak tests skipped) and a seeded
 # libFuzzer pass of 300,000 executions per target (tools/fuzz.sh --ci). ENMPC_QUICK_TEST=1 stops
-# before the sanitizers.
+# before the sanitizers. After the Release ctest, tools/package_check.sh builds examples/consumer
+# against the installed package.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
