@@ -22,6 +22,10 @@
 namespace enmpc {
 namespace {
 
+using detail::hexagon_normal;  // internals under test
+using detail::matrix_exponential;
+using detail::to_vector;
+
 const LimCoefficients<double> kModel = LimCoefficients<double>::from(LimParameters<double>{});
 
 LimState<double> random_state(std::mt19937& rng) {

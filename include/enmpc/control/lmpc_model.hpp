@@ -31,10 +31,13 @@ struct Matrix {
   constexpr Scalar operator()(int r, int c) const { return a[r * Cols + c]; }
 };
 
+namespace detail {
+/// The state as the vector x of the file comment.
 template <typename Scalar>
 constexpr std::array<Scalar, kLimStates> to_vector(const LimState<Scalar>& x) {
   return {x.i_alpha, x.i_beta, x.lambda_alpha, x.lambda_beta, x.v};
 }
+}  // namespace detail
 
 template <typename Scalar>
 struct LinearisedLim {
@@ -81,8 +84,8 @@ constexpr LinearisedLim<Scalar> linearise(const LimCoefficients<Scalar>& m,
   A(4, 4) = -m.friction_per_mass;
   lin.B(0, 0) = m.voltage_gain;  // eq 1
   lin.B(1, 1) = m.voltage_gain;  // eq 2
-  const auto f = to_vector(derivative(m, x0, v0, load));
-  const auto x = to_vector(x0);
+  const auto f = detail::to_vector(derivative(m, x0, v0, load));
+  const auto x = detail::to_vector(x0);
   for (int i = 0; i < kLimStates; ++i) {
     Scalar ax = 0;
     for (int j = 0; j < kLimStates; ++j) ax += A(i, j) * x[j];
@@ -98,6 +101,7 @@ struct DiscreteLim {
   std::array<Scalar, kLimStates> cd{};  ///< affine term over the period
 };
 
+namespace detail {
 /// exp(M) of a small square matrix: scaling and squaring with an 18-term Taylor series
 /// (after scaling ||M||_inf <= 1/2, so the truncation error is below 1/2^19/19! ~ 1e-23).
 template <typename Scalar, int Size>
@@ -139,6 +143,7 @@ constexpr Matrix<Scalar, Size, Size> matrix_exponential(Matrix<Scalar, Size, Siz
   }
   return result;
 }
+}  // namespace detail
 
 /// The affine model over one period `dt` [s] with V held.
 /// Zero-order hold: exp([A B c; 0 0 0] dt) = [Ad Bd cd; 0 I 0] (Van Loan's block form).
@@ -164,7 +169,7 @@ constexpr DiscreteLim<Scalar> discretise(const LinearisedLim<Scalar>& lin, Scala
     M(i, kLimStates + 1) = lin.B(i, 1) * dt;
     M(i, kLimStates + 2) = lin.c[i] * dt;
   }
-  const Matrix<Scalar, kSize, kSize> E = matrix_exponential(M);
+  const Matrix<Scalar, kSize, kSize> E = detail::matrix_exponential(M);
   for (int i = 0; i < kLimStates; ++i) {
     for (int j = 0; j < kLimStates; ++j) out.Ad(i, j) = E(i, j);
     out.Bd(i, 0) = E(i, kLimStates);

@@ -56,6 +56,7 @@ struct LmpcQp {
   }
 };
 
+namespace detail {
 /// Outward normal of hexagon edge k (k = 0..5): the edges of the two-level inverter's hexagon
 /// (eq 9: vertices at |V| = Vdc, angles 0, 60, ... deg) lie at 30 + 60k deg, sqrt(3)/2 Vdc out.
 template <typename Scalar>
@@ -63,6 +64,7 @@ constexpr AlphaBeta<Scalar> hexagon_normal(int k) {
   const Scalar angle = std::numbers::pi_v<Scalar> * (Scalar(1) + Scalar(2) * Scalar(k)) / 6;
   return {std::cos(angle), std::sin(angle)};
 }
+}  // namespace detail
 
 /// `voltage` scaled radially onto the hexagon if outside it (angle kept), or unchanged.
 template <typename Scalar>
@@ -70,7 +72,7 @@ constexpr AlphaBeta<Scalar> project_into_hexagon(AlphaBeta<Scalar> voltage, Scal
   if (!std::isfinite(voltage.alpha) || !std::isfinite(voltage.beta)) return {};
   Scalar worst = 0;
   for (int k = 0; k < 6; ++k) {
-    const AlphaBeta<Scalar> n = hexagon_normal<Scalar>(k);
+    const AlphaBeta<Scalar> n = detail::hexagon_normal<Scalar>(k);
     worst = std::fmax(worst, (n.alpha * voltage.alpha + n.beta * voltage.beta) /
                                  (std::numbers::sqrt3_v<Scalar> / 2 * vdc));
   }
@@ -116,7 +118,7 @@ void build_lmpc_qp(const LmpcParams<Scalar>& p, const LimCoefficients<Scalar>& m
 
   // Condensed prediction: free_{j+1} = Ad free_j + cd, S_{j+1} = Ad S_j + Bd Vdc E_j with E_j
   // selecting move min(j, Nu-1) (inputs held after the control horizon).
-  pred.free[0] = to_vector(in.x0);
+  pred.free[0] = detail::to_vector(in.x0);
   pred.S[0] = {};
   for (int j = 0; j < N; ++j) {
     const int move = j < nu ? j : nu - 1;
@@ -204,7 +206,7 @@ void build_lmpc_qp(const LmpcParams<Scalar>& p, const LimCoefficients<Scalar>& m
   int r = 0;
   for (int j = 0; j < nu; ++j)
     for (int k = 0; k < 6; ++k, ++r) {  // hexagon, no over-modulation
-      const AlphaBeta<Scalar> nk = hexagon_normal<Scalar>(k);
+      const AlphaBeta<Scalar> nk = detail::hexagon_normal<Scalar>(k);
       qp.row(r)[2 * j] = nk.alpha;
       qp.row(r)[2 * j + 1] = nk.beta;
       qp.h[r] = std::numbers::sqrt3_v<Scalar> / 2;
