@@ -1,17 +1,22 @@
 #pragma once
 /// @file
-/// The whole header-only core in one include: the LIM model (eqs 1-7), the two-level inverter
-/// (eqs 8-10, Table 1), the controllers (ENMPC of Section III, DTC, FOC, the linearised MPC)
-/// and the flux estimators (eq 15). Nothing here allocates, throws, does I/O or reads a clock.
+/// The whole header-only core in one include: the machine and converter concepts with the LIM
+/// (eqs 1-7) and the two-level inverter (eqs 8-10, Table 1) as their models, the controllers
+/// (ENMPC of Section III, DTC, FOC, the linearised MPC) and the flux estimators (eq 15). Nothing here allocates, throws, does I/O or reads a clock.
 /// The simulation library is apart: <enmpc/sim/*.hpp>, target enmpc::sim.
 
+#include "enmpc/model/integrators.hpp"
 #include "enmpc/model/lim_dynamics.hpp"
+#include "enmpc/model/lim_machine.hpp"
 #include "enmpc/model/lim_parameters.hpp"
 #include "enmpc/model/lim_state.hpp"
+#include "enmpc/model/machine.hpp"
 
+#include "enmpc/inverter/converter.hpp"
 #include "enmpc/inverter/space_vector_pwm.hpp"
 #include "enmpc/inverter/switch_state.hpp"
 #include "enmpc/inverter/switching_pattern.hpp"
+#include "enmpc/inverter/two_level_converter.hpp"
 
 #include "enmpc/estimation/drift_compensated_flux_estimator.hpp"
 #include "enmpc/estimation/stator_flux_estimator.hpp"
