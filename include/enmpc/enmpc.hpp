@@ -2,8 +2,9 @@
 /// @file
 /// The whole header-only core in one include: the machine and converter concepts with the LIM
 /// (eqs 1-7) and the two-level inverter (eqs 8-10, Table 1) as their models, the controllers
-/// (ENMPC of Section III, DTC, FOC, the linearised MPC) and the flux estimators (eq 15). Nothing here allocates, throws, does I/O or reads a clock.
-/// The simulation library is apart: <enmpc/sim/*.hpp>, target enmpc::sim.
+/// (ENMPC of Section III, DTC, FOC, the linearised MPC) and the flux estimators (eq 15). Nothing
+/// here allocates, throws, does I/O or reads a clock. The simulation library is apart:
+/// <enmpc/sim/*.hpp>, target enmpc::sim.
 
 #include "enmpc/model/integrators.hpp"
 #include "enmpc/model/lim_dynamics.hpp"
