@@ -94,3 +94,5 @@ foreach(name test_reliability_cli test_user_input_cli)
   add_dependencies(${name} enmpc)
 endforeach()
 enmpc_add_test(test_user_text test_user_text.cpp)
+# Converters and the generic ENMPC search (issue 12, i12-npc3).
+enmpc_add_test(test_npc3 test_npc3.cpp)

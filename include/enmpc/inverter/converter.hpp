@@ -40,4 +40,11 @@ concept Converter = requires(const C c, const typename C::State s, SwitchIndex u
   { c.advance(s, u, i, dt) } -> std::same_as<typename C::State>;
 };
 
+/// A converter with a dc-link neutral point (a three-level NPC): neutral_point_voltage(s) is
+/// the deviation [V] the ENMPC cost balances (generic_search.hpp adds Q_np v_np^2).
+template <typename C>
+concept HasNeutralPoint = Converter<C> && requires(const C c, const typename C::State s) {
+  { c.neutral_point_voltage(s) } -> std::same_as<typename C::Scalar>;
+};
+
 }  // namespace enmpc
