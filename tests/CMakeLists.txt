@@ -96,3 +96,5 @@ endforeach()
 enmpc_add_test(test_user_text test_user_text.cpp)
 # Converters and the generic ENMPC search (issue 12, i12-npc3).
 enmpc_add_test(test_npc3 test_npc3.cpp)
+enmpc_add_test(test_generic_search test_generic_search.cpp)
+target_include_directories(test_generic_search PRIVATE ${PROJECT_SOURCE_DIR}/bench)

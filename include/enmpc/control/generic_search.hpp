@@ -1,0 +1,360 @@
+#pragma once
+/// @file
+/// Exact ENMPC search of objective (13) for any Machine x Converter (Section III, Algorithm 1),
+/// the generic twin of enmpc_search.hpp (which is specialised to the LIM and the two-level
+/// inverter and is faster there). Header-only, no heap, no virtual calls, no exceptions.
+///
+/// Objective, per predicted step j = 0..N-1 (step j from k+j to k+j+1, length m_j Ts):
+///   J += P_j T(u_{j-1}, u_j)                           (j < Nu; u_{-1} = the applied state)
+///   J += Q e(k+j+1)^2 + Pi E-hat(k+j+1)^2 [+ Q_np v_np(k+j+1)^2]
+/// with e = speed - w, E-hat by eq (14) (integrate_clamped, the LIM search's), the input held
+/// after the control horizon (u_j = u_{Nu-1} for j >= Nu, objective 13), the machine state by
+/// forward Euler (integrators.hpp), the converter's own state by its advance() with the phase
+/// currents at the start of the step (the same explicit step), and the bracketed term only when
+/// the converter has a neutral point (HasNeutralPoint). The stage is summed as printed and then
+/// added to J, so for the LIM and the two-level inverter every cost is the one enmpc_search.hpp
+/// computes, bit for bit.
+///
+/// Hard constraints: a transition the converter does not allow (allowed() false, e.g. -1 <->
+/// +1 on an NPC leg) is never taken; a predicted state whose current magnitude exceeds the
+/// limit (and the flux magnitude, when M::kFluxLimited) rejects the sequence; NaN rejects.
+///
+/// Exactness: the first minimum in the lexicographic order of sequences over the converter's
+/// index order wins. Pruning (Algorithm 1: a partial cost >= J_opt cuts) stays exact because
+/// every term is >= 0 and IEEE addition is monotone, so a partial sum never exceeds the sum it
+/// grows into. A subtree is cut when its bound exceeds J_opt, or equals it and every sequence
+/// in it comes later than the incumbent. The bound of a child adds, to its partial cost, the
+/// Pi E-hat^2 of the next stage, which eq (14) fixes from the child's speed before the next
+/// input is chosen. Children are visited cheapest bound first and an optional seed (the
+/// shifted previous optimum) gives J_opt a finite start; both change only the work done.
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <type_traits>
+
+#include "enmpc/control/enmpc_params.hpp"
+#include "enmpc/control/enmpc_search.hpp"
+#include "enmpc/inverter/converter.hpp"
+#include "enmpc/inverter/switch_state.hpp"
+#include "enmpc/model/integrators.hpp"
+#include "enmpc/model/machine.hpp"
+
+namespace enmpc {
+
+/// Why a generic search cannot be configured.
+enum class GenericSearchError : std::uint8_t {
+  kNone,
+  kParams,               ///< EnmpcParams::validate() failed (see EnmpcParamError)
+  kFormulation,          ///< only the paper's objective (13) is implemented generically
+  kNeutralPointWeight,   ///< Q_np negative or not finite
+  kControlHorizonRange,  ///< kStateCount^Nu does not fit the 32-bit sequence index
+};
+
+constexpr const char* describe(GenericSearchError error) {
+  switch (error) {
+    case GenericSearchError::kNone:
+      return "valid";
+    case GenericSearchError::kParams:
+      return "the ENMPC settings are invalid";
+    case GenericSearchError::kFormulation:
+      return "the generic ENMPC search implements the paper's objective only (formulation = "
+             "paper)";
+    case GenericSearchError::kNeutralPointWeight:
+      return "the neutral-point weight must be a finite number >= 0";
+    case GenericSearchError::kControlHorizonRange:
+      return "the control horizon is too long for this converter's number of switch states";
+  }
+  return "unknown";
+}
+
+template <Machine M, Converter C>
+requires std::is_same_v<typename M::Scalar, typename C::Scalar>
+class GenericSearch {
+ public:
+  using Scalar = typename M::Scalar;
+  using MachineState = typename M::State;
+  using ConverterState = typename C::State;
+  static constexpr int kStates = C::kStateCount;
+
+  /// Uses p's horizon, schedule, weights, limits and eq (14) settings; p.model and p.vdc are
+  /// not read: the machine and the converter carry their own parameters. Q_np [1/V^2] weighs
+  /// v_np^2 per predicted step (ignored without a neutral point).
+  GenericSearchError configure(const EnmpcParams<Scalar>& p, const M& machine, const C& converter,
+                               Scalar neutral_point_weight = Scalar(0)) {
+    error_ = check(p, neutral_point_weight);
+    if (error_ != GenericSearchError::kNone) return error_;
+    machine_ = machine;
+    converter_ = converter;
+    nu_ = p.control_horizon;
+    n_ = p.predicted_steps();
+    for (int j = 0; j < n_; ++j) {
+      step_length_[j] = p.Ts * Scalar(p.step_multiples[j]);
+      switch (p.integral_prediction) {
+        case IntegralPrediction::kScaledByStepLength:
+          integral_gain_[j] = p.K * Scalar(p.step_multiples[j]);
+          break;
+        case IntegralPrediction::kPerStep:
+          integral_gain_[j] = p.K;
+          break;
+        case IntegralPrediction::kFrozen:
+          integral_gain_[j] = Scalar(0);
+          break;
+      }
+    }
+    for (int j = 0; j < kMaxControlHorizon; ++j) switch_weight_[j] = p.P[j];
+    Q_ = p.Q;
+    Pi_ = p.Pi;
+    np_weight_ = neutral_point_weight;
+    integral_limit_ = p.integral_limit;
+    flux_max_ = p.flux_max;
+    current_max_ = p.current_max;
+    index_weight_[nu_ - 1] = 1;
+    for (int j = nu_ - 2; j >= 0; --j) index_weight_[j] = index_weight_[j + 1] * kStates;
+    return error_;
+  }
+
+  GenericSearchError error() const { return error_; }
+  const M& machine() const { return machine_; }
+  const C& converter() const { return converter_; }
+  int control_horizon() const { return nu_; }
+  int predicted_steps() const { return n_; }
+
+  /// Prediction steps an exhaustive, from-scratch enumeration spends: kStates^Nu sequences of
+  /// N steps each (forbidden ones included, as a plain loop would visit them).
+  std::uint64_t exhaustive_nodes() const {
+    std::uint64_t count = 1;
+    for (int j = 0; j < nu_; ++j) count *= kStates;
+    return count * static_cast<std::uint64_t>(n_);
+  }
+
+  /// Minimises the objective from machine state x0 and converter state s0 (at the start of
+  /// the prediction) with E-hat = integral0 and u(k-1) = previous; reference[j] = w at the
+  /// start of prediction step j, j = 0..N. `seed` (Nu entries, may be null) is evaluated first.
+  /// With node_budget < kUnlimitedNodes the search may stop early (budget_exhausted). Not
+  /// configured (error() != kNone): returns found = false at once.
+  SearchOutcome<Scalar> solve(const MachineState& x0, const ConverterState& s0, Scalar integral0,
+                              SwitchIndex previous, const Scalar* reference, Scalar load,
+                              const SwitchIndex* seed, std::uint32_t node_budget) {
+    out_ = SearchOutcome<Scalar>{};
+    if (error_ != GenericSearchError::kNone || previous >= kStates) return out_;
+    reference_ = reference;
+    load_ = load;
+    budget_ = node_budget;
+    best_index_ = 0;
+    const Point root{x0, s0, integral0};
+    if (seed != nullptr) evaluate_seed(root, previous, seed);
+    std::array<SwitchIndex, kMaxControlHorizon> sequence{};
+    expand(0, root, Scalar(0), previous, 0, sequence);
+    return out_;
+  }
+
+  /// The objective of one sequence (Nu entries) evaluated step by step exactly as the search
+  /// does; infinity if a transition is forbidden or a limit is broken.
+  Scalar sequence_cost(const MachineState& x0, const ConverterState& s0, Scalar integral0,
+                       SwitchIndex previous, const Scalar* reference, Scalar load,
+                       const SwitchIndex* sequence) {
+    reference_ = reference;
+    load_ = load;
+    return cost_of({x0, s0, integral0}, previous, sequence);
+  }
+
+ private:
+  /// The prediction at instant k+j: x(k+j), the converter state, E-hat(k+j).
+  struct Point {
+    MachineState x;
+    ConverterState s;
+    Scalar integral;
+  };
+
+  static GenericSearchError check(const EnmpcParams<Scalar>& p, Scalar neutral_point_weight) {
+    if (p.validate() != EnmpcParamError::kNone) return GenericSearchError::kParams;
+    if (p.formulation != CostFormulation::kPaper) return GenericSearchError::kFormulation;
+    if (!(std::isfinite(neutral_point_weight) && neutral_point_weight >= 0))
+      return GenericSearchError::kNeutralPointWeight;
+    std::uint64_t count = 1;
+    for (int j = 0; j < p.control_horizon; ++j) count *= kStates;
+    if (count > 0xFFFFFFFFull) return GenericSearchError::kControlHorizonRange;
+    return GenericSearchError::kNone;
+  }
+
+  /// E-hat(k+j+1) from the prediction at k+j (eq 14): fixed before u(k+j) is chosen.
+  Scalar next_integral(int j, const Point& p) const {
+    return integrate_clamped(p.integral, integral_gain_[j] * (reference_[j] - machine_.speed(p.x)),
+                             integral_limit_);  // eq 14
+  }
+
+  bool violates(const MachineState& x) const {
+    if (!(machine_.current_magnitude(x) <= current_max_)) return true;  // NaN violates
+    if constexpr (M::kFluxLimited) {
+      if (!(machine_.flux_magnitude(x) <= flux_max_)) return true;
+    }
+    return false;
+  }
+
+  /// Prediction step j from p under input u into `next`; returns the stage cost at k+j+1 (the
+  /// objective without the switching term) or infinity when a limit is broken.
+  Scalar predict(int j, const Point& p, SwitchIndex u, Point& next) const {
+    const Scalar dt = step_length_[j];
+    next.integral = next_integral(j, p);
+    next.x = euler_step(machine_, p.x, converter_.voltage(u, p.s), load_, dt);  // forward Euler
+    next.s = converter_.advance(p.s, u, to_three_phase(machine_.primary_current(p.x)), dt);
+    if (violates(next.x)) return std::numeric_limits<Scalar>::infinity();
+    const Scalar speed_error = machine_.speed(next.x) - reference_[j + 1];
+    Scalar stage = Q_ * speed_error * speed_error + Pi_ * next.integral * next.integral;  // (13)
+    if constexpr (HasNeutralPoint<C>) {
+      const Scalar v_np = converter_.neutral_point_voltage(next.s);
+      stage += np_weight_ * v_np * v_np;  // neutral-point balancing
+    }
+    return stage;
+  }
+
+  /// Lower bound of the stage at k+j+1 known from the prediction at k+j: Pi E-hat(k+j+1)^2.
+  Scalar stage_bound(int j, const Point& p) const {
+    if (j >= n_) return Scalar(0);
+    const Scalar integral = next_integral(j, p);
+    return Pi_ * integral * integral;
+  }
+
+  bool may_improve(Scalar bound, std::uint32_t index) const {
+    return bound < out_.cost || (bound == out_.cost && index < best_index_);
+  }
+
+  void offer(Scalar cost, std::uint32_t index,
+             const std::array<SwitchIndex, kMaxControlHorizon>& sequence) {
+    if (cost < out_.cost || (cost == out_.cost && index < best_index_)) {
+      out_.cost = cost;
+      out_.sequence = sequence;
+      out_.found = true;
+      best_index_ = index;
+    }
+  }
+
+  bool spend(std::uint32_t nodes) {
+    if (budget_ != kUnlimitedNodes && out_.nodes + nodes > budget_) {
+      out_.budget_exhausted = true;
+      return false;
+    }
+    out_.nodes += nodes;
+    return true;
+  }
+
+  /// The objective of one sequence, term by term in the search's order.
+  Scalar cost_of(Point p, SwitchIndex previous, const SwitchIndex* sequence) const {
+    const Scalar infinity = std::numeric_limits<Scalar>::infinity();
+    Scalar cost = Scalar(0);
+    SwitchIndex prev = previous;
+    for (int j = 0; j < n_; ++j) {
+      const SwitchIndex u = j < nu_ ? sequence[j] : sequence[nu_ - 1];
+      if (u >= kStates) return infinity;
+      if (j < nu_) {
+        if (!converter_.allowed(prev, u)) return infinity;
+        cost = cost + switch_weight_[j] * Scalar(converter_.transitions(prev, u));  // (13)
+      }
+      Point next;
+      const Scalar stage = predict(j, p, u, next);
+      if (!(stage < infinity)) return infinity;
+      cost = cost + stage;
+      p = next;
+      prev = u;
+    }
+    return cost;
+  }
+
+  void evaluate_seed(const Point& root, SwitchIndex previous, const SwitchIndex* seed) {
+    if (!spend(static_cast<std::uint32_t>(n_))) return;
+    std::array<SwitchIndex, kMaxControlHorizon> sequence{};
+    std::uint32_t index = 0;
+    for (int j = 0; j < nu_; ++j) {
+      if (seed[j] >= kStates) return;
+      sequence[j] = seed[j];
+      index += sequence[j] * index_weight_[j];
+    }
+    const Scalar cost = cost_of(root, previous, sequence.data());
+    if (cost < std::numeric_limits<Scalar>::infinity()) offer(cost, index, sequence);
+  }
+
+  /// The children u(k+depth) of a node with inputs u(k..k+depth-1) chosen (`prefix`, whose
+  /// lexicographic index with later inputs 0 is `index`) and prediction p at k+depth.
+  void expand(int depth, const Point& p, Scalar cost, SwitchIndex previous, std::uint32_t index,
+              std::array<SwitchIndex, kMaxControlHorizon>& prefix) {
+    const Scalar infinity = std::numeric_limits<Scalar>::infinity();
+    const int child_depth = depth + 1;
+    std::array<Point, kStates> child;
+    std::array<Scalar, kStates> child_cost;
+    std::array<Scalar, kStates> bound;
+    std::array<std::uint8_t, kStates> order;
+    int count = 0;
+    for (int u = 0; u < kStates; ++u) {
+      const auto input = static_cast<SwitchIndex>(u);
+      if (!converter_.allowed(previous, input)) continue;  // hard constraint
+      if (!spend(1)) return;
+      const Scalar stage = predict(depth, p, input, child[u]);
+      if (!(stage < infinity)) continue;
+      Scalar c = cost + switch_weight_[depth] * Scalar(converter_.transitions(previous, input));
+      c = c + stage;  // objective 13, Algorithm 1's order
+      child_cost[u] = c;
+      bound[u] = c + stage_bound(child_depth, child[u]);
+      const std::uint32_t child_index =
+          index + static_cast<std::uint32_t>(u) * index_weight_[depth];
+      if (!may_improve(bound[u], child_index)) continue;
+      int slot = count++;  // insertion by (bound, index): cheapest first, ties in index order
+      while (slot > 0 && bound[order[slot - 1]] > bound[u]) {
+        order[slot] = order[slot - 1];
+        --slot;
+      }
+      order[slot] = static_cast<std::uint8_t>(u);
+    }
+    for (int i = 0; i < count; ++i) {
+      const int u = order[i];
+      const std::uint32_t child_index =
+          index + static_cast<std::uint32_t>(u) * index_weight_[depth];
+      if (!may_improve(bound[u], child_index)) continue;
+      prefix[depth] = static_cast<SwitchIndex>(u);
+      if (child_depth == nu_) {
+        hold(child_depth, child[u], child_cost[u], child_index, prefix);
+      } else {
+        expand(child_depth, child[u], child_cost[u], static_cast<SwitchIndex>(u), child_index,
+               prefix);
+      }
+      if (out_.budget_exhausted) return;
+    }
+  }
+
+  /// Steps Nu..N-1 with u(k+Nu-1) = sequence[Nu-1] held (objective 13), then the offer.
+  void hold(int first, Point p, Scalar cost, std::uint32_t index,
+            const std::array<SwitchIndex, kMaxControlHorizon>& sequence) {
+    const Scalar infinity = std::numeric_limits<Scalar>::infinity();
+    const SwitchIndex u = sequence[nu_ - 1];
+    for (int j = first; j < n_; ++j) {
+      if (!may_improve(cost + stage_bound(j, p), index)) return;
+      if (!spend(1)) return;
+      Point next;
+      const Scalar stage = predict(j, p, u, next);
+      if (!(stage < infinity)) return;
+      cost = cost + stage;
+      p = next;
+    }
+    offer(cost, index, sequence);
+  }
+
+  GenericSearchError error_ = GenericSearchError::kParams;  ///< until configured
+  M machine_{};
+  C converter_{};
+  std::array<Scalar, kMaxPredictionSteps> step_length_{};    ///< [s]
+  std::array<Scalar, kMaxPredictionSteps> integral_gain_{};  ///< K per prediction step (eq 14)
+  std::array<Scalar, kMaxControlHorizon> switch_weight_{};   ///< P_j (objective 13)
+  std::array<std::uint32_t, kMaxControlHorizon> index_weight_{};
+  Scalar Q_{}, Pi_{}, np_weight_{}, integral_limit_{}, flux_max_{}, current_max_{};
+  int nu_ = 1, n_ = 1;
+
+  // Scratch of one search.
+  const Scalar* reference_ = nullptr;
+  Scalar load_{};
+  std::uint32_t budget_ = kUnlimitedNodes;
+  std::uint32_t best_index_ = 0;
+  SearchOutcome<Scalar> out_{};
+};
+
+}  // namespace enmpc
