@@ -98,3 +98,5 @@ enmpc_add_test(test_user_text test_user_text.cpp)
 enmpc_add_test(test_npc3 test_npc3.cpp)
 enmpc_add_test(test_generic_search test_generic_search.cpp)
 target_include_directories(test_generic_search PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+# kPerStep, kFrozen, measured load and delay = 1 against an enumeration (issue 12 also-fix).
+enmpc_add_test(test_enmpc_variants test_enmpc_variants.cpp)

@@ -161,24 +161,57 @@ TEST(EnmpcSearch, IntegratedErrorEnteringTheCostMatchesExhaustive) {
   EXPECT_EQ(d.switch_state, all.sequences[all.best][0]);
 }
 
+// Prediction steps the search spends on a state where every sequence is feasible if nothing
+// is cut: each node above the last free input predicts its 8 children (8 per node), and the
+// last free input is predicted for all 8 candidates and held to the end (8 per step).
+std::uint64_t unpruned_tree_nodes(const EnmpcParams<double>& p) {
+  std::uint64_t nodes = 0, at_depth = 1;
+  for (int d = 0; d + 1 < p.control_horizon; ++d, at_depth *= 8) nodes += at_depth * 8;
+  return nodes +
+         at_depth * 8 * static_cast<std::uint64_t>(p.prediction_steps - p.control_horizon + 1);
+}
+
 TEST(EnmpcSearch, PrunesBelowTheFullEnumeration) {
-  EnmpcParams<double> p;
-  p.control_horizon = 2;
-  set_default_schedule(p);
-  Enmpc<double> controller(p);
-  std::mt19937_64 rng(7);
-  std::uint64_t nodes = 0;
-  const int cases = 500;
-  for (int n = 0; n < cases; ++n) {
-    const RandomCase c = random_case(rng, controller);
-    controller.reset(static_cast<SwitchIndex>(c.previous));
-    EnmpcInput<double> input;
-    input.measured = c.x;
-    input.w = c.w;
-    nodes += controller.step(input).nodes;
+  // On states well inside the limits (every sequence feasible, so only cost bounds can cut),
+  // the search must spend clearly fewer prediction steps than the same tree without pruning
+  // (8^Nu N from scratch is larger still) and still return the enumeration's optimum. Nu = 1
+  // is left out: its 8 candidates are predicted in lock-step and there is no incumbent to
+  // cut against before they finish (enmpc_search.hpp), so nothing is pruned by design.
+  for (int nu = 2; nu <= 4; ++nu) {
+    EnmpcParams<double> p;
+    p.control_horizon = nu;
+    set_default_schedule(p);
+    Enmpc<double> controller(p);
+    std::mt19937_64 rng(7 + nu);
+    std::uniform_real_distribution<double> unit(0, 1);
+    std::uint64_t nodes = 0, unpruned = 0;
+    int compared = 0;
+    for (int n = 0; n < (nu == 4 ? 60 : 300); ++n) {
+      RandomCase c = random_case(rng, controller);
+      c.x.i_alpha *= 0.4;  // at most 18 A and 0.26 Wb: far from 50 A and 0.45 Wb
+      c.x.i_beta *= 0.4;
+      c.x.lambda_alpha *= 0.6;
+      c.x.lambda_beta *= 0.6;
+      const Enumeration all = enumerate_all(p, c.x, c.E, c.previous, c.w.data());
+      if (!std::all_of(all.scores.begin(), all.scores.end(),
+                       [](const SequenceScore& s) { return s.cost < kInf; }))
+        continue;
+      controller.reset(static_cast<SwitchIndex>(c.previous), c.E);  // no seed: from scratch
+      EnmpcInput<double> input;
+      input.measured = c.x;
+      input.w = c.w;
+      const EnmpcDecision<double> d = controller.step(input);
+      ASSERT_TRUE(d.feasible);
+      EXPECT_EQ(d.cost, all.scores[all.best].cost) << nu << " case " << n;
+      EXPECT_EQ(d.switch_state, all.sequences[all.best][0]) << nu << " case " << n;
+      nodes += d.nodes;
+      unpruned += unpruned_tree_nodes(p);
+      ++compared;
+    }
+    ASSERT_GT(compared, nu == 4 ? 40 : 200) << nu;
+    // Measured: 42 % (Nu = 2), 22 % (3), 12 % (4) of the unpruned tree.
+    EXPECT_LT(nodes * 2, unpruned) << "Nu " << nu << ": " << nodes << " of " << unpruned;
   }
-  // Algorithm 1 without pruning evaluates 8^Nu sequences of N = 4 prediction steps each.
-  EXPECT_LT(nodes, static_cast<std::uint64_t>(cases) * 64 * 4);
 }
 
 TEST(EnmpcIntegral, Eq14AccumulatesAndSaturatesAtTheLimit) {

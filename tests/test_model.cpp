@@ -123,14 +123,35 @@ TEST(Model, Rk4ConvergesToThePhasorSteadyState) {
 }
 
 TEST(Model, ForwardEulerIsOneExplicitStep) {
-  const auto c = LimCoefficients<double>::from(LimParameters<double>{});
+  // Eqs (1)-(6) written out here from the paper with Table 2's numbers (np = 4) in long
+  // double, independently of lim_dynamics.hpp's coefficients, and one step x + dt f(x, V, F_L).
+  using R = long double;
+  const R Rs = 5.3685L, Rr = 3.5315L, Ls = 0.02846L, Lr = 0.02846L, Lm = 0.02419L;
+  const R h = 0.027L, M = 2.78L, D = 36.0455L, np = 4, pi = 3.14159265358979323846264L;
+  const R sigma = 1 - Lm * Lm / (Ls * Lr), Tr = Lr / Rr;
+  const R ia = 5, ib = -3, la = 0.1L, lb = 0.2L, v = 1.2L, Va = 200, Vb = -100, FL = 350;
+  const R dt = 4e-4L;
+  const R a = Rs / (sigma * Ls) + (1 - sigma) / (sigma * Tr);
+  const R b = Lm / (sigma * Ls * Lr * Tr), c1 = np * Lm * pi / (sigma * Ls * Lr * h);
+  const R dia = -a * ia + b * la + c1 * v * lb + Va / (sigma * Ls);    // (1)
+  const R dib = -a * ib - c1 * v * la + b * lb + Vb / (sigma * Ls);    // (2)
+  const R dla = Lm / Tr * ia - la / Tr - np * pi / h * v * lb;         // (3)
+  const R dlb = Lm / Tr * ib + np * pi / h * v * la - lb / Tr;         // (4)
+  const R Fe = 3 * np * Lm * pi / (2 * Lr * h) * (la * ib - lb * ia);  // (6), (7)
+  const R dv = Fe / M - D / M * v - FL / M;                            // (5)
+  const R expected[5] = {ia + dt * dia, ib + dt * dib, la + dt * dla, lb + dt * dlb, v + dt * dv};
+
+  const auto coefficients = LimCoefficients<double>::from(LimParameters<double>{});
   const LimState<double> x{5, -3, 0.1, 0.2, 1.2};
-  const AlphaBeta<double> V{200, -100};
-  const double dt = 4e-4;
-  const auto dx = derivative(c, x, V, 350.0);
-  const auto next = euler_step(c, x, V, 350.0, dt);
-  EXPECT_DOUBLE_EQ(next.i_alpha, x.i_alpha + dt * dx.i_alpha);
-  EXPECT_DOUBLE_EQ(next.v, x.v + dt * dx.v);
+  const auto next = euler_step(coefficients, x, AlphaBeta<double>{200, -100}, 350.0, 4e-4);
+  const double got[5] = {next.i_alpha, next.i_beta, next.lambda_alpha, next.lambda_beta, next.v};
+  for (int i = 0; i < 5; ++i) {
+    // Each component moves by a visible amount, so the comparison sees the derivative.
+    const R moved = expected[i] - R(x.to_array()[i]);
+    EXPECT_GT(std::abs(static_cast<double>(moved)), 1e-4) << i;
+    EXPECT_NEAR(got[i], static_cast<double>(expected[i]), 1e-12 * std::abs(double(moved)) + 1e-15)
+        << "component " << i;
+  }
 }
 
 // Error of one integrator over 1 ms against a 1 ns-step RK4 reference.
