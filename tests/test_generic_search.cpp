@@ -30,6 +30,13 @@ using Lim = LimMachine<double>;
 using TwoLevel = TwoLevelConverter<double>;
 using Npc3 = Npc3Converter<double>;
 
+// The weights beyond objective (13): Q_np [1/V^2] and Q_i [1/A^2] (a bare number is Q_np).
+struct Weights {
+  Weights(double neutral_point = 0, double current_weight = 0)  // NOLINT: implicit on purpose
+      : np(neutral_point), current(current_weight) {}
+  double np, current;
+};
+
 template <class C>
 constexpr bool kHasNp = requires(const C c, typename C::State s) {
   c.neutral_point_voltage(s);
@@ -39,7 +46,7 @@ constexpr bool kHasNp = requires(const C c, typename C::State s) {
 // P_j T(u_{j-1}, u_j) (j < Nu), then Q e^2 + Pi E^2 (+ Q_np v_np^2) summed and added; the
 // last input held after Nu; infinity for a forbidden transition or a broken limit.
 template <class M, class C>
-double objective(const EnmpcParams<double>& p, const M& machine, const C& converter, double qnp,
+double objective(const EnmpcParams<double>& p, const M& machine, const C& converter, Weights qnp,
                  typename M::State x, typename C::State s, double E, int previous,
                  const std::vector<int>& sequence, const double* w, double load) {
   double cost = 0;
@@ -52,8 +59,11 @@ double objective(const EnmpcParams<double>& p, const M& machine, const C& conver
       cost += p.P[j] * converter.transitions(sp, su);
     }
     const int m = p.step_multiples[j];
+    // E-hat over step j (docs/controller.md): scaled n_j K, per-step K, frozen: E-hat(k+1) by
+    // eq (14), then held.
     const double gain = p.integral_prediction == IntegralPrediction::kScaledByStepLength ? p.K * m
                         : p.integral_prediction == IntegralPrediction::kPerStep          ? p.K
+                        : j == 0                                                         ? p.K
                                                                                          : 0.0;
     E = std::clamp(E + gain * (w[j] - machine.speed(x)), -p.integral_limit,
                    p.integral_limit);  // eq 14
@@ -68,7 +78,11 @@ double objective(const EnmpcParams<double>& p, const M& machine, const C& conver
     double stage = p.Q * e * e + p.Pi * E * E;  // objective 13
     if constexpr (kHasNp<C>) {
       const double v = converter.neutral_point_voltage(s);
-      stage += qnp * v * v;
+      stage += qnp.np * v * v;
+    }
+    if (qnp.current > 0) {
+      const double i = machine.current_magnitude(x);
+      stage += qnp.current * i * i;  // copper loss
     }
     cost += stage;
     u_prev = u;
@@ -83,7 +97,7 @@ struct Optimum {
 
 template <class M, class C>
 Optimum enumerate_all(const EnmpcParams<double>& p, const M& machine, const C& converter,
-                      double qnp, const typename M::State& x, const typename C::State& s, double E,
+                      Weights qnp, const typename M::State& x, const typename C::State& s, double E,
                       int previous, const double* w, double load) {
   Optimum best;
   const int states = C::kStateCount;
@@ -140,13 +154,14 @@ typename C::State random_converter_state(std::mt19937_64& rng) {
 
 // One search against the enumeration, bit for bit; true if some sequence was feasible.
 template <class C>
-bool expect_search_exact(const EnmpcParams<double>& p, const C& converter, double qnp,
+bool expect_search_exact(const EnmpcParams<double>& p, const C& converter, Weights qnp,
                          const LimState<double>& x, const typename C::State& s, double E,
                          int previous, const std::vector<double>& w, double load, const char* what,
                          int n) {
   const Lim machine(p.model);
   GenericSearch<Lim, C> search;
-  EXPECT_EQ(search.configure(p, machine, converter, qnp), GenericSearchError::kNone);
+  EXPECT_EQ(search.configure(p, machine, converter, qnp.np, qnp.current),
+            GenericSearchError::kNone);
   const Optimum best = enumerate_all(p, machine, converter, qnp, x, s, E, previous, w.data(), load);
   const auto out = search.solve(x, s, E, static_cast<SwitchIndex>(previous), w.data(), load,
                                 nullptr, kUnlimitedNodes);
@@ -164,7 +179,7 @@ bool expect_search_exact(const EnmpcParams<double>& p, const C& converter, doubl
 }
 
 template <class C>
-void random_searches(const C& converter, double qnp, int nu, int cases, std::uint64_t seed,
+void random_searches(const C& converter, Weights qnp, int nu, int cases, std::uint64_t seed,
                      double Q = 1e6, double Pi = 500) {
   EnmpcParams<double> p = params_for(nu);
   p.Q = Q;
@@ -199,6 +214,48 @@ TEST(GenericSearch, Npc3RandomStatesNu3) {
 TEST(GenericSearch, Npc3WithoutTheBalancingTerm) {
   random_searches(Npc3{}, 0.0, 2, 300, 24);
 }
+TEST(GenericSearch, CopperLossTermIsTheEnumeration) {
+  // Q_i = 1e3 /A^2: 10 A costs 1e5, as much as 3 mm/s of speed error under Q = 1e6.
+  for (int nu = 1; nu <= 3; ++nu)
+    random_searches(Npc3{}, Weights(kNpWeight, 1e3), nu, nu == 3 ? 15 : 300, 25 + nu);
+  for (int nu = 1; nu <= 3; ++nu) random_searches(TwoLevel{}, Weights(0, 1e3), nu, 300, 35 + nu);
+}
+
+TEST(GenericSearch, CopperLossTermChangesDecisions) {
+  // So the test above tells a search that drops the term from one that weighs it.
+  const EnmpcParams<double> p = params_for(1);
+  GenericSearch<Lim, TwoLevel> plain, lossy;
+  ASSERT_EQ(plain.configure(p, Lim(p.model), TwoLevel{}), GenericSearchError::kNone);
+  ASSERT_EQ(lossy.configure(p, Lim(p.model), TwoLevel{}, 0, 1e3), GenericSearchError::kNone);
+  std::mt19937_64 rng(36);
+  int differ = 0;
+  for (int n = 0; n < 300; ++n) {
+    const LimState<double> x = random_lim_state(rng);
+    const std::vector<double> w = random_reference(rng, p, x.v);
+    const auto a = plain.solve(x, {}, 0.0, 6, w.data(), 0.0, nullptr, kUnlimitedNodes);
+    const auto b = lossy.solve(x, {}, 0.0, 6, w.data(), 0.0, nullptr, kUnlimitedNodes);
+    differ += a.found && b.found && a.sequence[0] != b.sequence[0];
+  }
+  EXPECT_GT(differ, 10);
+}
+
+TEST(GenericSearch, FrozenAndPerStepIntegralsAreTheEnumeration) {
+  for (IntegralPrediction mode : {IntegralPrediction::kFrozen, IntegralPrediction::kPerStep})
+    for (int nu = 1; nu <= 2; ++nu) {
+      EnmpcParams<double> p = params_for(nu);
+      p.integral_prediction = mode;
+      std::mt19937_64 rng(45 + nu);
+      std::uniform_real_distribution<double> unit(0, 1);
+      for (int n = 0; n < 200 && !::testing::Test::HasFailure(); ++n) {
+        const LimState<double> x = random_lim_state(rng);
+        const std::vector<double> w = random_reference(rng, p, x.v);
+        expect_search_exact(p, Npc3{}, kNpWeight, x, Npc3::State{-6 + 12 * unit(rng)},
+                            -150 + 300 * unit(rng), static_cast<int>(rng() % 27), w,
+                            300 * (unit(rng) - 0.5), "integral", n);
+      }
+    }
+}
+
 TEST(GenericSearch, TwoLevelRandomStatesNu1To5) {
   const int cases[] = {3000, 1000, 200, 25, 4};
   for (int nu = 1; nu <= 5; ++nu) random_searches(TwoLevel{}, 0.0, nu, cases[nu - 1], 30 + nu);
@@ -446,6 +503,7 @@ TEST(GenericSearch, RefusesWhatItDoesNotImplement) {
   p = EnmpcParams<double>{};
   EXPECT_EQ(search.configure(p, Lim{}, Npc3{}, -1.0), GenericSearchError::kNeutralPointWeight);
   EXPECT_EQ(search.configure(p, Lim{}, Npc3{}, NAN), GenericSearchError::kNeutralPointWeight);
+  EXPECT_EQ(search.configure(p, Lim{}, Npc3{}, 0, -1.0), GenericSearchError::kCurrentWeight);
   p.Q = -1;
   EXPECT_EQ(search.configure(p, Lim{}, Npc3{}), GenericSearchError::kParams);
   const std::vector<double> w(5, 1.0);

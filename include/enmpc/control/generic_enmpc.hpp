@@ -2,7 +2,8 @@
 /// @file
 /// ENMPC speed control for any Machine x Converter (Section III with generic_search.hpp): the
 /// controller around the generic search, as enmpc.hpp is around the LIM search. Objective
-/// (13) (the paper's formulation) with the neutral-point term of generic_search.hpp.
+/// (13) (the paper's formulation) with the neutral-point and copper-loss terms of
+/// generic_search.hpp.
 /// What it keeps between steps: E(k) of eq (14), the applied (and, with a one-period delay,
 /// the pending) switch state, the previous optimum (the seed).
 
@@ -37,9 +38,10 @@ class GenericEnmpc {
   /// Sets up the controller; with invalid settings every step returns a zero vector with the
   /// fault flag raised.
   GenericSearchError configure(const EnmpcParams<Scalar>& params, const M& machine,
-                               const C& converter, Scalar neutral_point_weight = Scalar(0)) {
+                               const C& converter, Scalar neutral_point_weight = Scalar(0),
+                               Scalar current_weight = Scalar(0)) {
     params_ = params;
-    error_ = search_.configure(params, machine, converter, neutral_point_weight);
+    error_ = search_.configure(params, machine, converter, neutral_point_weight, current_weight);
     machine_ = machine;
     converter_ = converter;
     node_budget_ = params.node_budget ? *params.node_budget : kUnlimitedNodes;

@@ -6,14 +6,17 @@
 ///
 /// Objective, per predicted step j = 0..N-1 (step j from k+j to k+j+1, length m_j Ts):
 ///   J += P_j T(u_{j-1}, u_j)                           (j < Nu; u_{-1} = the applied state)
-///   J += Q e(k+j+1)^2 + Pi E-hat(k+j+1)^2 [+ Q_np v_np(k+j+1)^2]
+///   J += Q e(k+j+1)^2 + Pi E-hat(k+j+1)^2 [+ Q_np v_np(k+j+1)^2] [+ Q_i |i_s(k+j+1)|^2]
 /// with e = speed - w, E-hat by eq (14) (integrate_clamped, the LIM search's), the input held
 /// after the control horizon (u_j = u_{Nu-1} for j >= Nu, objective 13), the machine state by
 /// forward Euler (integrators.hpp), the converter's own state by its advance() with the phase
 /// currents at the start of the step (the same explicit step), and the bracketed term only when
-/// the converter has a neutral point (HasNeutralPoint). The stage is summed as printed and then
-/// added to J, so for the LIM and the two-level inverter every cost is the one enmpc_search.hpp
-/// computes, bit for bit.
+/// the converter has a neutral point (HasNeutralPoint), the copper-loss term only when Q_i > 0
+/// (0 by default: objective 13 as printed). The stage is summed left to right as printed and
+/// then added to J, so for the LIM and the two-level inverter every cost is the one
+/// enmpc_search.hpp computes, bit for bit.
+/// kFrozen holds E-hat(k+1) = E(k) + K (w(k) - v(k)) (eq 14 once, then gain 0) as documented
+/// in enmpc_params.hpp and docs/controller.md.
 ///
 /// Hard constraints: a transition the converter does not allow (allowed() false, e.g. -1 <->
 /// +1 on an NPC leg) is never taken; a predicted state whose current magnitude exceeds the
@@ -49,6 +52,7 @@ enum class GenericSearchError : std::uint8_t {
   kParams,               ///< EnmpcParams::validate() failed (see EnmpcParamError)
   kFormulation,          ///< only the paper's objective (13) is implemented generically
   kNeutralPointWeight,   ///< Q_np negative or not finite
+  kCurrentWeight,        ///< Q_i negative or not finite
   kControlHorizonRange,  ///< kStateCount^Nu does not fit the 32-bit sequence index
 };
 
@@ -63,6 +67,8 @@ constexpr const char* describe(GenericSearchError error) {
              "paper)";
     case GenericSearchError::kNeutralPointWeight:
       return "the neutral-point weight must be a finite number >= 0";
+    case GenericSearchError::kCurrentWeight:
+      return "the current (copper-loss) weight must be a finite number >= 0";
     case GenericSearchError::kControlHorizonRange:
       return "the control horizon is too long for this converter's number of switch states";
   }
@@ -80,10 +86,12 @@ class GenericSearch {
 
   /// Uses p's horizon, schedule, weights, limits and eq (14) settings; p.model and p.vdc are
   /// not read: the machine and the converter carry their own parameters. Q_np [1/V^2] weighs
-  /// v_np^2 per predicted step (ignored without a neutral point).
+  /// v_np^2 per predicted step (ignored without a neutral point); Q_i [1/A^2] weighs the
+  /// squared primary-current magnitude per predicted step (copper loss).
   GenericSearchError configure(const EnmpcParams<Scalar>& p, const M& machine, const C& converter,
-                               Scalar neutral_point_weight = Scalar(0)) {
-    error_ = check(p, neutral_point_weight);
+                               Scalar neutral_point_weight = Scalar(0),
+                               Scalar current_weight = Scalar(0)) {
+    error_ = check(p, neutral_point_weight, current_weight);
     if (error_ != GenericSearchError::kNone) return error_;
     machine_ = machine;
     converter_ = converter;
@@ -99,7 +107,7 @@ class GenericSearch {
           integral_gain_[j] = p.K;
           break;
         case IntegralPrediction::kFrozen:
-          integral_gain_[j] = Scalar(0);
+          integral_gain_[j] = j == 0 ? p.K : Scalar(0);  // E-hat(k+1) by eq 14, then held
           break;
       }
     }
@@ -107,6 +115,7 @@ class GenericSearch {
     Q_ = p.Q;
     Pi_ = p.Pi;
     np_weight_ = neutral_point_weight;
+    current_weight_ = current_weight;
     integral_limit_ = p.integral_limit;
     flux_max_ = p.flux_max;
     current_max_ = p.current_max;
@@ -168,11 +177,14 @@ class GenericSearch {
     Scalar integral;
   };
 
-  static GenericSearchError check(const EnmpcParams<Scalar>& p, Scalar neutral_point_weight) {
+  static GenericSearchError check(const EnmpcParams<Scalar>& p, Scalar neutral_point_weight,
+                                  Scalar current_weight) {
     if (p.validate() != EnmpcParamError::kNone) return GenericSearchError::kParams;
     if (p.formulation != CostFormulation::kPaper) return GenericSearchError::kFormulation;
     if (!(std::isfinite(neutral_point_weight) && neutral_point_weight >= 0))
       return GenericSearchError::kNeutralPointWeight;
+    if (!(std::isfinite(current_weight) && current_weight >= 0))
+      return GenericSearchError::kCurrentWeight;
     std::uint64_t count = 1;
     for (int j = 0; j < p.control_horizon; ++j) count *= kStates;
     if (count > 0xFFFFFFFFull) return GenericSearchError::kControlHorizonRange;
@@ -185,14 +197,6 @@ class GenericSearch {
                              integral_limit_);  // eq 14
   }
 
-  bool violates(const MachineState& x) const {
-    if (!(machine_.current_magnitude(x) <= current_max_)) return true;  // NaN violates
-    if constexpr (M::kFluxLimited) {
-      if (!(machine_.flux_magnitude(x) <= flux_max_)) return true;
-    }
-    return false;
-  }
-
   /// Prediction step j from p under input u into `next`; returns the stage cost at k+j+1 (the
   /// objective without the switching term) or infinity when a limit is broken.
   Scalar predict(int j, const Point& p, SwitchIndex u, Point& next) const {
@@ -200,13 +204,19 @@ class GenericSearch {
     next.integral = next_integral(j, p);
     next.x = euler_step(machine_, p.x, converter_.voltage(u, p.s), load_, dt);  // forward Euler
     next.s = converter_.advance(p.s, u, to_three_phase(machine_.primary_current(p.x)), dt);
-    if (violates(next.x)) return std::numeric_limits<Scalar>::infinity();
+    const Scalar infinity = std::numeric_limits<Scalar>::infinity();
+    const Scalar current = machine_.current_magnitude(next.x);
+    if (!(current <= current_max_)) return infinity;  // NaN violates
+    if constexpr (M::kFluxLimited) {
+      if (!(machine_.flux_magnitude(next.x) <= flux_max_)) return infinity;
+    }
     const Scalar speed_error = machine_.speed(next.x) - reference_[j + 1];
     Scalar stage = Q_ * speed_error * speed_error + Pi_ * next.integral * next.integral;  // (13)
     if constexpr (HasNeutralPoint<C>) {
       const Scalar v_np = converter_.neutral_point_voltage(next.s);
       stage += np_weight_ * v_np * v_np;  // neutral-point balancing
     }
+    if (current_weight_ > Scalar(0)) stage += current_weight_ * current * current;  // copper loss
     return stage;
   }
 
@@ -346,7 +356,8 @@ class GenericSearch {
   std::array<Scalar, kMaxPredictionSteps> integral_gain_{};  ///< K per prediction step (eq 14)
   std::array<Scalar, kMaxControlHorizon> switch_weight_{};   ///< P_j (objective 13)
   std::array<std::uint32_t, kMaxControlHorizon> index_weight_{};
-  Scalar Q_{}, Pi_{}, np_weight_{}, integral_limit_{}, flux_max_{}, current_max_{};
+  Scalar Q_{}, Pi_{}, np_weight_{}, current_weight_{}, integral_limit_{}, flux_max_{},
+      current_max_{};
   int nu_ = 1, n_ = 1;
 
   // Scratch of one search.
