@@ -540,5 +540,21 @@ TEST(GenericEnmpc, FaultOnNonFiniteInputReturnsAnAllowedZeroVector) {
   EXPECT_EQ(d.switch_state, npc3_index({0, 0, 0}));
 }
 
+TEST(GenericSearch, FloatCompilesAndDecides) {
+  EnmpcParams<float> p;
+  p.control_horizon = 2;
+  set_default_schedule(p);
+  GenericEnmpc<LimMachine<float>, Npc3Converter<float>> controller;
+  ASSERT_EQ(controller.configure(p, LimMachine<float>(p.model), Npc3Converter<float>{}, 100.f),
+            GenericSearchError::kNone);
+  GenericEnmpcInput<LimMachine<float>, Npc3Converter<float>> in;
+  in.measured = {5.f, 0.f, 0.2f, 0.f, 1.f};
+  in.converter.v_np = 1.f;
+  in.w.fill(1.02f);
+  const auto d = controller.step(in);
+  EXPECT_TRUE(d.feasible);
+  EXPECT_LT(d.switch_state, 27);
+}
+
 }  // namespace
 }  // namespace enmpc

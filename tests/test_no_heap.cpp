@@ -11,8 +11,11 @@
 #include "enmpc/control/dtc.hpp"
 #include "enmpc/control/enmpc.hpp"
 #include "enmpc/control/foc.hpp"
+#include "enmpc/control/generic_enmpc.hpp"
 #include "enmpc/estimation/drift_compensated_flux_estimator.hpp"
 #include "enmpc/estimation/voltage_model_flux_estimator.hpp"
+#include "enmpc/inverter/npc3_converter.hpp"
+#include "enmpc/model/lim_machine.hpp"
 #include "sim/loop_controller.hpp"
 #include "sim/plant.hpp"
 #include "sim/simulation.hpp"
@@ -175,6 +178,31 @@ TEST(NoHeap, SimulateAllocatesOnlyAtSetup) {
               static_cast<unsigned long long>(allocations[1]));
   EXPECT_EQ(allocations[0], allocations[1]);
   EXPECT_LT(allocations[1], 50u);
+}
+
+TEST(NoHeap, GenericEnmpcOnNpc3StepNu1To3) {
+  using Controller = GenericEnmpc<LimMachine<double>, Npc3Converter<double>>;
+  for (int nu = 1; nu <= 3; ++nu)
+    for (int delay = 0; delay <= 1; ++delay) {
+      EnmpcParams<double> p;
+      p.control_horizon = nu;
+      set_default_schedule(p);
+      p.computation_delay = delay;
+      Controller controller;  // setup
+      ASSERT_EQ(
+          controller.configure(p, LimMachine<double>(p.model), Npc3Converter<double>{}, 100, 1e-3),
+          GenericSearchError::kNone);
+      Controller::Input input;
+      input.w.fill(2.0);
+      CountAllocations count;
+      for (int k = 0; k < (nu == 3 ? 40 : 300); ++k) {
+        input.measured = measured(k);
+        input.converter.v_np = 0.1 * (k % 11);
+        if (k % 50 == 49) input.measured.v = std::numeric_limits<double>::quiet_NaN();
+        (void)controller.step(input);
+      }
+      EXPECT_EQ(count.allocations(), 0u) << "Nu " << nu << " delay " << delay;
+    }
 }
 
 }  // namespace
