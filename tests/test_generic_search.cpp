@@ -538,6 +538,14 @@ TEST(GenericEnmpc, FaultOnNonFiniteInputReturnsAnAllowedZeroVector) {
   EXPECT_TRUE(d.fault);
   // Allowed from (1,1,-1): (0,0,0) only ((1,1,1) and (-1,-1,-1) jump a leg).
   EXPECT_EQ(d.switch_state, npc3_index({0, 0, 0}));
+  // A NaN neutral-point voltage is nonsense too.
+  controller.reset(npc3_index({1, 1, 1}));
+  in.measured = {5, 0, 0.2, 0, 1};
+  in.converter.v_np = NAN;
+  const auto e = controller.step(in);
+  EXPECT_TRUE(e.fault);
+  EXPECT_EQ(e.switch_state, npc3_index({1, 1, 1}));  // already a zero vector: 0 transitions
+  EXPECT_EQ(controller.fault_steps(), 1u);  // reset() clears the count
 }
 
 TEST(GenericSearch, FloatCompilesAndDecides) {

@@ -111,7 +111,7 @@ class GenericEnmpc {
     } else {
       // Nothing feasible (or nothing within the budget): hold the present state, which is
       // always allowed and costs no switching.
-      ++infeasible_steps_;
+      if (!outcome.budget_exhausted) ++infeasible_steps_;
       decision.sequence.fill(previous);
     }
     decision.switch_state = decision.sequence[0];
@@ -148,6 +148,9 @@ class GenericEnmpc {
 
   static bool input_is_finite(const Input& input) {
     if (!input.measured.is_finite() || !std::isfinite(input.load)) return false;
+    if constexpr (requires { input.converter.is_finite(); }) {
+      if (!input.converter.is_finite()) return false;  // e.g. a NaN neutral-point voltage
+    }
     for (Scalar w : input.w)
       if (!std::isfinite(w)) return false;
     return true;

@@ -111,6 +111,7 @@ class Npc3Converter {
   /// The converter's own state: the neutral-point voltage (C1 and C2 follow from it and Vdc).
   struct State {
     Scalar v_np{};  ///< v_O - (v_P + v_N)/2 [V]
+    bool is_finite() const { return std::isfinite(v_np); }
   };
   static constexpr const char* kName = "npc3";
   static constexpr int kStateCount = kNpc3StateCount;
