@@ -21,6 +21,7 @@
 #include "enmpc/inverter/two_level_converter.hpp"
 #include "enmpc/model/lim_machine.hpp"
 #include "recorded_states.hpp"
+#include "sim/generic_bench.hpp"
 
 namespace enmpc {
 namespace {
@@ -545,7 +546,7 @@ TEST(GenericEnmpc, FaultOnNonFiniteInputReturnsAnAllowedZeroVector) {
   const auto e = controller.step(in);
   EXPECT_TRUE(e.fault);
   EXPECT_EQ(e.switch_state, npc3_index({1, 1, 1}));  // already a zero vector: 0 transitions
-  EXPECT_EQ(controller.fault_steps(), 1u);  // reset() clears the count
+  EXPECT_EQ(controller.fault_steps(), 1u);           // reset() clears the count
 }
 
 TEST(GenericSearch, FloatCompilesAndDecides) {
@@ -562,6 +563,22 @@ TEST(GenericSearch, FloatCompilesAndDecides) {
   const auto d = controller.step(in);
   EXPECT_TRUE(d.feasible);
   EXPECT_LT(d.switch_state, 27);
+}
+
+TEST(GenericBench, TimesEveryRecordedDecisionOnTheNpcTwin) {
+  EXPECT_EQ(sim::npc3_twin(0), npc3_index({1, -1, -1}));  // (1,0,0)
+  EXPECT_EQ(sim::npc3_twin(kZeroLow), npc3_index({-1, -1, -1}));
+  EXPECT_EQ(sim::npc3_twin(kZeroHigh), npc3_index({1, 1, 1}));
+  const sim::Scenario scenario = bench::experiment(2.0, 2);
+  std::vector<bench::RecordedStep> steps = bench::record_steps(scenario);
+  steps.resize(2000);
+  const sim::GenericBenchRow row =
+      sim::measure_generic_search(steps, bench::controller_params(scenario), 2);
+  EXPECT_EQ(row.nu, 2);
+  EXPECT_EQ(row.ns.size(), 4000u);
+  EXPECT_EQ(row.exhaustive_nodes, 27.0 * 27.0 * 4.0);
+  EXPECT_GT(row.nodes, 0.0);
+  EXPECT_LT(row.nodes, row.exhaustive_nodes / 4);  // pruned
 }
 
 }  // namespace
