@@ -181,10 +181,11 @@ bool expect_search_exact(const EnmpcParams<double>& p, const C& converter, Weigh
 
 template <class C>
 void random_searches(const C& converter, Weights qnp, int nu, int cases, std::uint64_t seed,
-                     double Q = 1e6, double Pi = 500) {
+                     double Q = 1e6, double Pi = 500, double pj = 0) {
   EnmpcParams<double> p = params_for(nu);
   p.Q = Q;
   p.Pi = Pi;
+  if (pj > 0) p.P.fill(pj);
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0, 1);
   int feasible = 0;
@@ -255,6 +256,14 @@ TEST(GenericSearch, FrozenAndPerStepIntegralsAreTheEnumeration) {
                             300 * (unit(rng) - 0.5), "integral", n);
       }
     }
+}
+
+TEST(GenericSearch, HeavySwitchingWeightsAreTheEnumeration) {
+  // Fig. 6's P_j = 10000: switchings dominate, so children are cut before they are predicted.
+  for (int nu = 1; nu <= 3; ++nu)
+    random_searches(Npc3{}, kNpWeight, nu, nu == 3 ? 15 : 300, 55 + nu, 1e6, 500, 1e4);
+  for (int nu = 1; nu <= 4; ++nu)
+    random_searches(TwoLevel{}, 0.0, nu, nu == 4 ? 20 : 300, 65 + nu, 1e6, 500, 1e4);
 }
 
 TEST(GenericSearch, TwoLevelRandomStatesNu1To5) {

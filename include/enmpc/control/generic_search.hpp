@@ -296,18 +296,22 @@ class GenericSearch {
     std::array<Scalar, kStates> bound;
     std::array<std::uint8_t, kStates> order;
     int count = 0;
+    // Every child's stage at k+depth+1 is at least Pi E-hat(k+depth+1)^2, fixed by p (eq 14):
+    // with its switching term that bounds a child before it is predicted.
+    const Scalar stage_floor = stage_bound(depth, p);
     for (int u = 0; u < kStates; ++u) {
       const auto input = static_cast<SwitchIndex>(u);
       if (!converter_.allowed(previous, input)) continue;  // hard constraint
+      const std::uint32_t child_index =
+          index + static_cast<std::uint32_t>(u) * index_weight_[depth];
+      Scalar c = cost + switch_weight_[depth] * Scalar(converter_.transitions(previous, input));
+      if (!may_improve(c + stage_floor, child_index)) continue;
       if (!spend(1)) return;
       const Scalar stage = predict(depth, p, input, child[u]);
       if (!(stage < infinity)) continue;
-      Scalar c = cost + switch_weight_[depth] * Scalar(converter_.transitions(previous, input));
       c = c + stage;  // objective 13, Algorithm 1's order
       child_cost[u] = c;
       bound[u] = c + stage_bound(child_depth, child[u]);
-      const std::uint32_t child_index =
-          index + static_cast<std::uint32_t>(u) * index_weight_[depth];
       if (!may_improve(bound[u], child_index)) continue;
       int slot = count++;  // insertion by (bound, index): cheapest first, ties in index order
       while (slot > 0 && bound[order[slot - 1]] > bound[u]) {
