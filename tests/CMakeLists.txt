@@ -97,3 +97,9 @@ foreach(name test_reliability_cli test_user_input_cli)
 endforeach()
 enmpc_add_test(test_user_text test_user_text.cpp)
 add_subdirectory(headers)  # core headers stand alone; the umbrella <enmpc/enmpc.hpp> (issue 12)
+# Converters and the generic ENMPC search (issue 12, i12-npc3).
+enmpc_add_test(test_npc3 test_npc3.cpp)
+enmpc_add_test(test_generic_search test_generic_search.cpp)
+target_include_directories(test_generic_search PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+# kPerStep, kFrozen, measured load and delay = 1 against an enumeration (issue 12 also-fix).
+enmpc_add_test(test_enmpc_variants test_enmpc_variants.cpp)

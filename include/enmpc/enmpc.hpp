@@ -6,14 +6,18 @@
 /// here allocates, throws, does I/O or reads a clock. The simulation library is apart:
 /// <enmpc/sim/*.hpp>, target enmpc::sim.
 
+#include "enmpc/model/induction_machine.hpp"
 #include "enmpc/model/integrators.hpp"
 #include "enmpc/model/lim_dynamics.hpp"
+#include "enmpc/model/lim_end_effects_machine.hpp"
 #include "enmpc/model/lim_machine.hpp"
 #include "enmpc/model/lim_parameters.hpp"
 #include "enmpc/model/lim_state.hpp"
 #include "enmpc/model/machine.hpp"
+#include "enmpc/model/pmsm_machine.hpp"
 
 #include "enmpc/inverter/converter.hpp"
+#include "enmpc/inverter/npc3_converter.hpp"
 #include "enmpc/inverter/space_vector_pwm.hpp"
 #include "enmpc/inverter/switch_state.hpp"
 #include "enmpc/inverter/switching_pattern.hpp"
@@ -29,8 +33,12 @@
 #include "enmpc/control/enmpc_search.hpp"
 #include "enmpc/control/foc.hpp"
 #include "enmpc/control/foc_params.hpp"
+#include "enmpc/control/generic_enmpc.hpp"
+#include "enmpc/control/generic_search.hpp"
+#include "enmpc/control/induction_tuning.hpp"
 #include "enmpc/control/lmpc_active_set.hpp"
 #include "enmpc/control/lmpc_model.hpp"
 #include "enmpc/control/lmpc_params.hpp"
 #include "enmpc/control/lmpc_qp.hpp"
 #include "enmpc/control/pi_controller.hpp"
+#include "enmpc/control/pmsm_foc.hpp"
