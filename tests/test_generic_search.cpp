@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "enmpc/control/enmpc_search.hpp"
@@ -20,6 +21,7 @@
 #include "enmpc/inverter/npc3_converter.hpp"
 #include "enmpc/inverter/two_level_converter.hpp"
 #include "enmpc/model/lim_machine.hpp"
+#include "enmpc/model/pmsm_machine.hpp"
 #include "recorded_states.hpp"
 #include "sim/generic_bench.hpp"
 
@@ -588,6 +590,57 @@ TEST(GenericBench, TimesEveryRecordedDecisionOnTheNpcTwin) {
   EXPECT_EQ(row.exhaustive_nodes, 27.0 * 27.0 * 4.0);
   EXPECT_GT(row.nodes, 0.0);
   EXPECT_LT(row.nodes, row.exhaustive_nodes / 4);  // pruned
+}
+
+// The surface PMSM of pmsm_machine.hpp under the generic ENMPC (the settings of
+// Pmsm.EnmpcWithTheGenericSearchTracks, tests/test_machines.cpp), 1 s: ramp to 100 rad/s,
+// 100 -> 200 N m load step. Returns {rms speed error after 50 ms [rad/s], rms i_d [A]}.
+std::pair<double, double> pmsm_run(double current_weight) {
+  const PmsmMachine<double> plant;
+  const TwoLevel converter({400.0});
+  EnmpcParams<double> params;
+  params.prediction_steps = 3;
+  params.step_multiples = {1, 1, 1};
+  params.Q = 1e3;
+  params.Pi = 0.5;
+  params.K = 1.5;
+  params.current_max = 300;
+  GenericEnmpc<PmsmMachine<double>, TwoLevel> enmpc;
+  EXPECT_EQ(enmpc.configure(params, plant, converter, 0.0, current_weight),
+            GenericSearchError::kNone);
+  const auto w = [](double t) { return t < 0.2 ? 500.0 * t : 100.0; };
+  const auto load = [](double t) { return t < 0.5 ? 100.0 : 200.0; };
+  PmsmState<double> x{};
+  double e2 = 0, id2 = 0;
+  int count = 0;
+  for (int k = 0; k < 10000; ++k) {
+    const double t = k * params.Ts;
+    GenericEnmpcInput<PmsmMachine<double>, TwoLevel> input;
+    input.measured = x;
+    for (int i = 0; i < enmpc.reference_count(); ++i)
+      input.w[i] = w(t + enmpc.reference_time(i) * params.Ts);
+    const auto v = converter.voltage(enmpc.step(input).switch_state, {});
+    for (int i = 0; i < 20; ++i) x = rk4_step(plant, x, v, load(t), params.Ts / 20);
+    if (t >= 0.05) {
+      const double e = w(t + params.Ts) - x.omega_m;
+      e2 += e * e;
+      id2 += x.i_d * x.i_d;
+      ++count;
+    }
+  }
+  return {std::sqrt(e2 / count), std::sqrt(id2 / count)};
+}
+
+TEST(GenericEnmpc, CopperLossTermTamesThePmsmDirectAxisCurrent) {
+  // Objective (13) has no current term, so on the surface PMSM i_d (no torque) wanders inside
+  // the 300 A limit; Q_i = 1e-4 /A^2 pulls it down at little cost in tracking. Measured:
+  // rms i_d 134.5 -> 22.5 A, rms error 0.061 -> 0.076 rad/s.
+  const auto [e0, id0] = pmsm_run(0.0);
+  const auto [e1, id1] = pmsm_run(1e-4);
+  EXPECT_GT(id0, 100.0);
+  EXPECT_LT(id1, 40.0);
+  EXPECT_LT(e0, 0.1);
+  EXPECT_LT(e1, 0.1);
 }
 
 }  // namespace
