@@ -2,6 +2,7 @@
 """The switching/tracking trade-off study of docs/TRADEOFF.md, over `enmpc run`.
 
   /usr/bin/python3 tools/tradeoff_study.py [--enmpc PATH] [--offline] [--only baselines|knob|front]
+  /usr/bin/python3 tools/tradeoff_study.py --store OUT/tradeoff_high_speed [--store OUT/...]
 
 Prints the Markdown tables of docs/TRADEOFF.md: the tuned baselines (DTC at 10, 25, 50,
 100 us, FOC at 2, 5, 10 kHz), the knob curve (transitions, rms and ripple against Pj for
@@ -10,7 +11,13 @@ transitions whose rms_speed_error and ripple_rms are both <= B's. --offline adds
 reference (Nu = 5, exact, no time limit; ~20 s per run). Every number is computed here from
 enmpc's outputs; nothing is typed in. It stands in for `enmpc sweep`/`enmpc pareto` (issue 9),
 which had not landed when this study was made.
+
+--store DIR reads the results.csv of `enmpc sweep sweeps/tradeoff_*_speed.toml` (docs/TRADEOFF.md,
+section 8) instead of running anything, and prints from it the baselines, every ENMPC point and
+the dominance table (best ENMPC point per baseline point B, and the ratio). Nothing is typed in.
 """
+import csv
+import json
 import argparse
 import math
 import os
@@ -104,12 +111,65 @@ def print_front(base, family, offline):
         print("| " + " | ".join(cells) + " |")
 
 
+def store_rows(directory):
+    """(speed, label, setting, metrics) of every `ok` row of DIR/results.csv."""
+    rows = []
+    with open(os.path.join(directory, "results.csv"), newline="") as f:
+        for r in csv.DictReader(f):
+            if r["status"] != "ok":
+                continue
+            m = {k: float(r[k]) for k in ("transitions_per_s", "rms_speed_error", "ripple_rms",
+                                         "load_dip", "load_recovery_time")}
+            if r["label"] == "DTC":
+                setting = f"DTC {float(r['axis.controller.period']) * 1e6:g} us"
+            elif r["label"] == "FOC":
+                setting = f"FOC {float(r['axis.controller.carrier_frequency']) / 1000:g} kHz"
+            else:
+                setting = f"{r['label']}, Pj {float(r['axis.controller.pj']):g}"
+            speed = json.loads(r["reference_breakpoints"])[-1][1]  # the held final speed
+            rows.append((speed, r["label"], setting, m))
+    return rows
+
+
+def print_store(directories):
+    rows = [row for d in directories for row in store_rows(d)]
+    print("| speed [m/s] | point | transitions/s | rms [m/s] | ripple_rms [m/s] | load_dip [m/s] "
+          "| load_recovery [ms] |")
+    print("|---|---|---|---|---|---|---|")
+    for speed, _, setting, m in rows:
+        print(f"| {speed:g} | {setting} | {fmt_m(m)} |")
+    print()
+    print("| speed [m/s] | B | B transitions/s | B rms | B ripple | best ENMPC point | its "
+          "transitions/s | rms | ripple | ratio |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for speed, label, setting, b in rows:
+        if label not in ("DTC", "FOC"):
+            continue
+        fam = [(s, m) for sp, lab, s, m in rows if sp == speed and lab.startswith("ENMPC")]
+        ok = [c for c in fam if c[1]["rms_speed_error"] <= b["rms_speed_error"] and
+              c[1]["ripple_rms"] <= b["ripple_rms"]]
+        cells = [f"{speed:g}", setting, f"{b['transitions_per_s']:.0f}",
+                 f"{b['rms_speed_error']:.4f}", f"{b['ripple_rms']:.4f}"]
+        if ok:
+            s, m = min(ok, key=lambda c: c[1]["transitions_per_s"])
+            cells += [s, f"{m['transitions_per_s']:.0f}", f"{m['rms_speed_error']:.4f}",
+                      f"{m['ripple_rms']:.4f}",
+                      f"{100 * m['transitions_per_s'] / b['transitions_per_s']:.0f} %"]
+        else:
+            cells += ["none", "–", "–", "–", "not reached"]
+        print("| " + " | ".join(cells) + " |")
+
+
 def main():
     ap = argparse.ArgumentParser()
+    ap.add_argument("--store", action="append", help="a sweep folder (holds results.csv)")
     ap.add_argument("--enmpc", default=L.ENMPC)
     ap.add_argument("--offline", action="store_true")
     ap.add_argument("--only", choices=("baselines", "knob", "front"))
     a = ap.parse_args()
+    if a.store:
+        print_store(a.store)
+        return
     L.ENMPC = a.enmpc
     base = baselines() if a.only in (None, "baselines", "front") else []
     if a.only in (None, "baselines"):
