@@ -13,21 +13,22 @@ std::string comparison_markdown(const ScenarioFile& file, const std::vector<Comp
       fmt::format("# {}\n\n", markdown_cell(file.title.empty() ? file.name : file.title));
   text +=
       "| controller | transitions/s | device Hz | rms error [m/s] | max error [m/s] | settle "
-      "start [s] | settle load [s] | max flux [Wb] | max current [A] | violations | infeasible |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "start [s] | settle load [s] | max flux [Wb] | max current [A] | violations | infeasible | "
+      "ripple rms [m/s] | load dip [m/s] | load recovery [s] |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const ComparisonRow& r : rows) {
     const Metrics& m = r.metrics;
     if (r.failed) {
-      text += fmt::format("| {} | failed | | | | | | | | | |\n", markdown_cell(r.label));
+      text += fmt::format("| {} | failed | | | | | | | | | | | | |\n", markdown_cell(r.label));
       continue;
     }
     text += fmt::format(
         "| {} | {:.0f} | {:.0f} | {:.5f} | {:.5f} | {:.4f} | {:.4f} | {:.3f} | {:.1f} | {} | {} "
-        "|\n",
+        "| {:.5f} | {:.5f} | {:.4f} |\n",
         markdown_cell(r.label) + (m.tracking ? "" : " (did not track)"), m.transitions_per_s,
         m.device_switching_hz, m.rms_speed_error, m.max_speed_error, m.settling_time_start,
         m.settling_time_load, m.max_flux, m.max_current, m.constraint_violations,
-        m.infeasible_steps);
+        m.infeasible_steps, m.ripple_rms, m.load_dip, m.load_recovery_time);
   }
   return text;
 }
@@ -36,14 +37,16 @@ std::string comparison_csv(const std::vector<ComparisonRow>& rows) {
   std::string text =
       "controller,status,transitions_per_s,device_switching_hz,rms_speed_error,max_speed_error,"
       "settling_time_start,settling_time_load,max_flux,max_current,constraint_violations,"
-      "infeasible_steps,tracking\n";
+      "infeasible_steps,tracking,ripple_rms,load_dip,load_recovery_time\n";
   for (const ComparisonRow& r : rows) {
     const Metrics& m = r.metrics;
-    text += fmt::format("{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{}\n",
-                        csv_field(r.label), r.failed ? "failed" : "ok", m.transitions_per_s,
-                        m.device_switching_hz, m.rms_speed_error, m.max_speed_error,
-                        m.settling_time_start, m.settling_time_load, m.max_flux, m.max_current,
-                        m.constraint_violations, m.infeasible_steps, m.tracking);
+    text += fmt::format(
+        "{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{},{:.9g},{:.9g},{:."
+        "9g}\n",
+        csv_field(r.label), r.failed ? "failed" : "ok", m.transitions_per_s, m.device_switching_hz,
+        m.rms_speed_error, m.max_speed_error, m.settling_time_start, m.settling_time_load,
+        m.max_flux, m.max_current, m.constraint_violations, m.infeasible_steps, m.tracking,
+        m.ripple_rms, m.load_dip, m.load_recovery_time);
   }
   return text;
 }
