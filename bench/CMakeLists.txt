@@ -9,3 +9,8 @@ target_link_libraries(bench_enmpc PRIVATE enmpc::sim benchmark::benchmark)
 # The results store of `enmpc sweep` (issue 9); tools/sweep_bench.sh measures the sweep itself.
 add_executable(bench_sweep_store bench_sweep_store.cpp)
 target_link_libraries(bench_sweep_store PRIVATE enmpc::sim benchmark::benchmark)
+
+# Issue 10: work against preemption in the tail of the trade-off formulation's step time.
+add_executable(bench_step_tail bench_step_tail.cpp)
+target_include_directories(bench_step_tail PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bench_step_tail PRIVATE enmpc::sim benchmark::benchmark)
