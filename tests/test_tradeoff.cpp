@@ -14,6 +14,7 @@
 #include "enmpc/control/enmpc.hpp"
 #include "recorded_states.hpp"
 #include "sim/metrics.hpp"
+#include "sim/settings.hpp"
 #include "sim/simulation.hpp"
 #include "sim/trace_sink.hpp"
 
@@ -281,6 +282,24 @@ TEST(TradeoffFront, RecommendedSettingKeepsItsRatioAgainstDtc100us) {
   EXPECT_LE(enmpc.ripple_rms, dtc.ripple_rms);
   const double ratio = enmpc.transitions_per_s / dtc.transitions_per_s;
   EXPECT_NEAR(ratio, 0.353, 0.1 * 0.353);
+}
+
+// ENMPC's sampling period as a front variable (docs/TRADEOFF.md, section 8): at Ts = 10 us with the
+// schedule scaled to keep the prediction interval (1,1,40,40,80 Ts = 1.62 ms), no flux term and
+// a 10 ms offset time, against DTC at the same 10 us. Reported: 2241 transitions/s against
+// 13430 (16.7 %), rms 0.0024 against 0.0079 m/s, ripple 0.0008 against 0.0014 m/s.
+TEST(TradeoffFront, TenMicrosecondSettingKeepsItsRatioAgainstDtc10us) {
+  const Figures dtc = run(dtc_at(2.0, 10e-6));
+  sim::Scenario s = enmpc_at(2.0, 2, 100);
+  s.controller.Ts = 10e-6;
+  sim::set_schedule(s.controller, {1, 1, 40, 40, 80});
+  s.controller.flux_weight = 0;
+  s.controller.offset_time = 0.01;
+  const Figures enmpc = run(s);
+  EXPECT_LE(enmpc.rms, dtc.rms);
+  EXPECT_LE(enmpc.ripple_rms, dtc.ripple_rms);
+  const double ratio = enmpc.transitions_per_s / dtc.transitions_per_s;
+  EXPECT_NEAR(ratio, 0.167, 0.1 * 0.167);
 }
 
 }  // namespace

@@ -20,6 +20,8 @@ import csv
 import json
 import argparse
 import math
+
+import numpy as np
 import os
 import sys
 
@@ -127,37 +129,59 @@ def store_rows(directory):
             else:
                 setting = f"{r['label']}, Pj {float(r['axis.controller.pj']):g}"
             speed = json.loads(r["reference_breakpoints"])[-1][1]  # the held final speed
+            m.update(trace_figures(os.path.join(directory, "points", r["id"], "trace.csv")))
             rows.append((speed, r["label"], setting, m))
     return rows
 
 
-def print_store(directories):
-    rows = [row for d in directories for row in store_rows(d)]
-    print("| speed [m/s] | point | transitions/s | rms [m/s] | ripple_rms [m/s] | load_dip [m/s] "
-          "| load_recovery [ms] |")
-    print("|---|---|---|---|---|---|---|")
-    for speed, _, setting, m in rows:
-        print(f"| {speed:g} | {setting} | {fmt_m(m)} |")
-    print()
-    print("| speed [m/s] | B | B transitions/s | B rms | B ripple | best ENMPC point | its "
-          "transitions/s | rms | ripple | ratio |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+def trace_figures(path):
+    """rms primary current |i_s| and mean secondary flux |lambda_r| from 0.2 s on, if the sweep
+    wrote this point's trace (`enmpc sweep --trace-every 1`); NaN otherwise."""
+    if not os.path.exists(path):
+        return {"i_rms": math.nan, "flux_mean": math.nan}
+    a = np.genfromtxt(path, delimiter=",", names=True)
+    keep = a["t"] >= 0.2
+    i2 = a["i_alpha"][keep] ** 2 + a["i_beta"][keep] ** 2
+    flux = np.hypot(a["lambda_alpha"][keep], a["lambda_beta"][keep])
+    return {"i_rms": float(np.sqrt(np.mean(i2))), "flux_mean": float(np.mean(flux))}
+
+
+def print_dominance(rows, current_bound=None):
+    """Per baseline point B: the ENMPC point with fewest transitions whose rms_speed_error and
+    ripple_rms are both <= B's (and, with current_bound, whose rms current is <= bound x B's)."""
+    print("| speed [m/s] | B | B transitions/s | B rms | B ripple | B i rms [A] | best ENMPC point "
+          "| its transitions/s | rms | ripple | i rms [A] | ratio |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for speed, label, setting, b in rows:
         if label not in ("DTC", "FOC"):
             continue
         fam = [(s, m) for sp, lab, s, m in rows if sp == speed and lab.startswith("ENMPC")]
         ok = [c for c in fam if c[1]["rms_speed_error"] <= b["rms_speed_error"] and
-              c[1]["ripple_rms"] <= b["ripple_rms"]]
+              c[1]["ripple_rms"] <= b["ripple_rms"] and
+              (current_bound is None or c[1]["i_rms"] <= current_bound * b["i_rms"])]
         cells = [f"{speed:g}", setting, f"{b['transitions_per_s']:.0f}",
-                 f"{b['rms_speed_error']:.4f}", f"{b['ripple_rms']:.4f}"]
+                 f"{b['rms_speed_error']:.4f}", f"{b['ripple_rms']:.4f}", f"{b['i_rms']:.1f}"]
         if ok:
             s, m = min(ok, key=lambda c: c[1]["transitions_per_s"])
             cells += [s, f"{m['transitions_per_s']:.0f}", f"{m['rms_speed_error']:.4f}",
-                      f"{m['ripple_rms']:.4f}",
+                      f"{m['ripple_rms']:.4f}", f"{m['i_rms']:.1f}",
                       f"{100 * m['transitions_per_s'] / b['transitions_per_s']:.0f} %"]
         else:
-            cells += ["none", "–", "–", "–", "not reached"]
+            cells += ["none", "–", "–", "–", "–", "not reached"]
         print("| " + " | ".join(cells) + " |")
+
+
+def print_store(directories):
+    rows = [row for d in directories for row in store_rows(d)]
+    print("| speed [m/s] | point | transitions/s | rms [m/s] | ripple_rms [m/s] | load_dip [m/s] "
+          "| load_recovery [ms] | i rms [A] | mean flux [Wb] |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for speed, _, setting, m in rows:
+        print(f"| {speed:g} | {setting} | {fmt_m(m)} | {m['i_rms']:.1f} | {m['flux_mean']:.3f} |")
+    print("\n#### Dominance: rms and ripple at or below B's\n")
+    print_dominance(rows)
+    print("\n#### Dominance with the rms primary current at most 1.2 x B's\n")
+    print_dominance(rows, current_bound=1.2)
 
 
 def main():

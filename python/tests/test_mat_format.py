@@ -57,3 +57,22 @@ def test_unknown_format_is_refused_and_writes_nothing():
     assert result.returncode == 2
     assert result.stderr.strip() == "enmpc: error: --format must be csv or mat (got xls)"
     assert os.listdir(out) == []
+
+
+def test_mat_and_csv_runs_hold_the_same_schedule_for_the_tradeoff_formulation():
+    # The 5-step schedule seen once in results.mat next to a 4-step one was a pin of the paper's
+    # schedule while the default formulation was the trade-off one; both writers report the
+    # run's own schedule (summary_json), whichever flag order sets formulation and Nu.
+    for order in (["--formulation", "tradeoff", "--nu", "2"], ["--nu", "2", "--formulation", "tradeoff"]):
+        flags = ["--duration", "0.02", *order]
+        mat_result, mat_out = run(*flags, "--format", "mat")
+        assert mat_result.returncode == 0, mat_result.stderr
+        csv_result, csv_out = run(*flags)
+        assert csv_result.returncode == 0, csv_result.stderr
+        mat = scipy.io.loadmat(os.path.join(mat_out, "results.mat"), squeeze_me=True,
+                               struct_as_record=False)
+        with open(os.path.join(csv_out, "summary.json")) as f:
+            csv_summary = json.load(f)
+        assert csv_summary["controller"]["prediction_step_periods"] == [1, 1, 4, 4, 8]
+        np.testing.assert_array_equal(mat["summary"].controller.prediction_step_periods,
+                                      [1, 1, 4, 4, 8])
