@@ -14,3 +14,7 @@ target_link_libraries(bench_sweep_store PRIVATE enmpc::sim benchmark::benchmark)
 add_executable(bench_step_tail bench_step_tail.cpp)
 target_include_directories(bench_step_tail PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bench_step_tail PRIVATE enmpc::sim benchmark::benchmark)
+# Issue 10: the terms of the trade-off cost on recorded closed-loop states (not a timing).
+add_executable(cost_terms cost_terms.cpp)
+target_include_directories(cost_terms PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cost_terms PRIVATE enmpc::sim fmt::fmt)
