@@ -180,8 +180,9 @@ def print_store(directories):
         print(f"| {speed:g} | {setting} | {fmt_m(m)} | {m['i_rms']:.1f} | {m['flux_mean']:.3f} |")
     print("\n#### Dominance: rms and ripple at or below B's\n")
     print_dominance(rows)
-    print("\n#### Dominance with the rms primary current at most 1.2 x B's\n")
-    print_dominance(rows, current_bound=1.2)
+    for bound in (1.2, 1.5):
+        print(f"\n#### Dominance with the rms primary current at most {bound:g} x B's\n")
+        print_dominance(rows, current_bound=bound)
 
 
 def main():
