@@ -112,8 +112,9 @@ const NumberSetting kNumbers[] = {
      },
      [](const S& s) { return static_cast<double>(s.controller.control_horizon); }},
     {"controller.Ts", "--ts", SettingScope::kEnmpc, 1e-6, 1e-2, false, false, "s",
-     "ENMPC sampling period Ts", [](S& s, double x) { s.controller.Ts = x; },
-     [](const S& s) { return s.controller.Ts; }},
+     "ENMPC sampling period Ts; the schedule is counted in periods and is not rescaled (give "
+     "--schedule to keep the prediction interval, docs/controller.md)",
+     [](S& s, double x) { s.controller.Ts = x; }, [](const S& s) { return s.controller.Ts; }},
     {"controller.Q", "--q", SettingScope::kEnmpc, 0, kBig, false, false, "1/(m/s)^2",
      "ENMPC speed-error weight Q of objective (13)", [](S& s, double x) { s.controller.Q = x; },
      [](const S& s) { return s.controller.Q; }},
