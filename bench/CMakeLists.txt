@@ -18,3 +18,8 @@ target_link_libraries(bench_step_tail PRIVATE enmpc::sim benchmark::benchmark)
 add_executable(cost_terms cost_terms.cpp)
 target_include_directories(cost_terms PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cost_terms PRIVATE enmpc::sim fmt::fmt)
+
+# The generic ENMPC search on LIM x 2l and LIM x npc3 (issue 12).
+add_executable(bench_generic_search bench_generic_search.cpp)
+target_include_directories(bench_generic_search PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bench_generic_search PRIVATE enmpc::sim benchmark::benchmark)

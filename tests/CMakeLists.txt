@@ -32,6 +32,8 @@ enmpc_add_test(test_dtc test_dtc.cpp)
 enmpc_add_test(test_svpwm test_svpwm.cpp)
 enmpc_add_test(test_foc test_foc.cpp)
 enmpc_add_test(test_flux_estimators test_flux_estimators.cpp)
+# Machines of issue 12: lim-end-effects, induction, pmsm (+ the PMSM FOC).
+enmpc_add_test(test_machines test_machines.cpp)
 
 # Hardening (issue 5): no heap in the loop, controllers under nonsense, numerical faults,
 # determinism, soak.
@@ -94,3 +96,10 @@ foreach(name test_reliability_cli test_user_input_cli)
   add_dependencies(${name} enmpc)
 endforeach()
 enmpc_add_test(test_user_text test_user_text.cpp)
+add_subdirectory(headers)  # core headers stand alone; the umbrella <enmpc/enmpc.hpp> (issue 12)
+# Converters and the generic ENMPC search (issue 12, i12-npc3).
+enmpc_add_test(test_npc3 test_npc3.cpp)
+enmpc_add_test(test_generic_search test_generic_search.cpp)
+target_include_directories(test_generic_search PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+# kPerStep, kFrozen, measured load and delay = 1 against an enumeration (issue 12 also-fix).
+enmpc_add_test(test_enmpc_variants test_enmpc_variants.cpp)
