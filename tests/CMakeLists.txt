@@ -94,3 +94,9 @@ foreach(name test_reliability_cli test_user_input_cli)
   add_dependencies(${name} enmpc)
 endforeach()
 enmpc_add_test(test_user_text test_user_text.cpp)
+
+# Issue 12: the one closed loop and the plug-ins change no result (pinned before the refactor).
+enmpc_add_test(test_default_run_pin test_default_run_pin.cpp)
+target_compile_definitions(test_default_run_pin PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
+  ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_default_run_pin enmpc)
