@@ -1,0 +1,218 @@
+#pragma once
+// The closed loop of Fig. 2 for any Machine x Converter, once: the converter applies the
+// controller's switching, the plant (classical RK4 over the machine, integrators.hpp) and the
+// converter's own state (a neutral point) advance by sub-steps, the controller observes.
+// `enmpc run`/`sweep` (simulate()), the recorded states of `enmpc bench` (recorded_steps.hpp)
+// and `enmpc rt` all step this loop; only what they do around a step differs.
+//
+// One control step k is decide() then apply(): decide() samples the plant at t = k Tc and asks
+// the controller (rt times it alone); apply() integrates over [t, t + Tc) and reports the
+// step's row. For the LIM on the two-level inverter the arithmetic is that of the former
+// sim::Plant loop, so outputs are byte-identical (tests/test_default_run_pin.cpp).
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <type_traits>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "enmpc/inverter/converter.hpp"
+#include "enmpc/inverter/switching_pattern.hpp"
+#include "enmpc/model/integrators.hpp"
+#include "enmpc/model/machine.hpp"
+#include "loop_controller.hpp"
+#include "profiles.hpp"
+#include "scenario.hpp"
+#include "trace_sink.hpp"
+
+namespace enmpc::sim {
+
+// A plant state this far beyond the drive's limits is no longer a motor but a diverging
+// integration (a stiff plant with too few sub-steps, absurd parameters): the run stops there
+// rather than going on until the numbers overflow.
+inline constexpr double kDivergenceFactor = 100;  // x the flux and current limits
+inline constexpr double kDivergenceSpeed = 1000;  // [m/s] or [rad/s]
+
+// What the trace shows of any machine: primary current, flux and speed in the LimState
+// layout (for the LIM, its state itself).
+template <Machine M>
+LimState<double> drive_view(const M& machine, const typename M::State& x) {
+  const AlphaBeta<typename M::Scalar> i = machine.primary_current(x), flux = machine.flux(x);
+  return {double(i.alpha), double(i.beta), double(flux.alpha), double(flux.beta),
+          double(machine.speed(x))};
+}
+
+// One control step's result.
+struct StepOutcome {
+  TraceRow row;             // plant at t, switching over [t, t + Tc), load at t
+  int state_changes = 0;    // segments whose switch state differs from the one before
+  double peak_flux = 0;     // largest flux magnitude at any sub-step of the period [Wb]
+  double peak_current = 0;  // largest |i_s| at any sub-step of the period [A]
+  bool violation = false;   // the plant exceeded a limit in the period
+  bool failed = false;      // non-finite or diverged: the run stops here
+  std::string failure;      // why, with the time (set only when failed)
+};
+
+template <Machine M, Converter C>
+class ClosedLoop {
+ public:
+  using Controller = BasicLoopController<M, C>;
+  static_assert(C::kLegs == 3, "the trace has three legs");
+
+  // `scenario` gives reference, load, sub-steps and the drive's limits.
+  ClosedLoop(const M& machine, const C& converter, std::unique_ptr<Controller> controller,
+             const Scenario& scenario)
+      : machine_(machine),
+        converter_(converter),
+        controller_(std::move(controller)),
+        reference_(scenario.reference),
+        load_(scenario.load),
+        substeps_(scenario.plant_substeps),
+        flux_max_(scenario.controller.flux_max),
+        current_max_(scenario.controller.current_max),
+        period_(controller_->period()) {}
+
+  double period() const { return period_; }  // Tc [s]
+  long steps_done() const { return k_; }
+  const typename M::State& plant() const { return x_; }
+  const typename C::State& converter_state() const { return c_; }
+  const M& machine() const { return machine_; }
+  Controller& controller() { return *controller_; }
+  const Controller& controller() const { return *controller_; }
+
+  // The controller decides the switching over [t, t + Tc) from the plant at t = k Tc.
+  const SwitchingPattern<double>& decide() {
+    t_ = static_cast<double>(k_) * period_;
+    sampled_ = x_;
+    load_now_ = load_(t_);
+    flux_estimate_ = controller_->secondary_flux_estimate();
+    controller_->sense_converter(c_);
+    pattern_ = controller_->step(t_, x_, load_now_);
+    return pattern_;
+  }
+
+  // The converter applies the decided switching over the period; the controller observes the
+  // plant at its end unless the step failed.
+  const StepOutcome& apply() {
+    StepOutcome& o = outcome_;
+    o.state_changes = 0;
+    int period_transitions = 0;
+    double peak_flux = 0, peak_current = 0;
+    bool finite = true;
+    for (int i = 0; i < pattern_.count && finite; ++i) {
+      const SwitchSegment<double>& segment = pattern_.segments[i];
+      period_transitions += converter_.transitions(previous_, segment.state);
+      o.state_changes += segment.state != previous_;
+      previous_ = segment.state;
+      if (segment.duration <= 0) continue;
+      // Sub-steps no longer than Tc / plant_substeps, whatever the segment's length.
+      const int substeps =
+          std::max(1, static_cast<int>(std::ceil(substeps_ * segment.duration / period_ - 1e-9)));
+      finite = advance(segment.state, segment.duration, substeps, peak_flux, peak_current);
+    }
+    o.row = {t_,         reference_(t_),     drive_view(machine_, sampled_),    flux_estimate_,
+             leg_duty(), period_transitions, double(machine_.thrust(sampled_)), load_now_};
+    o.peak_flux = peak_flux;
+    o.peak_current = peak_current;
+    o.violation = (M::kFluxLimited && peak_flux > flux_max_) || peak_current > current_max_;
+    o.failed = false;
+    ++k_;
+    if (!finite) {
+      o.failed = true;
+      o.failure = fmt::format("plant state became non-finite between t = {:.6f} s and {:.6f} s", t_,
+                              t_ + period_);
+    } else if (std::string why = divergence(peak_flux, peak_current); !why.empty()) {
+      o.failed = true;
+      o.failure = fmt::format("plant state diverged between t = {:.6f} s and {:.6f} s: {}", t_,
+                              t_ + period_, why);
+    } else {
+      controller_->observe(pattern_, x_);
+    }
+    return o;
+  }
+
+  const StepOutcome& step() {
+    decide();
+    return apply();
+  }
+
+ private:
+  // Integrates over `duration` [s] with switch state u held, in `substeps` RK4 steps; the
+  // converter's own state advances alongside with the phase currents at each sub-step's start.
+  // Updates the peaks with every sub-step's state; false if the state became non-finite.
+  bool advance(SwitchIndex u, double duration, int substeps, double& peak_flux,
+               double& peak_current) {
+    const double dt = duration / substeps;
+    peak_flux = std::max(peak_flux, double(machine_.flux_magnitude(x_)));
+    peak_current = std::max(peak_current, double(machine_.current_magnitude(x_)));
+    for (int s = 0; s < substeps; ++s) {
+      const AlphaBeta<double> voltage = converter_.voltage(u, c_);
+      if constexpr (!std::is_empty_v<typename C::State>)
+        c_ = converter_.advance(c_, u, to_three_phase(machine_.primary_current(x_)), dt);
+      x_ = rk4_step(machine_, x_, voltage, load_now_, dt);
+      peak_flux = std::max(peak_flux, double(machine_.flux_magnitude(x_)));
+      peak_current = std::max(peak_current, double(machine_.current_magnitude(x_)));
+    }
+    return x_.is_finite();
+  }
+
+  // Fraction of the period each leg spends at its upper level, weighted by the level: the
+  // switch state itself (0 or 1) for ENMPC and DTC on two levels, the duty cycle for PWM, the
+  // mean level in [-1, 1] for three levels.
+  std::array<double, 3> leg_duty() const {
+    std::array<double, 3> duty{};
+    const double period = pattern_.period();
+    for (int i = 0; i < pattern_.count; ++i) {
+      const SwitchIndex u = pattern_.segments[i].state;
+      const double share = pattern_.segments[i].duration / period;
+      for (int leg = 0; leg < 3; ++leg)
+        duty[static_cast<std::size_t>(leg)] += converter_.leg_level(u, leg) * share;
+    }
+    return duty;
+  }
+
+  std::string divergence(double peak_flux, double peak_current) const {
+    if (peak_current > kDivergenceFactor * current_max_)
+      return fmt::format("|i_s| = {:.4g} A, beyond {} x the current limit {} A", peak_current,
+                         kDivergenceFactor, current_max_);
+    if (M::kFluxLimited && peak_flux > kDivergenceFactor * flux_max_)
+      return fmt::format("|lambda_r| = {:.4g} Wb, beyond {} x the flux limit {} Wb", peak_flux,
+                         kDivergenceFactor, flux_max_);
+    const double speed = std::fabs(double(machine_.speed(x_)));
+    if (speed > kDivergenceSpeed)
+      return fmt::format("|v| = {:.4g} m/s, beyond {} m/s", speed, kDivergenceSpeed);
+    return {};
+  }
+
+  M machine_;
+  C converter_;
+  std::unique_ptr<Controller> controller_;
+  PiecewiseLinearProfile reference_;
+  StepProfile load_;
+  int substeps_;
+  double flux_max_, current_max_;
+  double period_;
+  typename M::State x_{};
+  typename C::State c_{};
+  SwitchIndex previous_ = C::kInitialState;
+  long k_ = 0;
+  double t_ = 0, load_now_ = 0;
+  typename M::State sampled_{};
+  AlphaBeta<double> flux_estimate_{};
+  SwitchingPattern<double> pattern_{};
+  StepOutcome outcome_{};
+};
+
+// The paper's pair: the LIM of Table 2 on the two-level inverter.
+using LimClosedLoop = ClosedLoop<LimMachine<double>, TwoLevelConverter<double>>;
+
+// That loop for a validated scenario, with the controller it names.
+LimClosedLoop make_lim_closed_loop(const Scenario& scenario);
+LimClosedLoop make_lim_closed_loop(const Scenario& scenario,
+                                   std::unique_ptr<LoopController> controller);
+
+}  // namespace enmpc::sim

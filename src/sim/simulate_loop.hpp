@@ -1,0 +1,50 @@
+#pragma once
+// simulate() for any Machine x Converter: steps a ClosedLoop through a scenario's duration,
+// timing each decision, accumulating the figures of docs/metrics.md and handing each row to a
+// sink as it is produced.
+
+#include <chrono>
+#include <cstdint>
+
+#include "closed_loop.hpp"
+#include "run_statistics.hpp"
+#include "simulation.hpp"
+
+namespace enmpc::sim {
+
+template <Machine M, Converter C>
+SimulationResult simulate_loop(ClosedLoop<M, C>& loop, const Scenario& scenario, TraceSink* sink) {
+  const long steps = step_count(scenario);
+  SimulationResult result;
+  StatisticsAccumulator statistics(scenario);
+  for (long k = 0; k < steps; ++k) {
+    const auto started = std::chrono::steady_clock::now();
+    loop.decide();
+    const auto finished = std::chrono::steady_clock::now();
+    const std::int64_t controller_ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(finished - started).count();
+    const StepOutcome& step = loop.apply();
+    result.leg_transitions += step.row.transitions;
+    result.state_changes += step.state_changes;
+    statistics.add(step.row, controller_ns);
+    if (sink) sink->row(step.row);
+    if (step.failed) {
+      result.failed = true;
+      result.failure = step.failure;
+      break;
+    }
+    result.peak_flux = std::max(result.peak_flux, step.peak_flux);
+    result.peak_current = std::max(result.peak_current, step.peak_current);
+    result.constraint_violations += step.violation;
+  }
+  result.statistics = statistics.finish();
+  const LoopCounters counters = loop.controller().counters();
+  result.infeasible_steps = counters.infeasible_steps;
+  result.fault_steps = counters.fault_steps;
+  result.nodes = counters.nodes;
+  result.budget_exhausted_steps = counters.budget_exhausted_steps;
+  result.solver_failures = counters.solver_failures;
+  return result;
+}
+
+}  // namespace enmpc::sim
