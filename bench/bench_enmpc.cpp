@@ -12,12 +12,19 @@
 #include <map>
 #include <vector>
 
-#include "algorithm1_baseline.hpp"
-#include "recorded_states.hpp"
+#include "sim/algorithm1_baseline.hpp"
+#include "sim/recorded_steps.hpp"
 #include "sim/simulation.hpp"
 
 namespace enmpc::bench {
 namespace {
+
+using sim::Algorithm1Baseline;
+using sim::BaselineResult;
+using sim::controller_params;
+using sim::experiment;
+using sim::record_steps;
+using sim::RecordedStep;
 
 // Both experiments, each recorded in closed loop with the horizon benchmarked.
 struct Recording {

@@ -9,11 +9,11 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "algorithm1_baseline.hpp"
 #include "bench_lmpc.hpp"
 #include "flag_checks.hpp"
-#include "recorded_states.hpp"
+#include "sim/algorithm1_baseline.hpp"
 #include "sim/one_line.hpp"
+#include "sim/recorded_steps.hpp"
 #include "sim/settings.hpp"
 
 namespace enmpc::app {
@@ -37,14 +37,14 @@ double percentile(std::vector<double> v, double q) {
 }
 
 Row measure(int nu, int repeats, CostFormulation formulation, double pj) {
-  std::vector<bench::RecordedStep> steps;
+  std::vector<sim::RecordedStep> steps;
   std::vector<std::size_t> starts;  // where each experiment begins in `steps`
   EnmpcParams<double> params;
   for (double speed : {2.0, 0.1}) {
-    const sim::Scenario scenario = bench::experiment(speed, nu, formulation, pj);
-    params = bench::controller_params(scenario);
+    const sim::Scenario scenario = sim::experiment(speed, nu, formulation, pj);
+    params = sim::controller_params(scenario);
     starts.push_back(steps.size());
-    const auto recorded = bench::record_steps(scenario);
+    const auto recorded = sim::record_steps(scenario);
     steps.insert(steps.end(), recorded.begin(), recorded.end());
   }
 
@@ -67,7 +67,7 @@ Row measure(int nu, int repeats, CostFormulation formulation, double pj) {
 
   // Algorithm 1 from scratch on a sample of the same states (all of them for small Nu).
   // (Algorithm 1 is objective (13): no baseline for the trade-off formulation.)
-  const bench::Algorithm1Baseline baseline(params);
+  const sim::Algorithm1Baseline baseline(params);
   const std::size_t stride = nu <= 2 ? 1 : (nu == 3 ? 10 : (nu == 4 ? 50 : 200));
   std::vector<double> baseline_ns;
   for (std::size_t k = 0; k < steps.size() && !params.tradeoff(); k += stride) {
@@ -107,17 +107,17 @@ AnytimeRow measure_anytime(int nu, long budget) {
   std::vector<double> ns;
   long bites = 0, steps_total = 0;
   for (double speed : {2.0, 0.1}) {
-    sim::Scenario scenario = bench::experiment(speed, nu);
+    sim::Scenario scenario = sim::experiment(speed, nu);
     if (budget > 0) scenario.controller.node_budget = static_cast<std::uint32_t>(budget);
-    const auto steps = bench::record_steps(scenario);
+    const auto steps = sim::record_steps(scenario);
     // Replaying in order through a fresh controller reproduces the run; time each step.
-    Enmpc<double> controller(bench::controller_params(scenario));
+    Enmpc<double> controller(sim::controller_params(scenario));
     double sq = 0;
     long held = 0, transitions_count = 0;
     SwitchIndex previous = controller.applied();
     const double Ts = scenario.controller.Ts;
     for (std::size_t k = 0; k < steps.size(); ++k) {
-      const bench::RecordedStep& s = steps[k];
+      const sim::RecordedStep& s = steps[k];
       const auto t0 = Clock::now();
       const EnmpcDecision<double> d = controller.step(s.input);
       const auto t1 = Clock::now();

@@ -14,12 +14,10 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "enmpc/control/enmpc.hpp"
-#include "enmpc/estimation/voltage_model_flux_estimator.hpp"
 #include "flag_checks.hpp"
-#include "recorded_states.hpp"
+#include "sim/closed_loop.hpp"
 #include "sim/duration_histogram.hpp"
-#include "sim/plant.hpp"
+#include "sim/recorded_steps.hpp"
 #include "sim/settings.hpp"
 
 namespace enmpc::app {
@@ -84,7 +82,7 @@ std::string check_rt_options(const RtOptions& o) {
         std::pair{"--node-budget", static_cast<double>(o.node_budget)}})
     if (std::string e = sim::check_number(sim::number_setting_of_flag(flag), value); !e.empty())
       return fmt::format("{} {}", flag, e);
-  const double Ts = bench::controller_params(bench::experiment(o.speed, o.nu)).Ts;
+  const double Ts = sim::experiment(o.speed, o.nu).controller.Ts;
   if (o.duration < Ts * (1 - 1e-9) || std::llround(o.duration / Ts) < 1)
     return fmt::format("--duration must cover at least one period Ts: in [{}, 3600] s (got {} s)",
                        Ts, o.duration);
@@ -92,19 +90,16 @@ std::string check_rt_options(const RtOptions& o) {
 }
 
 int rt_command(const RtOptions& o) {
-  sim::Scenario scenario = bench::experiment(o.speed, o.nu);
-  EnmpcParams<double> params = bench::controller_params(scenario);
-  if (o.node_budget > 0) params.node_budget = static_cast<std::uint32_t>(o.node_budget);
-  const double Ts = params.Ts;
+  sim::Scenario scenario = sim::experiment(o.speed, o.nu);
+  if (o.node_budget > 0)
+    scenario.controller.node_budget = static_cast<std::uint32_t>(o.node_budget);
+  const double Ts = scenario.controller.Ts;
   const auto period_ns = static_cast<std::int64_t>(std::llround(Ts * 1e9));
   const auto periods = static_cast<long>(std::llround(o.duration / Ts));
 
-  // Setup (may allocate, may fail without privilege): nothing of it is in the loop.
-  sim::Plant plant(scenario.plant, scenario.plant_substeps);
-  Enmpc<double> controller(params);
-  VoltageModelFluxEstimator<double> estimator(params.model, Ts);  // eq 15
-  estimator.reset({plant.state().i_alpha, plant.state().i_beta});
-  const auto voltages = voltage_table(params.vdc);
+  // Setup (may allocate, may fail without privilege): nothing of it is in the loop. The loop
+  // is the simulator's (sim/closed_loop.hpp): plant, inverter, flux estimator (eq 15), ENMPC.
+  sim::LimClosedLoop loop = sim::make_lim_closed_loop(scenario);
   // Histograms, not one value a period: memory does not grow with the duration.
   sim::DurationHistogram response, wake, compute;
   const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
@@ -119,7 +114,7 @@ int rt_command(const RtOptions& o) {
   }
 
   std::array<long, kBins> histogram{};
-  long misses = 0, budget_steps = 0;
+  long misses = 0;
   double sq_error = 0;
   std::int64_t release = now_ns() + 10 * period_ns;
   for (long k = 0; k < periods; ++k) {
@@ -127,21 +122,10 @@ int rt_command(const RtOptions& o) {
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) != 0) {
     }
     const std::int64_t woke = now_ns();
-    const double t = static_cast<double>(k) * Ts;
-    EnmpcInput<double> input;
-    input.measured = plant.state();
-    input.measured.lambda_alpha = estimator.secondary_flux().alpha;
-    input.measured.lambda_beta = estimator.secondary_flux().beta;
-    input.load_force = scenario.load(t);
-    for (int i = 0; i < controller.reference_count(); ++i)
-      input.w[i] = scenario.reference(t + controller.reference_time(i) * Ts);
-    const EnmpcDecision<double> d = controller.step(input);
+    loop.decide();
     const std::int64_t decided = now_ns();
-    budget_steps += d.budget_exhausted;
-    const SwitchIndex applied = controller.applied();
-    plant.advance(voltages[applied], input.load_force, Ts);
-    estimator.update(voltages[applied], {plant.state().i_alpha, plant.state().i_beta});
-    if (t >= 0.2) sq_error += (input.w[0] - input.measured.v) * (input.w[0] - input.measured.v);
+    const sim::TraceRow& row = loop.apply().row;
+    if (row.t >= 0.2) sq_error += (row.w - row.x.v) * (row.w - row.x.v);
     const std::int64_t done = now_ns();
     wake.add(woke - release);
     compute.add(decided - woke);
@@ -151,6 +135,7 @@ int rt_command(const RtOptions& o) {
     misses += done > release + period_ns;  // the work of period k must end by release k+1
     release += period_ns;
   }
+  const long budget_steps = loop.controller().counters().budget_exhausted_steps;
 
   // [us]; the ceil(q n)-th smallest value, to 0.1 % (sim/duration_histogram.hpp).
   const auto pct = [](const sim::DurationHistogram& h, double q) {

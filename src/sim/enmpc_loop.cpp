@@ -33,6 +33,7 @@ SwitchingPattern<double> BasicEnmpcLoop<Scalar>::step(double t, const LimState<d
   input.load_force = Scalar(load);
   for (int i = 0; i < controller_.reference_count(); ++i)
     input.w[i] = Scalar(reference_(t + controller_.reference_time(i) * period_));
+  if (probe_) probe_->before_step(input, controller_.integral_error(), controller_.applied());
   nodes_ += controller_.step(input).nodes;
   return SwitchingPattern<double>::hold(controller_.applied(), period_);
 }

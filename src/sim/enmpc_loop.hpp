@@ -9,6 +9,16 @@
 
 namespace enmpc::sim {
 
+// Sees what the controller is given at each step, just before it decides (recorded_steps.hpp
+// keeps it for replays): its input, its E(k) of eq (14) and u(k-1).
+template <typename Scalar>
+class EnmpcInputProbe {
+ public:
+  virtual ~EnmpcInputProbe() = default;
+  virtual void before_step(const EnmpcInput<Scalar>& input, Scalar integral_error,
+                           SwitchIndex previous) = 0;
+};
+
 template <typename Scalar>
 class BasicEnmpcLoop final : public LoopController {
  public:
@@ -18,6 +28,8 @@ class BasicEnmpcLoop final : public LoopController {
   void observe(const SwitchingPattern<double>& applied, const LimState<double>& plant) override;
   AlphaBeta<double> secondary_flux_estimate() const override;
   LoopCounters counters() const override;
+  // `probe` (not owned; nullptr for none) sees every step's input.
+  void set_probe(EnmpcInputProbe<Scalar>* probe) { probe_ = probe; }
 
  private:
   Enmpc<Scalar> controller_;
@@ -26,6 +38,7 @@ class BasicEnmpcLoop final : public LoopController {
   FluxSource flux_source_;
   BasicFluxEstimator<Scalar> estimator_;
   std::uint64_t nodes_ = 0;
+  EnmpcInputProbe<Scalar>* probe_ = nullptr;
 };
 
 using EnmpcLoop = BasicEnmpcLoop<double>;

@@ -1,8 +1,9 @@
 #pragma once
-// The baseline of the benchmarks: a straightforward transcription of Algorithm 1 (Section III).
-// Every one of the s = 8^Nu sequences is predicted from scratch; a sequence is abandoned as
-// soon as its partial cost exceeds J_opt (step 5); a predicted state beyond a limit makes its
-// cost infinite. No sharing, ordering or bounds: what the paper timed at 60 us (Nu = 1).
+// The baseline of the benchmarks (`enmpc bench`, bench/bench_enmpc.cpp): a straightforward
+// transcription of Algorithm 1 (Section III). Every one of the s = 8^Nu sequences is predicted from
+// scratch; a sequence is abandoned as soon as its partial cost exceeds J_opt (step 5); a predicted
+// state beyond a limit makes its cost infinite. No sharing, ordering or bounds: what the paper
+// timed at 60 us (Nu = 1).
 
 #include <array>
 #include <cstdint>
@@ -10,7 +11,7 @@
 
 #include "enmpc/control/enmpc.hpp"
 
-namespace enmpc::bench {
+namespace enmpc::sim {
 
 struct BaselineResult {
   SwitchIndex switch_state = kZeroLow;
@@ -74,4 +75,4 @@ class Algorithm1Baseline {
   std::array<AlphaBeta<double>, kSwitchStateCount> voltages_;
 };
 
-}  // namespace enmpc::bench
+}  // namespace enmpc::sim

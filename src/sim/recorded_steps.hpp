@@ -1,0 +1,34 @@
+#pragma once
+// Controller inputs recorded from a closed-loop run (Fig. 2: plant, inverter, flux estimator,
+// ENMPC), so that benchmarks and tests can replay real states of the paper's experiments. The
+// run is the one closed loop of closed_loop.hpp, with a probe on the ENMPC adapter.
+
+#include <vector>
+
+#include "enmpc/control/enmpc.hpp"
+#include "scenario.hpp"
+
+namespace enmpc::sim {
+
+// What the controller saw at one instant k, and its own state just before deciding.
+struct RecordedStep {
+  EnmpcInput<double> input;
+  double integral_error;  // E(k) of eq (14)
+  SwitchIndex previous;   // u(k-1)
+};
+
+// The controller settings a scenario runs with: its Vdc is the inverter's (Scenario::vdc).
+EnmpcParams<double> controller_params(const Scenario& scenario);
+
+// Runs `scenario` (ENMPC in double on the LIM and the two-level inverter) in closed loop as
+// simulate() does and keeps every controller input, up to where the run stops. Replaying the
+// inputs in order through a fresh controller with the same settings reproduces the run's
+// decisions exactly (the controller is deterministic).
+std::vector<RecordedStep> record_steps(const Scenario& scenario);
+
+// The paper's two experiments (Section V): 0 -> 2 m/s and 0 -> 0.1 m/s, 1 s each, with the
+// paper's objective (13) unless told otherwise, and switching weight P_j = pj.
+Scenario experiment(double speed, int control_horizon,
+                    CostFormulation formulation = CostFormulation::kPaper, double pj = 1);
+
+}  // namespace enmpc::sim
