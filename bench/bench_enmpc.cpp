@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sim/algorithm1_baseline.hpp"
+#include "sim/percentile.hpp"
 #include "sim/recorded_steps.hpp"
 #include "sim/simulation.hpp"
 
@@ -126,10 +127,9 @@ void BM_StepBudget(benchmark::State& state) {
     exhausted += d.budget_exhausted;
     ++steps;
   });
-  std::sort(ns.begin(), ns.end());
-  state.counters["p50_ns"] = ns[ns.size() / 2];
-  state.counters["p999_ns"] = ns[std::min(ns.size() - 1, ns.size() * 999 / 1000)];
-  state.counters["max_ns"] = ns.back();
+  state.counters["p50_ns"] = sim::nearest_rank_percentile(ns, 0.5);  // sim/percentile.hpp
+  state.counters["p999_ns"] = sim::nearest_rank_percentile(ns, 0.999);
+  state.counters["max_ns"] = *std::max_element(ns.begin(), ns.end());
   state.counters["budget_bites_pct"] = 100.0 * double(exhausted) / double(steps);
 }
 BENCHMARK(BM_StepBudget)->Args({5, 4000})->Args({5, 8000});

@@ -100,3 +100,5 @@ enmpc_add_test(test_default_run_pin test_default_run_pin.cpp)
 target_compile_definitions(test_default_run_pin PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
   ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_default_run_pin enmpc)
+enmpc_add_test(test_percentile test_percentile.cpp)
+enmpc_add_test(test_integral_error test_integral_error.cpp)

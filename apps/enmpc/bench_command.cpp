@@ -13,6 +13,7 @@
 #include "flag_checks.hpp"
 #include "sim/algorithm1_baseline.hpp"
 #include "sim/one_line.hpp"
+#include "sim/percentile.hpp"
 #include "sim/recorded_steps.hpp"
 #include "sim/settings.hpp"
 
@@ -30,10 +31,9 @@ struct Row {
   double baseline_ratio;    // median Algorithm 1 time / median fast time, same states
 };
 
+// The nearest-rank percentile of summary.json and `enmpc rt` (sim/percentile.hpp).
 double percentile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
-  return v[i];
+  return sim::nearest_rank_percentile(std::move(v), q);
 }
 
 Row measure(int nu, int repeats, CostFormulation formulation, double pj) {

@@ -137,7 +137,7 @@ int rt_command(const RtOptions& o) {
   }
   const long budget_steps = loop.controller().counters().budget_exhausted_steps;
 
-  // [us]; the ceil(q n)-th smallest value, to 0.1 % (sim/duration_histogram.hpp).
+  // [us]; the nearest-rank percentile (sim/percentile.hpp), to 0.1 % (duration_histogram.hpp).
   const auto pct = [](const sim::DurationHistogram& h, double q) {
     return (q >= 1 ? h.max() : h.quantile(q)) / 1e3;
   };

@@ -1,5 +1,7 @@
 #include "duration_histogram.hpp"
 
+#include "percentile.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -46,10 +48,8 @@ double DurationHistogram::mean() const {
 
 double DurationHistogram::quantile(double q) const {
   if (!count_) return 0;
-  // The same rank as sorting all values and taking index ceil(q n) - 1.
-  const double rank = std::ceil(q * static_cast<double>(count_)) - 1;
-  const std::uint64_t index =
-      std::min<std::uint64_t>(rank > 0 ? static_cast<std::uint64_t>(rank) : 0, count_ - 1);
+  // The rank of sorting all values and taking the nearest-rank percentile (percentile.hpp).
+  const std::uint64_t index = nearest_rank_index(q, static_cast<std::size_t>(count_));
   std::uint64_t seen = 0;
   for (std::size_t b = 0; b < buckets_.size(); ++b) {
     seen += buckets_[b];

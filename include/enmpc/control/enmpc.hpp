@@ -204,13 +204,10 @@ class Enmpc {
   Scalar reference_offset() const { return reference_offset_; }
 
  private:
-  /// Eq (14) with the paper's guard against wind-up: E saturates at +-integral_limit.
+  /// Eq (14) with the paper's guard against wind-up: E saturates at +-integral_limit (the one
+  /// implementation, enmpc_search.hpp's integrate_clamped, with its NaN rule).
   Scalar integrate(Scalar e, Scalar increment) const {
-    const Scalar next = e + increment;
-    // K = 0 times an overflowed w - v is NaN: nothing to integrate (found by fuzz_controllers).
-    if (!(next == next)) return e;
-    const Scalar limit = params_.integral_limit;
-    return next > limit ? limit : (next < -limit ? -limit : next);
+    return integrate_clamped(e, increment, params_.integral_limit);
   }
 
   /// Load-force observer of the trade-off formulation: the speed measured now against the one

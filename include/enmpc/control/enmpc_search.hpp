@@ -58,10 +58,14 @@ struct CandidateLanes {
   void set(int u, Scalar x) { p[u / kPerPack][u % kPerPack] = x; }
 };
 
-/// Eq (14) with the paper's guard against wind-up: E saturates at +-limit.
+/// Eq (14), E(k+1) = E(k) + K (w(k) - v(k)) = e + increment, with the paper's guard against
+/// wind-up: E saturates at +-limit. The one implementation: the controller's E(k) (enmpc.hpp)
+/// and every predicted E-hat of the searches use it. A NaN sum (K = 0 times an overflowed
+/// w - v, found by fuzz_controllers) integrates nothing: E stays e.
 template <typename Scalar>
 constexpr Scalar integrate_clamped(Scalar e, Scalar increment, Scalar limit) {
   const Scalar next = e + increment;
+  if (!(next == next)) return e;
   return next > limit ? limit : (next < -limit ? -limit : next);
 }
 
