@@ -67,7 +67,8 @@ class Enmpc {
           integral_gain_[j] = params.K;
           break;
         case IntegralPrediction::kFrozen:
-          integral_gain_[j] = Scalar(0);
+          // E-hat(k+1) = E(k) + K (w(k) - v(k)) (eq 14), then held (enmpc_params.hpp).
+          integral_gain_[j] = j == 0 ? params.K : Scalar(0);
           break;
       }
     }
