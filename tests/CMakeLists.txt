@@ -102,3 +102,6 @@ target_compile_definitions(test_default_run_pin PRIVATE ENMPC_EXECUTABLE="$<TARG
 add_dependencies(test_default_run_pin enmpc)
 enmpc_add_test(test_percentile test_percentile.cpp)
 enmpc_add_test(test_integral_error test_integral_error.cpp)
+enmpc_add_test(test_plugins test_plugins.cpp)
+target_compile_definitions(test_plugins PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>")
+add_dependencies(test_plugins enmpc)

@@ -28,7 +28,8 @@ add_library(enmpc_sim STATIC
   lmpc_loop.cpp
   lmpc_solver.cpp
   lmpc_ipopt.cpp
-  recorded_steps.cpp)
+  recorded_steps.cpp
+  plugin_registry.cpp)
 add_library(enmpc::sim ALIAS enmpc_sim)
 target_include_directories(enmpc_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(enmpc_sim PUBLIC enmpc::core fmt::fmt nlohmann_json::nlohmann_json

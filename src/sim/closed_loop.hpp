@@ -63,14 +63,15 @@ class ClosedLoop {
   using Controller = BasicLoopController<M, C>;
   static_assert(C::kLegs == 3, "the trace has three legs");
 
-  // `scenario` gives reference, load, sub-steps and the drive's limits.
+  // `scenario` gives reference, load, sub-steps and the drive's limits; it must outlive the
+  // loop (its profiles are read, not copied: setup allocates nothing that grows with them).
   ClosedLoop(const M& machine, const C& converter, std::unique_ptr<Controller> controller,
              const Scenario& scenario)
       : machine_(machine),
         converter_(converter),
         controller_(std::move(controller)),
-        reference_(scenario.reference),
-        load_(scenario.load),
+        reference_(&scenario.reference),
+        load_(&scenario.load),
         substeps_(scenario.plant_substeps),
         flux_max_(scenario.controller.flux_max),
         current_max_(scenario.controller.current_max),
@@ -88,7 +89,7 @@ class ClosedLoop {
   const SwitchingPattern<double>& decide() {
     t_ = static_cast<double>(k_) * period_;
     sampled_ = x_;
-    load_now_ = load_(t_);
+    load_now_ = (*load_)(t_);
     flux_estimate_ = controller_->secondary_flux_estimate();
     controller_->sense_converter(c_);
     pattern_ = controller_->step(t_, x_, load_now_);
@@ -114,7 +115,7 @@ class ClosedLoop {
           std::max(1, static_cast<int>(std::ceil(substeps_ * segment.duration / period_ - 1e-9)));
       finite = advance(segment.state, segment.duration, substeps, peak_flux, peak_current);
     }
-    o.row = {t_,         reference_(t_),     drive_view(machine_, sampled_),    flux_estimate_,
+    o.row = {t_,         (*reference_)(t_),  drive_view(machine_, sampled_),    flux_estimate_,
              leg_duty(), period_transitions, double(machine_.thrust(sampled_)), load_now_};
     o.peak_flux = peak_flux;
     o.peak_current = peak_current;
@@ -191,8 +192,8 @@ class ClosedLoop {
   M machine_;
   C converter_;
   std::unique_ptr<Controller> controller_;
-  PiecewiseLinearProfile reference_;
-  StepProfile load_;
+  const PiecewiseLinearProfile* reference_;
+  const StepProfile* load_;
   int substeps_;
   double flux_max_, current_max_;
   double period_;

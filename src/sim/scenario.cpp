@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "plugin_registry.hpp"
+
 namespace enmpc::sim {
 
 const char* flux_estimator_name(FluxEstimatorKind kind) {
@@ -51,6 +53,7 @@ long step_count(const Scenario& scenario) {
 }
 
 std::string validate(const Scenario& s) {
+  if (std::string e = check_plugins(s); !e.empty()) return e;  // machine x converter x controller
   if (ParameterError e = s.plant.validate(); e != ParameterError::kNone)
     return fmt::format("plant parameters: {}", describe(e));
   if (ParameterError e = s.controller.model.validate(); e != ParameterError::kNone)

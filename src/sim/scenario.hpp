@@ -1,6 +1,7 @@
 #pragma once
 // One experiment: plant, inverter, controller, reference, load, duration.
 
+#include <map>
 #include <string>
 
 #include "enmpc/control/dtc.hpp"
@@ -28,6 +29,23 @@ enum class ControllerKind {
   kDtc,    // classical DTC with a PI speed loop (the paper's baseline, its ref. [29])
   kFoc,    // indirect rotor-flux-oriented control with SVPWM (what industry would use)
   kLmpc,   // linearised continuous-set MPC with SVPWM, the paper's "MPC of [10]" (docs/lmpc.md)
+};
+
+// A plug-in a run chooses (plugin_registry.hpp): its type and the keys of its [machine] or
+// [converter] table beyond what a Scenario holds already (the LIM's [plant], the inverter's
+// vdc). A key not given takes the plug-in's default.
+struct PluginSettings {
+  std::string type;
+  std::map<std::string, double> numbers;
+  std::map<std::string, std::string> choices;
+  double number(const std::string& key, double fallback) const {
+    const auto it = numbers.find(key);
+    return it == numbers.end() ? fallback : it->second;
+  }
+  std::string choice(const std::string& key, const std::string& fallback) const {
+    const auto it = choices.find(key);
+    return it == choices.end() ? fallback : it->second;
+  }
 };
 
 // One run: plant, inverter, reference, load and the controller that drives them. A scenario
@@ -67,6 +85,10 @@ struct Scenario {
   double settle_window = 5e-3;
   // Arithmetic of the ENMPC controller and its estimator (the plant is always double).
   ControllerPrecision controller_precision = ControllerPrecision::kDouble;
+  // The plant's machine and the converter that drives it (issue 12): the paper's LIM (whose
+  // parameters are `plant`) on the two-level inverter (whose parameter is `vdc`) by default.
+  PluginSettings machine{"lim", {}, {}};
+  PluginSettings converter{"2l", {}, {}};
 };
 
 const char* flux_estimator_name(FluxEstimatorKind kind);

@@ -13,6 +13,7 @@
 
 #include "input_limits.hpp"
 #include "one_line.hpp"
+#include "plugin_registry.hpp"
 #include "scenario_table.hpp"
 #include "settings.hpp"
 #include "writers.hpp"
@@ -195,6 +196,37 @@ void apply_section(const std::string& source, const std::string& section, const 
   }
 }
 
+// [machine] or [converter]: the type first, then the keys of that plug-in's table
+// (plugin_registry.hpp), each checked where it stands.
+void apply_plugin_section(const std::string& source, const std::string& section,
+                          const toml::table& table, Scenario& run) {
+  if (const toml::node* type = table.get("type"))
+    apply_key(source, section + ".type", *type, SettingScope::kRun, run, nullptr);
+  PluginSettings& settings = section == "machine" ? run.machine : run.converter;
+  const PluginEntry* entry =
+      section == "machine" ? find_machine(settings.type) : find_converter(settings.type);
+  for (auto&& [name, node] : table) {
+    const std::string own(name.str()), key = section + "." + own;
+    if (own == "type") continue;
+    if (node.is_table()) fail(source, node, key, "unknown table");
+    if (entry && find_plugin_number(*entry, own)) {
+      if (find_plugin_number(*entry, own)->integer && !node.is_integer())
+        fail(source, node, key, "must be an integer");
+      settings.numbers[own] = number_of(source, node, key);
+    } else if (entry && find_plugin_choice(*entry, own)) {
+      auto text = node.value_exact<std::string>();
+      if (!text) fail(source, node, key, "must be a string");
+      settings.choices[own] = *text;
+    }
+    // An unknown key is named by check_plugin_parameters, with what is allowed.
+    else {
+      settings.numbers[own] = 0;
+    }
+    if (std::string e = check_plugin_parameters(run); !e.empty())
+      fail(source, node, key, e.rfind(key + " ", 0) == 0 ? e.substr(key.size() + 1) : e);
+  }
+}
+
 Scenario controller_run(const std::string& source, const toml::table& table, const Scenario& base,
                         int index) {
   Scenario run = base;
@@ -283,10 +315,14 @@ bool parse_scenario_table(const toml::table& root, const std::string& source, Sc
         const toml::table* table = node.as_table();
         if (!table) fail(source, node, key, "must be a table");
         apply_section(source, key, *table, base);
+      } else if (key == "machine" || key == "converter") {
+        const toml::table* table = node.as_table();
+        if (!table) fail(source, node, key, "must be a table");
+        apply_plugin_section(source, key, *table, base);
       } else if (node.is_table()) {
         fail(source, node, key,
-             "unknown table (allowed: reference, load, plant, limits, metrics, "
-             "[[controller]])");
+             "unknown table (allowed: reference, load, plant, limits, metrics, machine, "
+             "converter, [[controller]])");
       } else {
         apply_key(source, key, node, SettingScope::kRun, base, nullptr);
       }

@@ -2,6 +2,7 @@
 
 #include "lmpc_settings.hpp"
 #include "one_line.hpp"
+#include "plugin_registry.hpp"
 
 #include <cctype>
 #include <cerrno>
@@ -318,6 +319,21 @@ const ChoiceSetting kChoices[] = {
      [](const S& s) -> std::string {
        return s.controller_precision == ControllerPrecision::kFloat ? "float" : "double";
      }},
+    // The plug-ins (issue 12, plugin_registry.hpp): their tables' other keys are theirs.
+    {"machine.type", "--machine", SettingScope::kRun, machine_types(),
+     "Machine of the plant: lim (the paper's LIM, the default) or another of "
+     "docs/scenarios.md's machines; its parameters are the [machine] table",
+     [](S& s, const std::string& x) {
+       if (x != s.machine.type) s.machine = {x, {}, {}};
+     },
+     [](const S& s) { return s.machine.type; }},
+    {"converter.type", "--converter", SettingScope::kRun, converter_types(),
+     "Converter driving it: 2l (the paper's two-level inverter, the default) or another of "
+     "docs/scenarios.md's converters; its parameters are the [converter] table",
+     [](S& s, const std::string& x) {
+       if (x != s.converter.type) s.converter = {x, {}, {}};
+     },
+     [](const S& s) { return s.converter.type; }},
 };
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "simulation.hpp"
 
 #include "closed_loop.hpp"
+#include "plugin_registry.hpp"
 #include "simulate_loop.hpp"
 
 namespace enmpc::sim {
@@ -15,9 +16,13 @@ LimClosedLoop make_lim_closed_loop(const Scenario& scenario) {
   return make_lim_closed_loop(scenario, make_loop_controller(scenario));
 }
 
-SimulationResult simulate(const Scenario& scenario, TraceSink* sink) {
+SimulationResult simulate_lim_on_two_level(const Scenario& scenario, TraceSink* sink) {
   LimClosedLoop loop = make_lim_closed_loop(scenario);
   return simulate_loop(loop, scenario, sink);
+}
+
+SimulationResult simulate(const Scenario& scenario, TraceSink* sink) {
+  return simulate_pair(scenario, sink);
 }
 
 }  // namespace enmpc::sim

@@ -10,8 +10,16 @@
 #include <fmt/format.h>
 
 #include "lmpc_settings.hpp"
+#include "plugin_registry.hpp"
 
 namespace enmpc::sim {
+
+nlohmann::json parameters_json(const LimParameters<double>& p) {
+  return {{"Rs", p.Rs}, {"Rr", p.Rr},         {"Ls", p.Ls},   {"Lr", p.Lr},
+          {"Lm", p.Lm}, {"h", p.h},           {"M", p.M},     {"D", p.D},
+          {"np", p.np}, {"sigma", p.sigma()}, {"Tr", p.Tr()}, {"kf", p.kf()}};
+}
+
 namespace {
 
 const char* integral_prediction_name(IntegralPrediction mode) {
@@ -24,12 +32,6 @@ const char* integral_prediction_name(IntegralPrediction mode) {
       return "frozen";
   }
   return "unknown";
-}
-
-nlohmann::json parameters_json(const LimParameters<double>& p) {
-  return {{"Rs", p.Rs}, {"Rr", p.Rr},         {"Ls", p.Ls},   {"Lr", p.Lr},
-          {"Lm", p.Lm}, {"h", p.h},           {"M", p.M},     {"D", p.D},
-          {"np", p.np}, {"sigma", p.sigma()}, {"Tr", p.Tr()}, {"kf", p.kf()}};
 }
 
 nlohmann::json breakpoints_json(const std::vector<Breakpoint>& points) {
@@ -114,6 +116,8 @@ nlohmann::json scenario_json(const Scenario& s) {
       {"label", s.label},
       {"plant", parameters_json(s.plant)},
       {"vdc", s.vdc},
+      {"machine", machine_json(s)},
+      {"converter", converter_json(s)},
       {"limits", {{"flux_max", s.controller.flux_max}, {"current_max", s.controller.current_max}}},
       {"controller", controller},
       {"reference_breakpoints", breakpoints_json(s.reference.points())},
