@@ -4,13 +4,17 @@
 # Debian's python3), the Cortex-M images under QEMU (tools/embedded.sh); then the suite built with
 # AddressSanitizer + UndefinedBehaviorSanitizer (build/asan, soak tests skipped) and a seeded
 # libFuzzer pass of 300,000 executions per target (tools/fuzz.sh --ci). ENMPC_QUICK_TEST=1 stops
-# before the sanitizers.
+# before the sanitizers. After the Release ctest, tools/package_check.sh builds examples/consumer
+# against the installed package.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
 cmake -S . -B build/test -DCMAKE_BUILD_TYPE=Release -DENMPC_BUILD_TESTS=ON -DENMPC_BUILD_BENCH=ON >/dev/null
 cmake --build build/test -j2
 ctest --test-dir build/test -j2 --output-on-failure
+# The installable package: install build/test into a temporary prefix and build and run
+# examples/consumer against it (docs/ARCHITECTURE.md).
+bash tools/package_check.sh build/test
 # Cortex-M7 and M4F images under QEMU: decisions equal to the host's, instruction counts within
 # 10 % of the committed baseline (docs/EMBEDDED.md).
 bash tools/embedded.sh
