@@ -112,5 +112,6 @@ add_dependencies(test_default_run_pin enmpc)
 enmpc_add_test(test_percentile test_percentile.cpp)
 enmpc_add_test(test_integral_error test_integral_error.cpp)
 enmpc_add_test(test_plugins test_plugins.cpp)
-target_compile_definitions(test_plugins PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>")
+target_compile_definitions(test_plugins PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
+  ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_plugins enmpc)

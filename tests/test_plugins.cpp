@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -16,6 +17,8 @@
 #include "sim/plugin_registry.hpp"
 #include "sim/scenario.hpp"
 #include "sim/scenario_file.hpp"
+#include "sim/simulation.hpp"
+#include "sim/trace_sink.hpp"
 
 namespace enmpc::sim {
 namespace {
@@ -46,7 +49,7 @@ TEST(Plugins, TheDefaultIsTheLimOnTheTwoLevelInverterWithEveryController) {
 TEST(Plugins, UnknownTypesAndKeysAreNamedWithWhatIsAllowed) {
   Scenario s;
   s.machine.type = "stepper";
-  EXPECT_EQ(validate(s).rfind("machine.type must be lim", 0), 0u) << validate(s);
+  EXPECT_EQ(validate(s).rfind("machine.type must be lim, lim-end-effects", 0), 0u) << validate(s);
   s = Scenario{};
   s.converter.type = "matrix";
   EXPECT_EQ(validate(s).rfind("converter.type must be 2l", 0), 0u) << validate(s);
@@ -54,9 +57,9 @@ TEST(Plugins, UnknownTypesAndKeysAreNamedWithWhatIsAllowed) {
   s.machine.numbers["J"] = 0.1;
   EXPECT_EQ(validate(s),
             "machine.J is not a parameter of machine lim (its parameters are the [plant] table)");
-  for (const PairEntry& p : pair_entries()) {
-    EXPECT_NE(find_machine(p.machine), nullptr) << p.machine;
-    EXPECT_NE(find_converter(p.converter), nullptr) << p.converter;
+  for (const PairEntry* p : pair_entries()) {
+    EXPECT_NE(find_machine(p->machine), nullptr) << p->machine;
+    EXPECT_NE(find_converter(p->converter), nullptr) << p->converter;
   }
 }
 
@@ -79,7 +82,7 @@ TEST(Plugins, BadSelectionsAreRefusedInOneLineWithExitCode2) {
   const fs::path out = temp("out");
   for (const auto& [args, expected] :
        {std::pair{std::vector<std::string>{"run", "--machine", "stepper", "--out", out.string()},
-                  std::string("--machine must be lim")},
+                  std::string("--machine must be lim or lim-end-effects")},
         std::pair{std::vector<std::string>{"run", "--converter", "npc9", "--out", out.string()},
                   std::string("--converter must be 2l")},
         std::pair{std::vector<std::string>{"run", bad.string(), "--out", out.string()},
@@ -91,6 +94,92 @@ TEST(Plugins, BadSelectionsAreRefusedInOneLineWithExitCode2) {
     EXPECT_FALSE(fs::exists(out));
   }
   fs::remove(bad);
+}
+
+TEST(Plugins, TheLimWithEndEffectsRunsTheLimControllersButNotLmpc) {
+  Scenario s;
+  s.machine.type = "lim-end-effects";
+  s.duration = 0.3;
+  for (ControllerKind k : {ControllerKind::kEnmpc, ControllerKind::kDtc, ControllerKind::kFoc}) {
+    s.controller_kind = k;
+    ASSERT_EQ(validate(s), "") << controller_kind_name(k);
+  }
+  s.controller_kind = ControllerKind::kLmpc;
+  EXPECT_EQ(validate(s),
+            "controller lmpc is not defined for machine lim-end-effects on converter 2l "
+            "(defined: enmpc, dtc, foc)");
+  s.controller_kind = ControllerKind::kEnmpc;
+  s.machine.numbers["primary_length"] = -1;
+  EXPECT_EQ(validate(s).rfind("machine.primary_length must be", 0), 0u) << validate(s);
+}
+
+// Duncan's f(Q) = (1 - e^-Q)/Q takes thrust away as the speed rises: the same run on the LIM
+// with end effects delivers less force per primary current than on the plain LIM, and with a
+// primary 1000 times longer (Q 1000 times larger, f(Q) near 0) it is the plain LIM again.
+TEST(Plugins, EndEffectsCostThrustAndVanishForALongPrimary) {
+  const auto run = [](const std::string& machine, double length) {
+    Scenario s;
+    s.duration = 0.4;
+    s.machine.type = machine;
+    if (length > 0) s.machine.numbers["primary_length"] = length;
+    TraceRecorder rows;
+    const SimulationResult r = simulate(s, &rows);
+    EXPECT_FALSE(r.failed) << r.failure;
+    double force_per_current = 0;  // mean F_e / |i_s| once at speed
+    int n = 0;
+    for (const TraceRow& row : rows.rows)
+      if (row.t > 0.3) {
+        force_per_current += row.F_e / row.x.current_magnitude();
+        ++n;
+      }
+    return force_per_current / n;
+  };
+  const double lim = run("lim", 0), duncan = run("lim-end-effects", 0);
+  const double long_primary = run("lim-end-effects", 216.0);
+  EXPECT_LT(duncan, 0.97 * lim);               // f(Q) = 0.075 at 2 m/s (docs/machines.md)
+  EXPECT_NEAR(long_primary, lim, 5e-3 * lim);  // the closed loops differ by 0.2 %
+}
+
+// Mean |v - w| [m/s] over [from, to) of a run.
+double mean_error(const Scenario& run, double from, double to) {
+  TraceRecorder rows;
+  const SimulationResult r = simulate(run, &rows);
+  EXPECT_FALSE(r.failed) << run.label << ": " << r.failure;
+  double sum = 0;
+  int n = 0;
+  for (const TraceRow& row : rows.rows)
+    if (row.t >= from && row.t < to) {
+      sum += std::fabs(row.x.v - row.w);
+      ++n;
+    }
+  return n ? sum / n : 1e9;
+}
+
+// scenarios/machines/end_effects.toml: every controller tracks 0.1 m/s; at 2 m/s ENMPC still
+// does, while FOC (its force limit reached with 20 % less thrust per commanded force) settles
+// near 1.79 m/s, as docs/machines.md reports; on the plain LIM FOC tracks 2 m/s.
+TEST(Plugins, TheEndEffectsScenarioRunsEveryController) {
+  ScenarioFile file;
+  std::string error;
+  ASSERT_TRUE(load_scenario_file(fs::path(ENMPC_SOURCE_DIR) / "scenarios/machines/end_effects.toml",
+                                 file, error))
+      << error;
+  ASSERT_EQ(file.runs.size(), 4u);
+  for (Scenario run : file.runs) {
+    EXPECT_EQ(run.machine.type, "lim-end-effects");
+    run.duration = 1.2;  // 0.1 m/s, then 2 m/s held from 0.7 s
+    ASSERT_EQ(validate(run), "") << run.label;
+    EXPECT_LT(mean_error(run, 0.4, 0.5), 0.02) << run.label;
+    const double at_2 = mean_error(run, 1.1, 1.2);
+    if (run.controller_kind == ControllerKind::kEnmpc) {
+      EXPECT_LT(at_2, 0.02) << run.label;
+    }
+    if (run.controller_kind == ControllerKind::kFoc) {
+      EXPECT_GT(at_2, 0.1) << run.label;
+      run.machine = {"lim", {}, {}};
+      EXPECT_LT(mean_error(run, 1.1, 1.2), 0.02) << "FOC on the plain LIM";
+    }
+  }
 }
 
 }  // namespace

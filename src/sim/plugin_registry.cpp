@@ -14,51 +14,55 @@ namespace enmpc::sim {
 // The reference pair's run (simulation.cpp).
 SimulationResult simulate_lim_on_two_level(const Scenario& scenario, TraceSink* sink);
 
+// The plug-ins of src/sim/plugins/ (each defines its entries there).
+extern const PluginEntry kLimEndEffectsMachine;
+extern const PairEntry kLimEndEffectsOnTwoLevel;
+
 namespace {
 
 std::string no_check(const Scenario&) {
   return {};
 }
 
-// The machines. The LIM's parameters are the [plant] table (settings.cpp), Table 2 by default.
-const PluginEntry kMachines[] = {
-    {"lim",
-     "the paper's linear induction motor (eqs 1-7), Table 2 unless [plant] says otherwise",
-     {},
-     {},
-     [](const Scenario& s) { return parameters_json(s.plant); },
-     no_check},
-};
+// The paper's LIM: its parameters are the [plant] table (settings.cpp), Table 2 by default.
+constinit const PluginEntry kLimMachine = {
+    "lim",
+    "the paper's linear induction motor (eqs 1-7), Table 2 unless [plant] says otherwise",
+    {},
+    {},
+    [](const Scenario& s) { return parameters_json(s.plant); },
+    no_check};
 
-// The converters. The two-level inverter's one parameter is the top-level vdc.
-const PluginEntry kConverters[] = {
-    {"2l",
-     "the paper's two-level three-phase inverter (eqs 8-10, Table 1), 8 switch states",
-     {},
-     {},
-     [](const Scenario& s) {
-       return nlohmann::json{{"vdc", s.vdc}};
-     },
-     no_check},
-};
+// The paper's two-level inverter: its one parameter is the top-level vdc.
+constinit const PluginEntry kTwoLevelConverter = {
+    "2l",
+    "the paper's two-level three-phase inverter (eqs 8-10, Table 1), 8 switch states",
+    {},
+    {},
+    [](const Scenario& s) {
+      return nlohmann::json{{"vdc", s.vdc}};
+    },
+    no_check};
 
 using K = ControllerKind;
 constexpr K kLimControllers[] = {K::kEnmpc, K::kDtc, K::kFoc, K::kLmpc};
+constinit const PairEntry kLimOnTwoLevel = {"lim", "2l", kLimControllers,
+                                            simulate_lim_on_two_level};
 
-// The pairs the loop runs and the controllers defined on each.
-const PairEntry kPairs[] = {
-    {"lim", "2l", kLimControllers, simulate_lim_on_two_level},
-};
+// The tables: a plug-in is one line in each that concerns it.
+constinit const PluginEntry* const kMachines[] = {&kLimMachine, &kLimEndEffectsMachine};
+constinit const PluginEntry* const kConverters[] = {&kTwoLevelConverter};
+constinit const PairEntry* const kPairs[] = {&kLimOnTwoLevel, &kLimEndEffectsOnTwoLevel};
 
-const PluginEntry* find_in(std::span<const PluginEntry> table, const std::string& type) {
-  for (const PluginEntry& e : table)
-    if (type == e.type) return &e;
+const PluginEntry* find_in(std::span<const PluginEntry* const> table, const std::string& type) {
+  for (const PluginEntry* e : table)
+    if (type == e->type) return e;
   return nullptr;
 }
 
-std::vector<std::string> types_of(std::span<const PluginEntry> table) {
+std::vector<std::string> types_of(std::span<const PluginEntry* const> table) {
   std::vector<std::string> types;
-  for (const PluginEntry& e : table) types.emplace_back(e.type);
+  for (const PluginEntry* e : table) types.emplace_back(e->type);
   return types;
 }
 
@@ -103,13 +107,13 @@ std::string check_table(const char* table, const PluginEntry& entry, const Plugi
 
 }  // namespace
 
-std::span<const PluginEntry> machine_entries() {
+std::span<const PluginEntry* const> machine_entries() {
   return kMachines;
 }
-std::span<const PluginEntry> converter_entries() {
+std::span<const PluginEntry* const> converter_entries() {
   return kConverters;
 }
-std::span<const PairEntry> pair_entries() {
+std::span<const PairEntry* const> pair_entries() {
   return kPairs;
 }
 std::vector<std::string> machine_types() {
@@ -126,8 +130,8 @@ const PluginEntry* find_converter(const std::string& type) {
 }
 
 const PairEntry* find_pair(const std::string& machine, const std::string& converter) {
-  for (const PairEntry& p : kPairs)
-    if (machine == p.machine && converter == p.converter) return &p;
+  for (const PairEntry* p : kPairs)
+    if (machine == p->machine && converter == p->converter) return p;
   return nullptr;
 }
 
@@ -164,8 +168,8 @@ std::string check_plugins(const Scenario& s) {
   const PairEntry* pair = find_pair(s.machine.type, s.converter.type);
   if (!pair) {
     std::vector<std::string> supported;
-    for (const PairEntry& p : kPairs)
-      supported.push_back(fmt::format("{} on {}", p.machine, p.converter));
+    for (const PairEntry* p : kPairs)
+      supported.push_back(fmt::format("{} on {}", p->machine, p->converter));
     return fmt::format("machine {} on converter {} is not supported (supported: {})",
                        s.machine.type, s.converter.type, fmt::join(supported, ", "));
   }

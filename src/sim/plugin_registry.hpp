@@ -4,7 +4,8 @@
 // --machine) and converters (converter.type, --converter) with their parameter tables, and
 // the machine x converter pairs the closed loop can run, with the controllers defined on
 // each. Adding a machine: its model (include/enmpc/model/), its entry and loop adapters
-// (src/sim/plugins/<name>.cpp, its own), then one line in the tables of plugin_registry.cpp,
+// (src/sim/plugins/<name>.cpp, its own: a constinit PluginEntry and a PairEntry per
+// converter), then its lines in the tables of plugin_registry.cpp (declaration and entry),
 // one in src/sim/CMakeLists.txt and its keys in docs/scenarios.md: 3 files outside its own.
 
 #include <span>
@@ -55,9 +56,9 @@ struct PairEntry {
   SimulationResult (*simulate)(const Scenario&, TraceSink*);
 };
 
-std::span<const PluginEntry> machine_entries();
-std::span<const PluginEntry> converter_entries();
-std::span<const PairEntry> pair_entries();
+std::span<const PluginEntry* const> machine_entries();
+std::span<const PluginEntry* const> converter_entries();
+std::span<const PairEntry* const> pair_entries();
 
 std::vector<std::string> machine_types();    // in table order, "lim" first
 std::vector<std::string> converter_types();  // "2l" first
