@@ -140,6 +140,22 @@ TEST(Plugins, EndEffectsCostThrustAndVanishForALongPrimary) {
   EXPECT_NEAR(long_primary, lim, 5e-3 * lim);  // the closed loops differ by 0.2 %
 }
 
+// `enmpc bench --converter npc3`: the generic exact search's figures on 27 states.
+TEST(Plugins, BenchTimesTheGenericSearchOnTheNpcInverter) {
+  const test::Finished r = test::run_enmpc(
+      {"bench", "--converter", "npc3", "--max-nu", "1", "--repeats", "1", "--json"}, temp("b"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json rows = nlohmann::json::parse(r.out).at("rows");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0]["converter"], "npc3");
+  EXPECT_EQ(rows[0]["exhaustive_nodes"].get<double>(), 27.0 * 4);  // 27^1 x N = 4 steps
+  EXPECT_GT(rows[0]["nodes"].get<double>(), 0);
+  EXPECT_LE(rows[0]["nodes"].get<double>(), 27.0 * 4);
+  const test::Finished bad = test::run_enmpc({"bench", "--converter", "npc9"}, temp("b2"));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.lines(), 1) << bad.err;
+}
+
 // Mean |v - w| [m/s] over [from, to) of a run.
 double mean_error(const Scenario& run, double from, double to) {
   TraceRecorder rows;

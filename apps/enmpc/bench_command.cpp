@@ -12,6 +12,7 @@
 #include "bench_lmpc.hpp"
 #include "flag_checks.hpp"
 #include "sim/algorithm1_baseline.hpp"
+#include "sim/generic_bench.hpp"
 #include "sim/one_line.hpp"
 #include "sim/percentile.hpp"
 #include "sim/recorded_steps.hpp"
@@ -145,6 +146,56 @@ AnytimeRow measure_anytime(int nu, long budget) {
   return row;
 }
 
+// The generic exact search (control/generic_search.hpp) on the three-level NPC inverter, on
+// the LIM states of both experiments (sim/generic_bench.hpp): 27^Nu sequences.
+int npc3_command(const BenchOptions& o) {
+  const int max_nu = std::min(o.max_nu, 3);
+  nlohmann::ordered_json out;
+  out["converter"] = "npc3";
+  out["rows"] = nlohmann::ordered_json::array();
+  if (!o.json)
+    fmt::print(
+        "ENMPC generic exact search on the NPC three-level inverter (27 states, -1 <-> +1 "
+        "forbidden,\nneutral-point weight 100 /V^2), states of the 2 m/s and 0.1 m/s "
+        "experiments\n\n{:>3} {:>11} {:>11} {:>11} {:>11} {:>10} {:>12} {:>9}\n",
+        "Nu", "median ns", "p99 ns", "p99.9 ns", "max ns", "nodes", "27^Nu N", "visited");
+  for (int nu = 1; nu <= max_nu; ++nu) {
+    std::vector<sim::RecordedStep> steps;
+    EnmpcParams<double> params;
+    for (double speed : {2.0, 0.1}) {
+      const sim::Scenario scenario = sim::experiment(speed, nu);
+      params = sim::controller_params(scenario);
+      const auto recorded = sim::record_steps(scenario);
+      steps.insert(steps.end(), recorded.begin(), recorded.end());
+    }
+    const sim::GenericBenchRow r = sim::measure_generic_search(steps, params, o.repeats);
+    if (r.ns.empty()) continue;
+    const double visited = 100.0 * r.nodes / r.exhaustive_nodes;
+    out["rows"].push_back({{"controller", "enmpc"},
+                           {"converter", "npc3"},
+                           {"nu", nu},
+                           {"median_ns", percentile(r.ns, 0.5)},
+                           {"p99_ns", percentile(r.ns, 0.99)},
+                           {"p999_ns", percentile(r.ns, 0.999)},
+                           {"max_ns", percentile(r.ns, 1.0)},
+                           {"nodes", r.nodes},
+                           {"exhaustive_nodes", r.exhaustive_nodes},
+                           {"visited_pct", visited}});
+    if (!o.json)
+      fmt::print("{:>3} {:>11.0f} {:>11.0f} {:>11.0f} {:>11.0f} {:>10.1f} {:>12.0f} {:>8.2f}%\n",
+                 nu, percentile(r.ns, 0.5), percentile(r.ns, 0.99), percentile(r.ns, 0.999),
+                 percentile(r.ns, 1.0), r.nodes, r.exhaustive_nodes, visited);
+  }
+  if (o.json) {
+    fmt::print("{}\n", out.dump(2));
+  } else {
+    fmt::print(
+        "\nnodes: prediction steps per decision (mean); 27^Nu N: every sequence predicted from\n"
+        "scratch; visited: nodes / 27^Nu N (the pruning). Nu is capped at 3 here.\n");
+  }
+  return 0;
+}
+
 int anytime_command(const BenchOptions& o) {
   std::vector<AnytimeRow> rows;
   for (long budget : {0L, 8000L, 4000L, 2000L, 1000L, 500L})
@@ -216,6 +267,10 @@ void add_bench_options(CLI::App& cmd, BenchOptions& o) {
       ->capture_default_str();
   cmd.add_option("--pj", o.pj, "Switching weight P_j of the timed runs, in [0, 1e12]")
       ->capture_default_str();
+  cmd.add_option("--converter", o.converter,
+                 "Converter: 2l (the fast LIM search) or npc3 (the generic exact search on the "
+                 "three-level NPC inverter, Nu <= 3, docs/converters.md)")
+      ->capture_default_str();
 }
 
 std::string check_bench_options(const BenchOptions& o) {
@@ -231,11 +286,14 @@ std::string check_bench_options(const BenchOptions& o) {
     return "--formulation must be paper or tradeoff (got " + sim::one_line(o.formulation) + ")";
   if (!std::isfinite(o.pj) || o.pj < 0 || o.pj > 1e12)
     return fmt::format("--pj must be a finite number in [0, 1e12] (got {})", o.pj);
+  if (o.converter != "2l" && o.converter != "npc3")
+    return "--converter must be 2l or npc3 (got " + sim::one_line(o.converter) + ")";
   return {};
 }
 
 int bench_command(const BenchOptions& o) {
   if (o.anytime) return anytime_command(o);
+  if (o.converter == "npc3") return npc3_command(o);
   std::vector<Row> rows;
   const CostFormulation formulation =
       o.formulation == "tradeoff" ? CostFormulation::kTradeoff : CostFormulation::kPaper;
