@@ -84,7 +84,7 @@ TEST(Plugins, BadSelectionsAreRefusedInOneLineWithExitCode2) {
        {std::pair{std::vector<std::string>{"run", "--machine", "stepper", "--out", out.string()},
                   std::string("--machine must be lim or lim-end-effects")},
         std::pair{std::vector<std::string>{"run", "--converter", "npc9", "--out", out.string()},
-                  std::string("--converter must be 2l")},
+                  std::string("--converter must be 2l or npc3")},
         std::pair{std::vector<std::string>{"run", bad.string(), "--out", out.string()},
                   std::string(":3: machine.Rs: is not a parameter of machine lim")}}) {
     const test::Finished r = test::run_enmpc(args, temp("log"));
@@ -140,6 +140,76 @@ TEST(Plugins, EndEffectsCostThrustAndVanishForALongPrimary) {
   EXPECT_NEAR(long_primary, lim, 5e-3 * lim);  // the closed loops differ by 0.2 %
 }
 
+// Mean |v - w| [m/s] over [from, to) of a run.
+double mean_error(const Scenario& run, double from, double to) {
+  TraceRecorder rows;
+  const SimulationResult r = simulate(run, &rows);
+  EXPECT_FALSE(r.failed) << run.label << ": " << r.failure;
+  double sum = 0;
+  int n = 0;
+  for (const TraceRow& row : rows.rows)
+    if (row.t >= from && row.t < to) {
+      sum += std::fabs(row.x.v - row.w);
+      ++n;
+    }
+  return n ? sum / n : 1e9;
+}
+
+// The LIM on the three-level NPC inverter under ENMPC with the generic exact search.
+TEST(Plugins, TheLimOnTheNpcInverterTracksUnderEnmpcOnly) {
+  Scenario s;
+  s.converter.type = "npc3";
+  s.duration = 0.5;
+  ASSERT_EQ(validate(s), "");
+  TraceRecorder rows;
+  const SimulationResult r = simulate(s, &rows);
+  ASSERT_FALSE(r.failed) << r.failure;
+  EXPECT_EQ(r.fault_steps, 0);
+  double sum = 0;
+  int n = 0;
+  for (const TraceRow& row : rows.rows) {
+    for (double level : row.u) {
+      EXPECT_GE(level, -1);  // the mean leg level of a three-level leg
+      EXPECT_LE(level, 1);
+    }
+    if (row.t >= 0.3) {
+      sum += std::fabs(row.x.v - row.w);
+      ++n;
+    }
+  }
+  EXPECT_LT(sum / n, 0.02);  // 2 m/s held
+  const nlohmann::json c = converter_json(s);
+  EXPECT_EQ(c["type"], "npc3");
+  EXPECT_EQ(c["parameters"]["capacitance"], 1e-3);
+  EXPECT_EQ(c["parameters"]["neutral_point_weight"], 100.0);
+  s.controller_kind = ControllerKind::kDtc;
+  EXPECT_EQ(validate(s),
+            "controller dtc is not defined for machine lim on converter npc3 (defined: enmpc)");
+  s.controller_kind = ControllerKind::kEnmpc;
+  s.controller.formulation = CostFormulation::kTradeoff;
+  EXPECT_EQ(validate(s).rfind("converter npc3: ENMPC's generic search has objective (13) only", 0),
+            0u);
+  s.controller.formulation = CostFormulation::kPaper;
+  s.machine.type = "lim-end-effects";
+  EXPECT_EQ(validate(s).rfind("machine lim-end-effects on converter npc3 is not supported", 0), 0u)
+      << validate(s);
+}
+
+TEST(Plugins, TheNpcScenarioFileRuns) {
+  ScenarioFile file;
+  std::string error;
+  ASSERT_TRUE(load_scenario_file(fs::path(ENMPC_SOURCE_DIR) / "scenarios/converters/npc3.toml",
+                                 file, error))
+      << error;
+  ASSERT_EQ(file.runs.size(), 1u);
+  Scenario run = file.runs[0];
+  EXPECT_EQ(run.converter.type, "npc3");
+  EXPECT_EQ(run.converter.number("capacitance", 0), 1e-3);
+  run.duration = 0.4;
+  ASSERT_EQ(validate(run), "");
+  EXPECT_LT(mean_error(run, 0.3, 0.4), 0.02);
+}
+
 // `enmpc bench --converter npc3`: the generic exact search's figures on 27 states.
 TEST(Plugins, BenchTimesTheGenericSearchOnTheNpcInverter) {
   const test::Finished r = test::run_enmpc(
@@ -154,21 +224,6 @@ TEST(Plugins, BenchTimesTheGenericSearchOnTheNpcInverter) {
   const test::Finished bad = test::run_enmpc({"bench", "--converter", "npc9"}, temp("b2"));
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_EQ(bad.lines(), 1) << bad.err;
-}
-
-// Mean |v - w| [m/s] over [from, to) of a run.
-double mean_error(const Scenario& run, double from, double to) {
-  TraceRecorder rows;
-  const SimulationResult r = simulate(run, &rows);
-  EXPECT_FALSE(r.failed) << run.label << ": " << r.failure;
-  double sum = 0;
-  int n = 0;
-  for (const TraceRow& row : rows.rows)
-    if (row.t >= from && row.t < to) {
-      sum += std::fabs(row.x.v - row.w);
-      ++n;
-    }
-  return n ? sum / n : 1e9;
 }
 
 // scenarios/machines/end_effects.toml: every controller tracks 0.1 m/s; at 2 m/s ENMPC still

@@ -34,7 +34,11 @@ template <typename Scalar>
 void BasicFluxEstimator<Scalar>::update(const SwitchingPattern<double>& applied,
                                         const LimState<double>& plant) {
   // The voltage is piecewise constant, so its mean over the period integrates exactly.
-  const AlphaBeta<double> mean = applied.average_voltage(vdc_);
+  update(applied.average_voltage(vdc_), plant);
+}
+
+template <typename Scalar>
+void BasicFluxEstimator<Scalar>::update(AlphaBeta<double> mean, const LimState<double>& plant) {
   const AlphaBeta<Scalar> voltage{Scalar(mean.alpha), Scalar(mean.beta)};
   const AlphaBeta<Scalar> current{Scalar(plant.i_alpha), Scalar(plant.i_beta)};
   switch (kind_) {

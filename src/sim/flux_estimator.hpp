@@ -20,6 +20,9 @@ class BasicFluxEstimator {
   // The plant was driven by `applied` over one period and is now in state `plant`, of which the
   // currents (and for the current-model blend the speed) are measured.
   void update(const SwitchingPattern<double>& applied, const LimState<double>& plant);
+  // The same with the mean primary voltage over the period given [V] (a converter other than
+  // the two-level inverter computes it).
+  void update(AlphaBeta<double> mean_voltage, const LimState<double>& plant);
   AlphaBeta<Scalar> secondary_flux() const;
 
  private:

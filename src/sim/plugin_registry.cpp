@@ -17,6 +17,8 @@ SimulationResult simulate_lim_on_two_level(const Scenario& scenario, TraceSink* 
 // The plug-ins of src/sim/plugins/ (each defines its entries there).
 extern const PluginEntry kLimEndEffectsMachine;
 extern const PairEntry kLimEndEffectsOnTwoLevel;
+extern const PluginEntry kNpc3Converter;
+extern const PairEntry kLimOnNpc3;
 
 namespace {
 
@@ -51,8 +53,9 @@ constinit const PairEntry kLimOnTwoLevel = {"lim", "2l", kLimControllers,
 
 // The tables: a plug-in is one line in each that concerns it.
 constinit const PluginEntry* const kMachines[] = {&kLimMachine, &kLimEndEffectsMachine};
-constinit const PluginEntry* const kConverters[] = {&kTwoLevelConverter};
-constinit const PairEntry* const kPairs[] = {&kLimOnTwoLevel, &kLimEndEffectsOnTwoLevel};
+constinit const PluginEntry* const kConverters[] = {&kTwoLevelConverter, &kNpc3Converter};
+constinit const PairEntry* const kPairs[] = {&kLimOnTwoLevel, &kLimEndEffectsOnTwoLevel,
+                                             &kLimOnNpc3};
 
 const PluginEntry* find_in(std::span<const PluginEntry* const> table, const std::string& type) {
   for (const PluginEntry* e : table)
