@@ -103,3 +103,16 @@ enmpc_add_test(test_generic_search test_generic_search.cpp)
 target_include_directories(test_generic_search PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 # kPerStep, kFrozen, measured load and delay = 1 against an enumeration (issue 12 also-fix).
 enmpc_add_test(test_enmpc_variants test_enmpc_variants.cpp)
+
+# Issue 12: the one closed loop and the plug-ins change no result (pinned before the refactor).
+enmpc_add_test(test_default_run_pin test_default_run_pin.cpp)
+target_compile_definitions(test_default_run_pin PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
+  ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_default_run_pin enmpc)
+enmpc_add_test(test_percentile test_percentile.cpp)
+enmpc_add_test(test_integral_error test_integral_error.cpp)
+enmpc_add_test(test_plugins test_plugins.cpp)
+target_compile_definitions(test_plugins PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
+  ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_plugins enmpc)
+enmpc_add_test(test_closed_loop_converter test_closed_loop_converter.cpp)

@@ -148,9 +148,9 @@ TEST(EnmpcVariants, PerStepIntegralIsTheEnumeration) {
 }
 
 // kFrozen: docs/controller.md and enmpc_params.hpp say E-hat = E-hat(k+1) over the whole
-// horizon; the search holds E(k) instead (integral gain 0 from the first step), one period
-// stale. Enabled once the one-line fix in enmpc_search.hpp/enmpc.hpp lands (board 12:5x).
-TEST(EnmpcVariants, DISABLED_FrozenIntegralIsTheEnumeration) {
+// horizon; the search held E(k) instead (integral gain 0 from the first step), one period
+// stale, until the one-line fix in enmpc_search.hpp/enmpc.hpp (issue 12, i12-loop).
+TEST(EnmpcVariants, FrozenIntegralIsTheEnumeration) {
   for (int nu = 1; nu <= 3; ++nu) {
     EnmpcParams<double> p = params_for(nu);
     p.integral_prediction = IntegralPrediction::kFrozen;

@@ -138,12 +138,9 @@ class GenericEnmpc {
   const GenericSearch<M, C>& search() const { return search_; }
 
  private:
-  /// Eq (14) with enmpc.hpp's rule: E saturates at +-limit, a NaN increment leaves E as is.
+  /// Eq (14): the one implementation (enmpc_search.hpp's integrate_clamped, with its NaN rule).
   Scalar integrate(Scalar e, Scalar increment) const {
-    const Scalar next = e + increment;
-    if (!(next == next)) return e;
-    const Scalar limit = params_.integral_limit;
-    return next > limit ? limit : (next < -limit ? -limit : next);
+    return integrate_clamped(e, increment, params_.integral_limit);
   }
 
   static bool input_is_finite(const Input& input) {
