@@ -354,21 +354,22 @@ TEST(GenericSearch, LimTwoLevelIsTheFastSearchOnRandomStates) {
   }
 }
 
-TEST(GenericSearch, LimTwoLevelIsTheFastSearchWithPerStepIntegralAndALoad) {
+TEST(GenericSearch, LimTwoLevelIsTheFastSearchWithPerStepOrFrozenIntegralAndALoad) {
   std::mt19937_64 rng(81);
   std::uniform_real_distribution<double> unit(0, 1);
-  for (int nu = 1; nu <= 3; ++nu) {
-    EnmpcParams<double> p;
-    p.control_horizon = nu;
-    set_default_schedule(p);
-    p.integral_prediction = IntegralPrediction::kPerStep;
-    for (int n = 0; n < 200; ++n) {
-      const LimState<double> x = random_lim_state(rng);
-      const std::vector<double> w = random_reference(rng, p, x.v);
-      expect_same_as_fast(p, x, -150 + 300 * unit(rng), static_cast<SwitchIndex>(rng() % 8),
-                          w.data(), 400 * (unit(rng) - 0.5), n);
+  for (IntegralPrediction mode : {IntegralPrediction::kPerStep, IntegralPrediction::kFrozen})
+    for (int nu = 1; nu <= 3; ++nu) {
+      EnmpcParams<double> p;
+      p.control_horizon = nu;
+      set_default_schedule(p);
+      p.integral_prediction = mode;
+      for (int n = 0; n < 200; ++n) {
+        const LimState<double> x = random_lim_state(rng);
+        const std::vector<double> w = random_reference(rng, p, x.v);
+        expect_same_as_fast(p, x, -150 + 300 * unit(rng), static_cast<SwitchIndex>(rng() % 8),
+                            w.data(), 400 * (unit(rng) - 0.5), n);
+      }
     }
-  }
 }
 
 // A closed loop of the LIM fed by the NPC, controlled by GenericEnmpc: plant by RK4 with the
