@@ -6,6 +6,7 @@
 
 #include "flag_checks.hpp"
 #include "sim/one_line.hpp"
+#include "sim/plugin_registry.hpp"
 #include "sim/settings.hpp"
 
 namespace enmpc::app {
@@ -103,10 +104,16 @@ void add_run_options(CLI::App& cmd, RunOptions& o) {
 
 std::string runs_from(const RunOptions& o, sim::ScenarioFile& file) {
   // Check every given flag before reading anything, so a bad flag is named as a flag.
+  // Speeds and loads in the units of the machine (--machine, else the LIM's); with a scenario
+  // file that names its own machine they are checked once it is read (below).
+  const std::string flag_machine = given(o, "--machine") ? o.choices.at("--machine") : "lim";
   for (const sim::NumberSetting& s : sim::number_settings())
-    if (s.flag && given(o, s.flag))
-      if (std::string e = sim::check_number(s, o.numbers.at(s.flag)); !e.empty())
+    if (s.flag && given(o, s.flag)) {
+      const sim::NumberSetting range = sim::range_for_machine(s, flag_machine);
+      if (!o.scenario_file.empty() && !given(o, "--machine") && sim::has_machine_range(s)) continue;
+      if (std::string e = sim::check_number(range, o.numbers.at(s.flag)); !e.empty())
         return fmt::format("{} {}", s.flag, e);
+    }
   for (const sim::ChoiceSetting& s : sim::choice_settings())
     if (s.flag && given(o, s.flag))
       if (std::string e = sim::check_choice(s, o.choices.at(s.flag)); !e.empty())
@@ -158,9 +165,18 @@ std::string runs_from(const RunOptions& o, sim::ScenarioFile& file) {
   }
 
   for (sim::Scenario& run : file.runs) {
+    // The machine first: it sets the units of speeds and loads and the controller settings
+    // the other flags override.
+    for (const sim::ChoiceSetting& s : sim::choice_settings())
+      if (given(o, "--machine") && s.flag && std::string(s.flag) == "--machine")
+        s.set(run, o.choices.at("--machine"));
     for (const sim::NumberSetting& s : sim::number_settings())
-      if (s.flag && given(o, s.flag) && sim::in_scope(run, s.scope))
+      if (s.flag && given(o, s.flag) && sim::in_scope(run, s.scope)) {
+        const sim::NumberSetting range = sim::range_for_machine(s, run.machine.type);
+        if (std::string e = sim::check_number(range, o.numbers.at(s.flag)); !e.empty())
+          return fmt::format("{} {}", s.flag, e);
         s.set(run, o.numbers.at(s.flag));
+      }
     for (const sim::ChoiceSetting& s : sim::choice_settings())
       if (s.flag && given(o, s.flag) && sim::in_scope(run, s.scope))
         s.set(run, o.choices.at(s.flag));

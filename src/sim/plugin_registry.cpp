@@ -19,6 +19,8 @@ extern const PluginEntry kLimEndEffectsMachine;
 extern const PairEntry kLimEndEffectsOnTwoLevel;
 extern const PluginEntry kNpc3Converter;
 extern const PairEntry kLimOnNpc3;
+extern const PluginEntry kInductionMachine;
+extern const PairEntry kInductionOnTwoLevel;
 
 namespace {
 
@@ -33,7 +35,12 @@ constinit const PluginEntry kLimMachine = {
     {},
     {},
     [](const Scenario& s) { return parameters_json(s.plant); },
-    no_check};
+    no_check,
+    10,
+    "m/s",
+    5000,
+    "N",
+    nullptr};
 
 // The paper's two-level inverter: its one parameter is the top-level vdc.
 constinit const PluginEntry kTwoLevelConverter = {
@@ -44,7 +51,12 @@ constinit const PluginEntry kTwoLevelConverter = {
     [](const Scenario& s) {
       return nlohmann::json{{"vdc", s.vdc}};
     },
-    no_check};
+    no_check,
+    0,
+    nullptr,
+    0,
+    nullptr,
+    nullptr};
 
 using K = ControllerKind;
 constexpr K kLimControllers[] = {K::kEnmpc, K::kDtc, K::kFoc, K::kLmpc};
@@ -52,10 +64,11 @@ constinit const PairEntry kLimOnTwoLevel = {"lim", "2l", kLimControllers,
                                             simulate_lim_on_two_level};
 
 // The tables: a plug-in is one line in each that concerns it.
-constinit const PluginEntry* const kMachines[] = {&kLimMachine, &kLimEndEffectsMachine};
+constinit const PluginEntry* const kMachines[] = {&kLimMachine, &kLimEndEffectsMachine,
+                                                  &kInductionMachine};
 constinit const PluginEntry* const kConverters[] = {&kTwoLevelConverter, &kNpc3Converter};
 constinit const PairEntry* const kPairs[] = {&kLimOnTwoLevel, &kLimEndEffectsOnTwoLevel,
-                                             &kLimOnNpc3};
+                                             &kLimOnNpc3, &kInductionOnTwoLevel};
 
 const PluginEntry* find_in(std::span<const PluginEntry* const> table, const std::string& type) {
   for (const PluginEntry* e : table)
@@ -148,6 +161,22 @@ const PluginChoice* find_plugin_choice(const PluginEntry& entry, const std::stri
   for (const PluginChoice& c : entry.choices)
     if (key == c.key) return &c;
   return nullptr;
+}
+
+bool has_machine_range(const NumberSetting& setting) {
+  const std::string key = setting.key;
+  return key == "reference.speed" || key == "load.initial" || key == "load.step";
+}
+
+NumberSetting range_for_machine(const NumberSetting& setting, const std::string& machine_type) {
+  const PluginEntry* machine = find_machine(machine_type);
+  const bool speed = std::string(setting.key) == "reference.speed";
+  if (!machine || !machine->speed_unit || !has_machine_range(setting)) return setting;
+  NumberSetting own = setting;
+  own.high = speed ? machine->speed_max : machine->load_max;
+  own.low = -own.high;
+  own.unit = speed ? machine->speed_unit : machine->load_unit;
+  return own;
 }
 
 std::string check_plugin_parameters(const Scenario& s) {

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scenario.hpp"
+#include "settings.hpp"
 #include "simulation.hpp"
 #include "trace_sink.hpp"
 
@@ -46,6 +47,15 @@ struct PluginEntry {
   nlohmann::json (*parameters_json)(const Scenario&);
   // "" if the run's parameters make a valid model, else one sentence.
   std::string (*validate)(const Scenario&);
+  // Machines only: the range of reference speeds and load values, in the machine's units
+  // (the LIM: 10 m/s, 5000 N; rotary machines: rad/s, N m), and the controller settings the
+  // machine starts from when machine.type selects it (nullptr: the LIM's defaults). Converters:
+  // 0, nullptr.
+  double speed_max;
+  const char* speed_unit;
+  double load_max;
+  const char* load_unit;
+  void (*defaults)(Scenario&);
 };
 
 // A machine x converter pair the loop runs, the controllers defined on it, and the run.
@@ -69,6 +79,12 @@ const PairEntry* find_pair(const std::string& machine, const std::string& conver
 // A key of the [machine] or [converter] table of `entry`: nullptr if it has none of that name.
 const PluginNumber* find_plugin_number(const PluginEntry& entry, const std::string& key);
 const PluginChoice* find_plugin_choice(const PluginEntry& entry, const std::string& key);
+
+// `setting` (reference.speed, load.initial, load.step; any other is returned unchanged) with
+// the range and unit of machine `machine_type`'s entry.
+NumberSetting range_for_machine(const NumberSetting& setting, const std::string& machine_type);
+// True for the settings whose range is the machine's (those three).
+bool has_machine_range(const NumberSetting& setting);
 
 // "" if the run's machine and converter types are known and the keys of their tables are
 // theirs and within range, else one sentence (what a scenario file checks key by key).

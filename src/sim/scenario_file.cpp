@@ -77,8 +77,12 @@ SettingScope scope_of(ControllerKind kind) {
 // [time, value] pairs: times in [0, 3600] s, values within the range of the setting
 // `value_key` (reference.speed for the reference, load.initial for the load).
 std::vector<Breakpoint> pairs_of(const std::string& source, const toml::node& node,
-                                 const std::string& key, const char* value_key) {
-  const NumberSetting* range = find_number(value_key, SettingScope::kRun);
+                                 const std::string& key, const char* value_key,
+                                 const Scenario& run) {
+  // In the units of the run's machine (its [machine] table is read first).
+  const NumberSetting own_range =
+      range_for_machine(*find_number(value_key, SettingScope::kRun), run.machine.type);
+  const NumberSetting* range = &own_range;
   const toml::array* list = node.as_array();
   if (!list) fail(source, node, key, "must be a list of [time, value] pairs");
   std::vector<Breakpoint> points;
@@ -115,7 +119,8 @@ void apply_key(const std::string& source, const std::string& key, const toml::no
     }
     if (s->integer && !node.is_integer()) fail(source, node, key, "must be an integer");
     const double value = number_of(source, node, key);
-    if (std::string e = check_number(*s, value); !e.empty()) fail(source, node, key, e);
+    if (std::string e = check_number(range_for_machine(*s, run.machine.type), value); !e.empty())
+      fail(source, node, key, e);
     s->set(run, value);
     return;
   }
@@ -133,12 +138,12 @@ void apply_key(const std::string& source, const std::string& key, const toml::no
     return;
   }
   if (scope == SettingScope::kRun && key == "reference.breakpoints") {
-    run.reference = PiecewiseLinearProfile(pairs_of(source, node, key, "reference.speed"));
+    run.reference = PiecewiseLinearProfile(pairs_of(source, node, key, "reference.speed", run));
     if (std::string e = run.reference.check(); !e.empty()) fail(source, node, key, e);
     return;
   }
   if (scope == SettingScope::kRun && key == "load.steps") {
-    run.load = StepProfile(run.load.initial(), pairs_of(source, node, key, "load.initial"));
+    run.load = StepProfile(run.load.initial(), pairs_of(source, node, key, "load.initial", run));
     if (std::string e = run.load.check(); !e.empty()) fail(source, node, key, e);
     return;
   }
@@ -298,8 +303,17 @@ bool parse_scenario_table(const toml::table& root, const std::string& source, Sc
     base.name = std::filesystem::path(source).stem().string();
     file = {};
     const toml::array* controllers = nullptr;
+    // [machine] and [converter] first: the machine sets the units of speeds and loads and the
+    // controller settings the other keys override (plugin_registry.hpp).
+    for (const char* section : {"machine", "converter"})
+      if (const toml::node* node = root.get(section)) {
+        const toml::table* table = node->as_table();
+        if (!table) fail(source, *node, section, "must be a table");
+        apply_plugin_section(source, section, *table, base);
+      }
     for (auto&& [name, node] : root) {
       const std::string key(name.str());
+      if (key == "machine" || key == "converter") continue;  // read above
       if (key == "name" || key == "title") {
         auto value = node.value_exact<std::string>();
         if (!value) fail(source, node, key, "must be a string");

@@ -325,7 +325,11 @@ const ChoiceSetting kChoices[] = {
      "Machine of the plant: lim (the paper's LIM, the default) or another of "
      "docs/scenarios.md's machines; its parameters are the [machine] table",
      [](S& s, const std::string& x) {
-       if (x != s.machine.type) s.machine = {x, {}, {}};
+       if (x == s.machine.type) return;
+       s.machine = {x, {}, {}};
+       // A machine with its own controller settings starts from them (keys given after
+       // machine.type override them: the scenario file and the flags apply it first).
+       if (const PluginEntry* e = find_machine(x); e && e->defaults) e->defaults(s);
      },
      [](const S& s) { return s.machine.type; }},
     {"converter.type", "--converter", SettingScope::kRun, converter_types(),

@@ -69,7 +69,12 @@ extern constinit const PluginEntry kLimEndEffectsMachine = {
     kNumbers,
     {},
     json_of,
-    check};
+    check,
+    10,
+    "m/s",
+    5000,
+    "N",
+    nullptr};
 
 extern constinit const PairEntry kLimEndEffectsOnTwoLevel = {"lim-end-effects", "2l", kControllers,
                                                              simulate_on_two_level};

@@ -133,7 +133,12 @@ extern constinit const PluginEntry kNpc3Converter = {
     kNumbers,
     {},
     json_of,
-    check};
+    check,
+    0,
+    nullptr,
+    0,
+    nullptr,
+    nullptr};
 
 extern constinit const PairEntry kLimOnNpc3 = {"lim", "npc3", kControllers, simulate_lim_on_npc3};
 

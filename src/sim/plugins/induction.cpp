@@ -1,0 +1,103 @@
+// Plug-in: the rotary squirrel-cage induction machine (machine.type = "induction",
+// include/enmpc/model/induction_machine.hpp, docs/machines.md) on the two-level inverter. The
+// LIM's controllers (ENMPC with the fast search, DTC, FOC) control it through
+// InductionParameters::as_lim_parameters(): speeds in rad/s (mechanical), loads in N m. They
+// start from control/induction_tuning.hpp's settings (the scenario's keys override them) and
+// know the machine of the [machine] table. LMPC is refused (untested on it).
+
+#include <fmt/format.h>
+
+#include "enmpc/control/induction_tuning.hpp"
+#include "enmpc/model/induction_machine.hpp"
+#include "sim/closed_loop.hpp"
+#include "sim/lim_structured_controller.hpp"
+#include "sim/plugin_registry.hpp"
+#include "sim/simulate_loop.hpp"
+
+namespace enmpc::sim {
+namespace {
+
+constexpr PluginNumber kNumbers[] = {
+    {"Rs", 0, 100, true, false, "ohm", "Stator resistance; default 0.435 (Krause's 3 hp)"},
+    {"Rr", 0, 100, true, false, "ohm", "Rotor resistance referred to the stator; default 0.816"},
+    {"Ls", 0, 10, true, false, "H", "Stator inductance Lls + Lm; default (0.754 + 26.13)/(120 pi)"},
+    {"Lr", 0, 10, true, false, "H", "Rotor inductance Llr + Lm; default (0.754 + 26.13)/(120 pi)"},
+    {"Lm", 0, 10, true, false, "H", "Magnetising inductance; default 26.13/(120 pi)"},
+    {"pole_pairs", 1, 50, false, true, "-", "Pole pairs p; default 2"},
+    {"J", 0, 1e4, true, false, "kg m^2", "Rotor inertia; default 0.089"},
+    {"B", 0, 1e4, false, false, "N m s", "Viscous friction; default 0 (not given by Krause)"},
+};
+
+InductionParameters<double> parameters_of(const Scenario& s) {
+  InductionParameters<double> p;
+  p.Rs = s.machine.number("Rs", p.Rs);
+  p.Rr = s.machine.number("Rr", p.Rr);
+  p.Ls = s.machine.number("Ls", p.Ls);
+  p.Lr = s.machine.number("Lr", p.Lr);
+  p.Lm = s.machine.number("Lm", p.Lm);
+  p.pole_pairs = s.machine.number("pole_pairs", p.pole_pairs);
+  p.J = s.machine.number("J", p.J);
+  p.B = s.machine.number("B", p.B);
+  return p;
+}
+
+nlohmann::json json_of(const Scenario& s) {
+  const InductionParameters<double> p = parameters_of(s);
+  return {{"Rs", p.Rs}, {"Rr", p.Rr}, {"Ls", p.Ls},
+          {"Lr", p.Lr}, {"Lm", p.Lm}, {"pole_pairs", p.pole_pairs},
+          {"J", p.J},   {"B", p.B}};
+}
+
+std::string check(const Scenario& s) {
+  const InductionParameterError e = parameters_of(s).validate();
+  if (e == InductionParameterError::kNone) return {};
+  return fmt::format("machine induction: {}", describe(e));
+}
+
+// machine.type = "induction" alone runs scenarios/machines/induction.toml's experiment: 0 ->
+// 100 rad/s in 0.5 s, load 5 -> 10 N m at 0.7 s, with the settings of induction_tuning.hpp.
+void defaults(Scenario& s) {
+  const InductionParameters<double> m;
+  s.controller = induction_enmpc_params(m, s.vdc);
+  s.dtc = induction_dtc_params(m, s.vdc);
+  s.foc = induction_foc_params(m, s.vdc);
+  s.reference = ramp_then_hold(100.0, 0.5);
+  s.load = StepProfile(5.0, {{0.7, 10.0}});
+}
+
+using Loop = ClosedLoop<InductionMachine<double>, TwoLevelConverter<double>>;
+
+SimulationResult simulate_on_two_level(const Scenario& scenario, TraceSink* sink) {
+  // The controllers (and their flux estimator) know the machine of the [machine] table.
+  Scenario run = scenario;
+  const InductionParameters<double> machine = parameters_of(scenario);
+  run.controller.model = run.dtc.model = run.foc.model = machine.as_lim_parameters();
+  Loop loop(InductionMachine<double>(machine), TwoLevelConverter<double>({run.vdc}),
+            std::make_unique<LimStructuredController<InductionMachine<double>>>(
+                make_loop_controller(run)),
+            run);
+  return simulate_loop(loop, run, sink);
+}
+
+using K = ControllerKind;
+constexpr K kControllers[] = {K::kEnmpc, K::kDtc, K::kFoc};  // LMPC: untested on it
+
+}  // namespace
+
+extern constinit const PluginEntry kInductionMachine = {
+    "induction",
+    "rotary squirrel-cage induction machine (Krause's 3 hp; docs/machines.md): rad/s, N m",
+    kNumbers,
+    {},
+    json_of,
+    check,
+    1e4,
+    "rad/s",
+    1e5,
+    "N m",
+    defaults};
+
+extern constinit const PairEntry kInductionOnTwoLevel = {"induction", "2l", kControllers,
+                                                         simulate_on_two_level};
+
+}  // namespace enmpc::sim
