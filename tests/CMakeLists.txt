@@ -116,3 +116,7 @@ target_compile_definitions(test_plugins PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:
   ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_plugins enmpc)
 enmpc_add_test(test_closed_loop_converter test_closed_loop_converter.cpp)
+enmpc_add_test(test_rotary_plugins test_rotary_plugins.cpp)
+target_compile_definitions(test_rotary_plugins PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
+  ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_rotary_plugins enmpc)

@@ -82,7 +82,7 @@ TEST(Plugins, BadSelectionsAreRefusedInOneLineWithExitCode2) {
   const fs::path out = temp("out");
   for (const auto& [args, expected] :
        {std::pair{std::vector<std::string>{"run", "--machine", "stepper", "--out", out.string()},
-                  std::string("--machine must be lim or lim-end-effects")},
+                  std::string("--machine must be lim, lim-end-effects, induction or pmsm")},
         std::pair{std::vector<std::string>{"run", "--converter", "npc9", "--out", out.string()},
                   std::string("--converter must be 2l or npc3")},
         std::pair{std::vector<std::string>{"run", bad.string(), "--out", out.string()},

@@ -32,7 +32,8 @@ add_library(enmpc_sim STATIC
   plugin_registry.cpp
   plugins/lim_end_effects.cpp
   plugins/npc3.cpp
-  plugins/induction.cpp)
+  plugins/induction.cpp
+  plugins/pmsm.cpp)
 add_library(enmpc::sim ALIAS enmpc_sim)
 # Installed, its headers are <enmpc/sim/*.hpp> (cmake/package.cmake).
 target_include_directories(enmpc_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>

@@ -21,6 +21,8 @@ extern const PluginEntry kNpc3Converter;
 extern const PairEntry kLimOnNpc3;
 extern const PluginEntry kInductionMachine;
 extern const PairEntry kInductionOnTwoLevel;
+extern const PluginEntry kPmsmMachine;
+extern const PairEntry kPmsmOnTwoLevel;
 
 namespace {
 
@@ -65,10 +67,10 @@ constinit const PairEntry kLimOnTwoLevel = {"lim", "2l", kLimControllers,
 
 // The tables: a plug-in is one line in each that concerns it.
 constinit const PluginEntry* const kMachines[] = {&kLimMachine, &kLimEndEffectsMachine,
-                                                  &kInductionMachine};
+                                                  &kInductionMachine, &kPmsmMachine};
 constinit const PluginEntry* const kConverters[] = {&kTwoLevelConverter, &kNpc3Converter};
 constinit const PairEntry* const kPairs[] = {&kLimOnTwoLevel, &kLimEndEffectsOnTwoLevel,
-                                             &kLimOnNpc3, &kInductionOnTwoLevel};
+                                             &kLimOnNpc3, &kInductionOnTwoLevel, &kPmsmOnTwoLevel};
 
 const PluginEntry* find_in(std::span<const PluginEntry* const> table, const std::string& type) {
   for (const PluginEntry* e : table)

@@ -76,6 +76,9 @@ struct Scenario {
   int plant_substeps = 10;  // RK4 sub-steps per sampling period (step <= Ts/10)
   FluxSource flux_source = FluxSource::kEstimated;
   FluxEstimatorKind flux_estimator = FluxEstimatorKind::kVoltageModel;
+  // ENMPC's copper-loss weight Q_i [1/A^2] in the generic search (GenericEnmpc::configure):
+  // read by the machines whose ENMPC is the generic search (pmsm), 0 = objective (13) alone.
+  double current_weight = 0;
   double flux_crossover = 300.0;  // [rad/s] of the drift-safe estimators
   // Settled: the speed error averaged over `settle_window` [s] stays within +-`settle_band`
   // [m/s]. The 5 ms window removes the switching ripple of the speed, about +-0.015 m/s at

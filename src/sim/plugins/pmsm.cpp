@@ -1,0 +1,211 @@
+// Plug-in: the permanent-magnet synchronous machine (machine.type = "pmsm",
+// include/enmpc/model/pmsm_machine.hpp, docs/machines.md), surface or interior, on the two-level
+// inverter: speeds in rad/s (mechanical), loads in N m. Controllers: FOC (control/pmsm_foc.hpp,
+// rotor angle from a position sensor) and ENMPC by the generic exact search
+// (control/generic_enmpc.hpp, objective (13) plus the copper-loss weight
+// controller.current_weight). DTC and LMPC are not defined on it. Both controllers measure
+// i_s, omega_m and theta_e; the trace's flux-estimate columns are the stator flux
+// PmsmMachine::flux() of the true state (no estimator runs: nothing uses one).
+
+#include <fmt/format.h>
+
+#include "enmpc/control/generic_enmpc.hpp"
+#include "enmpc/control/pmsm_foc.hpp"
+#include "enmpc/model/pmsm_machine.hpp"
+#include "sim/closed_loop.hpp"
+#include "sim/plugin_registry.hpp"
+#include "sim/simulate_loop.hpp"
+
+namespace enmpc::sim {
+namespace {
+
+using Pmsm = PmsmMachine<double>;
+using TwoLevel = TwoLevelConverter<double>;
+
+constexpr PluginNumber kNumbers[] = {
+    {"Rs", 0, 100, true, false, "ohm", "Stator resistance; default per variant (docs/machines.md)"},
+    {"Ld", 0, 10, true, false, "H", "d-axis inductance"},
+    {"Lq", 0, 10, true, false, "H", "q-axis inductance"},
+    {"psi_pm", 0, 100, false, false, "Wb", "Magnet flux linkage (peak per phase)"},
+    {"pole_pairs", 1, 50, false, true, "-", "Pole pairs p"},
+    {"J", 0, 1e4, true, false, "kg m^2", "Rotor inertia"},
+    {"B", 0, 1e4, false, false, "N m s", "Viscous friction; default 0"},
+};
+constexpr const char* kVariants[] = {"surface", "interior"};
+constexpr PluginChoice kChoices[] = {
+    {"variant", kVariants,
+     "surface: Modelica SM_PermanentMagnetData (default); interior: GEM's default PMSM; the "
+     "other keys override its values"},
+};
+
+PmsmParameters<double> parameters_of(const Scenario& s) {
+  PmsmParameters<double> p = s.machine.choice("variant", "surface") == "interior"
+                                 ? interior_pmsm_parameters<double>()
+                                 : surface_pmsm_parameters<double>();
+  p.Rs = s.machine.number("Rs", p.Rs);
+  p.Ld = s.machine.number("Ld", p.Ld);
+  p.Lq = s.machine.number("Lq", p.Lq);
+  p.psi_pm = s.machine.number("psi_pm", p.psi_pm);
+  p.pole_pairs = s.machine.number("pole_pairs", p.pole_pairs);
+  p.J = s.machine.number("J", p.J);
+  p.B = s.machine.number("B", p.B);
+  return p;
+}
+
+nlohmann::json json_of(const Scenario& s) {
+  const PmsmParameters<double> p = parameters_of(s);
+  return {{"variant", s.machine.choice("variant", "surface")},
+          {"Rs", p.Rs},
+          {"Ld", p.Ld},
+          {"Lq", p.Lq},
+          {"psi_pm", p.psi_pm},
+          {"pole_pairs", p.pole_pairs},
+          {"J", p.J},
+          {"B", p.B}};
+}
+
+PmsmFocParams<double> foc_params_of(const Scenario& s) {
+  PmsmFocParams<double> p;
+  p.model = parameters_of(s);
+  p.vdc = s.vdc;
+  p.carrier_frequency = s.foc.carrier_frequency;
+  p.torque_max = s.foc.force_max;
+  p.current_max = s.foc.current_max;
+  return p;
+}
+
+std::string check(const Scenario& s) {
+  if (const PmsmParameterError e = parameters_of(s).validate(); e != PmsmParameterError::kNone)
+    return fmt::format("machine pmsm: {}", describe(e));
+  if (s.controller_kind == ControllerKind::kFoc)
+    if (const PmsmFocParamError e = foc_params_of(s).validate(); e != PmsmFocParamError::kNone)
+      return fmt::format("machine pmsm, FOC: {}", describe(e));
+  if (s.controller_kind == ControllerKind::kEnmpc && s.controller.tradeoff())
+    return "machine pmsm: ENMPC's generic search has objective (13) only: give "
+           "controller.formulation = \"paper\"";
+  return {};
+}
+
+// machine.type = "pmsm" alone runs scenarios/machines/pmsm.toml's experiment: 0 -> 100 rad/s in
+// 0.2 s, load 100 -> 200 N m at 0.5 s, current limit 300 A; ENMPC with three unit prediction
+// steps (docs/machines.md says why), Q = 1e3 /(rad/s)^2, Pi = 0.5, K = 1.5, Q_i = 1e-4 /A^2.
+void defaults(Scenario& s) {
+  EnmpcParams<double> p;  // the paper's objective (13)
+  p.prediction_steps = 3;
+  p.step_multiples = {1, 1, 1};
+  p.Q = 1e3;
+  p.Pi = 0.5;
+  p.K = 1.5;
+  p.current_max = 300;
+  s.controller = p;
+  s.current_weight = 1e-4;
+  const PmsmFocParams<double> foc;
+  s.foc.carrier_frequency = foc.carrier_frequency;
+  s.foc.force_max = foc.torque_max;
+  s.foc.current_max = foc.current_max;
+  s.reference = ramp_then_hold(100.0, 0.2);
+  s.load = StepProfile(100.0, {{0.5, 200.0}});
+}
+
+// FOC with SVPWM, as pmsm_foc.hpp.
+class FocLoop final : public BasicLoopController<Pmsm, TwoLevel> {
+ public:
+  FocLoop(const Scenario& s, const Pmsm& machine)
+      : machine_(machine), controller_(foc_params_of(s)), reference_(&s.reference) {}
+  double period() const override { return controller_.carrier_period(); }
+  SwitchingPattern<double> step(double t, const PmsmState<double>& plant, double) override {
+    flux_ = machine_.flux(plant);
+    return controller_
+        .step({machine_.primary_current(plant), plant.omega_m, plant.theta_e, (*reference_)(t)})
+        .pattern;
+  }
+  void observe(const SwitchingPattern<double>&, const PmsmState<double>& plant) override {
+    flux_ = machine_.flux(plant);
+  }
+  AlphaBeta<double> secondary_flux_estimate() const override { return flux_; }
+  LoopCounters counters() const override {
+    return {0, static_cast<long>(controller_.fault_steps()), 0, 0};
+  }
+
+ private:
+  Pmsm machine_;
+  PmsmFoc<double> controller_;
+  const PiecewiseLinearProfile* reference_;
+  AlphaBeta<double> flux_{};
+};
+
+// ENMPC by the generic exact search on the measured state (i_d, i_q, omega_m, theta_e).
+class EnmpcLoop final : public BasicLoopController<Pmsm, TwoLevel> {
+ public:
+  EnmpcLoop(const Scenario& s, const Pmsm& machine, const TwoLevel& converter)
+      : machine_(machine), period_(s.controller.Ts), reference_(&s.reference) {
+    EnmpcParams<double> params = s.controller;
+    params.vdc = s.vdc;
+    controller_.configure(params, machine, converter, 0.0, s.current_weight);
+  }
+  double period() const override { return period_; }
+  SwitchingPattern<double> step(double t, const PmsmState<double>& plant, double load) override {
+    GenericEnmpcInput<Pmsm, TwoLevel> input;
+    input.measured = plant;
+    input.load = load;
+    for (int i = 0; i < controller_.reference_count(); ++i)
+      input.w[i] = (*reference_)(t + controller_.reference_time(i) * period_);
+    const EnmpcDecision<double> d = controller_.step(input);
+    nodes_ += d.nodes;
+    budget_exhausted_ += d.budget_exhausted;
+    flux_ = machine_.flux(plant);
+    return SwitchingPattern<double>::hold(controller_.applied(), period_);
+  }
+  void observe(const SwitchingPattern<double>&, const PmsmState<double>& plant) override {
+    flux_ = machine_.flux(plant);
+  }
+  AlphaBeta<double> secondary_flux_estimate() const override { return flux_; }
+  LoopCounters counters() const override {
+    return {static_cast<long>(controller_.infeasible_steps()),
+            static_cast<long>(controller_.fault_steps()), nodes_, budget_exhausted_};
+  }
+
+ private:
+  Pmsm machine_;
+  GenericEnmpc<Pmsm, TwoLevel> controller_;
+  double period_;
+  const PiecewiseLinearProfile* reference_;
+  AlphaBeta<double> flux_{};
+  std::uint64_t nodes_ = 0;
+  long budget_exhausted_ = 0;
+};
+
+SimulationResult simulate_on_two_level(const Scenario& scenario, TraceSink* sink) {
+  const Pmsm machine(parameters_of(scenario));
+  const TwoLevel converter({scenario.vdc});
+  std::unique_ptr<BasicLoopController<Pmsm, TwoLevel>> controller;
+  if (scenario.controller_kind == ControllerKind::kFoc)
+    controller = std::make_unique<FocLoop>(scenario, machine);
+  else
+    controller = std::make_unique<EnmpcLoop>(scenario, machine, converter);
+  ClosedLoop<Pmsm, TwoLevel> loop(machine, converter, std::move(controller), scenario);
+  return simulate_loop(loop, scenario, sink);
+}
+
+using K = ControllerKind;
+constexpr K kControllers[] = {K::kEnmpc, K::kFoc};  // DTC, LMPC: not defined on it
+
+}  // namespace
+
+extern constinit const PluginEntry kPmsmMachine = {
+    "pmsm",
+    "permanent-magnet synchronous machine, surface or interior (docs/machines.md): rad/s, N m",
+    kNumbers,
+    kChoices,
+    json_of,
+    check,
+    1e4,
+    "rad/s",
+    1e5,
+    "N m",
+    defaults};
+
+extern constinit const PairEntry kPmsmOnTwoLevel = {"pmsm", "2l", kControllers,
+                                                    simulate_on_two_level};
+
+}  // namespace enmpc::sim
