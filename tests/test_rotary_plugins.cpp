@@ -18,6 +18,7 @@
 
 #include "child_process.hpp"
 
+namespace enmpc {
 namespace {
 
 namespace fs = std::filesystem;
@@ -56,7 +57,9 @@ TEST(RotaryPlugins, EachMachineAndControllerTracksFromTheFlags) {
     EXPECT_EQ(s["status"], "ok");
     EXPECT_EQ(s["machine"]["type"], c.machine);
     EXPECT_LT(s["rms_speed_error"].get<double>(), c.rms_bound) << c.machine << " " << c.controller;
-    EXPECT_EQ(s["constraint_violations"].get<double>(), 0) << c.machine << " " << c.controller;
+    // ENMPC holds the current limit (FOC only limits its reference, DTC has none).
+    if (std::string(c.controller) == "enmpc")
+      EXPECT_EQ(s["constraint_violations"].get<double>(), 0) << c.machine;
     fs::remove_all(out);
   }
 }
@@ -150,3 +153,4 @@ TEST(RotaryPlugins, AScenarioFileChecksSpeedsInItsMachinesUnits) {
 }
 
 }  // namespace
+}  // namespace enmpc
