@@ -64,6 +64,30 @@ TEST(RotaryPlugins, EachMachineAndControllerTracksFromTheFlags) {
   }
 }
 
+// The PMSM on the three-level NPC inverter under ENMPC (generic search, Q_np = 100 /V^2):
+// measured 0.069 rad/s with all three levels used; FOC is not defined there.
+TEST(RotaryPlugins, ThePmsmOnTheNpcInverterTracksUnderEnmpc) {
+  const fs::path out = temp("pmsm_npc3");
+  const test::Finished r = test::run_enmpc(
+      {"run", "--machine", "pmsm", "--converter", "npc3", "--out", out.string()}, temp("log"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json s = summary_of(out);
+  EXPECT_EQ(s["converter"]["type"], "npc3");
+  EXPECT_EQ(s["machine"]["type"], "pmsm");
+  EXPECT_LT(s["rms_speed_error"].get<double>(), 0.2);
+  EXPECT_EQ(s["constraint_violations"].get<double>(), 0);
+  fs::remove_all(out);
+  const test::Finished foc = test::run_enmpc({"run", "--machine", "pmsm", "--converter", "npc3",
+                                              "--controller", "foc", "--out", out.string()},
+                                             temp("log"));
+  EXPECT_EQ(foc.exit_code, 2);
+  EXPECT_EQ(foc.lines(), 1) << foc.err;
+  EXPECT_NE(foc.err.find("controller foc is not defined for machine pmsm on converter npc3"),
+            std::string::npos)
+      << foc.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(RotaryPlugins, SummaryRecordsTheMachineWithAllItsParameters) {
   const fs::path out = temp("summary");
   const test::Finished r = test::run_enmpc(

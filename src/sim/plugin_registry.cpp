@@ -23,6 +23,7 @@ extern const PluginEntry kInductionMachine;
 extern const PairEntry kInductionOnTwoLevel;
 extern const PluginEntry kPmsmMachine;
 extern const PairEntry kPmsmOnTwoLevel;
+extern const PairEntry kPmsmOnNpc3;
 
 namespace {
 
@@ -69,8 +70,9 @@ constinit const PairEntry kLimOnTwoLevel = {"lim", "2l", kLimControllers,
 constinit const PluginEntry* const kMachines[] = {&kLimMachine, &kLimEndEffectsMachine,
                                                   &kInductionMachine, &kPmsmMachine};
 constinit const PluginEntry* const kConverters[] = {&kTwoLevelConverter, &kNpc3Converter};
-constinit const PairEntry* const kPairs[] = {&kLimOnTwoLevel, &kLimEndEffectsOnTwoLevel,
-                                             &kLimOnNpc3, &kInductionOnTwoLevel, &kPmsmOnTwoLevel};
+constinit const PairEntry* const kPairs[] = {&kLimOnTwoLevel,  &kLimEndEffectsOnTwoLevel,
+                                             &kLimOnNpc3,      &kInductionOnTwoLevel,
+                                             &kPmsmOnTwoLevel, &kPmsmOnNpc3};
 
 const PluginEntry* find_in(std::span<const PluginEntry* const> table, const std::string& type) {
   for (const PluginEntry* e : table)

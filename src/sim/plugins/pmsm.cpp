@@ -11,6 +11,7 @@
 
 #include "enmpc/control/generic_enmpc.hpp"
 #include "enmpc/control/pmsm_foc.hpp"
+#include "enmpc/inverter/npc3_converter.hpp"
 #include "enmpc/model/pmsm_machine.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/plugin_registry.hpp"
@@ -21,6 +22,8 @@ namespace {
 
 using Pmsm = PmsmMachine<double>;
 using TwoLevel = TwoLevelConverter<double>;
+using Npc3 = Npc3Converter<double>;
+constexpr double kDefaultNeutralPointWeight = 100;  // [1/V^2], as src/sim/plugins/npc3.cpp
 
 constexpr PluginNumber kNumbers[] = {
     {"Rs", 0, 100, true, false, "ohm", "Stator resistance; default per variant (docs/machines.md)"},
@@ -134,19 +137,23 @@ class FocLoop final : public BasicLoopController<Pmsm, TwoLevel> {
   AlphaBeta<double> flux_{};
 };
 
-// ENMPC by the generic exact search on the measured state (i_d, i_q, omega_m, theta_e).
-class EnmpcLoop final : public BasicLoopController<Pmsm, TwoLevel> {
+// ENMPC by the generic exact search on the measured state (i_d, i_q, omega_m, theta_e), on the
+// two-level or the NPC inverter (whose neutral point it senses and balances, weight Q_np).
+template <Converter C>
+class EnmpcLoop final : public BasicLoopController<Pmsm, C> {
  public:
-  EnmpcLoop(const Scenario& s, const Pmsm& machine, const TwoLevel& converter)
+  EnmpcLoop(const Scenario& s, const Pmsm& machine, const C& converter, double neutral_point_weight)
       : machine_(machine), period_(s.controller.Ts), reference_(&s.reference) {
     EnmpcParams<double> params = s.controller;
     params.vdc = s.vdc;
-    controller_.configure(params, machine, converter, 0.0, s.current_weight);
+    controller_.configure(params, machine, converter, neutral_point_weight, s.current_weight);
   }
   double period() const override { return period_; }
+  void sense_converter(const typename C::State& state) override { state_ = state; }
   SwitchingPattern<double> step(double t, const PmsmState<double>& plant, double load) override {
-    GenericEnmpcInput<Pmsm, TwoLevel> input;
+    GenericEnmpcInput<Pmsm, C> input;
     input.measured = plant;
+    input.converter = state_;
     input.load = load;
     for (int i = 0; i < controller_.reference_count(); ++i)
       input.w[i] = (*reference_)(t + controller_.reference_time(i) * period_);
@@ -167,7 +174,8 @@ class EnmpcLoop final : public BasicLoopController<Pmsm, TwoLevel> {
 
  private:
   Pmsm machine_;
-  GenericEnmpc<Pmsm, TwoLevel> controller_;
+  GenericEnmpc<Pmsm, C> controller_;
+  typename C::State state_{};
   double period_;
   const PiecewiseLinearProfile* reference_;
   AlphaBeta<double> flux_{};
@@ -182,13 +190,29 @@ SimulationResult simulate_on_two_level(const Scenario& scenario, TraceSink* sink
   if (scenario.controller_kind == ControllerKind::kFoc)
     controller = std::make_unique<FocLoop>(scenario, machine);
   else
-    controller = std::make_unique<EnmpcLoop>(scenario, machine, converter);
+    controller = std::make_unique<EnmpcLoop<TwoLevel>>(scenario, machine, converter, 0.0);
   ClosedLoop<Pmsm, TwoLevel> loop(machine, converter, std::move(controller), scenario);
+  return simulate_loop(loop, scenario, sink);
+}
+
+SimulationResult simulate_on_npc3(const Scenario& scenario, TraceSink* sink) {
+  const Pmsm machine(parameters_of(scenario));
+  Npc3Parameters<double> npc3;
+  npc3.vdc = scenario.vdc;
+  npc3.capacitance = scenario.converter.number("capacitance", npc3.capacitance);
+  const Npc3 converter(npc3);
+  ClosedLoop<Pmsm, Npc3> loop(
+      machine, converter,
+      std::make_unique<EnmpcLoop<Npc3>>(
+          scenario, machine, converter,
+          scenario.converter.number("neutral_point_weight", kDefaultNeutralPointWeight)),
+      scenario);
   return simulate_loop(loop, scenario, sink);
 }
 
 using K = ControllerKind;
 constexpr K kControllers[] = {K::kEnmpc, K::kFoc};  // DTC, LMPC: not defined on it
+constexpr K kNpc3Controllers[] = {K::kEnmpc};       // the generic search only
 
 }  // namespace
 
@@ -207,5 +231,6 @@ extern constinit const PluginEntry kPmsmMachine = {
 
 extern constinit const PairEntry kPmsmOnTwoLevel = {"pmsm", "2l", kControllers,
                                                     simulate_on_two_level};
+extern constinit const PairEntry kPmsmOnNpc3 = {"pmsm", "npc3", kNpc3Controllers, simulate_on_npc3};
 
 }  // namespace enmpc::sim
