@@ -145,6 +145,9 @@ const NumberSetting kNumbers[] = {
      "ENMPC computation delay: 0 (applied at once) or 1 (applied at k+1)",
      [](S& s, double x) { s.controller.computation_delay = static_cast<int>(x); },
      [](const S& s) { return static_cast<double>(s.controller.computation_delay); }},
+    {"controller.current_weight", nullptr, SettingScope::kEnmpc, 0, kBig, false, false, "1/A^2",
+     "ENMPC generic search (machine pmsm): copper-loss weight Q_i on |i_s|^2 per predicted step",
+     [](S& s, double x) { s.current_weight = x; }, [](const S& s) { return s.current_weight; }},
     {"controller.terminal_weight", "--terminal-weight", SettingScope::kEnmpc, 0, kBig, false, false,
      "-", "ENMPC trade-off formulation: terminal (cost-to-go) weight Q_T / Q",
      [](S& s, double x) { s.controller.terminal_weight = x; },
@@ -325,7 +328,11 @@ const ChoiceSetting kChoices[] = {
      "Machine of the plant: lim (the paper's LIM, the default) or another of "
      "docs/scenarios.md's machines; its parameters are the [machine] table",
      [](S& s, const std::string& x) {
-       if (x != s.machine.type) s.machine = {x, {}, {}};
+       if (x == s.machine.type) return;
+       s.machine = {x, {}, {}};
+       // A machine with its own controller settings starts from them (keys given after
+       // machine.type override them: the scenario file and the flags apply it first).
+       if (const PluginEntry* e = find_machine(x); e && e->defaults) e->defaults(s);
      },
      [](const S& s) { return s.machine.type; }},
     {"converter.type", "--converter", SettingScope::kRun, converter_types(),
