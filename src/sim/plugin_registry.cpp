@@ -114,7 +114,9 @@ std::string check_table(const char* table, const PluginEntry& entry, const Plugi
     if (std::string e = check_number(as_setting, value); !e.empty())
       return fmt::format("{} {}", file_key, e);
   }
-  for (const auto& [key, value] : given.choices) {
+  for (const auto& [key, given_value] : given.choices) {
+    // Clang before 16 cannot capture a structured binding in a lambda (the fuzz build).
+    const std::string& value = given_value;
     const PluginChoice* c = find_plugin_choice(entry, key);
     if (!c) return unknown(key);
     if (std::find_if(c->allowed.begin(), c->allowed.end(),
