@@ -13,8 +13,11 @@ enmpc's outputs; nothing is typed in. It stands in for `enmpc sweep`/`enmpc pare
 which had not landed when this study was made.
 
 --store DIR reads the results.csv of `enmpc sweep sweeps/tradeoff_*_speed.toml` (docs/TRADEOFF.md,
-section 8) instead of running anything, and prints from it the baselines, every ENMPC point and
-the dominance table (best ENMPC point per baseline point B, and the ratio). Nothing is typed in.
+sections 8 and 9) instead of running anything, and prints from it every point (with its rms
+current, mean flux and copper losses from its trace) and the dominance tables (best ENMPC point
+per baseline point B, and the ratio; also with the copper loss bounded to 1.2 and 2 x B's).
+--metrics continuous uses the continuous-time (plant sub-step) rms, ripple and dip instead of
+the ones sampled at the controller's instants. Nothing is typed in.
 """
 import csv
 import json
@@ -113,15 +116,21 @@ def print_front(base, family, offline):
         print("| " + " | ".join(cells) + " |")
 
 
-def store_rows(directory):
-    """(speed, label, setting, metrics) of every `ok` row of DIR/results.csv."""
+def store_rows(directory, metrics="sampled"):
+    """(speed, label, setting, metrics) of every `ok` row of DIR/results.csv. With
+    metrics="continuous", rms_speed_error, ripple_rms and load_dip are the plant-sub-step
+    (continuous-time) ones of docs/metrics.md, under the same names here."""
     rows = []
     with open(os.path.join(directory, "results.csv"), newline="") as f:
         for r in csv.DictReader(f):
             if r["status"] != "ok":
                 continue
-            m = {k: float(r[k]) for k in ("transitions_per_s", "rms_speed_error", "ripple_rms",
-                                         "load_dip", "load_recovery_time")}
+            keys = ("transitions_per_s", "rms_speed_error", "ripple_rms", "load_dip",
+                    "load_recovery_time")
+            m = {k: float(r[k]) for k in keys}
+            if metrics == "continuous":
+                for k in ("rms_speed_error", "ripple_rms", "load_dip"):
+                    m[k] = float(r[CONTINUOUS[k]])
             if r["label"] == "DTC":
                 setting = f"DTC {float(r['axis.controller.period']) * 1e6:g} us"
             elif r["label"] == "FOC":
@@ -129,60 +138,78 @@ def store_rows(directory):
             else:
                 setting = f"{r['label']}, Pj {float(r['axis.controller.pj']):g}"
             speed = json.loads(r["reference_breakpoints"])[-1][1]  # the held final speed
-            m.update(trace_figures(os.path.join(directory, "points", r["id"], "trace.csv")))
+            plant = {k: float(r[f"plant.{k}"]) for k in ("Rs", "Rr", "Lm", "Lr")}
+            m.update(trace_figures(os.path.join(directory, "points", r["id"], "trace.csv"), plant))
             rows.append((speed, r["label"], setting, m))
     return rows
 
 
-def trace_figures(path):
-    """rms primary current |i_s| and mean secondary flux |lambda_r| from 0.2 s on, if the sweep
-    wrote this point's trace (`enmpc sweep --trace-every 1`); NaN otherwise."""
+# The continuous-time (plant sub-step) counterparts of the sampled metrics (docs/metrics.md).
+CONTINUOUS = {"rms_speed_error": "rms_speed_error_continuous",
+              "ripple_rms": "ripple_rms_continuous", "load_dip": "load_dip_continuous"}
+
+
+def trace_figures(path, plant):
+    """From 0.2 s on, at the trace rows: rms primary current |i_s|, mean secondary flux
+    |lambda_r| and the mean copper losses of the primary and the secondary,
+    3/2 Rs |i_s|^2 and 3/2 Rr |i_r|^2 with i_r = (lambda_r - Lm i_s) / Lr (eq 2 solved for
+    i_r; the 3/2 of the amplitude-invariant alpha-beta frame), if the sweep wrote this point's
+    trace (`enmpc sweep --trace-every 1`); NaN otherwise."""
     if not os.path.exists(path):
-        return {"i_rms": math.nan, "flux_mean": math.nan}
+        return {k: math.nan for k in ("i_rms", "flux_mean", "p_cu_s", "p_cu_r", "p_cu")}
     a = np.genfromtxt(path, delimiter=",", names=True)
     keep = a["t"] >= 0.2
-    i2 = a["i_alpha"][keep] ** 2 + a["i_beta"][keep] ** 2
-    flux = np.hypot(a["lambda_alpha"][keep], a["lambda_beta"][keep])
-    return {"i_rms": float(np.sqrt(np.mean(i2))), "flux_mean": float(np.mean(flux))}
+    ia, ib = a["i_alpha"][keep], a["i_beta"][keep]
+    la, lb = a["lambda_alpha"][keep], a["lambda_beta"][keep]
+    i2 = ia ** 2 + ib ** 2
+    ir2 = ((la - plant["Lm"] * ia) ** 2 + (lb - plant["Lm"] * ib) ** 2) / plant["Lr"] ** 2
+    p_s = float(np.mean(1.5 * plant["Rs"] * i2))
+    p_r = float(np.mean(1.5 * plant["Rr"] * ir2))
+    return {"i_rms": float(np.sqrt(np.mean(i2))), "flux_mean": float(np.mean(np.hypot(la, lb))),
+            "p_cu_s": p_s, "p_cu_r": p_r, "p_cu": p_s + p_r}
 
 
-def print_dominance(rows, current_bound=None):
+def print_dominance(rows, loss_bound=None):
     """Per baseline point B: the ENMPC point with fewest transitions whose rms_speed_error and
-    ripple_rms are both <= B's (and, with current_bound, whose rms current is <= bound x B's)."""
-    print("| speed [m/s] | B | B transitions/s | B rms | B ripple | B i rms [A] | best ENMPC point "
-          "| its transitions/s | rms | ripple | i rms [A] | ratio |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    ripple_rms are both <= B's (and, with loss_bound, whose copper loss is <= bound x B's)."""
+    print("| speed [m/s] | B | B transitions/s | B rms | B ripple | B i rms [A] | B copper loss [W] "
+          "| best ENMPC point | its transitions/s | rms | ripple | i rms [A] | copper loss [W] "
+          "| ratio |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for speed, label, setting, b in rows:
         if label not in ("DTC", "FOC"):
             continue
         fam = [(s, m) for sp, lab, s, m in rows if sp == speed and lab.startswith("ENMPC")]
         ok = [c for c in fam if c[1]["rms_speed_error"] <= b["rms_speed_error"] and
               c[1]["ripple_rms"] <= b["ripple_rms"] and
-              (current_bound is None or c[1]["i_rms"] <= current_bound * b["i_rms"])]
+              (loss_bound is None or c[1]["p_cu"] <= loss_bound * b["p_cu"])]
         cells = [f"{speed:g}", setting, f"{b['transitions_per_s']:.0f}",
-                 f"{b['rms_speed_error']:.4f}", f"{b['ripple_rms']:.4f}", f"{b['i_rms']:.1f}"]
+                 f"{b['rms_speed_error']:.4f}", f"{b['ripple_rms']:.4f}", f"{b['i_rms']:.1f}",
+                 f"{b['p_cu']:.0f}"]
         if ok:
             s, m = min(ok, key=lambda c: c[1]["transitions_per_s"])
             cells += [s, f"{m['transitions_per_s']:.0f}", f"{m['rms_speed_error']:.4f}",
-                      f"{m['ripple_rms']:.4f}", f"{m['i_rms']:.1f}",
+                      f"{m['ripple_rms']:.4f}", f"{m['i_rms']:.1f}", f"{m['p_cu']:.0f}",
                       f"{100 * m['transitions_per_s'] / b['transitions_per_s']:.0f} %"]
         else:
-            cells += ["none", "–", "–", "–", "–", "not reached"]
+            cells += ["none", "–", "–", "–", "–", "–", "not reached"]
         print("| " + " | ".join(cells) + " |")
 
 
-def print_store(directories):
-    rows = [row for d in directories for row in store_rows(d)]
+def print_store(directories, metrics):
+    rows = [row for d in directories for row in store_rows(d, metrics)]
+    print(f"Metrics: {metrics} (docs/metrics.md).\n")
     print("| speed [m/s] | point | transitions/s | rms [m/s] | ripple_rms [m/s] | load_dip [m/s] "
-          "| load_recovery [ms] | i rms [A] | mean flux [Wb] |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "| load_recovery [ms] | i rms [A] | mean flux [Wb] | copper loss primary + secondary [W] |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for speed, _, setting, m in rows:
-        print(f"| {speed:g} | {setting} | {fmt_m(m)} | {m['i_rms']:.1f} | {m['flux_mean']:.3f} |")
+        print(f"| {speed:g} | {setting} | {fmt_m(m)} | {m['i_rms']:.1f} | {m['flux_mean']:.3f} "
+              f"| {m['p_cu_s']:.0f} + {m['p_cu_r']:.0f} |")
     print("\n#### Dominance: rms and ripple at or below B's\n")
     print_dominance(rows)
-    for bound in (1.2, 1.5):
-        print(f"\n#### Dominance with the rms primary current at most {bound:g} x B's\n")
-        print_dominance(rows, current_bound=bound)
+    for bound in (1.2, 2.0):
+        print(f"\n#### Dominance with the copper loss at most {bound:g} x B's\n")
+        print_dominance(rows, loss_bound=bound)
 
 
 def main():
@@ -191,9 +218,11 @@ def main():
     ap.add_argument("--enmpc", default=L.ENMPC)
     ap.add_argument("--offline", action="store_true")
     ap.add_argument("--only", choices=("baselines", "knob", "front"))
+    ap.add_argument("--metrics", choices=("sampled", "continuous"), default="sampled",
+                    help="with --store: the sampled metrics or their continuous-time ones")
     a = ap.parse_args()
     if a.store:
-        print_store(a.store)
+        print_store(a.store, a.metrics)
         return
     L.ENMPC = a.enmpc
     base = baselines() if a.only in (None, "baselines", "front") else []
