@@ -314,7 +314,8 @@ void expect_same_as_fast(const EnmpcParams<double>& p, const LimState<double>& x
   EnmpcSearch<double> fast;
   fast.configure(p);
   GenericSearch<Lim, TwoLevel> generic;
-  ASSERT_EQ(generic.configure(p, Lim(p.model), TwoLevel({p.vdc})), GenericSearchError::kNone);
+  ASSERT_EQ(generic.configure(p, Lim(p.model), TwoLevel({p.vdc}), 0.0, p.current_weight),
+            GenericSearchError::kNone);
   const auto a = fast.solve(x, E, previous, w, load, nullptr, kUnlimitedNodes);
   const auto b = generic.solve(x, {}, E, previous, w, load, nullptr, kUnlimitedNodes);
   ASSERT_EQ(a.found, b.found) << n;
@@ -370,6 +371,38 @@ TEST(GenericSearch, LimTwoLevelIsTheFastSearchWithPerStepOrFrozenIntegralAndALoa
                             w.data(), 400 * (unit(rng) - 0.5), n);
       }
     }
+}
+
+// The copper-loss term Q_i |i_s|^2 of both searches (EnmpcParams::current_weight for the fast
+// one, the configure() argument for the generic one): the same definition, the same bits.
+TEST(GenericSearch, LimTwoLevelIsTheFastSearchWithACopperLossTerm) {
+  std::mt19937_64 rng(82);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (double qi : {1.0, 30.0, 1e4})
+    for (int nu = 1; nu <= 4; ++nu) {
+      EnmpcParams<double> p;  // the paper's objective (13)
+      p.control_horizon = nu;
+      set_default_schedule(p);
+      p.current_weight = qi;
+      for (int n = 0; n < (nu <= 3 ? 150 : 15); ++n) {
+        const LimState<double> x = random_lim_state(rng);
+        const std::vector<double> w = random_reference(rng, p, x.v);
+        expect_same_as_fast(p, x, -150 + 300 * unit(rng), static_cast<SwitchIndex>(rng() % 8),
+                            w.data(), 400 * (unit(rng) - 0.5), n);
+      }
+    }
+  for (int nu = 1; nu <= 2; ++nu) {
+    sim::Scenario scenario = bench::experiment(0.1, nu);
+    scenario.current_weight = 30;
+    const EnmpcParams<double> p = bench::controller_params(scenario);
+    ASSERT_EQ(p.current_weight, 30);
+    const std::vector<bench::RecordedStep> steps = bench::record_steps(scenario);
+    for (std::size_t k = 0; k < steps.size(); k += 17) {
+      const auto& r = steps[k];
+      expect_same_as_fast(p, r.input.measured, r.integral_error, r.previous, r.input.w.data(), 0.0,
+                          static_cast<int>(k));
+    }
+  }
 }
 
 // A closed loop of the LIM fed by the NPC, controlled by GenericEnmpc: plant by RK4 with the

@@ -14,6 +14,7 @@
 #include "enmpc/control/enmpc.hpp"
 #include "recorded_states.hpp"
 #include "sim/metrics.hpp"
+#include "sim/scenario_file.hpp"
 #include "sim/settings.hpp"
 #include "sim/simulation.hpp"
 #include "sim/trace_sink.hpp"
@@ -24,7 +25,9 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The trade-off cost of one sequence, from the definitions of docs/TRADEOFF.md: per step the
-// switching term (j < Nu), then Q e^2; a zero vector after the control horizon; at the end the
+// switching term (j < Nu), then the stage Q e^2 + Q_i |i_s|^2 (the copper-loss term of
+// docs/controller.md, |i_s| the magnitude of the predicted primary current at the step's end);
+// a zero vector after the control horizon; at the end the
 // cost-to-go Q_T (e + T_c (dv/dt - dw/dt))^2 + Q_lambda (|lambda + T_lambda dlambda/dt| -
 // lambda*)^2. Infinity if a predicted state breaks a limit. `w` already holds the shift s.
 double tradeoff_cost(const EnmpcParams<double>& p, LimState<double> x, int previous,
@@ -42,7 +45,8 @@ double tradeoff_cost(const EnmpcParams<double>& p, LimState<double> x, int previ
     if (std::hypot(x.lambda_alpha, x.lambda_beta) > p.flux_max ||
         std::hypot(x.i_alpha, x.i_beta) > p.current_max)
       return kInf;
-    cost += p.Q * (x.v - w[j + 1]) * (x.v - w[j + 1]);
+    const double current = std::sqrt(x.i_alpha * x.i_alpha + x.i_beta * x.i_beta);  // |i_s|
+    cost += p.Q * (x.v - w[j + 1]) * (x.v - w[j + 1]) + p.current_weight * current * current;
     u_prev = u;
   }
   const LimState<double> rate = derivative(model, x, AlphaBeta<double>{}, load);
@@ -146,6 +150,46 @@ TEST(TradeoffExact, RandomStatesWithTheSpeedCostToGoAndFluxExtrapolation) {
   }
 }
 
+// The copper-loss term Q_i |i_s(k+j)|^2 at every predicted instant (docs/controller.md):
+// weights from a tenth of the speed term's typical size to far above it.
+TEST(TradeoffExact, RandomStatesWithTheCopperLossNu1To5) {
+  const int cases[] = {2000, 1000, 200, 30, 5};
+  for (int nu = 1; nu <= 5; ++nu)
+    for (double qi : {3.0, 100.0}) {
+      EnmpcParams<double> p = params_for(nu, 300);
+      p.current_weight = qi;
+      random_states(p, cases[nu - 1], 60 + nu + static_cast<int>(qi));
+    }
+}
+
+TEST(TradeoffExact, CopperLossAloneAndWithTheCostToGo) {
+  for (int nu = 1; nu <= 3; ++nu) {
+    EnmpcParams<double> p = params_for(nu, 30);
+    p.Q = 0;  // the current term against switching alone
+    p.flux_weight = 0;
+    p.current_weight = 10;
+    random_states(p, 200, 70 + nu);
+    p = params_for(nu, 1000);
+    p.current_weight = 30;
+    p.terminal_weight = 0.5;
+    p.cost_to_go_time = 2e-3;
+    p.flux_time = 3e-3;
+    random_states(p, 200, 80 + nu);
+  }
+}
+
+TEST(TradeoffExact, TiesWithTheCopperLossGoToTheFirstSequenceInUOrder) {
+  // P_j = 0: (0,0,0) and (1,1,1) predict the same state, so they tie whatever the other terms.
+  for (int nu = 1; nu <= 3; ++nu) {
+    EnmpcParams<double> p = params_for(nu, 0);
+    p.current_weight = 10;
+    random_states(p, 200, 90 + nu);
+    p.Q = 0;
+    p.flux_weight = 0;
+    random_states(p, 100, 95 + nu);
+  }
+}
+
 TEST(TradeoffExact, TiesGoToTheFirstSequenceInUOrder) {
   // With Q = Q_lambda = 0 only switchings cost: ties everywhere.
   EnmpcParams<double> p = params_for(3, 1);
@@ -156,9 +200,11 @@ TEST(TradeoffExact, TiesGoToTheFirstSequenceInUOrder) {
 
 // The controller as it ran in the loop (observer, shift and J_opt seed carried over), every
 // `stride`-th step compared with the enumeration.
-void recorded_states(int nu, double speed, double pj, int stride, double duration = 1.0) {
+void recorded_states(int nu, double speed, double pj, int stride, double duration = 1.0,
+                     double current_weight = 0) {
   sim::Scenario scenario = bench::experiment(speed, nu, CostFormulation::kTradeoff, pj);
   scenario.duration = duration;  // the start-up and ramp for the long horizons (test time)
+  scenario.current_weight = current_weight;  // Q_i, mapped by controller_params()
   const std::vector<bench::RecordedStep> steps = bench::record_steps(scenario);
   ASSERT_EQ(steps.size(), static_cast<std::size_t>(std::lround(duration / 100e-6)));
   Enmpc<double> controller(bench::controller_params(scenario));
@@ -180,6 +226,117 @@ TEST(TradeoffExact, RecordedStatesNu1To5) {
   recorded_states(3, 2.0, 1000, 401);
   recorded_states(4, 0.1, 1000, 97, 0.05);
   recorded_states(5, 2.0, 1000, 199, 0.02);
+}
+
+// Closed loops run with the copper-loss term (it changes the states visited, too).
+TEST(TradeoffExact, RecordedStatesWithTheCopperLossNu1To5) {
+  ASSERT_EQ(bench::controller_params([] {
+              sim::Scenario s;
+              s.current_weight = 30;
+              return s;
+            }())
+                .current_weight,
+            30);
+  recorded_states(1, 2.0, 1000, 11, 1.0, 30);
+  recorded_states(1, 0.1, 3000, 11, 1.0, 30);
+  recorded_states(2, 2.0, 3000, 37, 1.0, 10);
+  recorded_states(2, 0.1, 3000, 37, 1.0, 100);
+  recorded_states(3, 0.1, 1000, 211, 0.3, 30);
+  recorded_states(4, 2.0, 1000, 97, 0.05, 30);
+  recorded_states(5, 0.1, 1000, 199, 0.02, 30);
+}
+
+// The default schedule follows Ts for the trade-off formulation (docs/controller.md): the
+// coarse steps keep the time they cover at 100 us, round(4 and 8 x 100 us / Ts) periods
+// clamped to 1..100; objective (13)'s stays Ts, Ts, 4Ts, 4Ts in periods.
+std::vector<int> schedule_of(const EnmpcParams<double>& p) {
+  return {p.step_multiples.begin(), p.step_multiples.begin() + p.prediction_steps};
+}
+
+std::vector<int> default_schedule(CostFormulation formulation, int nu, double ts) {
+  EnmpcParams<double> p;
+  p.formulation = formulation;
+  p.control_horizon = nu;
+  p.Ts = ts;
+  set_default_schedule(p);
+  return schedule_of(p);
+}
+
+TEST(TradeoffSchedule, CoarseStepsKeepTheirTimeAtEveryTs) {
+  using V = std::vector<int>;
+  constexpr auto kT = CostFormulation::kTradeoff;
+  constexpr auto kP = CostFormulation::kPaper;
+  // At 100 us exactly the schedules measured in docs/TRADEOFF.md.
+  EXPECT_EQ(default_schedule(kT, 1, 100e-6), (V{1, 1, 4, 4, 8}));
+  EXPECT_EQ(default_schedule(kT, 2, 100e-6), (V{1, 1, 4, 4, 8}));
+  EXPECT_EQ(default_schedule(kT, 3, 100e-6), (V{1, 1, 1, 4, 4, 8}));
+  EXPECT_EQ(default_schedule(kT, 2, 50e-6), (V{1, 1, 8, 8, 16}));
+  EXPECT_EQ(default_schedule(kT, 2, 25e-6), (V{1, 1, 16, 16, 32}));
+  EXPECT_EQ(default_schedule(kT, 2, 10e-6), (V{1, 1, 40, 40, 80}));
+  EXPECT_EQ(default_schedule(kT, 4, 10e-6), (V{1, 1, 1, 1, 40, 40, 80}));
+  EXPECT_EQ(default_schedule(kT, 1, 30e-6), (V{1, 1, 13, 13, 27}));    // 13.33, 26.67 rounded
+  EXPECT_EQ(default_schedule(kT, 1, 1e-6), (V{1, 1, 100, 100, 100}));  // clamped to 100
+  EXPECT_EQ(default_schedule(kT, 1, 1e-3), (V{1, 1, 1, 1, 1}));        // 0.4, 0.8: at least 1
+  // Objective (13) as printed, in periods, whatever Ts (enmpc reproduce).
+  for (double ts : {100e-6, 50e-6, 10e-6, 1e-6}) {
+    EXPECT_EQ(default_schedule(kP, 1, ts), (V{1, 1, 4, 4})) << ts;
+    EXPECT_EQ(default_schedule(kP, 3, ts), (V{1, 1, 1, 4, 4})) << ts;
+  }
+}
+
+TEST(TradeoffSchedule, TheOrderOfTheSettingsDoesNotMatter) {
+  const sim::NumberSetting& nu = sim::number_setting_of_flag("--nu");
+  const sim::NumberSetting& ts = sim::number_setting_of_flag("--ts");
+  const sim::ChoiceSetting* formulation = nullptr;
+  for (const sim::ChoiceSetting& c : sim::choice_settings())
+    if (std::string(c.key) == "controller.formulation") formulation = &c;
+  ASSERT_NE(formulation, nullptr);
+  std::vector<int> order = {0, 1, 2};
+  do {
+    sim::Scenario s;
+    for (int which : order) {
+      if (which == 0) nu.set(s, 2);
+      if (which == 1) ts.set(s, 10e-6);
+      if (which == 2) formulation->set(s, "tradeoff");
+    }
+    EXPECT_EQ(schedule_of(s.controller), (std::vector<int>{1, 1, 40, 40, 80}))
+        << order[0] << order[1] << order[2];
+  } while (std::next_permutation(order.begin(), order.end()));
+  // A given schedule is the user's: Ts does not rescale it.
+  sim::Scenario s;
+  formulation->set(s, "tradeoff");
+  sim::set_schedule(s.controller, {1, 2, 3});
+  ts.set(s, 10e-6);
+  EXPECT_EQ(schedule_of(s.controller), (std::vector<int>{1, 2, 3}));
+  // The paper's objective keeps its schedule in periods.
+  sim::Scenario paper;
+  ts.set(paper, 10e-6);
+  nu.set(paper, 2);
+  EXPECT_EQ(schedule_of(paper.controller), (std::vector<int>{1, 1, 4, 4}));
+}
+
+TEST(TradeoffSchedule, ScenarioFilesScaleTheDefaultAndKeepAGivenSchedule) {
+  sim::ScenarioFile file;
+  std::string error;
+  ASSERT_TRUE(sim::parse_scenario(R"(
+[[controller]]
+type = "enmpc"
+label = "A"
+formulation = "tradeoff"
+nu = 2
+Ts = 25e-6
+[[controller]]
+type = "enmpc"
+label = "B"
+formulation = "tradeoff"
+Ts = 25e-6
+schedule = [1, 1, 4, 4, 8]
+)",
+                                  "t.toml", file, error))
+      << error;
+  ASSERT_EQ(file.runs.size(), 2u);
+  EXPECT_EQ(schedule_of(file.runs[0].controller), (std::vector<int>{1, 1, 16, 16, 32}));
+  EXPECT_EQ(schedule_of(file.runs[1].controller), (std::vector<int>{1, 1, 4, 4, 8}));
 }
 
 // Closed loop.

@@ -88,7 +88,8 @@ void add_run_options(CLI::App& cmd, RunOptions& o) {
   o.options["--schedule"] = cmd.add_option(
       "--schedule", o.schedule,
       "ENMPC prediction step lengths in Ts, comma-separated (e.g. 1,1,4,4): at least Nu and at "
-      "most 16 steps of 1..100 Ts; default: the one for Nu (file key controller.schedule)");
+      "most 16 steps of 1..100 Ts, not rescaled by --ts; default: the one for Nu, the "
+      "formulation and Ts (see --ts; file key controller.schedule)");
   o.options["--controller"] =
       cmd.add_option("--controller", o.controller,
                      "Controller of the default experiment (no scenario file): enmpc, dtc, foc or "

@@ -67,6 +67,8 @@ const char* field_of(enmpc::EnmpcParamError error) {
       return "params.computation_delay";
     case E::kTradeoffSetting:  // the C ABI runs objective (13): its trade-off fields keep defaults
       return "params";
+    case E::kCurrentWeight:  // not in the C ABI's struct: keeps its default 0
+      return "params";
   }
   return "params";
 }

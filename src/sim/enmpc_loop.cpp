@@ -14,7 +14,8 @@ BasicEnmpcLoop<Scalar>::BasicEnmpcLoop(const Scenario& scenario)
       estimator_(scenario.flux_estimator, scenario.controller.model, scenario.controller.Ts,
                  scenario.vdc, scenario.flux_crossover) {
   EnmpcParams<double> params = scenario.controller;
-  params.vdc = scenario.vdc;  // the controller knows the DC link
+  params.vdc = scenario.vdc;                        // the controller knows the DC link
+  params.current_weight = scenario.current_weight;  // Q_i: one setting for both searches
   controller_.configure(with_scalar<Scalar>(params));
 }
 

@@ -27,8 +27,9 @@ LimParameters<Scalar> with_scalar(const LimParameters<double>& p) {
 // Every field is copied by name below (and in src/capi/enmpc_c.cpp): a field added to
 // EnmpcParams changes its size and stops the build here until it is copied too.
 // (The trade-off formulation's fields are copied here but not in the C interface, which runs
-// objective (13) with their defaults: docs/TRADEOFF.md.)
-static_assert(sizeof(EnmpcParams<double>) == 288,
+// objective (13) with their defaults: docs/TRADEOFF.md; nor is current_weight, Q_i, whose
+// default 0 leaves objective (13) as printed.)
+static_assert(sizeof(EnmpcParams<double>) == 296,
               "EnmpcParams changed: copy the new fields in with_scalar() and in the C interface "
               "(include/enmpc/enmpc.h, src/capi/enmpc_c.cpp), then update this size");
 
@@ -61,6 +62,7 @@ EnmpcParams<Scalar> with_scalar(const EnmpcParams<double>& p) {
   q.cost_to_go_time = Scalar(p.cost_to_go_time);
   q.load_observer_time = Scalar(p.load_observer_time);
   q.offset_time = Scalar(p.offset_time);
+  q.current_weight = Scalar(p.current_weight);
   return q;
 }
 

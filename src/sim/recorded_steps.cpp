@@ -25,6 +25,7 @@ class Recorder final : public EnmpcInputProbe<double> {
 EnmpcParams<double> controller_params(const Scenario& scenario) {
   EnmpcParams<double> params = scenario.controller;
   params.vdc = scenario.vdc;
+  params.current_weight = scenario.current_weight;
   return params;
 }
 

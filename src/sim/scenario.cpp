@@ -62,6 +62,7 @@ std::string validate(const Scenario& s) {
   if (s.controller_kind == ControllerKind::kEnmpc) {
     EnmpcParams<double> enmpc = s.controller;
     enmpc.vdc = s.vdc;
+    enmpc.current_weight = s.current_weight;
     if (EnmpcParamError e = enmpc.validate(); e != EnmpcParamError::kNone)
       return fmt::format("controller: {}", describe(e));
   }

@@ -106,16 +106,24 @@ const NumberSetting kNumbers[] = {
      [](S& s, double x) { s.settle_window = x; }, [](const S& s) { return s.settle_window; }},
     {"controller.nu", "--nu", SettingScope::kEnmpc, 1, kMaxControlHorizon, false, true, "-",
      "ENMPC control horizon Nu; default schedule Ts,Ts,4Ts,4Ts for Nu <= 2, Nu x Ts then "
-     "4Ts,4Ts for Nu > 2",
+     "4Ts,4Ts for Nu > 2 (tradeoff: then 8Ts, coarse steps scaled by 100 us / Ts)",
      [](S& s, double x) {
        s.controller.control_horizon = static_cast<int>(x);
        set_default_schedule(s.controller);
      },
      [](const S& s) { return static_cast<double>(s.controller.control_horizon); }},
     {"controller.Ts", "--ts", SettingScope::kEnmpc, 1e-6, 1e-2, false, false, "s",
-     "ENMPC sampling period Ts; the schedule is counted in periods and is not rescaled (give "
-     "--schedule to keep the prediction interval, docs/controller.md)",
-     [](S& s, double x) { s.controller.Ts = x; }, [](const S& s) { return s.controller.Ts; }},
+     "ENMPC sampling period Ts; the schedule is counted in periods: the paper objective's "
+     "default stays Ts,Ts,4Ts,4Ts, the tradeoff default keeps its coarse steps' time "
+     "(round(4 and 8 x 100 us / Ts)), a given --schedule is not rescaled (docs/controller.md)",
+     [](S& s, double x) {
+       // A default schedule follows Ts (tradeoff), whatever the order of the keys; a given one
+       // (controller.schedule, applied after every key) stays as given.
+       const bool follows = has_default_schedule(s.controller);
+       s.controller.Ts = x;
+       if (follows) set_default_schedule(s.controller);
+     },
+     [](const S& s) { return s.controller.Ts; }},
     {"controller.Q", "--q", SettingScope::kEnmpc, 0, kBig, false, false, "1/(m/s)^2",
      "ENMPC speed-error weight Q of objective (13)", [](S& s, double x) { s.controller.Q = x; },
      [](const S& s) { return s.controller.Q; }},
@@ -145,8 +153,10 @@ const NumberSetting kNumbers[] = {
      "ENMPC computation delay: 0 (applied at once) or 1 (applied at k+1)",
      [](S& s, double x) { s.controller.computation_delay = static_cast<int>(x); },
      [](const S& s) { return static_cast<double>(s.controller.computation_delay); }},
-    {"controller.current_weight", nullptr, SettingScope::kEnmpc, 0, kBig, false, false, "1/A^2",
-     "ENMPC generic search (machine pmsm): copper-loss weight Q_i on |i_s|^2 per predicted step",
+    {"controller.current_weight", "--current-weight", SettingScope::kEnmpc, 0, kBig, false, false,
+     "1/A^2",
+     "ENMPC copper-loss weight Q_i on |i_s|^2 at every predicted instant, both objectives and "
+     "every machine (0 = off; docs/controller.md)",
      [](S& s, double x) { s.current_weight = x; }, [](const S& s) { return s.current_weight; }},
     {"controller.terminal_weight", "--terminal-weight", SettingScope::kEnmpc, 0, kBig, false, false,
      "-", "ENMPC trade-off formulation: terminal (cost-to-go) weight Q_T / Q",

@@ -280,7 +280,12 @@ class Enmpc {
         ++decision.nodes;
         const Scalar e = x.v - reference_[j + 1];
         const Scalar pi = params_.tradeoff() ? Scalar(0) : params_.Pi;
-        cost += params_.Q * e * e + pi * integral * integral;
+        Scalar stage = params_.Q * e * e + pi * integral * integral;
+        if (params_.current_weight > Scalar(0)) {
+          const Scalar current = x.current_magnitude();
+          stage += params_.current_weight * current * current;  // copper loss
+        }
+        cost += stage;
         const Scalar ratio = std::fmax(x.flux_magnitude() / params_.flux_max,
                                        x.current_magnitude() / params_.current_max);
         violation = std::fmax(violation, ratio);

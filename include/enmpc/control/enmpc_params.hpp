@@ -63,6 +63,7 @@ enum class EnmpcParamError : std::uint8_t {
   kNonPositiveIntegralLimit,  ///< |E| limit <= 0 or NaN
   kDelayRange,                ///< computation delay not 0 or 1 period
   kTradeoffSetting,           ///< a setting of the trade-off formulation out of range
+  kCurrentWeight,             ///< the copper-loss weight Q_i negative or not finite
 };
 
 constexpr const char* describe(EnmpcParamError error) {
@@ -92,6 +93,8 @@ constexpr const char* describe(EnmpcParamError error) {
     case EnmpcParamError::kTradeoffSetting:
       return "terminal and flux weights, cost-to-go time and flux reference must be finite and "
              ">= 0, the load observer time finite and > 0";
+    case EnmpcParamError::kCurrentWeight:
+      return "the copper-loss weight Q_i (current_weight) must be a finite number >= 0 [1/A^2]";
   }
   return "unknown";
 }
@@ -146,6 +149,10 @@ struct EnmpcParams {
   /// T_i of the reference shift s += Ts (w(k) - v(k)) / T_i that removes a steady offset [s];
   /// 0 switches it off.
   Scalar offset_time = Scalar(50e-3);
+  /// Q_i: weight of the squared primary-current magnitude |i_s(k+j)|^2 at every predicted
+  /// instant j = 1..N [1/A^2], a copper-loss term (Rs |i_s|^2 is the primary copper loss);
+  /// both objectives; 0 (the default) leaves objective (13) and the trade-off cost as printed.
+  Scalar current_weight = Scalar(0);
 
   constexpr bool tradeoff() const { return formulation == CostFormulation::kTradeoff; }
   /// Prediction steps the objective covers: N of the schedule, or Nu (trade-off).
@@ -183,24 +190,58 @@ struct EnmpcParams {
         !finite_nonneg(flux_weight) || !finite_nonneg(flux_reference) ||
         !finite_nonneg(flux_time) || !finite_nonneg(offset_time) || !finite_pos(load_observer_time))
       return EnmpcParamError::kTradeoffSetting;
+    if (!finite_nonneg(current_weight)) return EnmpcParamError::kCurrentWeight;
     return EnmpcParamError::kNone;
   }
 };
 
+/// Sampling period at which the trade-off formulation's default schedule was measured [s]
+/// (docs/TRADEOFF.md): its coarse steps keep the time they cover there.
+inline constexpr double kScheduleReferencePeriod = 100e-6;
+
+/// round(periods x kScheduleReferencePeriod / Ts) clamped to 1..kMaxStepMultiple: a coarse
+/// step of the trade-off schedule at another Ts; `periods` itself for an unusable Ts.
+template <typename Scalar>
+constexpr std::uint8_t coarse_step_multiple(int periods, Scalar Ts) {
+  const double ts = static_cast<double>(Ts);
+  if (!(ts > 0) || !(ts < 1)) return static_cast<std::uint8_t>(periods);  // NaN, <= 0, huge
+  const double scaled = periods * kScheduleReferencePeriod / ts;
+  if (!(scaled < kMaxStepMultiple)) return static_cast<std::uint8_t>(kMaxStepMultiple);
+  const int rounded = static_cast<int>(scaled + 0.5);  // scaled > 0: round half up
+  return static_cast<std::uint8_t>(rounded < 1 ? 1 : rounded);
+}
+
 /// The default prediction schedule for a control horizon: the paper's (Ts, Ts, 4Ts, 4Ts) for
-/// Nu <= 2, and Nu steps of Ts followed by two steps of 4Ts for Nu > 2; the trade-off
-/// formulation adds a step of 8Ts (1.8 ms for Nu <= 2, about the primary current time
-/// constant, so the zero-vector tail shows how a pulse's force decays; docs/TRADEOFF.md).
+/// Nu <= 2, and Nu steps of Ts followed by two steps of 4Ts for Nu > 2, counted in periods
+/// whatever Ts (objective 13 as printed, what `enmpc reproduce` runs). The trade-off
+/// formulation adds a step of 8Ts (1.8 ms for Nu <= 2 at Ts = 100 us, about the primary
+/// current time constant, so the zero-vector tail shows how a pulse's force decays;
+/// docs/TRADEOFF.md) and keeps its coarse steps' time at any Ts: round(4 x 100 us / Ts) and
+/// round(8 x 100 us / Ts) periods, clamped to 1..kMaxStepMultiple; the fine steps stay 1 Ts.
+/// At Ts = 100 us both formulations get exactly the schedules above.
 template <typename Scalar>
 constexpr void set_default_schedule(EnmpcParams<Scalar>& p) {
   p.step_multiples = {};
   const int fine_steps = p.control_horizon <= 2 ? 2 : p.control_horizon;
+  const std::uint8_t coarse = p.tradeoff() ? coarse_step_multiple(4, p.Ts) : 4;
   int j = 0;
   for (; j < fine_steps && j < kMaxPredictionSteps; ++j) p.step_multiples[j] = 1;
-  for (int coarse = 0; coarse < 2 && j < kMaxPredictionSteps; ++coarse, ++j)
-    p.step_multiples[j] = 4;
-  if (p.tradeoff() && j < kMaxPredictionSteps) p.step_multiples[j++] = 8;
+  for (int step = 0; step < 2 && j < kMaxPredictionSteps; ++step, ++j) p.step_multiples[j] = coarse;
+  if (p.tradeoff() && j < kMaxPredictionSteps)
+    p.step_multiples[j++] = coarse_step_multiple(8, p.Ts);
   p.prediction_steps = j;
+}
+
+/// Whether p's schedule is the default one for its horizon, formulation and Ts (and not one
+/// given by the user): a changed Ts then moves the schedule with it (src/sim/settings.cpp).
+template <typename Scalar>
+constexpr bool has_default_schedule(const EnmpcParams<Scalar>& p) {
+  EnmpcParams<Scalar> d = p;
+  set_default_schedule(d);
+  if (d.prediction_steps != p.prediction_steps) return false;
+  for (int j = 0; j < p.prediction_steps; ++j)
+    if (d.step_multiples[j] != p.step_multiples[j]) return false;
+  return true;
 }
 
 /// The simulator's default controller: the trade-off formulation with its default schedule.

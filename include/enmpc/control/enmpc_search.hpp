@@ -5,8 +5,11 @@
 ///
 /// It returns bit for bit what exhaustive enumeration returns: every candidate's cost is
 /// accumulated in the same order as Algorithm 1 (per step j: J += P_j T(u_j, u_{j-1}), then
-/// J += Q e^2 + Pi E^2) from the same forward-Euler prediction, and the first minimum in the
-/// lexicographic order of sequences over U (eq 10) wins. Only what is skipped changes:
+/// J += Q e^2 + Pi E^2 [+ Q_i |i_s|^2]) from the same forward-Euler prediction, and the first
+/// minimum in the lexicographic order of sequences over U (eq 10) wins. The copper-loss term
+/// Q_i |i_s(k+j)|^2 (both objectives, off at Q_i = 0) is >= 0 and added per step like the
+/// others, so every partial cost and bound below stays a lower bound. Only what is skipped
+/// changes:
 ///  - forward Euler makes the flux and the speed at k+j+1 independent of u(k+j) (eqs 3-5), and
 ///    the current affine in the voltage (eqs 1-2): a node computes its children's common part
 ///    once and only the current per child;
@@ -118,6 +121,9 @@ class EnmpcSearch {
     flux_weight_ = p.tradeoff() ? p.flux_weight : Scalar(0);
     flux_reference_ = p.flux_reference;
     flux_time_ = p.flux_time;
+    // Both objectives; skipped at Q_i = 0, so those costs keep their bits (and their speed).
+    current_weight_ = p.current_weight;
+    copper_loss_ = current_weight_ > Scalar(0);
     // After the control horizon: the last input held (objective 13) or a zero vector (eq 9:
     // 0 V, the same for (0,0,0) and (1,1,1)) with the trade-off formulation.
     zero_tail_ = p.tradeoff();
@@ -197,6 +203,14 @@ class EnmpcSearch {
     return Q_ * speed_error * speed_error + Pi_ * integral * integral;  // objective 13
   }
 
+  /// Q_i |i_s|^2 at one predicted instant from the squared current magnitude: written as
+  /// Q_i |i_s| |i_s| with |i_s| = sqrt(i_alpha^2 + i_beta^2), LimState::current_magnitude(),
+  /// the generic search's expression, so both searches agree bit for bit (copper loss).
+  Scalar copper_loss(Scalar current_sq) const {
+    const Scalar magnitude = std::sqrt(current_sq);
+    return current_weight_ * magnitude * magnitude;
+  }
+
   bool has_terminal_cost() const {
     return terminal_weight_ > Scalar(0) || flux_weight_ > Scalar(0);
   }
@@ -268,7 +282,9 @@ class EnmpcSearch {
       x = predict(x, u, step_length_[j]);
       x.v = speed;
       if (violates(x)) return;
-      cost += stage_cost(x.v, reference_[j + 1], integral);
+      Scalar stage = stage_cost(x.v, reference_[j + 1], integral);
+      if (copper_loss_) stage += copper_loss(x.i_alpha * x.i_alpha + x.i_beta * x.i_beta);
+      cost += stage;
       prev = u;
     }
     if (has_terminal_cost())
@@ -344,7 +360,9 @@ class EnmpcSearch {
       if (!(current_sq <= current_max_sq_)) continue;
       const auto input = static_cast<SwitchIndex>(u);
       child.cost = node.cost + switch_weight_[depth] * Scalar(kTransitionTable[node.previous][u]);
-      child.cost += node.stage_cost_next;  // objective 13 at k+depth+1
+      // Objective 13 at k+depth+1, with the copper loss of the child's current.
+      child.cost +=
+          copper_loss_ ? node.stage_cost_next + copper_loss(current_sq) : node.stage_cost_next;
       child.previous = input;
       child.index = node.index + static_cast<std::uint32_t>(u) * index_weight_[depth];
       child.integral_next = child_integral;
@@ -377,6 +395,13 @@ class EnmpcSearch {
   using Lanes = CandidateLanes<Scalar>;
   using Pack = typename Lanes::Pack;
   static constexpr int kPacks = Lanes::kPacks;
+
+  /// copper_loss() lane by lane (sqrt has no vector operator; the same IEEE sqrt per lane).
+  Pack copper_loss(Pack current_sq) const {
+    Pack magnitude = current_sq;
+    for (int l = 0; l < Lanes::kPerPack; ++l) magnitude[l] = std::sqrt(magnitude[l]);
+    return current_weight_ * magnitude * magnitude;
+  }
 
   /// Pi E-hat(k+j)^2 for the E-hat that speed v at k+j-1 leads to: a lower bound of the stage
   /// cost at k+j, known one step before that stage's speed (eq 14 lags the speed by a step).
@@ -426,8 +451,13 @@ class EnmpcSearch {
         v.p[k] = Pack{} + node.speed_next;
         integral_next.p[k] = Pack{} + node.integral_next;
         Pack c = node.cost + switching.p[k];
-        c += node.stage_cost_next;  // objective 13 at k+Nu
-        cost.p[k] = ia.p[k] * ia.p[k] + ib.p[k] * ib.p[k] <= current_max_sq_ ? c : inf;
+        const Pack current_sq = ia.p[k] * ia.p[k] + ib.p[k] * ib.p[k];
+        if (copper_loss_) {
+          c += node.stage_cost_next + copper_loss(current_sq);  // objective 13 at k+Nu, Q_i
+        } else {
+          c += node.stage_cost_next;  // objective 13 at k+Nu
+        }
+        cost.p[k] = current_sq <= current_max_sq_ ? c : inf;
       }
     }
     // Steps j = Nu .. N-1 hold u; lanes enter step j with x(k+j), v-hat(k+j), E-hat(k+j).
@@ -483,9 +513,12 @@ class EnmpcSearch {
         l_a = l_a + dt * dla;
         l_b = l_b + dt * dlb;
         v.p[k] = v_next.p[k];
-        const Pack c = cost.p[k] + stage_.p[k];
+        const Pack current_sq = i_a * i_a + i_b * i_b;
+        // The stage at k+j+1; its copper loss needs the current just predicted.
+        const Pack c = copper_loss_ ? cost.p[k] + (stage_.p[k] + copper_loss(current_sq))
+                                    : cost.p[k] + stage_.p[k];
         const auto within =
-            (l_a * l_a + l_b * l_b <= flux_max_sq_) & (i_a * i_a + i_b * i_b <= current_max_sq_);
+            (l_a * l_a + l_b * l_b <= flux_max_sq_) & (current_sq <= current_max_sq_);
         cost.p[k] = within ? c : inf;
       }
     }
@@ -549,6 +582,8 @@ class EnmpcSearch {
   Scalar flux_weight_{};      ///< Q_lambda [1/Wb^2], 0 with the paper's objective
   Scalar flux_reference_{};   ///< lambda* [Wb]
   Scalar flux_time_{};        ///< T_lambda [s]
+  Scalar current_weight_{};   ///< Q_i [1/A^2]: copper-loss weight, both objectives
+  bool copper_loss_ = false;  ///< Q_i > 0
   bool zero_tail_ = false;    ///< a zero vector after the control horizon
   CandidateLanes<Scalar> tail_alpha_{}, tail_beta_{};  ///< drive after the horizon [A/s]
   int nu_ = 1, n_ = 4;
