@@ -64,7 +64,8 @@ class GenericEnmpcLoop final : public BasicLoopController<Lim, Npc3> {
     EnmpcParams<double> params = s.controller;
     params.vdc = s.vdc;
     controller_.configure(params, Lim(params.model), converter,
-                          s.converter.number("neutral_point_weight", kDefaultNeutralPointWeight));
+                          s.converter.number("neutral_point_weight", kDefaultNeutralPointWeight),
+                          s.current_weight);
   }
   double period() const override { return period_; }
   void sense_converter(const Npc3::State& state) override { state_ = state; }
