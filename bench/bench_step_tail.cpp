@@ -24,14 +24,28 @@ double quantile(std::vector<double> v, double q) {
   return v[std::min(v.size() - 1, i)];
 }
 
-// Arguments: Nu, P_j.
-void BM_TradeoffStepTail(benchmark::State& state) {
+// The trade-off settings of one benchmark row: Nu, P_j and, with six arguments, Ts [us], the
+// copper-loss weight Q_i [1/A^2], the flux weight (0: none, 1: the default 1e6 /Wb^2) and the
+// offset time [ms]; with two, the defaults (Ts = 100 us, Q_i = 0).
+sim::Scenario tail_scenario(const benchmark::State& state, double speed) {
   const int nu = static_cast<int>(state.range(0));
   const double pj = static_cast<double>(state.range(1));
+  sim::Scenario s = bench::experiment(speed, nu, CostFormulation::kTradeoff, pj);
+  if (state.range(2) < 0) return s;
+  s.controller.Ts = static_cast<double>(state.range(2)) * 1e-6;
+  set_default_schedule(s.controller);  // the coarse steps follow Ts (enmpc_params.hpp)
+  s.current_weight = static_cast<double>(state.range(3));
+  if (state.range(4) == 0) s.controller.flux_weight = 0;
+  s.controller.offset_time = static_cast<double>(state.range(5)) * 1e-3;
+  return s;
+}
+
+// Arguments: Nu, P_j [, Ts us, Q_i, flux weight on, offset time ms] (tail_scenario).
+void BM_TradeoffStepTail(benchmark::State& state) {
   std::vector<sim::Scenario> scenarios;
   std::vector<std::vector<bench::RecordedStep>> recorded;
   for (double speed : {2.0, 0.1}) {
-    scenarios.push_back(bench::experiment(speed, nu, CostFormulation::kTradeoff, pj));
+    scenarios.push_back(tail_scenario(state, speed));
     recorded.push_back(bench::record_steps(scenarios.back()));
   }
   std::size_t count = 0;
@@ -66,9 +80,13 @@ void BM_TradeoffStepTail(benchmark::State& state) {
   state.counters["nodes_max"] = static_cast<double>(max_nodes);
 }
 BENCHMARK(BM_TradeoffStepTail)
-    ->Args({1, 3000})
-    ->Args({2, 3000})
-    ->Args({3, 3000})
+    ->Args({1, 3000, -1, 0, 0, 0})
+    ->Args({2, 3000, -1, 0, 0, 0})
+    ->Args({3, 3000, -1, 0, 0, 0})
+    // The copper-loss study's points at comparable current (sweeps/tradeoff_loss.toml): Ts =
+    // 100 us, Nu 2, Q_i 30, Pj 1e4 and Ts = 10 us, Nu 1, Q_i 30, Pj 1000 (offset time 10 ms).
+    ->Args({2, 10000, 100, 30, 1, 10})
+    ->Args({1, 1000, 10, 30, 1, 10})
     ->Iterations(5)
     ->Unit(benchmark::kMillisecond);
 
