@@ -24,6 +24,7 @@
 #include "enmpc/inverter/switching_pattern.hpp"
 #include "enmpc/model/integrators.hpp"
 #include "enmpc/model/machine.hpp"
+#include "error_quadrature.hpp"
 #include "loop_controller.hpp"
 #include "profiles.hpp"
 #include "scenario.hpp"
@@ -52,9 +53,13 @@ struct StepOutcome {
   int state_changes = 0;    // segments whose switch state differs from the one before
   double peak_flux = 0;     // largest flux magnitude at any sub-step of the period [Wb]
   double peak_current = 0;  // largest |i_s| at any sub-step of the period [A]
-  bool violation = false;   // the plant exceeded a limit in the period
-  bool failed = false;      // non-finite or diverged: the run stops here
-  std::string failure;      // why, with the time (set only when failed)
+  // Integral of (v - w)^2 over [t, t + Tc) and the largest |v - w| at any sub-step point of it,
+  // w taken at each point's own time (error_quadrature.hpp; docs/metrics.md).
+  double error_sq_integral = 0;  // [(m/s)^2 s]
+  double peak_error = 0;         // [m/s]
+  bool violation = false;        // the plant exceeded a limit in the period
+  bool failed = false;           // non-finite or diverged: the run stops here
+  std::string failure;           // why, with the time (set only when failed)
 };
 
 template <Machine M, Converter C>
@@ -103,6 +108,8 @@ class ClosedLoop {
     o.state_changes = 0;
     int period_transitions = 0;
     double peak_flux = 0, peak_current = 0;
+    PeriodError error;
+    double segment_start = t_;
     bool finite = true;
     for (int i = 0; i < pattern_.count && finite; ++i) {
       const SwitchSegment<double>& segment = pattern_.segments[i];
@@ -113,12 +120,16 @@ class ClosedLoop {
       // Sub-steps no longer than Tc / plant_substeps, whatever the segment's length.
       const int substeps =
           std::max(1, static_cast<int>(std::ceil(substeps_ * segment.duration / period_ - 1e-9)));
-      finite = advance(segment.state, segment.duration, substeps, peak_flux, peak_current);
+      finite = advance(segment.state, segment_start, segment.duration, substeps, peak_flux,
+                       peak_current, error);
+      segment_start += segment.duration;
     }
     o.row = {t_,         (*reference_)(t_),  drive_view(machine_, sampled_),    flux_estimate_,
              leg_duty(), period_transitions, double(machine_.thrust(sampled_)), load_now_};
     o.peak_flux = peak_flux;
     o.peak_current = peak_current;
+    o.error_sq_integral = error.sum_sq;
+    o.peak_error = error.peak;
     o.violation = (M::kFluxLimited && peak_flux > flux_max_) || peak_current > current_max_;
     o.failed = false;
     ++k_;
@@ -142,14 +153,17 @@ class ClosedLoop {
   }
 
  private:
-  // Integrates over `duration` [s] with switch state u held, in `substeps` RK4 steps; the
-  // converter's own state advances alongside with the phase currents at each sub-step's start.
-  // Updates the peaks with every sub-step's state; false if the state became non-finite.
-  bool advance(SwitchIndex u, double duration, int substeps, double& peak_flux,
-               double& peak_current) {
+  // Integrates over [start, start + duration) [s] with switch state u held, in `substeps` RK4
+  // steps; the converter's own state advances alongside with the phase currents at each
+  // sub-step's start. Updates the peaks and the speed error's quadrature with every sub-step
+  // point's state, the reference taken at that point's time; false if the state became
+  // non-finite.
+  bool advance(SwitchIndex u, double start, double duration, int substeps, double& peak_flux,
+               double& peak_current, PeriodError& error) {
     const double dt = duration / substeps;
     peak_flux = std::max(peak_flux, double(machine_.flux_magnitude(x_)));
     peak_current = std::max(peak_current, double(machine_.current_magnitude(x_)));
+    error.add(double(machine_.speed(x_)) - (*reference_)(start), 0, substeps, dt);
     for (int s = 0; s < substeps; ++s) {
       const AlphaBeta<double> voltage = converter_.voltage(u, c_);
       if constexpr (!std::is_empty_v<typename C::State>)
@@ -157,6 +171,8 @@ class ClosedLoop {
       x_ = rk4_step(machine_, x_, voltage, load_now_, dt);
       peak_flux = std::max(peak_flux, double(machine_.flux_magnitude(x_)));
       peak_current = std::max(peak_current, double(machine_.current_magnitude(x_)));
+      const double point = start + static_cast<double>(s + 1) * dt;  // [s]
+      error.add(double(machine_.speed(x_)) - (*reference_)(point), s + 1, substeps, dt);
     }
     return x_.is_finite();
   }

@@ -1,9 +1,13 @@
 #pragma once
 // ripple_rms, load_dip and load_recovery_time (docs/metrics.md), accumulated row by row in
-// memory bounded by the recovery window (kRecoveryWindow / Tc rows), whatever the duration.
+// memory bounded by the recovery window (kRecoveryWindow / Tc rows), whatever the duration;
+// and the continuous-time ripple_rms and load_dip over the same windows, from each period's
+// integral of the speed error between the instants (error_quadrature.hpp).
 
+#include <limits>
 #include <vector>
 
+#include "error_quadrature.hpp"
 #include "scenario.hpp"
 
 namespace enmpc::sim {
@@ -12,6 +16,10 @@ struct DisturbanceFigures {
   double ripple_rms = 0;          // [m/s]; 0 if no row is left outside the exclusions
   double load_dip = 0;            // [m/s]; 0 without a load step
   double load_recovery_time = 0;  // [s]; 0 without a load step, -1 if not recovered in time
+  // Continuous time: NaN (summary.json null) when no period falls in the window, the load
+  // step's included (none without a step).
+  double ripple_rms_continuous = std::numeric_limits<double>::quiet_NaN();  // [m/s]
+  double load_dip_continuous = std::numeric_limits<double>::quiet_NaN();    // [m/s]
 };
 
 class DisturbanceAccumulator {
@@ -21,8 +29,9 @@ class DisturbanceAccumulator {
   static constexpr double kBandFloor = 0.003;      // [m/s]
 
   explicit DisturbanceAccumulator(const Scenario& scenario);
-  // One row: its time, speed error v - w and the trailing windowed mean of that error.
-  void add(double t, double error, double windowed_error);
+  // One row: its time, speed error v - w at it, the trailing windowed mean of that error and
+  // the error over the period [t, t + Tc) that starts there.
+  void add(double t, double error, double windowed_error, const PeriodError& period);
   DisturbanceFigures finish() const;
 
  private:
@@ -37,6 +46,10 @@ class DisturbanceAccumulator {
   double sum_sq_ = 0;
   long count_ = 0;
   double dip_ = 0;
+  double period_ = 0;             // Tc [s]
+  double sum_sq_continuous_ = 0;  // integral of (v - w)^2 over the ripple windows [(m/s)^2 s]
+  double dip_continuous_ = 0;
+  long periods_after_step_ = 0;
   std::vector<double> t_, mean_;  // windowed error over the recovery window
 };
 

@@ -2,6 +2,7 @@
 // Figures of merit of one run (definitions in docs/metrics.md).
 
 #include <cstdint>
+#include <limits>
 
 #include "scenario.hpp"
 #include "simulation.hpp"
@@ -31,6 +32,11 @@ struct Metrics {
   double ripple_rms = 0;          // [m/s] (docs/metrics.md)
   double load_dip = 0;            // [m/s]
   double load_recovery_time = 0;  // [s]; -1 if not recovered within 0.25 s
+  // The same over the whole trajectory, between the control instants too (docs/metrics.md);
+  // NaN (null in summary.json) when their window holds no control period.
+  double rms_speed_error_continuous = std::numeric_limits<double>::quiet_NaN();  // [m/s]
+  double ripple_rms_continuous = std::numeric_limits<double>::quiet_NaN();       // [m/s]
+  double load_dip_continuous = std::numeric_limits<double>::quiet_NaN();         // [m/s]
   double largest_speed_error = 0;  // max |v - w| over the whole run, ramp included [m/s]
   // False when the inverter never switched although the speed error left the settling band:
   // the controller did nothing (Ts too short, Vdc or the limits out of reach), so the figures

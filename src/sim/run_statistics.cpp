@@ -22,12 +22,14 @@ StatisticsAccumulator::StatisticsAccumulator(const Scenario& scenario)
   load_ = {first_step, second_step};
 }
 
-void StatisticsAccumulator::add(const TraceRow& row, std::int64_t controller_ns) {
+void StatisticsAccumulator::add(const TraceRow& row, std::int64_t controller_ns,
+                                const PeriodError& period) {
   const long i = stats_.steps++;
   const double e = row.x.v - row.w;
   stats_.max_any_error = std::max(stats_.max_any_error, std::abs(e));
   if (row.t >= evaluation_start_) {
     stats_.sum_sq_error += e * e;
+    stats_.sum_sq_error_continuous += period.sum_sq;
     stats_.max_speed_error = std::max(stats_.max_speed_error, std::abs(e));
     ++stats_.error_samples;
   }
@@ -40,7 +42,7 @@ void StatisticsAccumulator::add(const TraceRow& row, std::int64_t controller_ns)
   const double mean = window_sum_ / static_cast<double>(std::min(i + 1, window));
   start_.add(row.t, mean, band_);
   load_.add(row.t, mean, band_);
-  disturbance_.add(row.t, e, mean);
+  disturbance_.add(row.t, e, mean, period);
 
   stats_.max_flux_estimate_error =
       std::max(stats_.max_flux_estimate_error, std::hypot(row.lambda_est.alpha - row.x.lambda_alpha,

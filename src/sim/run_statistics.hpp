@@ -19,9 +19,11 @@ struct TimingStats {
 };
 
 struct RunStatistics {
-  long steps = 0;                      // control steps simulated (rows of the full trace)
-  double sum_sq_error = 0;             // sum of (v - w)^2 from the evaluation start [(m/s)^2]
-  long error_samples = 0;              // rows summed into sum_sq_error
+  long steps = 0;           // control steps simulated (rows of the full trace)
+  double sum_sq_error = 0;  // sum of (v - w)^2 from the evaluation start [(m/s)^2]
+  long error_samples = 0;   // rows summed into sum_sq_error
+  // Integral of (v - w)^2 over the periods of those rows, between the instants too [(m/s)^2 s].
+  double sum_sq_error_continuous = 0;
   double max_speed_error = 0;          // max |v - w| from the evaluation start [m/s]
   double max_any_error = 0;            // max |v - w| over the whole run [m/s]
   double settling_time_start = -1;     // [s], see docs/metrics.md
@@ -34,8 +36,9 @@ struct RunStatistics {
 class StatisticsAccumulator {
  public:
   explicit StatisticsAccumulator(const Scenario& scenario);
-  // One control step: its row and the controller's wall time for it [ns].
-  void add(const TraceRow& row, std::int64_t controller_ns);
+  // One control step: its row, the controller's wall time for it [ns] and the speed error over
+  // the period the row starts (StepOutcome's error_sq_integral and peak_error).
+  void add(const TraceRow& row, std::int64_t controller_ns, const PeriodError& period);
   RunStatistics finish() const;
 
  private:

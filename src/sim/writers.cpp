@@ -147,6 +147,10 @@ nlohmann::json summary_json(const Scenario& scenario, const SimulationResult& re
   j["ripple_rms"] = m.ripple_rms;
   j["load_dip"] = m.load_dip;
   j["load_recovery_time"] = m.load_recovery_time;
+  // NaN when the window holds no period: nlohmann::json writes it as null.
+  j["rms_speed_error_continuous"] = m.rms_speed_error_continuous;
+  j["ripple_rms_continuous"] = m.ripple_rms_continuous;
+  j["load_dip_continuous"] = m.load_dip_continuous;
   j["max_flux"] = m.max_flux;
   j["max_current"] = m.max_current;
   j["max_flux_estimate_error"] = m.max_flux_estimate_error;
