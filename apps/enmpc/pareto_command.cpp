@@ -35,7 +35,13 @@ std::string with_unit(const std::string& metric) {
                                                            {"constraint_violations", "periods"},
                                                            {"infeasible_steps", "steps"},
                                                            {"fault_steps", "steps"},
-                                                           {"nodes_per_step", "nodes"}};
+                                                           {"nodes_per_step", "nodes"},
+                                                           {"ripple_rms", "m/s"},
+                                                           {"load_dip", "m/s"},
+                                                           {"load_recovery_time", "s"},
+                                                           {"rms_speed_error_continuous", "m/s"},
+                                                           {"ripple_rms_continuous", "m/s"},
+                                                           {"load_dip_continuous", "m/s"}};
   const auto it = units.find(metric);
   return it == units.end() ? metric : metric + " [" + it->second + "]";
 }
