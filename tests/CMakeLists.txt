@@ -120,3 +120,5 @@ enmpc_add_test(test_rotary_plugins test_rotary_plugins.cpp)
 target_compile_definitions(test_rotary_plugins PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
   ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_rotary_plugins enmpc)
+# The speed error between the control instants (issue 10, docs/metrics.md).
+enmpc_add_test(test_continuous_error test_continuous_error.cpp)
