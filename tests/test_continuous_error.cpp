@@ -253,14 +253,20 @@ TEST(ContinuousError, ContinuousFocRippleConvergesWithTheSubSteps) {
 }
 
 TEST(ContinuousError, EnmpcSwitchingOnlyAtItsInstantsLosesLittleToSampling) {
-  // ENMPC (paper objective, Ts = 100 us) switches at its instants only: between them v is
-  // nearly linear, so the continuous rms differs from the sampled by about the rms of the
-  // in-period drift (~|dv/dt| Ts / sqrt 3). Measured at 2 m/s: ripple 0.0046186 sampled,
-  // 0.0046417 continuous (0.5 %), rms 0.0046054 / 0.0046278; bound 3 %.
-  const Metrics m = run(experiment(2.0, ControllerKind::kEnmpc));
-  EXPECT_NEAR(m.ripple_rms_continuous, m.ripple_rms, 0.03 * m.ripple_rms);
-  EXPECT_NEAR(m.rms_speed_error_continuous, m.rms_speed_error, 0.03 * m.rms_speed_error);
-  EXPECT_GE(m.load_dip_continuous, m.load_dip);
+  // ENMPC (paper objective, Ts = 100 us) switches at its instants only, so the error between
+  // them adds little. Measured (docs/continuous_error.md): ripple 0.004619 sampled, 0.004642
+  // continuous at 2 m/s (+0.5 %), 0.003932 / 0.003940 at 0.1 m/s (+0.2 %); every DTC and ENMPC
+  // point of that table is within 0.5 %, FOC's ripple 35 % to 17 x off. The bound, 3 %, is six
+  // times the largest measured difference and a tenth of FOC's smallest. (The bound that
+  // always holds, |rms_c - rms_s| <= rms of v(t) - v(t_k) over the periods (Minkowski), is
+  // ~0.0015 m/s here if v drifts linearly between instants (rms of the per-period change of
+  // v - w, 0.0026 m/s at 2 m/s, over sqrt 3): a third of the rms, too loose to test anything.)
+  for (double speed : {2.0, 0.1}) {
+    const Metrics m = run(experiment(speed, ControllerKind::kEnmpc));
+    EXPECT_NEAR(m.ripple_rms_continuous, m.ripple_rms, 0.03 * m.ripple_rms) << speed;
+    EXPECT_NEAR(m.rms_speed_error_continuous, m.rms_speed_error, 0.03 * m.rms_speed_error);
+    EXPECT_GE(m.load_dip_continuous, m.load_dip);
+  }
 }
 
 }  // namespace
