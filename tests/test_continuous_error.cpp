@@ -62,7 +62,7 @@ Metrics synthetic(const Scenario& s, const std::function<double(double)>& error,
     row.t = t;
     row.w = s.reference(t);
     row.x.v = row.w + error(t);
-    PeriodError period;
+    PeriodIntegrals period;
     const double dt = Ts / n;
     for (int j = 0; j <= n; ++j) period.add(error(t + j * dt), j, n, dt);
     statistics.add(row, 100, period);
@@ -117,7 +117,7 @@ TEST(ContinuousError, LinearDriftBetweenInstantsIsIntegratedExactly) {
       row.t = t;
       row.w = s.reference(t);
       row.x.v = row.w + saw(t);
-      PeriodError period;
+      PeriodIntegrals period;
       for (int j = 0; j <= n; ++j) period.add(c * j * Ts / n, j, n, Ts / n);
       statistics.add(row, 100, period);
     }
@@ -127,6 +127,33 @@ TEST(ContinuousError, LinearDriftBetweenInstantsIsIntegratedExactly) {
     EXPECT_NEAR(m.rms_speed_error_continuous, c * Ts / std::sqrt(3.0), 1e-12) << n;
     EXPECT_NEAR(m.ripple_rms_continuous, c * Ts / std::sqrt(3.0), 1e-12) << n;
     EXPECT_NEAR(m.load_dip_continuous, c * Ts, 1e-12) << n;
+  }
+}
+
+TEST(ContinuousError, RmsCurrentIsTheCurrentsContinuousRmsOverTheEvaluationWindow) {
+  // |i_s| = 10 A before 0.2 s (outside the window) and 5 + 4 (t - t_k) / Ts A within each
+  // period after: the mean of (5 + 4 x)^2 over x in [0, 1] is 25 + 20 + 16/3, exact for
+  // Simpson and 3/8.
+  Scenario s;
+  const double Ts = s.controller.Ts;
+  for (int n : {3, 10}) {
+    SimulationResult r;
+    StatisticsAccumulator statistics(s);
+    for (long k = 0; k < step_count(s); ++k) {
+      const double t = static_cast<double>(k) * Ts;
+      TraceRow row{};
+      row.t = t;
+      row.w = s.reference(t);
+      row.x.v = row.w;
+      PeriodIntegrals period;
+      for (int j = 0; j <= n; ++j)
+        period.add(0.0, t < 0.2 - Ts / 2 ? 10.0 : 5.0 + 4.0 * j / n, j, n, Ts / n);
+      statistics.add(row, 100, period);
+    }
+    r.statistics = statistics.finish();
+    const Metrics m = compute_metrics(s, r);
+    EXPECT_NEAR(m.rms_current, std::sqrt(25 + 20 + 16.0 / 3), 1e-9) << n;
+    EXPECT_NEAR(m.rms_speed_error_continuous, 0, 1e-15);
   }
 }
 
@@ -151,6 +178,7 @@ TEST(ContinuousError, EmptyWindowsAreNaNWrittenAsNull) {
   EXPECT_TRUE(std::isnan(m.rms_speed_error_continuous));
   EXPECT_TRUE(std::isnan(m.ripple_rms_continuous));
   EXPECT_TRUE(std::isnan(m.load_dip_continuous));
+  EXPECT_TRUE(std::isnan(m.rms_current));
   EXPECT_EQ(m.rms_speed_error, 0);  // the sampled keys keep their rule (docs/metrics.md)
   Scenario no_step;
   no_step.load = StepProfile(350, {});
@@ -212,10 +240,23 @@ Scenario experiment(double speed, ControllerKind kind) {
   return s;
 }
 
-Metrics run(const Scenario& s) {
+Metrics run(const Scenario& s, double* sampled_rms_current = nullptr) {
   EXPECT_EQ(validate(s), "");
-  const SimulationResult r = simulate(s);
+  TraceRecorder rows;
+  const SimulationResult r = simulate(s, &rows);
   EXPECT_FALSE(r.failed) << r.failure;
+  if (sampled_rms_current) {
+    // The rms of |i_s| at the instants from the evaluation start, as tools/tradeoff_study.py
+    // reads it from trace.csv.
+    double sum = 0;
+    long count = 0;
+    for (const TraceRow& row : rows.rows)
+      if (row.t >= s.reference.settled_from()) {
+        sum += row.x.i_alpha * row.x.i_alpha + row.x.i_beta * row.x.i_beta;
+        ++count;
+      }
+    *sampled_rms_current = std::sqrt(sum / static_cast<double>(count));
+  }
   return compute_metrics(s, r);
 }
 
@@ -262,10 +303,14 @@ TEST(ContinuousError, EnmpcSwitchingOnlyAtItsInstantsLosesLittleToSampling) {
   // ~0.0015 m/s here if v drifts linearly between instants (rms of the per-period change of
   // v - w, 0.0026 m/s at 2 m/s, over sqrt 3): a third of the rms, too loose to test anything.)
   for (double speed : {2.0, 0.1}) {
-    const Metrics m = run(experiment(speed, ControllerKind::kEnmpc));
+    double sampled_current = 0;
+    const Metrics m = run(experiment(speed, ControllerKind::kEnmpc), &sampled_current);
     EXPECT_NEAR(m.ripple_rms_continuous, m.ripple_rms, 0.03 * m.ripple_rms) << speed;
     EXPECT_NEAR(m.rms_speed_error_continuous, m.rms_speed_error, 0.03 * m.rms_speed_error);
     EXPECT_GE(m.load_dip_continuous, m.load_dip);
+    // The current too: measured 10.66 A continuous against 10.80 A at the instants at 2 m/s
+    // (-1.3 %), 18.40 / 18.48 A at 0.1 m/s (-0.4 %).
+    EXPECT_NEAR(m.rms_current, sampled_current, 0.03 * sampled_current) << speed;
   }
 }
 

@@ -38,7 +38,7 @@ SimulationResult synthetic(const Scenario& s, double (*error)(double)) {
     row.t = t;
     row.w = s.reference(t);
     row.x.v = row.w + error(t);
-    statistics.add(row, k % 100 == 0 ? 1000 : 100, PeriodError{});
+    statistics.add(row, k % 100 == 0 ? 1000 : 100, PeriodIntegrals{});
   }
   r.statistics = statistics.finish();
   r.leg_transitions = steps;

@@ -9,7 +9,7 @@ docs/TRADEOFF.md section 1 (DTC at 10, 25, 50, 100 us; FOC at 2, 5, 10 kHz) and 
 points (the paper's objective at its defaults; the trade-off settings of
 sweeps/tradeoff_*_speed.toml), each at the default 10 plant sub-steps and again at 20, and
 prints one Markdown table: rms_speed_error, ripple_rms and load_dip sampled and continuous, and
-the continuous ripple at 20 sub-steps. Every number is read from summary.json; nothing is typed
+the continuous ripple at 20 sub-steps, and rms_current. Every number is read from summary.json; nothing is typed
 in. About 1 min on one core.
 """
 import argparse
@@ -41,7 +41,7 @@ POINTS = [("DTC 10 us", {"type": "dtc", "period": 10e-6}),
             "schedule": [1, 1, 40, 40, 80], "flux_weight": 0.0, "offset_time": 0.01})]
 
 KEYS = ("transitions_per_s", "rms_speed_error", "rms_speed_error_continuous", "ripple_rms",
-        "ripple_rms_continuous", "load_dip", "load_dip_continuous")
+        "ripple_rms_continuous", "load_dip", "load_dip_continuous", "rms_current")
 
 
 def summary(enmpc, speed, controller, substeps):
@@ -62,14 +62,14 @@ def main():
     args = parser.parse_args()
     print("| speed [m/s] | controller | transitions/s | rms sampled | rms continuous | "
           "ripple sampled | ripple continuous | continuous / sampled | ripple continuous, "
-          "20 sub-steps | dip sampled | dip continuous |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+          "20 sub-steps | dip sampled | dip continuous | rms current [A] |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for speed in (2.0, 0.1):
         for label, controller in POINTS:
             s = summary(args.enmpc, speed, controller, 10)
             fine = summary(args.enmpc, speed, controller, 20)
             if s["status"] != "ok":
-                print(f"| {speed:g} | {label} | {s['status']} | | | | | | | | |")
+                print(f"| {speed:g} | {label} | {s['status']} | | | | | | | | | |")
                 continue
             m = {k: s[k] for k in KEYS}
             ratio = (m["ripple_rms_continuous"] / m["ripple_rms"] if m["ripple_rms"] > 0
@@ -78,7 +78,7 @@ def main():
                   f"{m['rms_speed_error']:.4g} | {m['rms_speed_error_continuous']:.4g} | "
                   f"{m['ripple_rms']:.4g} | {m['ripple_rms_continuous']:.4g} | {ratio:.3f} | "
                   f"{fine['ripple_rms_continuous']:.4g} | {m['load_dip']:.4g} | "
-                  f"{m['load_dip_continuous']:.4g} |")
+                  f"{m['load_dip_continuous']:.4g} | {m['rms_current']:.2f} |")
 
 
 if __name__ == "__main__":

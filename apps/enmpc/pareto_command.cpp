@@ -41,7 +41,8 @@ std::string with_unit(const std::string& metric) {
                                                            {"load_recovery_time", "s"},
                                                            {"rms_speed_error_continuous", "m/s"},
                                                            {"ripple_rms_continuous", "m/s"},
-                                                           {"load_dip_continuous", "m/s"}};
+                                                           {"load_dip_continuous", "m/s"},
+                                                           {"rms_current", "A"}};
   const auto it = units.find(metric);
   return it == units.end() ? metric : metric + " [" + it->second + "]";
 }

@@ -55,11 +55,12 @@ struct StepOutcome {
   double peak_current = 0;  // largest |i_s| at any sub-step of the period [A]
   // Integral of (v - w)^2 over [t, t + Tc) and the largest |v - w| at any sub-step point of it,
   // w taken at each point's own time (error_quadrature.hpp; docs/metrics.md).
-  double error_sq_integral = 0;  // [(m/s)^2 s]
-  double peak_error = 0;         // [m/s]
-  bool violation = false;        // the plant exceeded a limit in the period
-  bool failed = false;           // non-finite or diverged: the run stops here
-  std::string failure;           // why, with the time (set only when failed)
+  double error_sq_integral = 0;    // [(m/s)^2 s]
+  double peak_error = 0;           // [m/s]
+  double current_sq_integral = 0;  // integral of |i_s|^2 over the period, the same way [A^2 s]
+  bool violation = false;          // the plant exceeded a limit in the period
+  bool failed = false;             // non-finite or diverged: the run stops here
+  std::string failure;             // why, with the time (set only when failed)
 };
 
 template <Machine M, Converter C>
@@ -108,7 +109,7 @@ class ClosedLoop {
     o.state_changes = 0;
     int period_transitions = 0;
     double peak_flux = 0, peak_current = 0;
-    PeriodError error;
+    PeriodIntegrals integrals;
     double segment_start = t_;
     bool finite = true;
     for (int i = 0; i < pattern_.count && finite; ++i) {
@@ -121,15 +122,16 @@ class ClosedLoop {
       const int substeps =
           std::max(1, static_cast<int>(std::ceil(substeps_ * segment.duration / period_ - 1e-9)));
       finite = advance(segment.state, segment_start, segment.duration, substeps, peak_flux,
-                       peak_current, error);
+                       peak_current, integrals);
       segment_start += segment.duration;
     }
     o.row = {t_,         (*reference_)(t_),  drive_view(machine_, sampled_),    flux_estimate_,
              leg_duty(), period_transitions, double(machine_.thrust(sampled_)), load_now_};
     o.peak_flux = peak_flux;
     o.peak_current = peak_current;
-    o.error_sq_integral = error.sum_sq;
-    o.peak_error = error.peak;
+    o.error_sq_integral = integrals.sum_sq;
+    o.peak_error = integrals.peak;
+    o.current_sq_integral = integrals.current_sq;
     o.violation = (M::kFluxLimited && peak_flux > flux_max_) || peak_current > current_max_;
     o.failed = false;
     ++k_;
@@ -155,15 +157,16 @@ class ClosedLoop {
  private:
   // Integrates over [start, start + duration) [s] with switch state u held, in `substeps` RK4
   // steps; the converter's own state advances alongside with the phase currents at each
-  // sub-step's start. Updates the peaks and the speed error's quadrature with every sub-step
-  // point's state, the reference taken at that point's time; false if the state became
+  // sub-step's start. Updates the peaks and the speed error's and current's quadratures with every
+  // sub-step point's state, the reference taken at that point's time; false if the state became
   // non-finite.
   bool advance(SwitchIndex u, double start, double duration, int substeps, double& peak_flux,
-               double& peak_current, PeriodError& error) {
+               double& peak_current, PeriodIntegrals& integrals) {
     const double dt = duration / substeps;
     peak_flux = std::max(peak_flux, double(machine_.flux_magnitude(x_)));
     peak_current = std::max(peak_current, double(machine_.current_magnitude(x_)));
-    error.add(double(machine_.speed(x_)) - (*reference_)(start), 0, substeps, dt);
+    integrals.add(double(machine_.speed(x_)) - (*reference_)(start),
+                  double(machine_.current_magnitude(x_)), 0, substeps, dt);
     for (int s = 0; s < substeps; ++s) {
       const AlphaBeta<double> voltage = converter_.voltage(u, c_);
       if constexpr (!std::is_empty_v<typename C::State>)
@@ -172,7 +175,8 @@ class ClosedLoop {
       peak_flux = std::max(peak_flux, double(machine_.flux_magnitude(x_)));
       peak_current = std::max(peak_current, double(machine_.current_magnitude(x_)));
       const double point = start + static_cast<double>(s + 1) * dt;  // [s]
-      error.add(double(machine_.speed(x_)) - (*reference_)(point), s + 1, substeps, dt);
+      integrals.add(double(machine_.speed(x_)) - (*reference_)(point),
+                    double(machine_.current_magnitude(x_)), s + 1, substeps, dt);
     }
     return x_.is_finite();
   }

@@ -12,8 +12,8 @@ namespace {
 
 // A continuous-time figure: NaN when its window held no period (docs/metrics.md), shown as
 // "–" in Markdown and as an empty CSV field.
-std::string markdown_figure(double x) {
-  return std::isfinite(x) ? fmt::format("{:.5f}", x) : "–";
+std::string markdown_figure(double x, int decimals = 5) {
+  return std::isfinite(x) ? fmt::format("{:.{}f}", x, decimals) : "–";
 }
 std::string csv_figure(double x) {
   return std::isfinite(x) ? fmt::format("{:.9g}", x) : "";
@@ -29,24 +29,24 @@ std::string comparison_markdown(const ScenarioFile& file, const std::vector<Comp
       "| controller | transitions/s | device Hz | rms error [m/s] | max error [m/s] | settle "
       "start [s] | settle load [s] | max flux [Wb] | max current [A] | violations | infeasible | "
       "ripple rms [m/s] | load dip [m/s] | load recovery [s] | rms error continuous [m/s] | ripple "
-      "rms continuous [m/s] | load dip continuous [m/s] |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "rms continuous [m/s] | load dip continuous [m/s] | rms current [A] |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const ComparisonRow& r : rows) {
     const Metrics& m = r.metrics;
     if (r.failed) {
       text +=
-          fmt::format("| {} | failed | | | | | | | | | | | | | | | |\n", markdown_cell(r.label));
+          fmt::format("| {} | failed | | | | | | | | | | | | | | | | |\n", markdown_cell(r.label));
       continue;
     }
     text += fmt::format(
         "| {} | {:.0f} | {:.0f} | {:.5f} | {:.5f} | {:.4f} | {:.4f} | {:.3f} | {:.1f} | {} | {} "
-        "| {:.5f} | {:.5f} | {:.4f} | {} | {} | {} |\n",
+        "| {:.5f} | {:.5f} | {:.4f} | {} | {} | {} | {} |\n",
         markdown_cell(r.label) + (m.tracking ? "" : " (did not track)"), m.transitions_per_s,
         m.device_switching_hz, m.rms_speed_error, m.max_speed_error, m.settling_time_start,
         m.settling_time_load, m.max_flux, m.max_current, m.constraint_violations,
         m.infeasible_steps, m.ripple_rms, m.load_dip, m.load_recovery_time,
         markdown_figure(m.rms_speed_error_continuous), markdown_figure(m.ripple_rms_continuous),
-        markdown_figure(m.load_dip_continuous));
+        markdown_figure(m.load_dip_continuous), markdown_figure(m.rms_current, 2));
   }
   return text;
 }
@@ -56,17 +56,18 @@ std::string comparison_csv(const std::vector<ComparisonRow>& rows) {
       "controller,status,transitions_per_s,device_switching_hz,rms_speed_error,max_speed_error,"
       "settling_time_start,settling_time_load,max_flux,max_current,constraint_violations,"
       "infeasible_steps,tracking,ripple_rms,load_dip,load_recovery_time,rms_speed_error_continuous,"
-      "ripple_rms_continuous,load_dip_continuous\n";
+      "ripple_rms_continuous,load_dip_continuous,rms_current\n";
   for (const ComparisonRow& r : rows) {
     const Metrics& m = r.metrics;
     text += fmt::format(
         "{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{},{:.9g},{:.9g},{:."
-        "9g},{},{},{}\n",
+        "9g},{},{},{},{}\n",
         csv_field(r.label), r.failed ? "failed" : "ok", m.transitions_per_s, m.device_switching_hz,
         m.rms_speed_error, m.max_speed_error, m.settling_time_start, m.settling_time_load,
         m.max_flux, m.max_current, m.constraint_violations, m.infeasible_steps, m.tracking,
         m.ripple_rms, m.load_dip, m.load_recovery_time, csv_figure(m.rms_speed_error_continuous),
-        csv_figure(m.ripple_rms_continuous), csv_figure(m.load_dip_continuous));
+        csv_figure(m.ripple_rms_continuous), csv_figure(m.load_dip_continuous),
+        csv_figure(m.rms_current));
   }
   return text;
 }

@@ -17,7 +17,7 @@ DisturbanceAccumulator::DisturbanceAccumulator(const Scenario& scenario)
 }
 
 void DisturbanceAccumulator::add(double t, double error, double windowed_error,
-                                 const PeriodError& period) {
+                                 const PeriodIntegrals& period) {
   const auto& points = scenario_.reference.points();
   const auto& steps = scenario_.load.steps();
   for (; next_point_ < points.size() && points[next_point_].t <= t; ++next_point_)

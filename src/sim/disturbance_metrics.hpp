@@ -31,7 +31,7 @@ class DisturbanceAccumulator {
   explicit DisturbanceAccumulator(const Scenario& scenario);
   // One row: its time, speed error v - w at it, the trailing windowed mean of that error and
   // the error over the period [t, t + Tc) that starts there.
-  void add(double t, double error, double windowed_error, const PeriodError& period);
+  void add(double t, double error, double windowed_error, const PeriodIntegrals& period);
   DisturbanceFigures finish() const;
 
  private:

@@ -32,16 +32,22 @@ constexpr double quadrature_weight(int j, int n) {
   return w;
 }
 
-// One control period's continuous-time error, accumulated point by point.
-struct PeriodError {
-  double sum_sq = 0;  // integral of (v - w)^2 over the period so far [(m/s)^2 s]
-  double peak = 0;    // largest |v - w| at any point so far [m/s]
+// One control period's continuous-time error and primary current, accumulated point by point.
+struct PeriodIntegrals {
+  double sum_sq = 0;      // integral of (v - w)^2 over the period so far [(m/s)^2 s]
+  double peak = 0;        // largest |v - w| at any point so far [m/s]
+  double current_sq = 0;  // integral of |i_s|^2 over the period so far [A^2 s]
 
   void reset() { *this = {}; }
   // Point j of a segment of n intervals of length dt [s], with speed error e = v - w [m/s].
   void add(double e, int j, int n, double dt) {
     sum_sq += quadrature_weight(j, n) * dt * e * e;
     peak = std::max(peak, std::abs(e));
+  }
+  // The same with the primary current's magnitude |i_s| [A] at the point.
+  void add(double e, double current, int j, int n, double dt) {
+    add(e, j, n, dt);
+    current_sq += quadrature_weight(j, n) * dt * current * current;
   }
 };
 

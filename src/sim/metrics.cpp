@@ -27,9 +27,11 @@ Metrics compute_metrics(const Scenario& scenario, const SimulationResult& result
   m.ripple_rms = s.disturbance.ripple_rms;
   m.load_dip = s.disturbance.load_dip;
   m.load_recovery_time = s.disturbance.load_recovery_time;
-  if (s.error_samples > 0)
-    m.rms_speed_error_continuous =
-        std::sqrt(s.sum_sq_error_continuous / (static_cast<double>(s.error_samples) * Ts));
+  if (s.error_samples > 0) {
+    const double window = static_cast<double>(s.error_samples) * Ts;  // [s]
+    m.rms_speed_error_continuous = std::sqrt(s.sum_sq_error_continuous / window);
+    m.rms_current = std::sqrt(s.sum_sq_current / window);
+  }
   m.ripple_rms_continuous = s.disturbance.ripple_rms_continuous;
   m.load_dip_continuous = s.disturbance.load_dip_continuous;
   m.max_flux_estimate_error = s.max_flux_estimate_error;

@@ -37,6 +37,9 @@ struct Metrics {
   double rms_speed_error_continuous = std::numeric_limits<double>::quiet_NaN();  // [m/s]
   double ripple_rms_continuous = std::numeric_limits<double>::quiet_NaN();       // [m/s]
   double load_dip_continuous = std::numeric_limits<double>::quiet_NaN();         // [m/s]
+  // rms of the primary current's magnitude |i_s| over rms_speed_error's window, between the
+  // instants too [A]; NaN when the window is empty.
+  double rms_current = std::numeric_limits<double>::quiet_NaN();
   double largest_speed_error = 0;  // max |v - w| over the whole run, ramp included [m/s]
   // False when the inverter never switched although the speed error left the settling band:
   // the controller did nothing (Ts too short, Vdc or the limits out of reach), so the figures

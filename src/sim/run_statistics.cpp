@@ -23,13 +23,14 @@ StatisticsAccumulator::StatisticsAccumulator(const Scenario& scenario)
 }
 
 void StatisticsAccumulator::add(const TraceRow& row, std::int64_t controller_ns,
-                                const PeriodError& period) {
+                                const PeriodIntegrals& period) {
   const long i = stats_.steps++;
   const double e = row.x.v - row.w;
   stats_.max_any_error = std::max(stats_.max_any_error, std::abs(e));
   if (row.t >= evaluation_start_) {
     stats_.sum_sq_error += e * e;
     stats_.sum_sq_error_continuous += period.sum_sq;
+    stats_.sum_sq_current += period.current_sq;
     stats_.max_speed_error = std::max(stats_.max_speed_error, std::abs(e));
     ++stats_.error_samples;
   }

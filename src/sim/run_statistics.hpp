@@ -24,6 +24,7 @@ struct RunStatistics {
   long error_samples = 0;   // rows summed into sum_sq_error
   // Integral of (v - w)^2 over the periods of those rows, between the instants too [(m/s)^2 s].
   double sum_sq_error_continuous = 0;
+  double sum_sq_current = 0;           // integral of |i_s|^2 over the same periods [A^2 s]
   double max_speed_error = 0;          // max |v - w| from the evaluation start [m/s]
   double max_any_error = 0;            // max |v - w| over the whole run [m/s]
   double settling_time_start = -1;     // [s], see docs/metrics.md
@@ -38,7 +39,7 @@ class StatisticsAccumulator {
   explicit StatisticsAccumulator(const Scenario& scenario);
   // One control step: its row, the controller's wall time for it [ns] and the speed error over
   // the period the row starts (StepOutcome's error_sq_integral and peak_error).
-  void add(const TraceRow& row, std::int64_t controller_ns, const PeriodError& period);
+  void add(const TraceRow& row, std::int64_t controller_ns, const PeriodIntegrals& period);
   RunStatistics finish() const;
 
  private:

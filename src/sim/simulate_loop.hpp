@@ -26,7 +26,8 @@ SimulationResult simulate_loop(ClosedLoop<M, C>& loop, const Scenario& scenario,
     const StepOutcome& step = loop.apply();
     result.leg_transitions += step.row.transitions;
     result.state_changes += step.state_changes;
-    statistics.add(step.row, controller_ns, {step.error_sq_integral, step.peak_error});
+    statistics.add(step.row, controller_ns,
+                   {step.error_sq_integral, step.peak_error, step.current_sq_integral});
     if (sink) sink->row(step.row);
     if (step.failed) {
       result.failed = true;

@@ -151,6 +151,7 @@ nlohmann::json summary_json(const Scenario& scenario, const SimulationResult& re
   j["rms_speed_error_continuous"] = m.rms_speed_error_continuous;
   j["ripple_rms_continuous"] = m.ripple_rms_continuous;
   j["load_dip_continuous"] = m.load_dip_continuous;
+  j["rms_current"] = m.rms_current;
   j["max_flux"] = m.max_flux;
   j["max_current"] = m.max_current;
   j["max_flux_estimate_error"] = m.max_flux_estimate_error;
