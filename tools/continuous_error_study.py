@@ -10,7 +10,7 @@ points (the paper's objective at its defaults; the trade-off settings of
 sweeps/tradeoff_*_speed.toml), each at the default 10 plant sub-steps and again at 20, and
 prints one Markdown table: rms_speed_error, ripple_rms and load_dip sampled and continuous, and
 the continuous ripple at 20 sub-steps, and rms_current. Every number is read from summary.json; nothing is typed
-in. About 1 min on one core.
+in. About 15 s on one core.
 """
 import argparse
 import json
