@@ -27,6 +27,7 @@ sim::Scenario experiment(double speed) {
   // are compared in docs/TRADEOFF.md.
   s.dtc.speed_kp = 700;
   s.dtc.speed_ki = 50000;
+  s.dtc.force_limit = DtcForceLimit::kReference;  // F* <= force_max, as then (docs/baselines.md)
   s.foc.speed_kp = 1076;
   s.foc.speed_ki = 111200;
   s.reference = sim::ramp_then_hold(speed, 0.2);

@@ -185,10 +185,10 @@ const NumberSetting kNumbers[] = {
     {"controller.flux_reference", nullptr, SettingScope::kDtc, 0, 2, true, false, "Wb",
      "DTC primary-flux reference", [](S& s, double x) { s.dtc.flux_reference = x; },
      [](const S& s) { return s.dtc.flux_reference; }},
-    {"controller.flux_band", nullptr, SettingScope::kDtc, 0, 1, false, false, "Wb",
+    {"controller.flux_band", "--flux-band", SettingScope::kDtc, 0, 1, false, false, "Wb",
      "DTC flux comparator half-width", [](S& s, double x) { s.dtc.flux_band = x; },
      [](const S& s) { return s.dtc.flux_band; }},
-    {"controller.force_band", nullptr, SettingScope::kDtc, 0, 5000, false, false, "N",
+    {"controller.force_band", "--force-band", SettingScope::kDtc, 0, 5000, false, false, "N",
      "DTC force comparator half-width", [](S& s, double x) { s.dtc.force_band = x; },
      [](const S& s) { return s.dtc.force_band; }},
     {"controller.speed_kp", nullptr, SettingScope::kDtc, 0, 1e7, false, false, "N/(m/s)",
@@ -198,8 +198,8 @@ const NumberSetting kNumbers[] = {
      "DTC speed PI integral gain", [](S& s, double x) { s.dtc.speed_ki = x; },
      [](const S& s) { return s.dtc.speed_ki; }},
     {"controller.force_max", nullptr, SettingScope::kDtc, 0, 1e5, true, false, "N",
-     "DTC force reference limit", [](S& s, double x) { s.dtc.force_max = x; },
-     [](const S& s) { return s.dtc.force_max; }},
+     "DTC force limit (on the mean force or on F*: controller.force_limit)",
+     [](S& s, double x) { s.dtc.force_max = x; }, [](const S& s) { return s.dtc.force_max; }},
     {"controller.carrier_frequency", nullptr, SettingScope::kFoc, 10, 1e6, false, false, "Hz",
      "FOC PWM carrier (and sampling) frequency",
      [](S& s, double x) { s.foc.carrier_frequency = x; },
@@ -310,6 +310,19 @@ const ChoiceSetting kChoices[] = {
      "FOC speed-voltage decoupling feed-forward",
      [](S& s, const std::string& x) { s.foc.decoupling = x == "true"; },
      [](const S& s) -> std::string { return s.foc.decoupling ? "true" : "false"; }},
+    {"controller.force_limit",
+     nullptr,
+     SettingScope::kDtc,
+     {"mean", "reference"},
+     "What the DTC force limit bounds: mean (the speed PI may ask force_max + force_band, so "
+     "the hysteresis's mean force reaches force_max; the default) or reference (F* <= "
+     "force_max, the former behaviour; docs/baselines.md)",
+     [](S& s, const std::string& x) {
+       s.dtc.force_limit = x == "reference" ? DtcForceLimit::kReference : DtcForceLimit::kMeanForce;
+     },
+     [](const S& s) -> std::string {
+       return s.dtc.force_limit == DtcForceLimit::kReference ? "reference" : "mean";
+     }},
     {"controller.precision",
      "--precision",
      SettingScope::kEnmpc,

@@ -40,6 +40,10 @@ nlohmann::json breakpoints_json(const std::vector<Breakpoint>& points) {
   return list;
 }
 
+const char* force_limit_name(DtcForceLimit limit) {
+  return limit == DtcForceLimit::kReference ? "reference" : "mean";
+}
+
 }  // namespace
 
 nlohmann::json controller_json(const Scenario& s) {
@@ -53,6 +57,7 @@ nlohmann::json controller_json(const Scenario& s) {
               {"speed_kp", s.dtc.speed_kp},
               {"speed_ki", s.dtc.speed_ki},
               {"force_max", s.dtc.force_max},
+              {"force_limit", force_limit_name(s.dtc.force_limit)},
               {"model", parameters_json(s.dtc.model)}};
     case ControllerKind::kFoc:
       return {{"type", "foc"},

@@ -27,7 +27,13 @@
 ///    M = 2.78 kg, D = 36 kg/s has a double pole near 134 rad/s (zeta ~ 1); slower loops
 ///    (Kp = 240..520) let the 350 N load at t = 0 run the unmagnetised mover backwards into a
 ///    region (back-EMF > Vdc) from which some sampling periods never recovered;
-///  * force limit +-700 N (the nominal force is ~650 N, Section V).
+///  * force limit +-700 N (the nominal force is ~650 N, Section V), on the mean force: the
+///    comparator holds the force between about F* - force_band and F* (it asks for more at
+///    F* - band and stops at F*), so its mean sits ~band/2 below F*, and a PI limited at
+///    700 N left the mean force at ~583 N (Ts = 100 us, +-150 N): under the paper's 500 N the
+///    mover stalled at 2.28 m/s against a 3 m/s reference that ENMPC holds. The speed PI is
+///    therefore limited at force_max + force_band (DtcForceLimit::kMeanForce, the default);
+///    kReference limits F* itself at force_max, the former behaviour (docs/baselines.md).
 /// The same defaults work at Ts = 10..100 us; narrower bands at shorter Ts raise the switching.
 
 #include <array>
@@ -117,6 +123,12 @@ constexpr const char* describe(DtcParamError error) {
   return "unknown";
 }
 
+/// What force_max bounds (see the file comment).
+enum class DtcForceLimit : std::uint8_t {
+  kMeanForce,  ///< the mean force: the speed PI's output is limited at force_max + force_band
+  kReference,  ///< F* itself: the PI is limited at force_max (the mean stops ~band/2 short)
+};
+
 /// Settings of the DTC; defaults are the tuning described in the file comment.
 template <typename Scalar>
 struct DtcParams {
@@ -128,7 +140,8 @@ struct DtcParams {
   Scalar force_band = Scalar(150);       ///< force comparator half-width [N]
   Scalar speed_kp = Scalar(1354);        ///< speed PI proportional gain [N/(m/s)]
   Scalar speed_ki = Scalar(173750);      ///< speed PI integral gain [N/m]
-  Scalar force_max = Scalar(700);        ///< |F*| limit [N]
+  Scalar force_max = Scalar(700);        ///< force limit [N], on the mean force or on F*
+  DtcForceLimit force_limit = DtcForceLimit::kMeanForce;  ///< what force_max bounds
 
   DtcParamError validate() const {
     const auto finite_pos = [](Scalar x) { return std::isfinite(x) && x > 0; };
@@ -141,7 +154,13 @@ struct DtcParams {
       return DtcParamError::kNegativeBand;
     if (!finite_nonneg(speed_kp) || !finite_nonneg(speed_ki)) return DtcParamError::kSpeedLoop;
     if (!finite_pos(force_max)) return DtcParamError::kNonPositiveForceMax;
+    if (!std::isfinite(force_reference_max())) return DtcParamError::kNonPositiveForceMax;
     return DtcParamError::kNone;
+  }
+
+  /// |F*| limit of the speed PI [N].
+  Scalar force_reference_max() const {
+    return force_limit == DtcForceLimit::kMeanForce ? force_max + force_band : force_max;
   }
 };
 
@@ -182,8 +201,8 @@ class Dtc {
     PiParams<Scalar> pi;
     pi.kp = params.speed_kp;
     pi.ki = params.speed_ki;
-    pi.output_min = -params.force_max;
-    pi.output_max = params.force_max;
+    pi.output_min = -params.force_reference_max();
+    pi.output_max = params.force_reference_max();
     speed_loop_.configure(pi);
     reset();
     return error_;
