@@ -273,6 +273,43 @@ TEST(TunedBaselines, LoadStepDipStaysBelowTheMeasuredBound) {
   }
 }
 
+// DTC at every Ts of the study with the bands chosen for it (docs/baselines.md,
+// scenarios/baselines.toml). Measured load_dip (m/s, 2 / 0.1 m/s): 10 us 0.0811 / 0.0797,
+// 25 us 0.0803 / 0.0823, 50 us 0.0790 / 0.0798, 100 us 0.0804 / 0.0902; the bounds are 10 %
+// above the largest at each speed. Wide bands dip far more (0.04 Wb / 200 N at 100 us: 0.25).
+TEST(TunedBaselines, DtcLoadStepDipWithTheTunedBandsAtEveryTs) {
+  struct Tuned {
+    double period, flux_band, force_band;
+  };
+  for (const Tuned& tuned : {Tuned{10e-6, 0.005, 75}, Tuned{25e-6, 0.01, 150},
+                             Tuned{50e-6, 0.005, 75}, Tuned{100e-6, 0.01, 150}})
+    for (double speed : {2.0, 0.1}) {
+      sim::Scenario s = dtc_at(speed, tuned.period);
+      s.dtc.flux_band = tuned.flux_band;
+      s.dtc.force_band = tuned.force_band;
+      const Figures f = run(s);
+      EXPECT_LT(f.load_dip, speed == 2.0 ? 0.09 : 0.1) << tuned.period << " s at " << speed;
+      EXPECT_LE(f.rms, 0.1) << tuned.period << " s at " << speed;
+    }
+}
+
+// The defect of docs/baselines.md: with F* limited at force_max the hysteresis's mean force
+// stopped ~117 N short of it (Ts = 100 us, 150 N band), and under the paper's 500 N the mover
+// stalled at 2.28 m/s against 3 m/s (rms 0.72 m/s over the hold). With force_max bounding the
+// mean force it holds 3 m/s: rms 0.016 m/s over 1.5-2.0 s (scenarios/machines/end_effects.toml's
+// profile on the plain LIM, load 350 -> 500 N at 0.5 s).
+TEST(TunedBaselines, DtcHolds3MetresPerSecondUnder500N) {
+  sim::Scenario s;
+  s.controller_kind = sim::ControllerKind::kDtc;
+  s.duration = 2.0;
+  s.reference = sim::PiecewiseLinearProfile(
+      {{0.0, 0.0}, {0.1, 0.1}, {0.5, 0.1}, {0.7, 2.0}, {1.2, 2.0}, {1.5, 3.0}});
+  const sim::SimulationResult r = sim::simulate(s);
+  ASSERT_FALSE(r.failed) << r.failure;
+  const sim::Metrics m = sim::compute_metrics(s, r);  // rms from the last breakpoint, 1.5 s
+  EXPECT_LT(m.rms_speed_error, 0.03);
+}
+
 TEST(TradeoffFront, RecommendedSettingKeepsItsRatioAgainstDtc100us) {
   // Reported in docs/TRADEOFF.md: Nu = 2, Pj = 3000 at 2 m/s: 2918 transitions/s against
   // DTC's 8269 (35.3 %), with rms and ripple at or below DTC's.

@@ -30,6 +30,9 @@ import tradeoff_lib as L  # noqa: E402
 
 SPEEDS = (2.0, 0.1)
 DTC_PERIODS = (10e-6, 25e-6, 50e-6, 100e-6)
+# The tuned hysteresis bands per Ts (flux [Wb], force [N]): docs/baselines.md, tools/dtc_bands.py.
+DTC_BANDS = {10e-6: (0.005, 75.0), 25e-6: (0.01, 150.0), 50e-6: (0.005, 75.0),
+             100e-6: (0.01, 150.0)}
 FOC_CARRIERS = (2000.0, 5000.0, 10000.0)
 PJ = (1.0, 10.0, 100.0, 300.0, 1e3, 3e3, 1e4, 3e4)
 NU = (1, 2, 3)
@@ -40,7 +43,9 @@ def baselines():
     rows = []
     for speed in SPEEDS:
         for period in DTC_PERIODS:
-            m = L.run(L.experiment(speed), {"type": "dtc", "period": period})
+            flux_band, force_band = DTC_BANDS[period]
+            m = L.run(L.experiment(speed), {"type": "dtc", "period": period,
+                                            "flux_band": flux_band, "force_band": force_band})
             rows.append((speed, f"DTC {period * 1e6:g} us", m))
         for carrier in FOC_CARRIERS:
             m = L.run(L.experiment(speed), {"type": "foc", "carrier_frequency": carrier})
@@ -122,15 +127,16 @@ def store_rows(directory):
                 continue
             m = {k: float(r[k]) for k in ("transitions_per_s", "rms_speed_error", "ripple_rms",
                                          "load_dip", "load_recovery_time")}
-            if r["label"] == "DTC":
-                setting = f"DTC {float(r['axis.controller.period']) * 1e6:g} us"
+            label = "DTC" if r["label"].startswith("DTC") else r["label"]  # one row per Ts
+            if label == "DTC":
+                setting = f"DTC {float(r['controller.Ts']) * 1e6:g} us"
             elif r["label"] == "FOC":
                 setting = f"FOC {float(r['axis.controller.carrier_frequency']) / 1000:g} kHz"
             else:
                 setting = f"{r['label']}, Pj {float(r['axis.controller.pj']):g}"
             speed = json.loads(r["reference_breakpoints"])[-1][1]  # the held final speed
             m.update(trace_figures(os.path.join(directory, "points", r["id"], "trace.csv")))
-            rows.append((speed, r["label"], setting, m))
+            rows.append((speed, label, setting, m))
     return rows
 
 
