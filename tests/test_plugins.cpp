@@ -238,6 +238,10 @@ TEST(Plugins, TheEndEffectsScenarioRunsEveryController) {
   ASSERT_EQ(file.runs.size(), 4u);
   for (Scenario run : file.runs) {
     EXPECT_EQ(run.machine.type, "lim-end-effects");
+    // 350 N throughout, as the file says: `[load] initial` alone kept the default experiment's
+    // 500 N step at 0.5 s, under which the CLI's DTC and FOC did not hold 3 m/s.
+    EXPECT_EQ(run.load.initial(), 350.0);
+    EXPECT_TRUE(run.load.steps().empty()) << run.label;
     run.duration = 1.2;  // 0.1 m/s, then 2 m/s held from 0.7 s
     ASSERT_EQ(validate(run), "") << run.label;
     EXPECT_LT(mean_error(run, 0.4, 0.5), 0.02) << run.label;
@@ -246,7 +250,8 @@ TEST(Plugins, TheEndEffectsScenarioRunsEveryController) {
       EXPECT_LT(at_2, 0.02) << run.label;
     }
     if (run.controller_kind == ControllerKind::kFoc) {
-      EXPECT_GT(at_2, 0.1) << run.label;
+      // Under 350 N the nominal-kf FOC tracks (docs/machines.md; it ran out under 500 N).
+      EXPECT_LT(at_2, 0.02) << run.label;
       run.machine = {"lim", {}, {}};
       EXPECT_LT(mean_error(run, 1.1, 1.2), 0.02) << "FOC on the plain LIM";
     }
