@@ -30,9 +30,6 @@ import tradeoff_lib as L  # noqa: E402
 
 SPEEDS = (2.0, 0.1)
 DTC_PERIODS = (10e-6, 25e-6, 50e-6, 100e-6)
-# The tuned hysteresis bands per Ts (flux [Wb], force [N]): docs/baselines.md, tools/dtc_bands.py.
-DTC_BANDS = {10e-6: (0.005, 75.0), 25e-6: (0.01, 150.0), 50e-6: (0.005, 75.0),
-             100e-6: (0.01, 150.0)}
 FOC_CARRIERS = (2000.0, 5000.0, 10000.0)
 PJ = (1.0, 10.0, 100.0, 300.0, 1e3, 3e3, 1e4, 3e4)
 NU = (1, 2, 3)
@@ -43,9 +40,7 @@ def baselines():
     rows = []
     for speed in SPEEDS:
         for period in DTC_PERIODS:
-            flux_band, force_band = DTC_BANDS[period]
-            m = L.run(L.experiment(speed), {"type": "dtc", "period": period,
-                                            "flux_band": flux_band, "force_band": force_band})
+            m = L.run(L.experiment(speed), {"type": "dtc", "period": period})
             rows.append((speed, f"DTC {period * 1e6:g} us", m))
         for carrier in FOC_CARRIERS:
             m = L.run(L.experiment(speed), {"type": "foc", "carrier_frequency": carrier})
