@@ -274,7 +274,7 @@ TEST(TunedBaselines, LoadStepDipStaysBelowTheMeasuredBound) {
 }
 
 // DTC at every Ts of the study with the bands chosen for it (docs/baselines.md,
-// scenarios/baselines.toml). Measured load_dip (m/s, 2 / 0.1 m/s): 10 us 0.0811 / 0.0797,
+// scenarios/baselines/tuned.toml). Measured load_dip (m/s, 2 / 0.1 m/s): 10 us 0.0811 / 0.0797,
 // 25 us 0.0803 / 0.0823, 50 us 0.0790 / 0.0798, 100 us 0.0804 / 0.0902; the bounds are 10 %
 // above the largest at each speed. Wide bands dip far more (0.04 Wb / 200 N at 100 us: 0.25).
 TEST(TunedBaselines, DtcLoadStepDipWithTheTunedBandsAtEveryTs) {

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The tuned-baselines table of docs/baselines.md, from `enmpc run scenarios/baselines.toml`.
+"""The tuned-baselines table of docs/baselines.md, from `enmpc run scenarios/baselines/tuned.toml`.
 
   /usr/bin/python3 tools/baseline_table.py OUT_2MS [OUT_0.1MS ...]
 
