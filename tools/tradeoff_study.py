@@ -131,8 +131,9 @@ def store_rows(directory, metrics="sampled"):
             if metrics == "continuous":
                 for k in ("rms_speed_error", "ripple_rms", "load_dip"):
                     m[k] = float(r[CONTINUOUS[k]])
-            if r["label"] == "DTC":
-                setting = f"DTC {float(r['axis.controller.period']) * 1e6:g} us"
+            label = "DTC" if r["label"].startswith("DTC") else r["label"]  # one row per Ts
+            if label == "DTC":
+                setting = f"DTC {float(r['controller.Ts']) * 1e6:g} us"
             elif r["label"] == "FOC":
                 setting = f"FOC {float(r['axis.controller.carrier_frequency']) / 1000:g} kHz"
             else:
@@ -140,7 +141,7 @@ def store_rows(directory, metrics="sampled"):
             speed = json.loads(r["reference_breakpoints"])[-1][1]  # the held final speed
             plant = {k: float(r[f"plant.{k}"]) for k in ("Rs", "Rr", "Lm", "Lr")}
             m.update(trace_figures(os.path.join(directory, "points", r["id"], "trace.csv"), plant))
-            rows.append((speed, r["label"], setting, m))
+            rows.append((speed, label, setting, m))
     return rows
 
 
