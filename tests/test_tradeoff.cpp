@@ -496,5 +496,26 @@ TEST(TradeoffFront, TenMicrosecondSettingKeepsItsRatioAgainstDtc10us) {
   EXPECT_NEAR(ratio, 0.167, 0.1 * 0.167);
 }
 
+// The low-speed front (docs/TRADEOFF.md, section 9): the secondary flux held at 0.04 Wb (weight
+// 1e7 /Wb^2) with a 1 ms load observer, at Ts = 25 us (schedule 1,1,16,16,32 = 1.65 ms), Nu = 2,
+// Pj = 3000, against the tuned DTC at 100 us at 0.1 m/s. Reported: 1899 transitions/s against
+// 4232 (44.9 %), rms and ripple at or below DTC's. (It runs six-step at high slip, at about
+// 2.5 x DTC's rms current: section 9.3.)
+TEST(TradeoffFront, LowSpeedFluxHoldKeepsItsRatioAgainstDtc100us) {
+  const Figures dtc = run(dtc_at(0.1, 100e-6));
+  sim::Scenario s = enmpc_at(0.1, 2, 3000);
+  s.controller.Ts = 25e-6;
+  sim::set_schedule(s.controller, {1, 1, 16, 16, 32});
+  s.controller.flux_weight = 1e7;
+  s.controller.flux_reference = 0.04;
+  s.controller.load_observer_time = 1e-3;
+  s.controller.offset_time = 0.01;
+  const Figures enmpc = run(s);
+  EXPECT_LE(enmpc.rms, dtc.rms);
+  EXPECT_LE(enmpc.ripple_rms, dtc.ripple_rms);
+  const double ratio = enmpc.transitions_per_s / dtc.transitions_per_s;
+  EXPECT_NEAR(ratio, 0.449, 0.1 * 0.449);
+}
+
 }  // namespace
 }  // namespace enmpc
