@@ -467,15 +467,20 @@ TEST(TunedBaselines, DtcHolds3MetresPerSecondUnder500N) {
   EXPECT_LT(m.rms_speed_error, 0.03);
 }
 
+// The dominance rule for one point: rms and ripple at or below the baseline's, and the
+// transitions' ratio within 10 % of the reported one.
+void expect_ratio(const Figures& enmpc, const Figures& dtc, double reported) {
+  EXPECT_LE(enmpc.rms, dtc.rms);
+  EXPECT_LE(enmpc.ripple_rms, dtc.ripple_rms);
+  EXPECT_NEAR(enmpc.transitions_per_s / dtc.transitions_per_s, reported, 0.1 * reported);
+}
+
 TEST(TradeoffFront, RecommendedSettingKeepsItsRatioAgainstDtc100us) {
   // Reported in docs/TRADEOFF.md: Nu = 2, Pj = 3000 at 2 m/s: 2918 transitions/s against
   // DTC's 8269 (35.3 %), with rms and ripple at or below DTC's.
   const Figures dtc = run(dtc_at(2.0, 100e-6));
   const Figures enmpc = run(enmpc_at(2.0, 2, 3000));
-  EXPECT_LE(enmpc.rms, dtc.rms);
-  EXPECT_LE(enmpc.ripple_rms, dtc.ripple_rms);
-  const double ratio = enmpc.transitions_per_s / dtc.transitions_per_s;
-  EXPECT_NEAR(ratio, 0.353, 0.1 * 0.353);
+  expect_ratio(enmpc, dtc, 0.353);
 }
 
 // ENMPC's sampling period as a front variable (docs/TRADEOFF.md, section 8): at Ts = 10 us with the
@@ -490,10 +495,7 @@ TEST(TradeoffFront, TenMicrosecondSettingKeepsItsRatioAgainstDtc10us) {
   s.controller.flux_weight = 0;
   s.controller.offset_time = 0.01;
   const Figures enmpc = run(s);
-  EXPECT_LE(enmpc.rms, dtc.rms);
-  EXPECT_LE(enmpc.ripple_rms, dtc.ripple_rms);
-  const double ratio = enmpc.transitions_per_s / dtc.transitions_per_s;
-  EXPECT_NEAR(ratio, 0.167, 0.1 * 0.167);
+  expect_ratio(enmpc, dtc, 0.167);
 }
 
 // The low-speed front (docs/TRADEOFF.md, section 9): the secondary flux held at 0.04 Wb (weight
@@ -511,10 +513,7 @@ TEST(TradeoffFront, LowSpeedFluxHoldKeepsItsRatioAgainstDtc100us) {
   s.controller.load_observer_time = 1e-3;
   s.controller.offset_time = 0.01;
   const Figures enmpc = run(s);
-  EXPECT_LE(enmpc.rms, dtc.rms);
-  EXPECT_LE(enmpc.ripple_rms, dtc.ripple_rms);
-  const double ratio = enmpc.transitions_per_s / dtc.transitions_per_s;
-  EXPECT_NEAR(ratio, 0.449, 0.1 * 0.449);
+  expect_ratio(enmpc, dtc, 0.449);
 }
 
 }  // namespace
