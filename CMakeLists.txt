@@ -21,7 +21,6 @@ option(ENMPC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ENMPC_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 # Every dependency comes from a Debian package; nothing is downloaded.
-find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)

@@ -16,8 +16,8 @@ endif()
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
-# Everything, the sim library included, is instrumented; toml++ is compiled header-only so its
-# parser is instrumented too (Debian's libtomlplusplus.so is not).
+# Everything, the sim library included, is instrumented; the sim library compiles toml++
+# header-only (cmake/toml_patched.cmake), so its parser is instrumented too.
 set(sanitize -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 add_compile_options(${sanitize} -fsanitize=fuzzer-no-link)
 add_link_options(${sanitize})
@@ -26,10 +26,6 @@ get_filename_component(root ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
 add_library(enmpc_core INTERFACE)
 add_library(enmpc::core ALIAS enmpc_core)
 target_include_directories(enmpc_core INTERFACE ${root}/include)
-
-add_library(tomlplusplus_header_only INTERFACE)
-target_compile_definitions(tomlplusplus_header_only INTERFACE TOML_HEADER_ONLY=1)
-add_library(tomlplusplus::tomlplusplus ALIAS tomlplusplus_header_only)
 
 add_subdirectory(${root}/src/sim ${CMAKE_CURRENT_BINARY_DIR}/sim)
 

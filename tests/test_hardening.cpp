@@ -263,17 +263,57 @@ TEST(Nonsense, RegressionDtcFluxOverflowFaultsAndRecovers) {
 
 // ---- The scenario reader -----------------------------------------------------------------
 
-// Found by fuzz_scenario_file: toml++ 3.3.0 reaches TOML_UNREACHABLE (undefined behaviour) on
-// U+0408 where it expects whitespace. Debian's libtomlplusplus.so reports a syntax error;
-// this holds that, and that the message is one line naming file and line.
+// Found by fuzz_scenario_file: toml++ 3.3.0 reaches TOML_UNREACHABLE (undefined behaviour) in
+// is_non_ascii_horizontal_whitespace for a code point in U+00A1..U+0499, U+2C5E..U+2FFF,
+// U+3001..U+3057 or U+FB26..U+FEFE where it asks whether whitespace stands (upstream #190,
+// #295). The build compiles it from a copy with upstream's fix (cmake/toml_patched.cmake); the
+// ASan+UBSan build of this test stops on the undefined behaviour if the copy is unpatched.
+
+// UTF-8 of a code point below U+10000.
+std::string utf8(char32_t c) {
+  std::string s;
+  if (c < 0x80) {
+    s += static_cast<char>(c);
+  } else if (c < 0x800) {
+    s += static_cast<char>(0xC0 | (c >> 6));
+    s += static_cast<char>(0x80 | (c & 0x3F));
+  } else {
+    s += static_cast<char>(0xE0 | (c >> 12));
+    s += static_cast<char>(0x80 | ((c >> 6) & 0x3F));
+    s += static_cast<char>(0x80 | (c & 0x3F));
+  }
+  return s;
+}
+
+// The ends of each range, and U+00B5 'µ' and U+00B0 '°', which a drive engineer types.
+constexpr char32_t kMishandled[] = {0xA1,   0xB0,   0xB5,   0x499,  0x2C5E,
+                                    0x2FFF, 0x3001, 0x3057, 0xFB26, 0xFEFE};
+
 TEST(Nonsense, RegressionNonAsciiWhereTomlExpectsWhitespace) {
-  for (const char* text :
-       {"name = \"x\"\n\xd0\x88I = 1\n", "duration = 0.01 \xce\xa9\n", "\xc2\xb5 = 1\n"}) {
+  for (const char32_t c : kMishandled) {
+    // Where a key or a value's end stands: a syntax error, one line naming file and line.
+    for (const std::string& text : {"name = \"x\"\n" + utf8(c) + "I = 1\n",
+                                    "duration = 0.01 " + utf8(c) + "\n", utf8(c) + " = 1\n"}) {
+      sim::ScenarioFile file;
+      std::string error;
+      EXPECT_FALSE(sim::parse_scenario(text, "bad.toml", file, error)) << text;
+      EXPECT_NE(error.find("bad.toml:"), std::string::npos) << error;
+      EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+    }
+  }
+}
+
+TEST(Nonsense, RegressionNonAsciiAfterALineEndingBackslashIsText) {
+  for (const char32_t c : kMishandled) {
+    // TOML: a line-ending backslash trims the line break and the whitespace after it, so the
+    // title is the character and what follows (upstream #190's input).
+    const std::string text = "title = \"\"\"\\\n  " + utf8(c) +
+                             " 100 us\"\"\"\n"
+                             "[[controller]]\ntype = \"dtc\"\n";
     sim::ScenarioFile file;
     std::string error;
-    EXPECT_FALSE(sim::parse_scenario(text, "bad.toml", file, error)) << text;
-    EXPECT_NE(error.find("bad.toml:"), std::string::npos) << error;
-    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+    ASSERT_TRUE(sim::parse_scenario(text, "ok.toml", file, error)) << error << "\n" << text;
+    EXPECT_EQ(file.title, utf8(c) + " 100 us");
   }
 }
 

@@ -38,8 +38,11 @@ add_library(enmpc::sim ALIAS enmpc_sim)
 # Installed, its headers are <enmpc/sim/*.hpp> (cmake/package.cmake).
 target_include_directories(enmpc_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>
   $<INSTALL_INTERFACE:include>)
+# toml++ header-only from a patched copy (cmake/toml_patched.cmake); build-tree only, so the
+# installed package needs no toml++.
+include(${CMAKE_CURRENT_LIST_DIR}/../../cmake/toml_patched.cmake)
 target_link_libraries(enmpc_sim PUBLIC enmpc::core fmt::fmt nlohmann_json::nlohmann_json
-  PRIVATE tomlplusplus::tomlplusplus)
+  PRIVATE $<BUILD_INTERFACE:enmpc_toml>)
 # MAT-files for `enmpc run --format mat` (Debian libmatio-dev).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
