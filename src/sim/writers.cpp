@@ -104,6 +104,7 @@ nlohmann::json controller_json(const Scenario& s) {
           {"cost_to_go_time", c.cost_to_go_time},
           {"load_observer_time", c.load_observer_time},
           {"offset_time", c.offset_time},
+          {"current_weight", s.current_weight},
           {"flux_source", s.flux_source == FluxSource::kTrue ? "true" : "estimated"},
           {"model", parameters_json(c.model)}};
 }
