@@ -8,26 +8,6 @@
 
 namespace enmpc::sim {
 
-void MatTraceSink::row(const TraceRow& r) {
-  if (index_++ % every_ != 0) return;
-  const double values[kColumns.size()] = {r.t,
-                                          r.w,
-                                          r.x.v,
-                                          r.x.i_alpha,
-                                          r.x.i_beta,
-                                          r.x.lambda_alpha,
-                                          r.x.lambda_beta,
-                                          r.lambda_est.alpha,
-                                          r.lambda_est.beta,
-                                          r.u[0],
-                                          r.u[1],
-                                          r.u[2],
-                                          r.F_e,
-                                          r.F_L,
-                                          static_cast<double>(r.transitions)};
-  for (std::size_t i = 0; i < kColumns.size(); ++i) columns_[i].push_back(values[i]);
-}
-
 namespace {
 
 matvar_t* doubles(const char* name, std::size_t rows, std::size_t cols, const double* data) {
@@ -101,7 +81,7 @@ matvar_t* to_matvar(const char* name, const nlohmann::json& j) {
 
 }  // namespace
 
-std::string write_mat(const std::filesystem::path& path, const MatTraceSink& trace,
+std::string write_mat(const std::filesystem::path& path, const ColumnTraceSink& trace,
                       const nlohmann::json& summary) {
   std::filesystem::path temporary = path;
   temporary += ".partial";
@@ -109,7 +89,8 @@ std::string write_mat(const std::filesystem::path& path, const MatTraceSink& tra
   if (mat == nullptr) return fmt::format("cannot write {}", temporary.string());
 
   std::size_t dims[2] = {1, 1};
-  std::vector<const char*> fields(MatTraceSink::kColumns.begin(), MatTraceSink::kColumns.end());
+  std::vector<const char*> fields(ColumnTraceSink::kColumns.begin(),
+                                  ColumnTraceSink::kColumns.end());
   matvar_t* trace_var =
       Mat_VarCreateStruct("trace", 2, dims, fields.data(), static_cast<unsigned>(fields.size()));
   for (std::size_t i = 0; i < fields.size(); ++i) {

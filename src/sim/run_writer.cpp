@@ -20,7 +20,7 @@ RunRecord simulate_into(const Scenario& run, const std::filesystem::path& dir,
   fs::remove(trace_path, ignored);
   fs::remove(switching_path, ignored);
   fs::remove(mat_path, ignored);
-  std::optional<MatTraceSink> mat_trace;
+  std::optional<ColumnTraceSink> mat_trace;
   RunRecord record;
   try {
     std::optional<TraceCsvWriter> trace_csv;
