@@ -282,9 +282,8 @@ Scenario controller_run(const std::string& source, const toml::table& table, con
 
 }  // namespace
 
-bool parse_scenario(const std::string& text, const std::string& source, ScenarioFile& file,
-                    std::string& error) {
-  toml::table root;
+bool parse_toml(const std::string& text, const std::string& source, toml::table& root,
+                std::string& error) {
   try {
     root = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
@@ -293,6 +292,13 @@ bool parse_scenario(const std::string& text, const std::string& source, Scenario
         fmt::format("{}:{}: TOML syntax: {}", source, e.source().begin.line, e.description()));
     return false;
   }
+  return true;
+}
+
+bool parse_scenario(const std::string& text, const std::string& source, ScenarioFile& file,
+                    std::string& error) {
+  toml::table root;
+  if (!parse_toml(text, source, root, error)) return false;
   return parse_scenario_table(root, source, file, error);
 }
 

@@ -456,13 +456,7 @@ const std::vector<std::string>& perturbable_parameters() {
 bool parse_sweep_spec(const std::string& text, const std::string& source, SweepSpec& spec,
                       std::string& error) {
   toml::table root;
-  try {
-    root = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    error = one_line(
-        fmt::format("{}:{}: TOML syntax: {}", source, e.source().begin.line, e.description()));
-    return false;
-  }
+  if (!parse_toml(text, source, root, error)) return false;
   try {
     parse(root, source, spec);
   } catch (const Problem& p) {
