@@ -9,6 +9,7 @@
 #include "enmpc/control/generic_enmpc.hpp"
 #include "enmpc/inverter/npc3_converter.hpp"
 #include "enmpc/model/lim_machine.hpp"
+#include "generic_search_period.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/flux_estimator.hpp"
 #include "sim/plugin_registry.hpp"
@@ -63,9 +64,9 @@ class GenericEnmpcLoop final : public BasicLoopController<Lim, Npc3> {
         estimator_(s.flux_estimator, s.controller.model, s.controller.Ts, s.vdc, s.flux_crossover) {
     EnmpcParams<double> params = s.controller;
     params.vdc = s.vdc;
-    controller_.configure(params, Lim(params.model), converter,
-                          s.converter.number("neutral_point_weight", kDefaultNeutralPointWeight),
-                          s.current_weight);
+    search_.search().configure(
+        params, Lim(params.model), converter,
+        s.converter.number("neutral_point_weight", kDefaultNeutralPointWeight), s.current_weight);
   }
   double period() const override { return period_; }
   void sense_converter(const Npc3::State& state) override { state_ = state; }
@@ -79,12 +80,7 @@ class GenericEnmpcLoop final : public BasicLoopController<Lim, Npc3> {
     }
     input.converter = state_;
     input.load = load;
-    for (int i = 0; i < controller_.reference_count(); ++i)
-      input.w[i] = (*reference_)(t + controller_.reference_time(i) * period_);
-    const EnmpcDecision<double> d = controller_.step(input);
-    nodes_ += d.nodes;
-    budget_exhausted_ += d.budget_exhausted;
-    return SwitchingPattern<double>::hold(controller_.applied(), period_);
+    return search_.decide(input, *reference_, t, period_);
   }
   void observe(const SwitchingPattern<double>& applied, const LimState<double>& plant) override {
     // The mean voltage the converter applied, at the neutral point sensed at the period's start.
@@ -98,21 +94,16 @@ class GenericEnmpcLoop final : public BasicLoopController<Lim, Npc3> {
     estimator_.update(mean, plant);
   }
   AlphaBeta<double> secondary_flux_estimate() const override { return estimator_.secondary_flux(); }
-  LoopCounters counters() const override {
-    return {static_cast<long>(controller_.infeasible_steps()),
-            static_cast<long>(controller_.fault_steps()), nodes_, budget_exhausted_};
-  }
+  LoopCounters counters() const override { return search_.counters(); }
 
  private:
-  GenericEnmpc<Lim, Npc3> controller_;
+  GenericSearchPeriod<Lim, Npc3> search_;
   Npc3 converter_;
   double period_;
   const PiecewiseLinearProfile* reference_;
   FluxSource flux_source_;
   FluxEstimator estimator_;
   Npc3::State state_{};
-  std::uint64_t nodes_ = 0;
-  long budget_exhausted_ = 0;
 };
 
 SimulationResult simulate_lim_on_npc3(const Scenario& scenario, TraceSink* sink) {

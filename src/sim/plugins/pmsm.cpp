@@ -13,6 +13,7 @@
 #include "enmpc/control/pmsm_foc.hpp"
 #include "enmpc/inverter/npc3_converter.hpp"
 #include "enmpc/model/pmsm_machine.hpp"
+#include "generic_search_period.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/plugin_registry.hpp"
 #include "sim/simulate_loop.hpp"
@@ -146,7 +147,7 @@ class EnmpcLoop final : public BasicLoopController<Pmsm, C> {
       : machine_(machine), period_(s.controller.Ts), reference_(&s.reference) {
     EnmpcParams<double> params = s.controller;
     params.vdc = s.vdc;
-    controller_.configure(params, machine, converter, neutral_point_weight, s.current_weight);
+    search_.search().configure(params, machine, converter, neutral_point_weight, s.current_weight);
   }
   double period() const override { return period_; }
   void sense_converter(const typename C::State& state) override { state_ = state; }
@@ -155,32 +156,22 @@ class EnmpcLoop final : public BasicLoopController<Pmsm, C> {
     input.measured = plant;
     input.converter = state_;
     input.load = load;
-    for (int i = 0; i < controller_.reference_count(); ++i)
-      input.w[i] = (*reference_)(t + controller_.reference_time(i) * period_);
-    const EnmpcDecision<double> d = controller_.step(input);
-    nodes_ += d.nodes;
-    budget_exhausted_ += d.budget_exhausted;
     flux_ = machine_.flux(plant);
-    return SwitchingPattern<double>::hold(controller_.applied(), period_);
+    return search_.decide(input, *reference_, t, period_);
   }
   void observe(const SwitchingPattern<double>&, const PmsmState<double>& plant) override {
     flux_ = machine_.flux(plant);
   }
   AlphaBeta<double> secondary_flux_estimate() const override { return flux_; }
-  LoopCounters counters() const override {
-    return {static_cast<long>(controller_.infeasible_steps()),
-            static_cast<long>(controller_.fault_steps()), nodes_, budget_exhausted_};
-  }
+  LoopCounters counters() const override { return search_.counters(); }
 
  private:
   Pmsm machine_;
-  GenericEnmpc<Pmsm, C> controller_;
+  GenericSearchPeriod<Pmsm, C> search_;
   typename C::State state_{};
   double period_;
   const PiecewiseLinearProfile* reference_;
   AlphaBeta<double> flux_{};
-  std::uint64_t nodes_ = 0;
-  long budget_exhausted_ = 0;
 };
 
 SimulationResult simulate_on_two_level(const Scenario& scenario, TraceSink* sink) {
