@@ -19,13 +19,13 @@
 
 #include "enmpc/enmpc.h"
 #include "enmpc/inverter/switch_state.hpp"
+#include "sim/column_trace.hpp"
 #include "sim/metrics.hpp"
 #include "sim/one_line.hpp"
 #include "sim/plant.hpp"
 #include "sim/scenario_file.hpp"
 #include "sim/settings.hpp"
 #include "sim/simulation.hpp"
-#include "sim/trace_sink.hpp"
 #include "sim/writers.hpp"
 
 namespace py = pybind11;
@@ -166,60 +166,17 @@ void apply(sim::ScenarioFile& file, const py::kwargs& overrides) {
     if (std::string e = sim::validate(run); !e.empty()) fail(e);
 }
 
-// The trace as it streams out of the loop, one growing column per quantity (the columns of
-// trace.csv, plus the transitions per period), handed to NumPy without a copy.
-class ColumnSink final : public sim::TraceSink {
- public:
-  static constexpr const char* kNames[] = {"t",
-                                           "w",
-                                           "v",
-                                           "i_alpha",
-                                           "i_beta",
-                                           "lambda_alpha",
-                                           "lambda_beta",
-                                           "lambda_alpha_est",
-                                           "lambda_beta_est",
-                                           "u1",
-                                           "u2",
-                                           "u3",
-                                           "F_e",
-                                           "F_L",
-                                           "transitions"};
-  static constexpr std::size_t kColumns = std::size(kNames);
-
-  void row(const sim::TraceRow& r) override {
-    const double values[kColumns] = {r.t,
-                                     r.w,
-                                     r.x.v,
-                                     r.x.i_alpha,
-                                     r.x.i_beta,
-                                     r.x.lambda_alpha,
-                                     r.x.lambda_beta,
-                                     r.lambda_est.alpha,
-                                     r.lambda_est.beta,
-                                     r.u[0],
-                                     r.u[1],
-                                     r.u[2],
-                                     r.F_e,
-                                     r.F_L,
-                                     static_cast<double>(r.transitions)};
-    for (std::size_t i = 0; i < kColumns; ++i) columns_[i].push_back(values[i]);
+// The trace as NumPy arrays, one per column of sim::ColumnTraceSink, handed over without a copy.
+py::dict arrays_of(sim::ColumnTraceSink& trace) {
+  py::dict arrays;
+  for (std::size_t i = 0; i < sim::ColumnTraceSink::kColumns.size(); ++i) {
+    auto* column = new std::vector<double>(trace.take(i));
+    py::capsule owner(column, [](void* p) { delete static_cast<std::vector<double>*>(p); });
+    arrays[sim::ColumnTraceSink::kColumns[i]] =
+        py::array_t<double>(static_cast<py::ssize_t>(column->size()), column->data(), owner);
   }
-
-  py::dict arrays() {
-    py::dict trace;
-    for (std::size_t i = 0; i < kColumns; ++i) {
-      auto* column = new std::vector<double>(std::move(columns_[i]));
-      py::capsule owner(column, [](void* p) { delete static_cast<std::vector<double>*>(p); });
-      trace[kNames[i]] =
-          py::array_t<double>(static_cast<py::ssize_t>(column->size()), column->data(), owner);
-    }
-    return trace;
-  }
-
- private:
-  std::array<std::vector<double>, kColumns> columns_;
-};
+  return arrays;
+}
 
 py::object run(const py::object& scenario, const py::kwargs& overrides) {
   sim::ScenarioFile file = scenario_from(scenario);
@@ -228,7 +185,7 @@ py::object run(const py::object& scenario, const py::kwargs& overrides) {
   py::list results;
   for (const sim::Scenario& s : file.runs) {
     sim::SimulationResult result;
-    ColumnSink trace;
+    sim::ColumnTraceSink trace;
     {
       py::gil_scoped_release release;
       result = sim::simulate(s, &trace);
@@ -237,7 +194,7 @@ py::object run(const py::object& scenario, const py::kwargs& overrides) {
     py::dict out;
     out["label"] = s.label;
     out["summary"] = json.attr("loads")(sim::summary_json(s, result, metrics).dump());
-    out["trace"] = trace.arrays();
+    out["trace"] = arrays_of(trace);
     results.append(out);
   }
   if (results.size() == 1) return results[0];
@@ -274,7 +231,16 @@ class Controller {
                                         "reference_preview",
                                         "computation_delay",
                                         "node_budget",
-                                        "flux_source"};
+                                        "flux_source",
+                                        "formulation",
+                                        "flux_weight",
+                                        "flux_reference",
+                                        "flux_time",
+                                        "terminal_weight",
+                                        "cost_to_go_time",
+                                        "load_observer_time",
+                                        "offset_time",
+                                        "current_weight"};
     for (const auto& kv : given) {
       const std::string key = py::str(kv.first);
       bool ok = false;
@@ -290,10 +256,19 @@ class Controller {
     }
     p.vdc = number(given, "vdc", p.vdc);
     p.Ts = number(given, "Ts", p.Ts);
-    if (given.contains("control_horizon")) {
-      p.control_horizon = given["control_horizon"].cast<int>();
-      enmpc_default_schedule(&p);
+    if (given.contains("control_horizon")) p.control_horizon = given["control_horizon"].cast<int>();
+    if (given.contains("formulation")) {
+      const std::string f = py::str(given["formulation"]);
+      if (f != "paper" && f != "tradeoff")
+        fail(fmt::format("params.formulation: must be \"paper\" or \"tradeoff\" (got {})", f));
+      p.formulation = f == "tradeoff" ? ENMPC_FORMULATION_TRADEOFF : ENMPC_FORMULATION_PAPER;
     }
+    // The default schedule of the horizon, formulation and Ts, unless one is given.
+    enmpc_default_schedule(&p);
+    if (given.contains("prediction_steps") &&
+        (!given.contains("step_multiples") ||
+         given["prediction_steps"].cast<std::size_t>() != py::len(given["step_multiples"])))
+      fail("params.prediction_steps: it is the length of step_multiples; give step_multiples");
     if (given.contains("step_multiples")) {
       const auto steps = given["step_multiples"].cast<std::vector<int>>();
       if (steps.size() > ENMPC_MAX_PREDICTION_STEPS)
@@ -333,6 +308,14 @@ class Controller {
         fail(fmt::format("params.flux_source: must be \"estimated\" or \"given\" (got {})", s));
       p.flux_source = s == "given" ? ENMPC_FLUX_GIVEN : ENMPC_FLUX_ESTIMATED;
     }
+    p.flux_weight = number(given, "flux_weight", p.flux_weight);
+    p.flux_reference = number(given, "flux_reference", p.flux_reference);
+    p.flux_time = number(given, "flux_time", p.flux_time);
+    p.terminal_weight = number(given, "terminal_weight", p.terminal_weight);
+    p.cost_to_go_time = number(given, "cost_to_go_time", p.cost_to_go_time);
+    p.load_observer_time = number(given, "load_observer_time", p.load_observer_time);
+    p.offset_time = number(given, "offset_time", p.offset_time);
+    p.current_weight = number(given, "current_weight", p.current_weight);
     if (enmpc_configure(c_, &p) != ENMPC_OK) fail(enmpc_message(c_));
     params_ = p;
   }
@@ -442,11 +425,14 @@ with several controllers gives a list of these. Raises ValueError with the CLI's
   py::class_<Controller>(m, "Controller", R"(ENMPC through the C interface (include/enmpc/enmpc.h).
 
 params: a dict of enmpc_params fields; missing ones take the paper's values (Section IV-A,
-Table 2): model (dict of Rs, Rr, Ls, Lr, Lm, h, M, D, np), vdc, Ts, control_horizon (sets its
-default schedule), step_multiples, Q, Pi, K, P, integral_limit, flux_max, current_max,
-integral_prediction (0, 1, 2), load_measured, reference_preview, computation_delay,
-node_budget (0 = exact), flux_source ("estimated": built-in eq 15 estimator, or "given").
-Raises ValueError naming the bad field.)")
+Table 2): model (dict of Rs, Rr, Ls, Lr, Lm, h, M, D, np), vdc, Ts, control_horizon,
+step_multiples (default: the schedule of the horizon, formulation and Ts), Q, Pi, K, P,
+integral_limit, flux_max, current_max, integral_prediction (0, 1, 2), load_measured,
+reference_preview, computation_delay, node_budget (0 = exact), flux_source ("estimated":
+built-in eq 15 estimator, or "given"), formulation ("paper": objective 13, or "tradeoff"),
+flux_weight, flux_reference, flux_time, terminal_weight, cost_to_go_time, load_observer_time,
+offset_time (read with "tradeoff" only), current_weight (Q_i, both). Raises ValueError naming
+the bad field.)")
       .def(py::init<const py::dict&>(), py::arg("params") = py::dict())
       .def("step", &Controller::step, py::arg("i_alpha"), py::arg("i_beta"), py::arg("v"),
            py::arg("w"), py::arg("lambda_alpha") = 0.0, py::arg("lambda_beta") = 0.0,

@@ -1,7 +1,8 @@
 /**
  * @file
- * C99 interface to the ENMPC speed controller (objective 13, Algorithm 1) with its
- * voltage-model flux estimator (eq 15), for drive firmware and foreign-language bindings.
+ * C99 interface to the ENMPC speed controller (objective 13 or the trade-off formulation of
+ * docs/TRADEOFF.md, Algorithm 1) with its voltage-model flux estimator (eq 15), for drive
+ * firmware and foreign-language bindings.
  *
  * The caller owns the memory: ask enmpc_memory_size(), give a buffer of that size (any
  * alignment: enmpc_init() aligns inside it) to enmpc_init(), then enmpc_configure() from a plain
@@ -55,6 +56,12 @@ typedef enum enmpc_flux_source {
   ENMPC_FLUX_GIVEN = 1      /**< the caller passes lambda_alpha/beta in the measurements */
 } enmpc_flux_source;
 
+/** The objective of the search (CostFormulation, docs/controller.md). */
+typedef enum enmpc_formulation {
+  ENMPC_FORMULATION_PAPER = 0,   /**< objective (13) as printed (default; `enmpc reproduce`) */
+  ENMPC_FORMULATION_TRADEOFF = 1 /**< speed error, P_j T_j and a terminal flux term (TRADEOFF.md) */
+} enmpc_formulation;
+
 /** The controller's motor model (LimParameters), SI units; defaults are Table 2. */
 typedef struct enmpc_motor {
   enmpc_real Rs; /**< primary resistance [ohm] */
@@ -68,7 +75,8 @@ typedef struct enmpc_motor {
   enmpc_real np; /**< pole pairs [-] */
 } enmpc_motor;
 
-/** Every setting of the controller, field for field EnmpcParams (enmpc_params.hpp). */
+/** Every setting of the controller, field for field EnmpcParams (enmpc_params.hpp). Start from
+ * enmpc_default_params(). */
 typedef struct enmpc_params {
   enmpc_motor model;
   enmpc_real vdc;                                     /**< DC-link voltage [V] */
@@ -89,6 +97,17 @@ typedef struct enmpc_params {
   int computation_delay; /**< 0 or 1 period */
   uint32_t node_budget;  /**< anytime mode: at most this many nodes; 0 = no budget (exact) */
   int flux_source;       /**< an enmpc_flux_source */
+  /** An enmpc_formulation. The seven fields after it are read with ENMPC_FORMULATION_TRADEOFF
+   * only (a struct zeroed by hand keeps working for objective 13); current_weight with both. */
+  int formulation;
+  enmpc_real flux_weight;        /**< Q_lambda: terminal flux-magnitude error weight [1/Wb^2] */
+  enmpc_real flux_reference;     /**< lambda*: secondary-flux magnitude to hold [Wb] */
+  enmpc_real flux_time;          /**< T_lambda: terminal flux extrapolation time [s] */
+  enmpc_real terminal_weight;    /**< Q_T / Q: terminal speed-error weight [-] */
+  enmpc_real cost_to_go_time;    /**< T_c: end-of-horizon error extrapolation time [s] */
+  enmpc_real load_observer_time; /**< T_o of the load-force observer [s], > 0 */
+  enmpc_real offset_time;        /**< T_i of the reference shift [s]; 0 = off */
+  enmpc_real current_weight;     /**< Q_i: copper-loss weight on |i_s(k+j)|^2 [1/A^2]; 0 = off */
 } enmpc_params;
 
 /** What the drive measured at instant k. */
@@ -106,7 +125,7 @@ typedef struct enmpc_measurements {
 typedef struct enmpc_decision {
   uint8_t switch_state; /**< index into U (eq 10) the inverter holds over the next period */
   uint8_t legs[3];      /**< its leg positions u1, u2, u3 (1 = upper switch on) */
-  enmpc_real cost;      /**< J* of objective (13) (infinite when no sequence was finite) */
+  enmpc_real cost;      /**< J* of the objective (infinite when no sequence was finite) */
   uint32_t nodes;       /**< prediction steps spent */
   int limits_hit;       /**< no sequence kept flux and current within limits */
   int budget_exhausted; /**< the node budget ran out (best found so far applied) */
@@ -122,7 +141,8 @@ size_t enmpc_memory_size(void);
 
 /** The paper's settings (Section IV-A, Table 2): Nu = 1, schedule Ts, Ts, 4Ts, 4Ts. */
 void enmpc_default_params(enmpc_params* params);
-/** Sets the default prediction schedule for params->control_horizon (set_default_schedule). */
+/** Sets the default prediction schedule for params->control_horizon, formulation and Ts
+ * (set_default_schedule: the trade-off schedule's coarse steps keep their time at any Ts). */
 void enmpc_default_schedule(enmpc_params* params);
 
 /** Builds an unconfigured controller in `memory` (`size` bytes); `*controller` points into it. */

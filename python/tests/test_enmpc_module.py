@@ -127,3 +127,51 @@ def test_python_closed_loop_matches_enmpc_run_step_for_step(nu):
     # and bit for bit against the same run in full precision
     same = enmpc.run(None, duration=duration, nu=nu, formulation="paper")
     np.testing.assert_array_equal(np.array(speeds), same["trace"]["v"])
+
+
+# TRADEOFF.md 9.6's "fewest transitions" setting, with the copper-loss term on, as run() takes it
+# and as the C interface's params name it.
+TRADEOFF_RUN = {"formulation": "tradeoff", "ts": 25e-6, "nu": 2, "pj": 3000.0,
+                "flux_weight": 1e7, "flux_reference": 0.04, "load_observer_time": 1e-3,
+                "offset_time": 0.01, "current_weight": 30.0}
+TRADEOFF_PARAMS = {"formulation": "tradeoff", "Ts": 25e-6, "control_horizon": 2, "P": 3000.0,
+                   "flux_weight": 1e7, "flux_reference": 0.04, "load_observer_time": 1e-3,
+                   "offset_time": 0.01, "current_weight": 30.0}
+
+
+def test_python_closed_loop_matches_enmpc_run_for_the_tradeoff_formulation():
+    duration = 0.05
+    same = enmpc.run(None, duration=duration, **TRADEOFF_RUN)
+    plant = enmpc.Plant(None, duration=duration, ts=25e-6)
+    controller = enmpc.Controller(TRADEOFF_PARAMS)
+    assert controller.reference_times == [0, 1, 2, 18, 34, 66]  # 1, 1, 16, 16, 32 periods
+    Ts = plant.Ts
+    speeds, legs = [], []
+    for k in range(plant.steps):
+        t = k * Ts
+        x = plant.state
+        speeds.append(x["v"])
+        w = [plant.reference(t + i * Ts) for i in controller.reference_times]
+        d = controller.step(x["i_alpha"], x["i_beta"], x["v"], w)
+        assert not d["fault"]
+        legs.append(tuple(d["legs"]))
+        assert plant.advance(d["switch_state"], plant.load(t))
+    run_legs = list(zip(*(same["trace"][u].astype(int) for u in ("u1", "u2", "u3"))))
+    assert len(legs) == len(run_legs) == 2000
+    first_difference = next((k for k, (a, b) in enumerate(zip(legs, run_legs)) if a != b), None)
+    assert first_difference is None, f"step {first_difference}: {legs[first_difference]} vs run()"
+    np.testing.assert_array_equal(np.array(speeds), same["trace"]["v"])
+    # and it is not objective (13) under another name
+    paper = enmpc.run(None, duration=duration, **{**TRADEOFF_RUN, "formulation": "paper"})
+    assert not np.array_equal(paper["trace"]["v"], same["trace"]["v"])
+
+
+def test_controller_refuses_bad_tradeoff_params_naming_the_field():
+    with pytest.raises(ValueError, match="params.formulation"):
+        enmpc.Controller({"formulation": "fast"})
+    with pytest.raises(ValueError, match="load_observer_time"):
+        enmpc.Controller({"formulation": "tradeoff", "load_observer_time": 0.0})
+    with pytest.raises(ValueError, match="params.current_weight"):
+        enmpc.Controller({"current_weight": float("nan")})
+    with pytest.raises(ValueError, match="params.prediction_steps"):
+        enmpc.Controller({"prediction_steps": 3})

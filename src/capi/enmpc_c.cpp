@@ -26,7 +26,7 @@ struct enmpc_controller {
   enmpc_flux_source flux_source = ENMPC_FLUX_ESTIMATED;
   enmpc::Enmpc<Real> controller{};
   enmpc::VoltageModelFluxEstimator<Real> estimator{};
-  char message[160] = "not configured";
+  char message[256] = "not configured";  // the longest: the trade-off fields, ~235 bytes
 };
 
 namespace {
@@ -65,10 +65,11 @@ const char* field_of(enmpc::EnmpcParamError error) {
       return "params.integral_limit";
     case E::kDelayRange:
       return "params.computation_delay";
-    case E::kTradeoffSetting:  // the C ABI runs objective (13): its trade-off fields keep defaults
-      return "params";
-    case E::kCurrentWeight:  // not in the C ABI's struct: keeps its default 0
-      return "params";
+    case E::kTradeoffSetting:
+      return "params.flux_weight/flux_reference/flux_time/terminal_weight/cost_to_go_time/"
+             "load_observer_time/offset_time";
+    case E::kCurrentWeight:
+      return "params.current_weight";
   }
   return "params";
 }
@@ -95,6 +96,17 @@ enmpc::EnmpcParams<Real> to_core(const enmpc_params& c) {
   p.reference_preview = c.reference_preview != 0;
   p.computation_delay = c.computation_delay;
   if (c.node_budget > 0) p.node_budget = c.node_budget;
+  p.current_weight = c.current_weight;
+  if (c.formulation == ENMPC_FORMULATION_TRADEOFF) {
+    p.formulation = enmpc::CostFormulation::kTradeoff;
+    p.flux_weight = c.flux_weight;
+    p.flux_reference = c.flux_reference;
+    p.flux_time = c.flux_time;
+    p.terminal_weight = c.terminal_weight;
+    p.cost_to_go_time = c.cost_to_go_time;
+    p.load_observer_time = c.load_observer_time;
+    p.offset_time = c.offset_time;
+  }
   return p;
 }
 
@@ -119,6 +131,15 @@ void from_core(const enmpc::EnmpcParams<Real>& p, enmpc_params& c) {
   c.computation_delay = p.computation_delay;
   c.node_budget = p.node_budget ? *p.node_budget : 0;
   c.flux_source = ENMPC_FLUX_ESTIMATED;
+  c.formulation = p.tradeoff() ? ENMPC_FORMULATION_TRADEOFF : ENMPC_FORMULATION_PAPER;
+  c.flux_weight = p.flux_weight;
+  c.flux_reference = p.flux_reference;
+  c.flux_time = p.flux_time;
+  c.terminal_weight = p.terminal_weight;
+  c.cost_to_go_time = p.cost_to_go_time;
+  c.load_observer_time = p.load_observer_time;
+  c.offset_time = p.offset_time;
+  c.current_weight = p.current_weight;
 }
 
 bool live(const enmpc_controller* c) {
@@ -158,6 +179,9 @@ void enmpc_default_schedule(enmpc_params* params) {
   if (params == nullptr) return;
   enmpc::EnmpcParams<Real> p;
   p.control_horizon = params->control_horizon;
+  p.Ts = params->Ts;
+  if (params->formulation == ENMPC_FORMULATION_TRADEOFF)
+    p.formulation = enmpc::CostFormulation::kTradeoff;
   enmpc::set_default_schedule(p);
   params->prediction_steps = p.prediction_steps;
   for (int j = 0; j < ENMPC_MAX_PREDICTION_STEPS; ++j)
@@ -187,6 +211,9 @@ enmpc_status enmpc_configure(enmpc_controller* c, const enmpc_params* params) {
     return fail("params.integral_prediction", "must be 0 (scaled), 1 (per step) or 2 (frozen)");
   if (params->flux_source != ENMPC_FLUX_ESTIMATED && params->flux_source != ENMPC_FLUX_GIVEN)
     return fail("params.flux_source", "must be 0 (estimated) or 1 (given)");
+  if (params->formulation != ENMPC_FORMULATION_PAPER &&
+      params->formulation != ENMPC_FORMULATION_TRADEOFF)
+    return fail("params.formulation", "must be 0 (paper, objective 13) or 1 (tradeoff)");
   const enmpc::EnmpcParams<Real> core = to_core(*params);
   const enmpc::EnmpcParamError error = core.validate();
   if (error == enmpc::EnmpcParamError::kModel)

@@ -81,6 +81,44 @@ int main(void) {
   /* A rejected configuration leaves the controller unusable, not half-set. */
   CHECK(enmpc_step(c, &m, &d) == ENMPC_ERROR_NOT_CONFIGURED && d.fault == 1);
 
+  /* The trade-off fields: defaults are EnmpcParams'; out of range names the field. */
+  enmpc_default_params(&params);
+  CHECK(params.formulation == ENMPC_FORMULATION_PAPER && params.current_weight == 0);
+  CHECK(fabs((double)params.flux_weight - 1e6) < 1e-3);
+  CHECK(fabs((double)params.flux_reference - 0.3) < 1e-6);
+  CHECK(fabs((double)params.load_observer_time - 2e-3) < 1e-9);
+  CHECK(fabs((double)params.offset_time - 50e-3) < 1e-9);
+  CHECK(params.flux_time == 0 && params.terminal_weight == 0 && params.cost_to_go_time == 0);
+  params.formulation = 2;
+  CHECK(enmpc_configure(c, &params) == ENMPC_ERROR_PARAMS);
+  CHECK(strstr(enmpc_message(c), "params.formulation") != NULL);
+  params.formulation = ENMPC_FORMULATION_TRADEOFF;
+  params.load_observer_time = 0;
+  CHECK(enmpc_configure(c, &params) == ENMPC_ERROR_PARAMS);
+  CHECK(strstr(enmpc_message(c), "load_observer_time") != NULL);
+  CHECK(strstr(enmpc_message(c), "> 0") != NULL); /* the message is not cut short */
+  params.formulation = ENMPC_FORMULATION_PAPER;   /* objective 13 does not read it */
+  CHECK(enmpc_configure(c, &params) == ENMPC_OK);
+  params.current_weight = -1;
+  CHECK(enmpc_configure(c, &params) == ENMPC_ERROR_PARAMS);
+  CHECK(strstr(enmpc_message(c), "params.current_weight") != NULL);
+
+  /* The trade-off schedule follows the formulation and Ts: 1, 1, 4, 4, 8 periods at 100 us,
+   * 1, 1, 16, 16, 32 at 25 us; objective 13's stays 1, 1, 4, 4 at any Ts. */
+  enmpc_default_params(&params);
+  params.formulation = ENMPC_FORMULATION_TRADEOFF;
+  enmpc_default_schedule(&params);
+  CHECK(params.prediction_steps == 5 && params.step_multiples[2] == 4);
+  CHECK(params.step_multiples[4] == 8);
+  params.Ts = (enmpc_real)25e-6;
+  enmpc_default_schedule(&params);
+  CHECK(params.prediction_steps == 5 && params.step_multiples[1] == 1);
+  CHECK(params.step_multiples[2] == 16 && params.step_multiples[4] == 32);
+  CHECK(enmpc_configure(c, &params) == ENMPC_OK);
+  params.formulation = ENMPC_FORMULATION_PAPER;
+  enmpc_default_schedule(&params);
+  CHECK(params.prediction_steps == 4 && params.step_multiples[2] == 4);
+
   /* Nu = 2 with its default schedule. */
   enmpc_default_params(&params);
   params.control_horizon = 2;
