@@ -129,8 +129,8 @@ struct EnmpcParams {
   /// sequence found so far is applied and EnmpcDecision::budget_exhausted is set. Empty (the
   /// default) = no budget, the exact optimum every step.
   std::optional<std::uint32_t> node_budget{};
-  /// The objective; the struct's default is the paper's, the simulator's default (sim::Scenario)
-  /// is kTradeoff. The settings below are used by kTradeoff only.
+  /// The objective; the paper's by default, here and in the simulator (docs/controller.md says
+  /// why). The settings below are used by kTradeoff only, current_weight by both.
   CostFormulation formulation = CostFormulation::kPaper;
   /// Q_lambda: weight of the terminal secondary-flux magnitude error [1/Wb^2].
   Scalar flux_weight = Scalar(1e6);
@@ -244,7 +244,7 @@ constexpr bool has_default_schedule(const EnmpcParams<Scalar>& p) {
   return true;
 }
 
-/// The simulator's default controller: the trade-off formulation with its default schedule.
+/// The trade-off formulation with its default schedule (`--formulation tradeoff`).
 template <typename Scalar>
 constexpr EnmpcParams<Scalar> tradeoff_params() {
   EnmpcParams<Scalar> p;
