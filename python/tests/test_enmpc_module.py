@@ -97,6 +97,22 @@ def test_controller_rejects_bad_params_with_the_c_interface_message():
     assert d["fault"] and d["switch_state"] in (6, 7)
 
 
+def python_closed_loop(plant, controller):
+    """The plant driven by the C-interface controller from Python: speeds and leg positions."""
+    Ts = plant.Ts
+    speeds, legs = [], []
+    for k in range(plant.steps):
+        t = k * Ts
+        x = plant.state
+        speeds.append(x["v"])
+        w = [plant.reference(t + i * Ts) for i in controller.reference_times]
+        d = controller.step(x["i_alpha"], x["i_beta"], x["v"], w)
+        assert not d["fault"]
+        legs.append(tuple(d["legs"]))
+        assert plant.advance(d["switch_state"], plant.load(t))
+    return speeds, legs
+
+
 @pytest.mark.parametrize("nu", [1, 2])
 def test_python_closed_loop_matches_enmpc_run_step_for_step(nu):
     duration = 0.1
@@ -107,18 +123,7 @@ def test_python_closed_loop_matches_enmpc_run_step_for_step(nu):
         rows = list(csv.DictReader(f))
     plant = enmpc.Plant(None, duration=duration)
     controller = enmpc.Controller({"control_horizon": nu})
-    Ts = plant.Ts
-    legs = []
-    speeds = []
-    for k in range(plant.steps):
-        t = k * Ts
-        x = plant.state
-        speeds.append(x["v"])
-        w = [plant.reference(t + i * Ts) for i in controller.reference_times]
-        d = controller.step(x["i_alpha"], x["i_beta"], x["v"], w)
-        assert not d["fault"]
-        legs.append(d["legs"])
-        assert plant.advance(d["switch_state"], plant.load(t))
+    speeds, legs = python_closed_loop(plant, controller)
     assert len(rows) == len(legs) == 1000
     cli_legs = [(int(float(r["u1"])), int(float(r["u2"])), int(float(r["u3"]))) for r in rows]
     first_difference = next((k for k, (a, b) in enumerate(zip(legs, cli_legs)) if a != b), None)
@@ -145,17 +150,7 @@ def test_python_closed_loop_matches_enmpc_run_for_the_tradeoff_formulation():
     plant = enmpc.Plant(None, duration=duration, ts=25e-6)
     controller = enmpc.Controller(TRADEOFF_PARAMS)
     assert controller.reference_times == [0, 1, 2, 18, 34, 66]  # 1, 1, 16, 16, 32 periods
-    Ts = plant.Ts
-    speeds, legs = [], []
-    for k in range(plant.steps):
-        t = k * Ts
-        x = plant.state
-        speeds.append(x["v"])
-        w = [plant.reference(t + i * Ts) for i in controller.reference_times]
-        d = controller.step(x["i_alpha"], x["i_beta"], x["v"], w)
-        assert not d["fault"]
-        legs.append(tuple(d["legs"]))
-        assert plant.advance(d["switch_state"], plant.load(t))
+    speeds, legs = python_closed_loop(plant, controller)
     run_legs = list(zip(*(same["trace"][u].astype(int) for u in ("u1", "u2", "u3"))))
     assert len(legs) == len(run_legs) == 2000
     first_difference = next((k for k, (a, b) in enumerate(zip(legs, run_legs)) if a != b), None)
