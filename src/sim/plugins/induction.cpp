@@ -9,6 +9,7 @@
 
 #include "enmpc/control/induction_tuning.hpp"
 #include "enmpc/model/induction_machine.hpp"
+#include "plugin_fields.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/lim_structured_controller.hpp"
 #include "sim/plugin_registry.hpp"
@@ -17,35 +18,36 @@
 namespace enmpc::sim {
 namespace {
 
-constexpr PluginNumber kNumbers[] = {
-    {"Rs", 0, 100, true, false, "ohm", "Stator resistance; default 0.435 (Krause's 3 hp)"},
-    {"Rr", 0, 100, true, false, "ohm", "Rotor resistance referred to the stator; default 0.816"},
-    {"Ls", 0, 10, true, false, "H", "Stator inductance Lls + Lm; default (0.754 + 26.13)/(120 pi)"},
-    {"Lr", 0, 10, true, false, "H", "Rotor inductance Llr + Lm; default (0.754 + 26.13)/(120 pi)"},
-    {"Lm", 0, 10, true, false, "H", "Magnetising inductance; default 26.13/(120 pi)"},
-    {"pole_pairs", 1, 50, false, true, "-", "Pole pairs p; default 2"},
-    {"J", 0, 1e4, true, false, "kg m^2", "Rotor inertia; default 0.089"},
-    {"B", 0, 1e4, false, false, "N m s", "Viscous friction; default 0 (not given by Krause)"},
+using Parameters = InductionParameters<double>;
+constexpr PluginField<Parameters> kFields[] = {
+    {{"Rs", 0, 100, true, false, "ohm", "Stator resistance; default 0.435 (Krause's 3 hp)"},
+     &Parameters::Rs},
+    {{"Rr", 0, 100, true, false, "ohm", "Rotor resistance referred to the stator; default 0.816"},
+     &Parameters::Rr},
+    {{"Ls", 0, 10, true, false, "H",
+      "Stator inductance Lls + Lm; default (0.754 + 26.13)/(120 pi)"},
+     &Parameters::Ls},
+    {{"Lr", 0, 10, true, false, "H", "Rotor inductance Llr + Lm; default (0.754 + 26.13)/(120 pi)"},
+     &Parameters::Lr},
+    {{"Lm", 0, 10, true, false, "H", "Magnetising inductance; default 26.13/(120 pi)"},
+     &Parameters::Lm},
+    {{"pole_pairs", 1, 50, false, true, "-", "Pole pairs p; default 2"}, &Parameters::pole_pairs},
+    {{"J", 0, 1e4, true, false, "kg m^2", "Rotor inertia; default 0.089"}, &Parameters::J},
+    {{"B", 0, 1e4, false, false, "N m s", "Viscous friction; default 0 (not given by Krause)"},
+     &Parameters::B},
 };
+constexpr auto kNumbers = plugin_numbers(kFields);
 
-InductionParameters<double> parameters_of(const Scenario& s) {
-  InductionParameters<double> p;
-  p.Rs = s.machine.number("Rs", p.Rs);
-  p.Rr = s.machine.number("Rr", p.Rr);
-  p.Ls = s.machine.number("Ls", p.Ls);
-  p.Lr = s.machine.number("Lr", p.Lr);
-  p.Lm = s.machine.number("Lm", p.Lm);
-  p.pole_pairs = s.machine.number("pole_pairs", p.pole_pairs);
-  p.J = s.machine.number("J", p.J);
-  p.B = s.machine.number("B", p.B);
+Parameters parameters_of(const Scenario& s) {
+  Parameters p;
+  read_fields(s.machine, kFields, p);
   return p;
 }
 
 nlohmann::json json_of(const Scenario& s) {
-  const InductionParameters<double> p = parameters_of(s);
-  return {{"Rs", p.Rs}, {"Rr", p.Rr}, {"Ls", p.Ls},
-          {"Lr", p.Lr}, {"Lm", p.Lm}, {"pole_pairs", p.pole_pairs},
-          {"J", p.J},   {"B", p.B}};
+  nlohmann::json j = nlohmann::json::object();
+  write_fields(parameters_of(s), kFields, j);
+  return j;
 }
 
 std::string check(const Scenario& s) {

@@ -14,6 +14,7 @@
 #include "enmpc/inverter/npc3_converter.hpp"
 #include "enmpc/model/pmsm_machine.hpp"
 #include "generic_search_period.hpp"
+#include "plugin_fields.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/plugin_registry.hpp"
 #include "sim/simulate_loop.hpp"
@@ -26,15 +27,20 @@ using TwoLevel = TwoLevelConverter<double>;
 using Npc3 = Npc3Converter<double>;
 constexpr double kDefaultNeutralPointWeight = 100;  // [1/V^2], as src/sim/plugins/npc3.cpp
 
-constexpr PluginNumber kNumbers[] = {
-    {"Rs", 0, 100, true, false, "ohm", "Stator resistance; default per variant (docs/machines.md)"},
-    {"Ld", 0, 10, true, false, "H", "d-axis inductance"},
-    {"Lq", 0, 10, true, false, "H", "q-axis inductance"},
-    {"psi_pm", 0, 100, false, false, "Wb", "Magnet flux linkage (peak per phase)"},
-    {"pole_pairs", 1, 50, false, true, "-", "Pole pairs p"},
-    {"J", 0, 1e4, true, false, "kg m^2", "Rotor inertia"},
-    {"B", 0, 1e4, false, false, "N m s", "Viscous friction; default 0"},
+using Parameters = PmsmParameters<double>;
+constexpr PluginField<Parameters> kFields[] = {
+    {{"Rs", 0, 100, true, false, "ohm",
+      "Stator resistance; default per variant (docs/machines.md)"},
+     &Parameters::Rs},
+    {{"Ld", 0, 10, true, false, "H", "d-axis inductance"}, &Parameters::Ld},
+    {{"Lq", 0, 10, true, false, "H", "q-axis inductance"}, &Parameters::Lq},
+    {{"psi_pm", 0, 100, false, false, "Wb", "Magnet flux linkage (peak per phase)"},
+     &Parameters::psi_pm},
+    {{"pole_pairs", 1, 50, false, true, "-", "Pole pairs p"}, &Parameters::pole_pairs},
+    {{"J", 0, 1e4, true, false, "kg m^2", "Rotor inertia"}, &Parameters::J},
+    {{"B", 0, 1e4, false, false, "N m s", "Viscous friction; default 0"}, &Parameters::B},
 };
+constexpr auto kNumbers = plugin_numbers(kFields);
 constexpr const char* kVariants[] = {"surface", "interior"};
 constexpr PluginChoice kChoices[] = {
     {"variant", kVariants,
@@ -42,30 +48,18 @@ constexpr PluginChoice kChoices[] = {
      "other keys override its values"},
 };
 
-PmsmParameters<double> parameters_of(const Scenario& s) {
-  PmsmParameters<double> p = s.machine.choice("variant", "surface") == "interior"
-                                 ? interior_pmsm_parameters<double>()
-                                 : surface_pmsm_parameters<double>();
-  p.Rs = s.machine.number("Rs", p.Rs);
-  p.Ld = s.machine.number("Ld", p.Ld);
-  p.Lq = s.machine.number("Lq", p.Lq);
-  p.psi_pm = s.machine.number("psi_pm", p.psi_pm);
-  p.pole_pairs = s.machine.number("pole_pairs", p.pole_pairs);
-  p.J = s.machine.number("J", p.J);
-  p.B = s.machine.number("B", p.B);
+Parameters parameters_of(const Scenario& s) {
+  Parameters p = s.machine.choice("variant", "surface") == "interior"
+                     ? interior_pmsm_parameters<double>()
+                     : surface_pmsm_parameters<double>();
+  read_fields(s.machine, kFields, p);
   return p;
 }
 
 nlohmann::json json_of(const Scenario& s) {
-  const PmsmParameters<double> p = parameters_of(s);
-  return {{"variant", s.machine.choice("variant", "surface")},
-          {"Rs", p.Rs},
-          {"Ld", p.Ld},
-          {"Lq", p.Lq},
-          {"psi_pm", p.psi_pm},
-          {"pole_pairs", p.pole_pairs},
-          {"J", p.J},
-          {"B", p.B}};
+  nlohmann::json j = {{"variant", s.machine.choice("variant", "surface")}};
+  write_fields(parameters_of(s), kFields, j);
+  return j;
 }
 
 PmsmFocParams<double> foc_params_of(const Scenario& s) {
