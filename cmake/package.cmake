@@ -26,10 +26,11 @@ install(EXPORT enmpcCoreTargets NAMESPACE enmpc:: DESTINATION ${ENMPC_INSTALL_CM
 
 # Simulation library: src/sim/*.hpp into include/enmpc/sim, so consumers write
 # #include <enmpc/sim/simulation.hpp>. Its headers include each other by file name ("scenario.hpp")
-# and the core by "enmpc/...", both of which resolve from there. scenario_table.hpp is private to
-# the library (it exposes toml++).
+# and the core by "enmpc/...", both of which resolve from there. scenario_table.hpp (it exposes
+# toml++) and the plug-ins' own headers (plugins/) are private to the library.
 install(DIRECTORY src/sim/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/enmpc/sim
-        FILES_MATCHING PATTERN "*.hpp" PATTERN "scenario_table.hpp" EXCLUDE)
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "scenario_table.hpp" EXCLUDE
+        PATTERN "plugins" EXCLUDE)
 # The tool links with the run path of its shared dependencies (hdf5, openmpi); built with it
 # already, the install copies it as is (rewriting it fails on the trailing ':' CMake leaves there).
 set_target_properties(enmpc PROPERTIES BUILD_WITH_INSTALL_RPATH ON INSTALL_RPATH_USE_LINK_PATH ON)
