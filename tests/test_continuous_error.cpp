@@ -49,9 +49,17 @@ TEST(ErrorQuadrature, ExactForCubicsFromTwoIntervalsOnAndTrapezoidForOne) {
   EXPECT_GT(std::abs(integrate(quartic, 3) - 0.2), 1e-3);
 }
 
-// A scenario's statistics for a synthetic speed error: v - w = error(t), sampled at the control
-// instants for the rows and at `n` equal sub-steps of each period for the continuous figures.
-Metrics synthetic(const Scenario& s, const std::function<double(double)>& error, int n = 10) {
+// The speed error [m/s] and primary-current magnitude [A] at one sub-point of a period.
+struct SubPoint {
+  double error;
+  double current;
+};
+
+// A scenario's statistics from synthetic periods: the rows' v - w = row_error(t) at the control
+// instants, and the continuous figures from sub_point(t, j) at the n + 1 points of n equal
+// sub-steps of the period that starts at t.
+Metrics synthetic_periods(const Scenario& s, int n, const std::function<double(double)>& row_error,
+                          const std::function<SubPoint(double, int)>& sub_point) {
   SimulationResult r;
   StatisticsAccumulator statistics(s);
   const double Ts = control_period(s);
@@ -61,14 +69,24 @@ Metrics synthetic(const Scenario& s, const std::function<double(double)>& error,
     TraceRow row{};
     row.t = t;
     row.w = s.reference(t);
-    row.x.v = row.w + error(t);
+    row.x.v = row.w + row_error(t);
     PeriodIntegrals period;
-    const double dt = Ts / n;
-    for (int j = 0; j <= n; ++j) period.add(error(t + j * dt), j, n, dt);
+    for (int j = 0; j <= n; ++j) {
+      const SubPoint p = sub_point(t, j);
+      period.add(p.error, p.current, j, n, Ts / n);
+    }
     statistics.add(row, 100, period);
   }
   r.statistics = statistics.finish();
   return compute_metrics(s, r);
+}
+
+// The same for a synthetic speed error v - w = error(t), at the instants and the sub-points.
+Metrics synthetic(const Scenario& s, const std::function<double(double)>& error, int n = 10) {
+  const double dt = control_period(s) / n;
+  return synthetic_periods(s, n, error, [&](double t, int j) {
+    return SubPoint{error(t + j * dt), 0.0};
+  });
 }
 
 TEST(ContinuousError, SineSynchronousToThePeriodIsInvisibleSampledButNotContinuous) {
@@ -109,20 +127,9 @@ TEST(ContinuousError, LinearDriftBetweenInstantsIsIntegratedExactly) {
   for (int n : {2, 3, 5, 10}) {
     // The period's own sub-points: drift from the period's start, whatever floor() says at
     // its end point.
-    SimulationResult r;
-    StatisticsAccumulator statistics(s);
-    for (long k = 0; k < step_count(s); ++k) {
-      const double t = static_cast<double>(k) * Ts;
-      TraceRow row{};
-      row.t = t;
-      row.w = s.reference(t);
-      row.x.v = row.w + saw(t);
-      PeriodIntegrals period;
-      for (int j = 0; j <= n; ++j) period.add(c * j * Ts / n, j, n, Ts / n);
-      statistics.add(row, 100, period);
-    }
-    r.statistics = statistics.finish();
-    const Metrics m = compute_metrics(s, r);
+    const Metrics m = synthetic_periods(s, n, saw, [&](double, int j) {
+      return SubPoint{c * j * Ts / n, 0.0};
+    });
     EXPECT_LT(m.rms_speed_error, 1e-9) << n;
     EXPECT_NEAR(m.rms_speed_error_continuous, c * Ts / std::sqrt(3.0), 1e-12) << n;
     EXPECT_NEAR(m.ripple_rms_continuous, c * Ts / std::sqrt(3.0), 1e-12) << n;
@@ -137,21 +144,11 @@ TEST(ContinuousError, RmsCurrentIsTheCurrentsContinuousRmsOverTheEvaluationWindo
   Scenario s;
   const double Ts = s.controller.Ts;
   for (int n : {3, 10}) {
-    SimulationResult r;
-    StatisticsAccumulator statistics(s);
-    for (long k = 0; k < step_count(s); ++k) {
-      const double t = static_cast<double>(k) * Ts;
-      TraceRow row{};
-      row.t = t;
-      row.w = s.reference(t);
-      row.x.v = row.w;
-      PeriodIntegrals period;
-      for (int j = 0; j <= n; ++j)
-        period.add(0.0, t < 0.2 - Ts / 2 ? 10.0 : 5.0 + 4.0 * j / n, j, n, Ts / n);
-      statistics.add(row, 100, period);
-    }
-    r.statistics = statistics.finish();
-    const Metrics m = compute_metrics(s, r);
+    const Metrics m = synthetic_periods(
+        s, n, [](double) { return 0.0; },
+        [&](double t, int j) {
+          return SubPoint{0.0, t < 0.2 - Ts / 2 ? 10.0 : 5.0 + 4.0 * j / n};
+        });
     EXPECT_NEAR(m.rms_current, std::sqrt(25 + 20 + 16.0 / 3), 1e-9) << n;
     EXPECT_NEAR(m.rms_speed_error_continuous, 0, 1e-15);
   }
