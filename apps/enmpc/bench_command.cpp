@@ -109,14 +109,14 @@ AnytimeRow measure_anytime(int nu, long budget) {
   long bites = 0, steps_total = 0;
   for (double speed : {2.0, 0.1}) {
     sim::Scenario scenario = sim::experiment(speed, nu);
-    if (budget > 0) scenario.controller.node_budget = static_cast<std::uint32_t>(budget);
+    if (budget > 0) scenario.controller.set("node_budget", static_cast<double>(budget));
     const auto steps = sim::record_steps(scenario);
     // Replaying in order through a fresh controller reproduces the run; time each step.
     Enmpc<double> controller(sim::controller_params(scenario));
     double sq = 0;
     long held = 0, transitions_count = 0;
     SwitchIndex previous = controller.applied();
-    const double Ts = scenario.controller.Ts;
+    const double Ts = sim::controller_params(scenario).Ts;
     for (std::size_t k = 0; k < steps.size(); ++k) {
       const sim::RecordedStep& s = steps[k];
       const auto t0 = Clock::now();

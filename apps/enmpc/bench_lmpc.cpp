@@ -1,5 +1,6 @@
 #include "bench_lmpc.hpp"
 
+#include "sim/lmpc_loop.hpp"
 #include "sim/metrics.hpp"
 #include "sim/simulation.hpp"
 
@@ -12,17 +13,18 @@ std::vector<LmpcBenchRow> measure_lmpc(int max_nu, long ipopt_steps) {
     for (int nu = 1; nu <= max_nu; ++nu) {
       for (double speed : {2.0, 0.1}) {
         sim::Scenario s;  // the paper's experiment: ramp in 0.2 s, 350 -> 500 N at 0.5 s
-        s.controller_kind = sim::ControllerKind::kLmpc;
+        s.controller = {"lmpc", {}};
         s.label = "LMPC";
         s.reference = sim::ramp_then_hold(speed, 0.2);
-        s.lmpc.solver = solver;
-        s.lmpc.control_horizon = nu;
+        s.controller.set("solver", solver == LmpcSolver::kIpopt ? "ipopt" : "active-set");
+        s.controller.set("nu", static_cast<double>(nu));
+        const LmpcParams<double> p = sim::lmpc_settings(s).params;
         s.duration =
-            solver == LmpcSolver::kIpopt ? static_cast<double>(ipopt_steps) * s.lmpc.period() : 1.0;
+            solver == LmpcSolver::kIpopt ? static_cast<double>(ipopt_steps) * p.period() : 1.0;
         const sim::SimulationResult result = sim::simulate(s);
         const sim::Metrics m = sim::compute_metrics(s, result);
         rows.push_back({solver == LmpcSolver::kIpopt ? "ipopt" : "active-set", nu,
-                        s.lmpc.prediction_steps, speed, sim::step_count(s), m.controller_ns.p50_ns,
+                        p.prediction_steps, speed, sim::step_count(s), m.controller_ns.p50_ns,
                         m.controller_ns.p99_ns, m.controller_ns.max_ns, m.solver_failures,
                         s.duration > 0.2 ? m.rms_speed_error : 0.0});
       }

@@ -33,8 +33,7 @@ inline CLI::Validator number_check(const sim::NumberSetting& setting) {
 inline CLI::Validator integer_check(const char* flag, double low, double high) {
   return CLI::Validator(
       [flag, low, high](std::string& text) {
-        const sim::NumberSetting setting{
-            flag, flag, sim::SettingScope::kRun, low, high, false, true, "-", "", nullptr, nullptr};
+        const sim::NumberSetting setting{flag, flag, {}, low, high, false, true, "-", ""};
         double value = 0;
         return sim::check_number_text(setting, text, value);
       },

@@ -21,17 +21,25 @@ const char* const kPaperScenarios[] = {"fig3_high_speed",       "fig4_low_speed"
 
 sim::Scenario experiment(double speed) {
   sim::Scenario s;
-  s.controller.formulation = CostFormulation::kPaper;  // the paper's objective (13)
-  set_default_schedule(s.controller);
-  // The baselines as the paper-era tuning had them (docs/REPRODUCTION.md); the tuned defaults
-  // are compared in docs/TRADEOFF.md.
-  s.dtc.speed_kp = 700;
-  s.dtc.speed_ki = 50000;
-  s.dtc.force_limit = DtcForceLimit::kReference;  // F* <= force_max, as then (docs/baselines.md)
-  s.foc.speed_kp = 1076;
-  s.foc.speed_ki = 111200;
+  s.controller.set("formulation", "paper");  // the paper's objective (13)
   s.reference = sim::ramp_then_hold(speed, 0.2);
   return s;
+}
+
+// The baselines as the paper-era tuning had them (docs/REPRODUCTION.md); the tuned defaults
+// are compared in docs/TRADEOFF.md.
+sim::PluginSettings dtc_of_then() {
+  sim::PluginSettings dtc{"dtc", {}};
+  dtc.set("speed_kp", 700.0);
+  dtc.set("speed_ki", 50000.0);
+  dtc.set("force_limit", "reference");  // F* <= force_max, as then (docs/baselines.md)
+  return dtc;
+}
+sim::PluginSettings foc_of_then() {
+  sim::PluginSettings foc{"foc", {}};
+  foc.set("speed_kp", 1076.0);
+  foc.set("speed_ki", 111200.0);
+  return foc;
 }
 
 Probe probe(std::string label, sim::Scenario s, bool quick) {
@@ -46,7 +54,7 @@ void run_probes(Reproduction& r) {
   auto& pj = r.probes["pj"];
   for (double value : {1.0, 1e2, 1e3, 1e4, 3e4, 1e5, 1e6}) {
     sim::Scenario s = experiment(2.0);
-    s.controller.P.fill(value);
+    s.controller.set("pj", value);
     pj.push_back(probe(fmt::format("Pj = {:g}", value), s, q));
   }
   auto& vdc = r.probes["vdc"];
@@ -61,21 +69,19 @@ void run_probes(Reproduction& r) {
     const std::string at = fmt::format("{:g} m/s", speed);
     variants.push_back(probe(at + ", paper's settings (Nu = 1)", experiment(speed), q));
     sim::Scenario nu2 = experiment(speed);
-    nu2.controller.control_horizon = 2;
-    set_default_schedule(nu2.controller);
+    nu2.controller.set("nu", 2.0);
     variants.push_back(probe(at + ", Nu = 2", nu2, q));
     sim::Scenario single_rate = experiment(speed);
-    single_rate.controller.step_multiples = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
-    single_rate.controller.prediction_steps = 10;
+    single_rate.controller.set("schedule", std::vector<double>(10, 1.0));
     variants.push_back(probe(at + ", one model: 10 steps of Ts", single_rate, q));
     sim::Scenario load = experiment(speed);
-    load.controller.load_knowledge = LoadKnowledge::kMeasured;
+    load.controller.set("load_knowledge", "measured");
     variants.push_back(probe(at + ", predictor knows F_L", load, q));
     sim::Scenario true_flux = experiment(speed);
-    true_flux.flux_source = sim::FluxSource::kTrue;
+    true_flux.controller.set("flux_source", "true");
     variants.push_back(probe(at + ", true flux", true_flux, q));
     sim::Scenario delay = experiment(speed);
-    delay.controller.computation_delay = 1;
+    delay.controller.set("delay", 1.0);
     variants.push_back(probe(at + ", one-period computation delay", delay, q));
   }
   auto& dtc = r.probes["dtc"];
@@ -83,11 +89,11 @@ void run_probes(Reproduction& r) {
     for (double period : {100e-6, 50e-6, 25e-6, 10e-6})
       for (bool narrow : {false, true}) {
         sim::Scenario s = experiment(speed);
-        s.controller_kind = sim::ControllerKind::kDtc;
-        s.dtc.Ts = period;
+        s.controller = dtc_of_then();
+        s.controller.set("period", period);
         if (narrow) {
-          s.dtc.force_band = 20;
-          s.dtc.flux_band = 0.002;
+          s.controller.set("force_band", 20.0);
+          s.controller.set("flux_band", 0.002);
         }
         s.settle_band = 0.02;  // DTC's ripple never fits the 3 mm/s band (see report)
         dtc.push_back(probe(fmt::format("{:g} m/s, Ts = {:g} us, {} bands", speed, period * 1e6,
@@ -98,29 +104,29 @@ void run_probes(Reproduction& r) {
   for (double speed : {2.0, 0.1})
     for (double carrier : {2000.0, 5000.0, 10000.0}) {
       sim::Scenario s = experiment(speed);
-      s.controller_kind = sim::ControllerKind::kFoc;
-      s.foc.carrier_frequency = carrier;
+      s.controller = foc_of_then();
+      s.controller.set("carrier_frequency", carrier);
       foc.push_back(probe(fmt::format("{:g} m/s, carrier {:g} kHz", speed, carrier / 1000), s, q));
     }
   auto& crossover = r.probes["crossover"];
   for (double scale : {0.5, 1.5})
     for (double wc : {300.0, 1000.0, 3000.0, 10000.0}) {
       sim::Scenario s = experiment(0.1);
-      s.plant.Rs *= scale;
-      s.flux_estimator = sim::FluxEstimatorKind::kCurrentModelBlend;
-      s.flux_crossover = wc;
+      s.plant.set("rs_scale", scale);
+      s.controller.set("flux_estimator", "current-model-blend");
+      s.controller.set("flux_crossover", wc);
       crossover.push_back(
           probe(fmt::format("Rs {:+.0f} %, crossover {:g} rad/s", 100 * (scale - 1), wc), s, q));
     }
   for (double wc : {300.0, 3000.0}) {
     sim::Scenario s = experiment(2.0);
-    s.flux_estimator = sim::FluxEstimatorKind::kCurrentModelBlend;
-    s.flux_crossover = wc;
+    s.controller.set("flux_estimator", "current-model-blend");
+    s.controller.set("flux_crossover", wc);
     crossover.push_back(probe(fmt::format("2 m/s, nominal Rs, crossover {:g} rad/s", wc), s, q));
   }
   auto& lockout = r.probes["lockout"];
   sim::Scenario tight = experiment(2.0);
-  tight.controller.current_max = 38;
+  tight.limits.current_max = 38;
   lockout.push_back(probe("current limit 38 A", tight, q));
   sim::Scenario high = experiment(2.0);
   high.vdc = 550;

@@ -166,7 +166,7 @@ std::string reproduction_report(const Reproduction& r) {
     for (const char* name :
          {"fig3_high_speed", "fig4_low_speed", "fig6_switching_weight", "fig7_constraints"})
       for (const RunOutcome& run : r.outcomes.at(name).runs)
-        if (run.scenario.controller_kind == sim::ControllerKind::kEnmpc) {
+        if (run.scenario.controller.type == "enmpc") {
           flux = std::max(flux, run.metrics.max_flux);
           current = std::max(current, run.metrics.max_current);
           violations += run.metrics.constraint_violations;
@@ -257,7 +257,7 @@ std::string reproduction_report(const Reproduction& r) {
     double crossover = 0;
     for (const RunOutcome& run : r.outcomes.at("fig5_rs_plus50").runs)
       if (run.scenario.label == "ENMPC drift-safe estimator")
-        crossover = run.scenario.flux_crossover;
+        crossover = run.scenario.controller.number_or("flux_crossover", 300);
     s += fmt::format(
         "What Fig. 5 shows here: the pure integrator of eq (15) uses the nominal Rs, so at "
         "0.1 m/s (stator frequency ~10–20 Hz) the Rs·i error accumulates: the estimate is off by "

@@ -12,6 +12,8 @@
 #include <vector>
 
 #include <fmt/format.h>
+
+#include "sim/enmpc_loop.hpp"
 #include <nlohmann/json.hpp>
 
 #include "flag_checks.hpp"
@@ -47,7 +49,7 @@ void add_rt_options(CLI::App& cmd, RtOptions& o) {
   const sim::NumberSetting& duration = sim::number_setting_of_flag("--duration");
   const sim::NumberSetting& nu = sim::number_setting_of_flag("--nu");
   const sim::NumberSetting& speed = sim::number_setting_of_flag("--speed");
-  const sim::NumberSetting& budget = sim::number_setting_of_flag("--node-budget");
+  const sim::NumberSetting& budget = sim::number_setting_of_key("controller.node_budget", "enmpc");
   cmd.add_option("--duration", o.duration,
                  fmt::format("Wall time to run, in {}, at least one period Ts = 100 us",
                              sim::range_text(duration)))
@@ -82,7 +84,7 @@ std::string check_rt_options(const RtOptions& o) {
         std::pair{"--node-budget", static_cast<double>(o.node_budget)}})
     if (std::string e = sim::check_number(sim::number_setting_of_flag(flag), value); !e.empty())
       return fmt::format("{} {}", flag, e);
-  const double Ts = sim::experiment(o.speed, o.nu).controller.Ts;
+  const double Ts = sim::controller_params(sim::experiment(o.speed, o.nu)).Ts;
   if (o.duration < Ts * (1 - 1e-9) || std::llround(o.duration / Ts) < 1)
     return fmt::format("--duration must cover at least one period Ts: in [{}, 3600] s (got {} s)",
                        Ts, o.duration);
@@ -92,14 +94,14 @@ std::string check_rt_options(const RtOptions& o) {
 int rt_command(const RtOptions& o) {
   sim::Scenario scenario = sim::experiment(o.speed, o.nu);
   if (o.node_budget > 0)
-    scenario.controller.node_budget = static_cast<std::uint32_t>(o.node_budget);
-  const double Ts = scenario.controller.Ts;
+    scenario.controller.set("node_budget", static_cast<double>(o.node_budget));
+  const double Ts = sim::controller_params(scenario).Ts;
   const auto period_ns = static_cast<std::int64_t>(std::llround(Ts * 1e9));
   const auto periods = static_cast<long>(std::llround(o.duration / Ts));
 
   // Setup (may allocate, may fail without privilege): nothing of it is in the loop. The loop
   // is the simulator's (sim/closed_loop.hpp): plant, inverter, flux estimator (eq 15), ENMPC.
-  sim::LimClosedLoop loop = sim::make_lim_closed_loop(scenario);
+  sim::LimClosedLoop loop = sim::make_lim_enmpc_loop(scenario);
   // Histograms, not one value a period: memory does not grow with the duration.
   sim::DurationHistogram response, wake, compute;
   const bool locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;

@@ -27,13 +27,13 @@ void print_figures(const sim::Scenario& run, const sim::Metrics& m) {
              m.max_speed_error);
   fmt::print("  settling (+-{} m/s)   {:10.4f} s from start, {:.4f} s after load step\n",
              m.settle_band, m.settling_time_start, m.settling_time_load);
+  const sim::DriveLimits limits = sim::effective_limits(run);
   fmt::print("  peak flux / current      {:10.4f} Wb (limit {}), {:.2f} A (limit {})\n", m.max_flux,
-             run.controller.flux_max, m.max_current, run.controller.current_max);
+             limits.flux_max, m.max_current, limits.current_max);
   fmt::print("  constraint violations    {:10d}   infeasible steps {}   fault steps {}\n",
              m.constraint_violations, m.infeasible_steps, m.fault_steps);
-  if (run.controller.node_budget)
-    fmt::print("  node budget {} ran out in {} steps\n", *run.controller.node_budget,
-               m.budget_exhausted_steps);
+  if (const std::optional<double> budget = run.controller.number("node_budget"); budget && *budget > 0)
+    fmt::print("  node budget {} ran out in {} steps\n", *budget, m.budget_exhausted_steps);
   fmt::print("  controller step          {:10.0f} ns mean, {:.0f} ns p99, {:.0f} ns max\n",
              m.controller_ns.mean_ns, m.controller_ns.p99_ns, m.controller_ns.max_ns);
 }

@@ -1,10 +1,13 @@
 #include "run_options.hpp"
 
+#include <set>
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "flag_checks.hpp"
+#include "sim/controller_table.hpp"
 #include "sim/one_line.hpp"
 #include "sim/plugin_registry.hpp"
 #include "sim/settings.hpp"
@@ -17,119 +20,275 @@ bool given(const RunOptions& o, const std::string& flag) {
   return it != o.options.end() && it->second->count() > 0;
 }
 
-// Step lengths in Ts separated by commas; each checked on its 64-bit value, before it is
-// narrowed to int.
-bool parse_schedule(const std::string& text, std::vector<int>& steps) {
+// The --help group of a setting: its plug-in's, or the run's.
+std::string group_of(const sim::SettingScope& scope) {
+  switch (scope.table) {
+    case sim::SettingTable::kRun:
+      return "Experiment";
+    case sim::SettingTable::kMachine:
+    case sim::SettingTable::kPlant:
+      return "Machine and plant";
+    case sim::SettingTable::kConverter:
+      return "Converter";
+    case sim::SettingTable::kController: {
+      std::string name = scope.owner;
+      for (char& c : name) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+      return name;
+    }
+  }
+  return "Experiment";
+}
+
+// The default scenario with the plug-in of `scope`, to show a setting's default.
+sim::Scenario defaults_for(const sim::SettingScope& scope) {
+  sim::Scenario s;
+  if (scope.table == sim::SettingTable::kController) s.controller = {scope.owner, {}};
+  if (scope.table == sim::SettingTable::kConverter) s.converter = {scope.owner, {}};
+  if (scope.table == sim::SettingTable::kMachine || scope.table == sim::SettingTable::kPlant)
+    sim::select_machine(s, scope.owner);
+  return s;
+}
+
+// Numbers separated by commas (a list key's flag value), each checked by `check`.
+bool parse_list(const std::string& text, std::vector<double>& values) {
   std::stringstream stream(text);
   std::string item;
-  steps.clear();
+  values.clear();
   while (std::getline(stream, item, ',')) {
-    std::size_t used = 0;
-    long long n = 0;
-    try {
-      n = std::stoll(item, &used);
-    } catch (...) {
-      return false;
-    }
-    if (used != item.size() || n < 1 || n > kMaxStepMultiple) return false;
-    steps.push_back(static_cast<int>(n));
+    char* end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    if (item.empty() || end != item.c_str() + item.size()) return false;
+    values.push_back(x);
   }
-  return !steps.empty();
+  return !values.empty();
+}
+
+// Every setting with `flag` (the owners that share it), in table order.
+std::vector<const sim::NumberSetting*> numbers_with_flag(const std::string& flag) {
+  std::vector<const sim::NumberSetting*> all;
+  for (const sim::NumberSetting& s : sim::number_settings())
+    if (s.flag && flag == s.flag) all.push_back(&s);
+  return all;
+}
+std::vector<const sim::ChoiceSetting*> choices_with_flag(const std::string& flag) {
+  std::vector<const sim::ChoiceSetting*> all;
+  for (const sim::ChoiceSetting& s : sim::choice_settings())
+    if (s.flag && flag == s.flag) all.push_back(&s);
+  return all;
+}
+
+// "controller.nu of enmpc, lmpc"
+std::string owners_text(const std::string& key, const std::vector<std::string>& owners) {
+  if (owners.empty() || owners.front().empty()) return key;
+  return fmt::format("{} of {}", key, fmt::join(owners, ", "));
+}
+
+// Sets a number setting from the text of a flag or of --set in one run.
+std::string set_number(sim::Scenario& run, const sim::NumberSetting& s, const std::string& text,
+                       const std::string& what) {
+  const sim::NumberSetting range = sim::range_for_machine(s, run.machine.type);
+  if (s.is_list()) {
+    std::vector<double> values;
+    if (!parse_list(text, values))
+      return fmt::format("{} must be numbers separated by commas, each {} (got {})", what,
+                         sim::range_text(range), sim::one_line(text));
+    if (values.size() > s.row->max_entries)
+      return fmt::format("{} must list 1..{} values (got {})", what, s.row->max_entries,
+                         values.size());
+    for (double x : values)
+      if (std::string e = sim::check_number(range, x); !e.empty())
+        return fmt::format("{} {}", what, e);
+    s.set_list(run, values);
+    return {};
+  }
+  double value = 0;
+  if (std::string e = sim::check_number_text(range, text, value); !e.empty())
+    return fmt::format("{} {}", what, e);
+  s.set(run, value);
+  return {};
+}
+
+std::string set_choice(sim::Scenario& run, const sim::ChoiceSetting& s, const std::string& text,
+                       const std::string& what) {
+  if (std::string e = sim::check_choice(s, text); !e.empty()) return fmt::format("{} {}", what, e);
+  s.set(run, text);
+  return {};
+}
+
+// Applies a flag to every run that has a setting with it; names the flag's owners if none has.
+std::string apply_flag(std::vector<sim::Scenario>& runs, const std::string& flag,
+                       const std::string& text) {
+  const auto numbers = numbers_with_flag(flag);
+  const auto choices = choices_with_flag(flag);
+  bool applied = false;
+  std::set<std::string> owners;
+  for (sim::Scenario& run : runs) {
+    for (const sim::NumberSetting* s : numbers) {
+      if (s->scope.owner) owners.insert(s->scope.owner);
+      if (!sim::in_scope(run, s->scope)) continue;
+      if (std::string e = set_number(run, *s, text, flag); !e.empty()) return e;
+      applied = true;
+      break;
+    }
+    for (const sim::ChoiceSetting* s : choices) {
+      if (s->scope.owner) owners.insert(s->scope.owner);
+      if (!sim::in_scope(run, s->scope)) continue;
+      if (std::string e = set_choice(run, *s, text, flag); !e.empty()) return e;
+      applied = true;
+      break;
+    }
+  }
+  if (applied) return {};
+  std::vector<std::string> types;
+  for (const sim::Scenario& run : runs) types.push_back(run.controller.type);
+  return fmt::format("{} is a setting of {}: no run here has one (the runs: {} on {})", flag,
+                     fmt::join(owners, ", "), fmt::join(types, ", "),
+                     runs.empty() ? "" : runs.front().machine.type);
 }
 
 }  // namespace
 
+std::string apply_setting_text(std::vector<sim::Scenario>& runs, const std::string& key,
+                               const std::string& text, const std::string& what) {
+  bool known = false, applied = false;
+  for (sim::Scenario& run : runs) {
+    if (const sim::NumberSetting* s = sim::find_number(key, run)) {
+      if (std::string e = set_number(run, *s, text, what); !e.empty()) return e;
+      applied = true;
+    } else if (const sim::ChoiceSetting* c = sim::find_choice(key, run)) {
+      if (std::string e = set_choice(run, *c, text, what); !e.empty()) return e;
+      applied = true;
+    }
+  }
+  if (applied) return {};
+  known = sim::known_key(key);
+  if (!known)
+    return fmt::format("{}: {} is no key of any table (docs/scenarios.md lists them)", what,
+                       sim::one_line(key));
+  return fmt::format("{}: {} is not a key of this run's machine, converter or controller", what,
+                     sim::one_line(key));
+}
+
 void add_run_options(CLI::App& cmd, RunOptions& o) {
-  const sim::Scenario defaults;
   cmd.add_option("scenario", o.scenario_file,
                  "Scenario file (TOML, see scenarios/ and docs/scenarios.md); flags override it. "
                  "Without it: the paper's 2 m/s experiment with ENMPC");
+  const std::string output = "Output";
   cmd.add_option("--out", o.out,
                  "Folder for the results, replaced whole by each run (it must be new, empty or "
                  "hold earlier results only)")
-      ->capture_default_str();
-  cmd.add_flag("--quiet", o.quiet, "Print nothing but errors");
+      ->capture_default_str()
+      ->group(output);
+  cmd.add_flag("--quiet", o.quiet, "Print nothing but errors")->group(output);
   o.options["--trace-every"] =
       cmd.add_option("--trace-every", o.trace_every,
                      "Write every N-th control step to trace.csv, in 1..1000000000 (switching.csv "
                      "and summary.json always use every step)")
           ->capture_default_str()
           ->type_name("INT")
-          ->check(integer_check("--trace-every", 1, 1e9));
+          ->check(integer_check("--trace-every", 1, 1e9))
+          ->group(output);
   cmd.add_option("--format", o.format,
                  "Trace file: csv (trace.csv) or mat (results.mat, MATLAB v5: structs trace and "
                  "summary; see docs/EMBEDDED.md)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->group(output);
   cmd.add_flag("--no-trace", o.no_trace,
                "Write neither trace.csv nor switching.csv, only summary.json (and the "
-               "comparison)");
+               "comparison)")
+      ->group(output);
   cmd.add_flag("--plot", o.plot,
-               "Also draw the figures (PNG and SVG, into OUT/figures) with gnuplot, if installed");
+               "Also draw the figures (PNG and SVG, into OUT/figures) with gnuplot, if installed")
+      ->group(output);
+  o.options["--controller"] =
+      cmd.add_option("--controller", o.controller,
+                     fmt::format("Controller of the default experiment (no scenario file): {}",
+                                 fmt::join(sim::controller_types(), ", ")))
+          ->capture_default_str()
+          ->group("Experiment");
+
+  // One option per flag of the settings tables; a flag several plug-ins share (--nu of ENMPC
+  // and LMPC) is one option that sets the key of whichever the run has.
+  std::set<std::string> declared;
+  const auto declare = [&](const std::string& flag, const std::string& key, const char* help,
+                           const sim::SettingScope& scope, const std::string& shown,
+                           const std::string& range, const sim::NumberSetting* number) {
+    if (!declared.insert(flag).second) return;
+    std::vector<std::string> owners;
+    std::string groups;
+    for (const sim::NumberSetting* s : numbers_with_flag(flag))
+      if (s->scope.owner && std::find(owners.begin(), owners.end(), s->scope.owner) == owners.end())
+        owners.emplace_back(s->scope.owner);
+    for (const sim::ChoiceSetting* s : choices_with_flag(flag))
+      if (s->scope.owner && std::find(owners.begin(), owners.end(), s->scope.owner) == owners.end())
+        owners.emplace_back(s->scope.owner);
+    const bool machines = scope.table == sim::SettingTable::kMachine ||
+                          scope.table == sim::SettingTable::kPlant;
+    groups = owners.size() > 1 && !machines
+                 ? fmt::format("{}", fmt::join(owners, ", "))
+                 : group_of(scope);
+    if (owners.size() > 1 && !machines)
+      for (char& c : groups) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    std::string& value = o.values[flag];
+    value = shown;
+    CLI::Option* option = cmd.add_option(
+        flag, value,
+        fmt::format("{}{} (file key {})", help, range.empty() ? "" : ", in " + range,
+                    owners_text(key, machines ? std::vector<std::string>{} : owners)));
+    option->capture_default_str()->group(groups);
+    if (number && !number->is_list()) option->type_name(number->integer ? "INT" : "FLOAT")->check(number_check(*number));
+    if (number && number->is_list()) option->type_name("LIST");
+    o.options[flag] = option;
+  };
   for (const sim::NumberSetting& s : sim::number_settings()) {
     if (!s.flag) continue;
-    double& value = o.numbers[s.flag];
-    value = s.get(defaults);
-    // range_text() carries the unit: "in (0, 3600] s".
-    o.options[s.flag] =
-        cmd.add_option(s.flag, value,
-                       fmt::format("{}, in {} (file key {})", s.help, sim::range_text(s), s.key))
-            ->capture_default_str()
-            ->type_name(s.integer ? "INT" : "FLOAT")
-            ->check(number_check(s));
+    const sim::Scenario d = defaults_for(s.scope);
+    declare(s.flag, s.key, s.help, s.scope, fmt::format("{}", s.get(d)), sim::range_text(s), &s);
   }
   for (const sim::ChoiceSetting& s : sim::choice_settings()) {
     if (!s.flag) continue;
-    std::string& value = o.choices[s.flag];
-    value = s.get(defaults);
-    o.options[s.flag] =
-        cmd.add_option(s.flag, value, fmt::format("{} (file key {})", s.help, s.key))
-            ->capture_default_str();
+    const sim::Scenario d = defaults_for(s.scope);
+    std::string allowed;
+    for (std::size_t i = 0; i < s.allowed.size(); ++i)
+      allowed += (i == 0 ? "" : i + 1 == s.allowed.size() ? " or " : ", ") + s.allowed[i];
+    declare(s.flag, s.key, s.help, s.scope, s.get(d), allowed, nullptr);
   }
-  o.options["--schedule"] = cmd.add_option(
-      "--schedule", o.schedule,
-      "ENMPC prediction step lengths in Ts, comma-separated (e.g. 1,1,4,4): at least Nu and at "
-      "most 16 steps of 1..100 Ts, not rescaled by --ts; default: the one for Nu, the "
-      "formulation and Ts (see --ts; file key controller.schedule)");
-  o.options["--controller"] =
-      cmd.add_option("--controller", o.controller,
-                     "Controller of the default experiment (no scenario file): enmpc, dtc, foc or "
-                     "lmpc (the linearised MPC of [10], docs/lmpc.md)")
-          ->capture_default_str();
+  o.options["--set"] =
+      cmd.add_option("--set", o.sets,
+                     "KEY=VALUE: any key of a scenario file (docs/scenarios.md), e.g. "
+                     "controller.speed_kp=300 or machine.Rs=0.5; a list as 1,1,4,4; applied after "
+                     "the other flags, to every run that has the key; repeatable")
+          ->type_name("KEY=VALUE")
+          ->group("Any key");
   cmd.add_flag("--true-flux", o.true_flux,
-               "Give ENMPC the true secondary flux instead of the eq (15) estimate (file key "
-               "controller.flux_source = \"true\")");
-  cmd.add_flag("--no-preview", o.no_preview,
-               "ENMPC holds w(k) over the horizon instead of previewing w(k+j) (file key "
-               "controller.preview = false)");
+               "Give ENMPC (or LMPC) the true secondary flux instead of the eq (15) estimate "
+               "(file key controller.flux_source = \"true\")")
+      ->group("ENMPC, LMPC");
 }
 
 std::string runs_from(const RunOptions& o, sim::ScenarioFile& file) {
-  // Check every given flag before reading anything, so a bad flag is named as a flag.
-  // Speeds and loads in the units of the machine (--machine, else the LIM's); with a scenario
-  // file that names its own machine they are checked once it is read (below).
-  const std::string flag_machine = given(o, "--machine") ? o.choices.at("--machine") : "lim";
+  // Check every given number flag's text before reading anything, so a bad flag is named as a
+  // flag. Speeds and loads in the units of the machine (--machine, else the LIM's); with a
+  // scenario file that names its own machine they are checked once it is read (below).
+  const std::string flag_machine = given(o, "--machine") ? o.values.at("--machine") : "lim";
   for (const sim::NumberSetting& s : sim::number_settings())
-    if (s.flag && given(o, s.flag)) {
-      const sim::NumberSetting range = sim::range_for_machine(s, flag_machine);
+    if (s.flag && given(o, s.flag) && !s.is_list()) {
       if (!o.scenario_file.empty() && !given(o, "--machine") && sim::has_machine_range(s)) continue;
-      if (std::string e = sim::check_number(range, o.numbers.at(s.flag)); !e.empty())
+      double value = 0;
+      const sim::NumberSetting range = sim::range_for_machine(s, flag_machine);
+      if (std::string e = sim::check_number_text(range, o.values.at(s.flag), value); !e.empty())
         return fmt::format("{} {}", s.flag, e);
     }
   for (const sim::ChoiceSetting& s : sim::choice_settings())
     if (s.flag && given(o, s.flag))
-      if (std::string e = sim::check_choice(s, o.choices.at(s.flag)); !e.empty())
+      if (std::string e = sim::check_choice(s, o.values.at(s.flag)); !e.empty())
         return fmt::format("{} {}", s.flag, e);
-  std::vector<int> schedule;
-  if (given(o, "--schedule") && !parse_schedule(o.schedule, schedule))
-    return fmt::format(
-        "--schedule must be step lengths of 1..{} Ts separated by commas, e.g. 1,1,4,4 (got {})",
-        kMaxStepMultiple, o.schedule);
   if (o.out.empty()) return "--out must name a folder";
   const bool controller_given = given(o, "--controller");
-  if (controller_given && o.controller != "enmpc" && o.controller != "dtc" &&
-      o.controller != "foc" && o.controller != "lmpc")
-    return fmt::format("--controller must be enmpc, dtc, foc or lmpc (got {})",
-                       sim::one_line(o.controller));
+  const sim::ControllerEntry* controller = sim::find_controller(o.controller);
+  if (controller_given && !controller)
+    return fmt::format("--controller must be {} (got {})",
+                       fmt::join(sim::controller_types(), ", "), sim::one_line(o.controller));
   if (controller_given && !o.scenario_file.empty())
     return "--controller selects the default experiment's controller; a scenario file names its "
            "own in [[controller]] tables";
@@ -140,6 +299,10 @@ std::string runs_from(const RunOptions& o, sim::ScenarioFile& file) {
     return fmt::format("--format must be csv or mat (got {})", o.format);
   if (o.format == "mat" && o.plot)
     return "--plot draws from trace.csv: it cannot go with --format mat";
+  for (const std::string& set : o.sets)
+    if (set.find('=') == std::string::npos || set.front() == '=')
+      return fmt::format("--set must be KEY=VALUE, e.g. controller.speed_kp=300 (got {})",
+                         sim::one_line(set));
 
   if (o.scenario_file.empty()) {
     file = {};
@@ -149,14 +312,8 @@ std::string runs_from(const RunOptions& o, sim::ScenarioFile& file) {
     file.runs.back().name = "run";
     if (controller_given) {
       sim::Scenario& run = file.runs.back();
-      run.controller_kind = o.controller == "dtc"    ? sim::ControllerKind::kDtc
-                            : o.controller == "foc"  ? sim::ControllerKind::kFoc
-                            : o.controller == "lmpc" ? sim::ControllerKind::kLmpc
-                                                     : sim::ControllerKind::kEnmpc;
-      run.label = o.controller == "dtc"    ? "DTC"
-                  : o.controller == "foc"  ? "FOC"
-                  : o.controller == "lmpc" ? "LMPC"
-                                           : "ENMPC";
+      run.controller = {controller->type, {}};
+      run.label = controller->label;
       file.title = fmt::format("{}, the paper's high-speed experiment unless flags say otherwise",
                                run.label);
     }
@@ -165,31 +322,30 @@ std::string runs_from(const RunOptions& o, sim::ScenarioFile& file) {
     if (!sim::load_scenario_file(o.scenario_file, file, error)) return error;
   }
 
-  for (sim::Scenario& run : file.runs) {
-    // The machine first: it sets the units of speeds and loads and the controller settings
-    // the other flags override.
-    for (const sim::ChoiceSetting& s : sim::choice_settings())
-      if (given(o, "--machine") && s.flag && std::string(s.flag) == "--machine")
-        s.set(run, o.choices.at("--machine"));
-    for (const sim::NumberSetting& s : sim::number_settings())
-      if (s.flag && given(o, s.flag) && sim::in_scope(run, s.scope)) {
-        const sim::NumberSetting range = sim::range_for_machine(s, run.machine.type);
-        if (std::string e = sim::check_number(range, o.numbers.at(s.flag)); !e.empty())
-          return fmt::format("{} {}", s.flag, e);
-        s.set(run, o.numbers.at(s.flag));
-      }
-    for (const sim::ChoiceSetting& s : sim::choice_settings())
-      if (s.flag && given(o, s.flag) && sim::in_scope(run, s.scope))
-        s.set(run, o.choices.at(s.flag));
-    if (run.controller_kind != sim::ControllerKind::kEnmpc) continue;
-    if (o.true_flux) run.flux_source = sim::FluxSource::kTrue;
-    if (o.no_preview) run.controller.reference_preview = false;
-    if (given(o, "--schedule")) {
-      if (std::string e = sim::check_schedule(schedule, run.controller.control_horizon); !e.empty())
-        return fmt::format("--schedule {} (got {})", e, o.schedule);
-      sim::set_schedule(run.controller, schedule);
-    }
+  // The machine and the converter first: the machine sets the units of speeds and loads and
+  // its own experiment, which the other flags override.
+  for (const char* first : {"--machine", "--converter"})
+    if (given(o, first))
+      if (std::string e = apply_flag(file.runs, first, o.values.at(first)); !e.empty()) return e;
+  std::set<std::string> done = {"--machine", "--converter"};
+  for (const sim::ChoiceSetting& s : sim::choice_settings())
+    if (s.flag && given(o, s.flag) && done.insert(s.flag).second)
+      if (std::string e = apply_flag(file.runs, s.flag, o.values.at(s.flag)); !e.empty()) return e;
+  for (const sim::NumberSetting& s : sim::number_settings())
+    if (s.flag && given(o, s.flag) && done.insert(s.flag).second)
+      if (std::string e = apply_flag(file.runs, s.flag, o.values.at(s.flag)); !e.empty()) return e;
+  for (const std::string& set : o.sets) {
+    const std::size_t at = set.find('=');
+    if (std::string e = apply_setting_text(file.runs, set.substr(0, at), set.substr(at + 1),
+                                           "--set " + sim::one_line(set.substr(0, at)));
+        !e.empty())
+      return e;
   }
+  if (o.true_flux)
+    if (std::string e = apply_setting_text(file.runs, "controller.flux_source", "true",
+                                           "--true-flux");
+        !e.empty())
+      return e;
   for (const sim::Scenario& run : file.runs)
     if (std::string e = sim::validate(run); !e.empty())
       return fmt::format("{}{}", o.scenario_file.empty() ? "" : o.scenario_file + ": ", e);

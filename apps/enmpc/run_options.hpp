@@ -1,6 +1,6 @@
 #pragma once
-// The flags of `enmpc run`, generated from the settings table (src/sim/settings.hpp), and how
-// they override a scenario file.
+// The flags of `enmpc run`, generated from the settings tables (src/sim/settings.hpp: the run's
+// own and every plug-in's), and how they override a scenario file.
 
 #include <map>
 #include <string>
@@ -18,14 +18,12 @@ struct RunOptions {
   bool quiet = false;
   bool plot = false;
   bool true_flux = false;
-  bool no_preview = false;
   bool no_trace = false;                        // write summary.json only
   long trace_every = 1;                         // trace.csv keeps every N-th control step
   std::string format = "csv";                   // csv: trace.csv; mat: results.mat
-  std::string schedule;                         // comma-separated step lengths in Ts
   std::string controller = "enmpc";             // --controller: the default experiment's
-  std::map<std::string, double> numbers;        // by flag, given on the command line
-  std::map<std::string, std::string> choices;   // by flag
+  std::vector<std::string> sets;                // --set KEY=VALUE, in order
+  std::map<std::string, std::string> values;    // by flag, the text given
   std::map<std::string, CLI::Option*> options;  // by flag, to tell which were given
 };
 
@@ -35,5 +33,10 @@ void add_run_options(CLI::App& command, RunOptions& options);
 // The runs the command line describes: the scenario file's (or the default experiment), with
 // every flag that was given applied. Returns "" or one line naming the flag or key.
 std::string runs_from(const RunOptions& options, sim::ScenarioFile& file);
+
+// Sets `key` (a full file key: "duration", "controller.Q", "machine.Rs", ...) to the value of
+// `text` in every run that has it; "" or one line naming `what` (the flag) and what is allowed.
+std::string apply_setting_text(std::vector<sim::Scenario>& runs, const std::string& key,
+                               const std::string& text, const std::string& what);
 
 }  // namespace enmpc::app

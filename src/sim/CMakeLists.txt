@@ -1,11 +1,10 @@
+# The plug-ins of src/sim/controllers/ are each one file: a new one needs no line here.
+file(GLOB enmpc_controller_plugins CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/controllers/*.cpp)
 add_library(enmpc_sim STATIC
   profiles.cpp
-  plant.cpp
+  setting.cpp
   scenario.cpp
   simulation.cpp
-  loop_controller.cpp
-  enmpc_loop.cpp
-  baseline_loops.cpp
   flux_estimator.cpp
   settings.cpp
   one_line.cpp
@@ -24,16 +23,13 @@ add_library(enmpc_sim STATIC
   run_writer.cpp
   input_limits.cpp
   mat_writer.cpp
-  lmpc_settings.cpp
   lmpc_loop.cpp
   lmpc_solver.cpp
   lmpc_ipopt.cpp
   recorded_steps.cpp
   plugin_registry.cpp
-  plugins/lim_end_effects.cpp
-  plugins/npc3.cpp
-  plugins/induction.cpp
-  plugins/pmsm.cpp)
+  controller_table.cpp
+  ${enmpc_controller_plugins})
 add_library(enmpc::sim ALIAS enmpc_sim)
 # Installed, its headers are <enmpc/sim/*.hpp> (cmake/package.cmake).
 target_include_directories(enmpc_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>

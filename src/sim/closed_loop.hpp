@@ -79,8 +79,8 @@ class ClosedLoop {
         reference_(&scenario.reference),
         load_(&scenario.load),
         substeps_(scenario.plant_substeps),
-        flux_max_(scenario.controller.flux_max),
-        current_max_(scenario.controller.current_max),
+        flux_max_(effective_limits(scenario).flux_max),
+        current_max_(effective_limits(scenario).current_max),
         period_(controller_->period()) {}
 
   double period() const { return period_; }  // Tc [s]
@@ -230,10 +230,5 @@ class ClosedLoop {
 
 // The paper's pair: the LIM of Table 2 on the two-level inverter.
 using LimClosedLoop = ClosedLoop<LimMachine<double>, TwoLevelConverter<double>>;
-
-// That loop for a validated scenario, with the controller it names.
-LimClosedLoop make_lim_closed_loop(const Scenario& scenario);
-LimClosedLoop make_lim_closed_loop(const Scenario& scenario,
-                                   std::unique_ptr<LoopController> controller);
 
 }  // namespace enmpc::sim

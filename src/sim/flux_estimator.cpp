@@ -17,15 +17,27 @@ DriftCompensationParams<Scalar> correction(FluxEstimatorKind kind, double crosso
 
 }  // namespace
 
+const char* flux_estimator_name(FluxEstimatorKind kind) {
+  switch (kind) {
+    case FluxEstimatorKind::kVoltageModel:
+      return "voltage-model";
+    case FluxEstimatorKind::kLowPass:
+      return "low-pass";
+    case FluxEstimatorKind::kCurrentModelBlend:
+      return "current-model-blend";
+  }
+  return "unknown";
+}
+
 template <typename Scalar>
-BasicFluxEstimator<Scalar>::BasicFluxEstimator(FluxEstimatorKind kind,
+BasicFluxEstimator<Scalar>::BasicFluxEstimator(const EstimatorSettings& settings,
                                                const LimParameters<double>& model, double period,
-                                               double vdc, double crossover)
-    : kind_(kind),
+                                               double vdc)
+    : kind_(settings.kind),
       vdc_(vdc),
       voltage_model_(with_scalar<Scalar>(model), Scalar(period)),
       drift_compensated_(with_scalar<Scalar>(model), Scalar(period),
-                         correction<Scalar>(kind, crossover)) {
+                         correction<Scalar>(settings.kind, settings.crossover)) {
   voltage_model_.reset({0, 0});  // the machine starts de-energised and at rest
   drift_compensated_.reset({0, 0}, {0, 0}, Scalar(0));
 }

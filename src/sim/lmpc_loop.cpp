@@ -9,14 +9,6 @@
 namespace enmpc::sim {
 namespace {
 
-LmpcParams<double> configured(const Scenario& s) {
-  LmpcParams<double> p = s.lmpc;
-  p.vdc = s.vdc;  // the controller knows the DC link and the drive's limits
-  p.flux_max = s.controller.flux_max;
-  p.current_max = s.controller.current_max;
-  return p;
-}
-
 std::unique_ptr<LmpcQpSolver> solver_for(const LmpcParams<double>& p) {
   if (p.solver == LmpcSolver::kActiveSet) return make_active_set_qp_solver(p.max_iterations);
   return make_ipopt_qp_solver(p.max_iterations, p.tolerance);
@@ -24,13 +16,12 @@ std::unique_ptr<LmpcQpSolver> solver_for(const LmpcParams<double>& p) {
 
 }  // namespace
 
-LmpcLoop::LmpcLoop(const Scenario& scenario)
-    : params_(configured(scenario)),
+LmpcLoop::LmpcLoop(const LmpcSettings& settings, const PiecewiseLinearProfile& reference)
+    : params_(settings.params),
       model_(LimCoefficients<double>::from(params_.model)),
-      reference_(scenario.reference),
-      flux_source_(scenario.flux_source),
-      estimator_(scenario.flux_estimator, params_.model, params_.period(), scenario.vdc,
-                 scenario.flux_crossover),
+      reference_(&reference),
+      flux_source_(settings.flux_source),
+      estimator_(settings.estimator, params_.model, params_.period(), params_.vdc),
       solver_(solver_for(params_)),
       qp_(std::make_unique<LmpcQp<double>>()),
       prediction_(std::make_unique<LmpcPrediction<double>>()),
@@ -45,7 +36,7 @@ SwitchingPattern<double> LmpcLoop::step(double t, const LimState<double>& plant,
     x0.lambda_alpha = flux.alpha;
     x0.lambda_beta = flux.beta;
   }
-  const double w_now = reference_(t);
+  const double w_now = (*reference_)(t);
   if (!x0.is_finite() || !std::isfinite(load) || !std::isfinite(w_now)) {
     ++fault_steps_;
     last_.fault = true;
@@ -53,7 +44,7 @@ SwitchingPattern<double> LmpcLoop::step(double t, const LimState<double>& plant,
     previous_ = {};
     return SwitchingPattern<double>::hold(kZeroLow, Tc);
   }
-  for (int j = 0; j <= params_.prediction_steps; ++j) w_[j] = reference_(t + j * Tc);
+  for (int j = 0; j <= params_.prediction_steps; ++j) w_[j] = (*reference_)(t + j * Tc);
 
   LmpcInstant<double> instant;
   instant.x0 = x0;

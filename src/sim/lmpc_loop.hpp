@@ -10,6 +10,8 @@
 #include "flux_estimator.hpp"
 #include "lmpc_solver.hpp"
 #include "loop_controller.hpp"
+#include "profiles.hpp"
+#include "scenario.hpp"
 
 namespace enmpc::sim {
 
@@ -22,9 +24,21 @@ struct LmpcStepInfo {
   double objective = 0;
 };
 
+// What the LMPC's run resolves (controllers/lmpc.cpp): its parameters, with the run's vdc and
+// limits, and where its flux comes from.
+struct LmpcSettings {
+  LmpcParams<double> params;
+  FluxSource flux_source = FluxSource::kEstimated;
+  EstimatorSettings estimator;
+};
+
+// The resolved settings of a run's LMPC (a run whose controller is LMPC).
+LmpcSettings lmpc_settings(const Scenario& scenario);
+
 class LmpcLoop final : public LoopController {
  public:
-  explicit LmpcLoop(const Scenario& scenario);
+  // `reference` outlives the loop.
+  LmpcLoop(const LmpcSettings& settings, const PiecewiseLinearProfile& reference);
   double period() const override { return params_.period(); }
   SwitchingPattern<double> step(double t, const LimState<double>& plant, double load) override;
   void observe(const SwitchingPattern<double>& applied, const LimState<double>& plant) override {
@@ -41,7 +55,7 @@ class LmpcLoop final : public LoopController {
  private:
   LmpcParams<double> params_;
   LimCoefficients<double> model_;
-  PiecewiseLinearProfile reference_;
+  const PiecewiseLinearProfile* reference_;
   FluxSource flux_source_;
   FluxEstimator estimator_;
   std::unique_ptr<LmpcQpSolver> solver_;

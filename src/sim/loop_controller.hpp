@@ -11,7 +11,6 @@
 #include "enmpc/inverter/switching_pattern.hpp"
 #include "enmpc/inverter/two_level_converter.hpp"
 #include "enmpc/model/lim_machine.hpp"
-#include "scenario.hpp"
 
 namespace enmpc::sim {
 
@@ -45,9 +44,5 @@ class BasicLoopController {
 };
 
 using LoopController = BasicLoopController<LimMachine<double>, TwoLevelConverter<double>>;
-
-// The controller a scenario names, set up for it (a validated scenario on the LIM and the
-// two-level inverter).
-std::unique_ptr<LoopController> make_loop_controller(const Scenario& scenario);
 
 }  // namespace enmpc::sim

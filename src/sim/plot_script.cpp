@@ -138,6 +138,7 @@ std::string plot_script(const fs::path& figures, const std::string& title,
     body += "set autoscale x\n";
     s << both_formats(figures, "currents", 1100, 300 + 250 * static_cast<int>(runs.size()), body);
   }
+  const DriveLimits limits = effective_limits(first);
   s << both_formats(
       figures, "limits", 1100, 800,
       fmt::format(
@@ -146,9 +147,9 @@ std::string plot_script(const fs::path& figures, const std::string& title,
           "plot {}, \\\n     {} with lines dt 2 lw 2 lc rgb 'red' title 'limit {} Wb'\n"
           "set ylabel '|i_s| [A]'\nset title 'Primary-current magnitude and its limit'\n"
           "plot {}, \\\n     {} with lines dt 2 lw 2 lc rgb 'red' title 'limit {} A'\n",
-          heading, curves(runs, "trace.csv", "1:(sqrt($6**2+$7**2))"), first.controller.flux_max,
-          first.controller.flux_max, curves(runs, "trace.csv", "1:(sqrt($4**2+$5**2))"),
-          first.controller.current_max, first.controller.current_max));
+          heading, curves(runs, "trace.csv", "1:(sqrt($6**2+$7**2))"), limits.flux_max,
+          limits.flux_max, curves(runs, "trace.csv", "1:(sqrt($4**2+$5**2))"),
+          limits.current_max, limits.current_max));
   // A log scale needs a positive rate somewhere in every curve: not for a run that never
   // switched.
   bool log_scale = true;

@@ -1,247 +1,201 @@
 #include "plugin_registry.hpp"
 
-#include <algorithm>
+#include <array>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "controller_table.hpp"
 #include "one_line.hpp"
-#include "settings.hpp"
-#include "writers.hpp"
+#include "plugins/converter_list.hpp"
+#include "plugins/machine_list.hpp"
 
 namespace enmpc::sim {
-
-// The reference pair's run (simulation.cpp).
-SimulationResult simulate_lim_on_two_level(const Scenario& scenario, TraceSink* sink);
-
-// The plug-ins of src/sim/plugins/ (each defines its entries there).
-extern const PluginEntry kLimEndEffectsMachine;
-extern const PairEntry kLimEndEffectsOnTwoLevel;
-extern const PluginEntry kNpc3Converter;
-extern const PairEntry kLimOnNpc3;
-extern const PluginEntry kInductionMachine;
-extern const PairEntry kInductionOnTwoLevel;
-extern const PluginEntry kPmsmMachine;
-extern const PairEntry kPmsmOnTwoLevel;
-extern const PairEntry kPmsmOnNpc3;
-
 namespace {
 
-std::string no_check(const Scenario&) {
-  return {};
+template <MachinePlugin P>
+constexpr MachineEntry machine_entry() {
+  return {P::kType,
+          P::kDescription,
+          P::kUnits.speed,
+          P::kUnits.speed_max,
+          P::kUnits.load,
+          P::kUnits.load_max,
+          true,
+          P::settings(),
+          [](const Scenario& s) -> std::string {
+            if (std::string e = P::check(nominal_parameters<P>(s)); !e.empty())
+              return fmt::format("machine {}: {}", P::kType, e);
+            if (std::string e = P::check(plant_parameters<P>(s)); !e.empty())
+              return fmt::format("plant parameters: {}", e);
+            return {};
+          },
+          [](const Scenario& s) { return P::parameters_json(s.machine, plant_parameters<P>(s)); },
+          [](const Scenario& s) { return P::parameters_json(s.machine, nominal_parameters<P>(s)); },
+          P::experiment};
 }
 
-// The paper's LIM: its parameters are the [plant] table (settings.cpp), Table 2 by default.
-constinit const PluginEntry kLimMachine = {
-    "lim",
-    "the paper's linear induction motor (eqs 1-7), Table 2 unless [plant] says otherwise",
-    {},
-    {},
-    [](const Scenario& s) { return parameters_json(s.plant); },
-    no_check,
-    10,
-    "m/s",
-    5000,
-    "N",
-    nullptr};
-
-// The paper's two-level inverter: its one parameter is the top-level vdc.
-constinit const PluginEntry kTwoLevelConverter = {
-    "2l",
-    "the paper's two-level three-phase inverter (eqs 8-10, Table 1), 8 switch states",
-    {},
-    {},
-    [](const Scenario& s) {
-      return nlohmann::json{{"vdc", s.vdc}};
-    },
-    no_check,
-    0,
-    nullptr,
-    0,
-    nullptr,
-    nullptr};
-
-using K = ControllerKind;
-constexpr K kLimControllers[] = {K::kEnmpc, K::kDtc, K::kFoc, K::kLmpc};
-constinit const PairEntry kLimOnTwoLevel = {"lim", "2l", kLimControllers,
-                                            simulate_lim_on_two_level};
-
-// The tables: a plug-in is one line in each that concerns it.
-constinit const PluginEntry* const kMachines[] = {&kLimMachine, &kLimEndEffectsMachine,
-                                                  &kInductionMachine, &kPmsmMachine};
-constinit const PluginEntry* const kConverters[] = {&kTwoLevelConverter, &kNpc3Converter};
-constinit const PairEntry* const kPairs[] = {&kLimOnTwoLevel,  &kLimEndEffectsOnTwoLevel,
-                                             &kLimOnNpc3,      &kInductionOnTwoLevel,
-                                             &kPmsmOnTwoLevel, &kPmsmOnNpc3};
-
-const PluginEntry* find_in(std::span<const PluginEntry* const> table, const std::string& type) {
-  for (const PluginEntry* e : table)
-    if (type == e->type) return e;
-  return nullptr;
+template <ConverterPlugin P>
+constexpr ConverterEntry converter_entry() {
+  return {P::kType, P::kDescription, P::settings(),
+          [](const Scenario& s) -> std::string {
+            if (std::string e = P::check(P::parameters(s)); !e.empty())
+              return fmt::format("converter {}: {}", P::kType, e);
+            return {};
+          },
+          [](const Scenario& s) { return P::parameters_json(P::parameters(s)); }};
 }
 
-std::vector<std::string> types_of(std::span<const PluginEntry* const> table) {
-  std::vector<std::string> types;
-  for (const PluginEntry* e : table) types.emplace_back(e->type);
-  return types;
-}
+constexpr std::array<MachineEntry, MachinePlugins::kSize> kMachines = [] {
+  std::array<MachineEntry, MachinePlugins::kSize> all{};
+  std::size_t i = 0;
+  MachinePlugins::for_each([&]<class P>() { all[i++] = machine_entry<P>(); });
+  return all;
+}();
 
-std::vector<std::string> keys_of(const PluginEntry& e) {
+constexpr std::array<ConverterEntry, ConverterPlugins::kSize> kConverters = [] {
+  std::array<ConverterEntry, ConverterPlugins::kSize> all{};
+  std::size_t i = 0;
+  ConverterPlugins::for_each([&]<class P>() { all[i++] = converter_entry<P>(); });
+  return all;
+}();
+
+std::string key_list(std::span<const Setting> settings, bool with_rs_scale) {
   std::vector<std::string> keys;
-  for (const PluginNumber& n : e.numbers) keys.emplace_back(n.key);
-  for (const PluginChoice& c : e.choices) keys.emplace_back(c.key);
-  return keys;
+  for (const Setting& s : settings) keys.emplace_back(s.key);
+  if (with_rs_scale) keys.emplace_back(kRsScale.key);
+  return fmt::format("{}", fmt::join(keys, ", "));
 }
 
-// The keys of the run's [machine] or [converter] table against its entry.
-std::string check_table(const char* table, const PluginEntry& entry, const PluginSettings& given,
-                        const char* own_table) {
-  const auto unknown = [&](const std::string& key) {
-    const std::vector<std::string> keys = keys_of(entry);
-    return fmt::format("{}.{} is not a parameter of {} {} ({})", table, one_line(key), table,
-                       entry.type,
-                       keys.empty() ? fmt::format("its parameters are the {}", own_table)
-                                    : fmt::format("its parameters: {}", fmt::join(keys, ", ")));
-  };
-  for (const auto& [key, value] : given.numbers) {
-    const PluginNumber* n = find_plugin_number(entry, key);
-    if (!n) return unknown(key);
-    const std::string file_key = fmt::format("{}.{}", table, n->key);
-    const NumberSetting as_setting{file_key.c_str(), nullptr, SettingScope::kRun,
-                                   n->low,           n->high, n->low_open,
-                                   n->integer,       n->unit, n->help,
-                                   nullptr,          nullptr};
-    if (std::string e = check_number(as_setting, value); !e.empty())
-      return fmt::format("{} {}", file_key, e);
-  }
-  for (const auto& [key, given_value] : given.choices) {
-    // Clang before 16 cannot capture a structured binding in a lambda (the fuzz build).
-    const std::string& value = given_value;
-    const PluginChoice* c = find_plugin_choice(entry, key);
-    if (!c) return unknown(key);
-    if (std::find_if(c->allowed.begin(), c->allowed.end(),
-                     [&](const char* a) { return value == a; }) == c->allowed.end())
-      return fmt::format("{}.{} must be {} (got {})", table, c->key, fmt::join(c->allowed, ", "),
-                         one_line(value));
+// The keys given in one of the run's plug-in tables against that plug-in's rows.
+std::string check_table(const char* table, const char* type, std::span<const Setting> settings,
+                        const PluginSettings& given, bool with_rs_scale) {
+  for (const auto& [key, value] : given.values) {
+    const Setting* s = find_setting(settings, key);
+    if (!s && with_rs_scale && key == kRsScale.key) s = &kRsScale;
+    if (!s) {
+      const std::string keys = key_list(settings, with_rs_scale);
+      return fmt::format("{}.{} is not a parameter of {} {} ({})", table, one_line(key),
+                         std::string(table) == "plant" ? "machine" : table, type,
+                         keys.empty() ? "it has none" : fmt::format("its parameters: {}", keys));
+    }
+    if (std::string e = check_value(*s, value); !e.empty())
+      return fmt::format("{}.{} {}", table, key, e);
   }
   return {};
 }
 
 }  // namespace
 
-std::span<const PluginEntry* const> machine_entries() {
+std::span<const MachineEntry> machine_entries() {
   return kMachines;
 }
-std::span<const PluginEntry* const> converter_entries() {
+std::span<const ConverterEntry> converter_entries() {
   return kConverters;
 }
-std::span<const PairEntry* const> pair_entries() {
-  return kPairs;
+
+const MachineEntry* find_machine(const std::string& type) {
+  for (const MachineEntry& e : kMachines)
+    if (type == e.type) return &e;
+  return nullptr;
 }
+const ConverterEntry* find_converter(const std::string& type) {
+  for (const ConverterEntry& e : kConverters)
+    if (type == e.type) return &e;
+  return nullptr;
+}
+
 std::vector<std::string> machine_types() {
-  return types_of(kMachines);
+  std::vector<std::string> types;
+  for (const MachineEntry& e : kMachines) types.emplace_back(e.type);
+  return types;
 }
 std::vector<std::string> converter_types() {
-  return types_of(kConverters);
-}
-const PluginEntry* find_machine(const std::string& type) {
-  return find_in(kMachines, type);
-}
-const PluginEntry* find_converter(const std::string& type) {
-  return find_in(kConverters, type);
+  std::vector<std::string> types;
+  for (const ConverterEntry& e : kConverters) types.emplace_back(e.type);
+  return types;
 }
 
-const PairEntry* find_pair(const std::string& machine, const std::string& converter) {
-  for (const PairEntry* p : kPairs)
-    if (machine == p->machine && converter == p->converter) return p;
+void select_machine(Scenario& run, const std::string& type) {
+  if (type == run.machine.type) return;
+  run.machine = {type, {}};
+  run.plant = {"", {}};
+  if (const MachineEntry* e = find_machine(type)) e->experiment(run);
+}
+
+const Setting* find_plugin_setting(const Scenario& run, const std::string& table,
+                                   const std::string& key) {
+  if (table == "machine" || table == "plant") {
+    const MachineEntry* e = find_machine(run.machine.type);
+    if (!e) return nullptr;
+    if (table == "plant" && key == kRsScale.key) return &kRsScale;
+    return find_setting(e->settings, key);
+  }
+  if (table == "converter") {
+    const ConverterEntry* e = find_converter(run.converter.type);
+    return e ? find_setting(e->settings, key) : nullptr;
+  }
+  if (table == "controller") {
+    const ControllerEntry* e = find_controller(run.controller.type);
+    return e ? find_setting(e->settings, key) : nullptr;
+  }
   return nullptr;
 }
 
-const PluginNumber* find_plugin_number(const PluginEntry& entry, const std::string& key) {
-  for (const PluginNumber& n : entry.numbers)
-    if (key == n.key) return &n;
-  return nullptr;
-}
-
-const PluginChoice* find_plugin_choice(const PluginEntry& entry, const std::string& key) {
-  for (const PluginChoice& c : entry.choices)
-    if (key == c.key) return &c;
-  return nullptr;
-}
-
-bool has_machine_range(const NumberSetting& setting) {
-  const std::string key = setting.key;
-  return key == "reference.speed" || key == "load.initial" || key == "load.step";
-}
-
-NumberSetting range_for_machine(const NumberSetting& setting, const std::string& machine_type) {
-  const PluginEntry* machine = find_machine(machine_type);
-  const bool speed = std::string(setting.key) == "reference.speed";
-  if (!machine || !machine->speed_unit || !has_machine_range(setting)) return setting;
-  NumberSetting own = setting;
-  own.high = speed ? machine->speed_max : machine->load_max;
-  own.low = -own.high;
-  own.unit = speed ? machine->speed_unit : machine->load_unit;
-  return own;
-}
-
-std::string check_plugin_parameters(const Scenario& s) {
-  const PluginEntry* machine = find_machine(s.machine.type);
+std::string check_plugin_tables(const Scenario& s) {
+  const MachineEntry* machine = find_machine(s.machine.type);
   if (!machine)
     return fmt::format("machine.type must be {} (got {})", fmt::join(machine_types(), ", "),
                        one_line(s.machine.type));
-  const PluginEntry* converter = find_converter(s.converter.type);
+  const ConverterEntry* converter = find_converter(s.converter.type);
   if (!converter)
     return fmt::format("converter.type must be {} (got {})", fmt::join(converter_types(), ", "),
                        one_line(s.converter.type));
-  if (std::string e = check_table("machine", *machine, s.machine, "[plant] table"); !e.empty())
+  const ControllerEntry* controller = find_controller(s.controller.type);
+  if (!controller)
+    return fmt::format("controller type must be {} (got {})", fmt::join(controller_types(), ", "),
+                       one_line(s.controller.type));
+  if (std::string e = check_table("machine", machine->type, machine->settings, s.machine, false);
+      !e.empty())
     return e;
-  return check_table("converter", *converter, s.converter, "top-level vdc");
+  if (std::string e = check_table("plant", machine->type, machine->settings, s.plant, true);
+      !e.empty())
+    return e;
+  if (std::string e =
+          check_table("converter", converter->type, converter->settings, s.converter, false);
+      !e.empty())
+    return e;
+  return check_table("controller", controller->type, controller->settings, s.controller, false);
 }
 
 std::string check_plugins(const Scenario& s) {
-  if (std::string e = check_plugin_parameters(s); !e.empty()) return e;
-  const PluginEntry* machine = find_machine(s.machine.type);
-  const PluginEntry* converter = find_converter(s.converter.type);
-  const PairEntry* pair = find_pair(s.machine.type, s.converter.type);
-  if (!pair) {
-    std::vector<std::string> supported;
-    for (const PairEntry* p : kPairs)
-      supported.push_back(fmt::format("{} on {}", p->machine, p->converter));
-    return fmt::format("machine {} on converter {} is not supported (supported: {})",
-                       s.machine.type, s.converter.type, fmt::join(supported, ", "));
-  }
-  if (std::find(pair->controllers.begin(), pair->controllers.end(), s.controller_kind) ==
-      pair->controllers.end()) {
-    std::vector<std::string> defined;
-    for (ControllerKind k : pair->controllers) defined.emplace_back(controller_kind_name(k));
-    return fmt::format("controller {} is not defined for machine {} on converter {} (defined: {})",
-                       controller_kind_name(s.controller_kind), s.machine.type, s.converter.type,
-                       fmt::join(defined, ", "));
-  }
-  if (std::string e = machine->validate(s); !e.empty()) return e;
-  return converter->validate(s);
+  if (std::string e = check_plugin_tables(s); !e.empty()) return e;
+  if (std::string e = find_machine(s.machine.type)->check(s); !e.empty()) return e;
+  if (std::string e = find_converter(s.converter.type)->check(s); !e.empty()) return e;
+  return find_controller(s.controller.type)->check(s);
 }
 
 nlohmann::json machine_json(const Scenario& s) {
-  const PluginEntry* e = find_machine(s.machine.type);
-  return {{"type", s.machine.type}, {"parameters", e ? e->parameters_json(s) : nlohmann::json{}}};
+  const MachineEntry* e = find_machine(s.machine.type);
+  return {{"type", s.machine.type}, {"parameters", e ? e->plant_json(s) : nlohmann::json{}}};
 }
 
 nlohmann::json converter_json(const Scenario& s) {
-  const PluginEntry* e = find_converter(s.converter.type);
+  const ConverterEntry* e = find_converter(s.converter.type);
   return {{"type", s.converter.type}, {"parameters", e ? e->parameters_json(s) : nlohmann::json{}}};
 }
 
-SimulationResult simulate_pair(const Scenario& scenario, TraceSink* sink) {
-  const PairEntry* pair = find_pair(scenario.machine.type, scenario.converter.type);
-  if (!pair) {
-    SimulationResult refused;
-    refused.failed = true;
-    refused.failure = check_plugins(scenario);
-    return refused;
-  }
-  return pair->simulate(scenario, sink);
+nlohmann::json plant_json(const Scenario& s) {
+  const MachineEntry* e = find_machine(s.machine.type);
+  return e ? e->plant_json(s) : nlohmann::json{};
+}
+
+std::optional<double> nominal_machine_number(const Scenario& s, const std::string& key) {
+  const MachineEntry* e = find_machine(s.machine.type);
+  if (!e) return std::nullopt;
+  const nlohmann::json j = e->nominal_json(s);
+  if (!j.contains(key) || !j[key].is_number()) return std::nullopt;
+  return j[key].get<double>();
 }
 
 }  // namespace enmpc::sim

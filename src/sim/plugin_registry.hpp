@@ -1,12 +1,8 @@
 #pragma once
-// The plug-ins a run chooses among (issue 12), in one constant table each (no heap: simulate()
-// looks its pair up in them): machines (machine.type,
-// --machine) and converters (converter.type, --converter) with their parameter tables, and
-// the machine x converter pairs the closed loop can run, with the controllers defined on
-// each. Adding a machine: its model (include/enmpc/model/), its entry and loop adapters
-// (src/sim/plugins/<name>.cpp, its own: a constinit PluginEntry and a PairEntry per
-// converter), then its lines in the tables of plugin_registry.cpp (declaration and entry),
-// one in src/sim/CMakeLists.txt and its keys in docs/scenarios.md: 3 files outside its own.
+// The machines and converters a run chooses among, as runtime entries made from the plug-in
+// lists (plugins/machine_list.hpp, plugins/converter_list.hpp: one line per plug-in), and the
+// checks of a run's plug-in tables against them. The controllers' table is
+// controller_table.hpp; which pairs a controller runs on is its own.
 
 #include <span>
 #include <string>
@@ -15,90 +11,68 @@
 #include <nlohmann/json.hpp>
 
 #include "scenario.hpp"
-#include "settings.hpp"
-#include "simulation.hpp"
-#include "trace_sink.hpp"
+#include "setting.hpp"
 
 namespace enmpc::sim {
 
-// One number of a plug-in's table ([machine] or [converter]): key, range, unit.
-struct PluginNumber {
-  const char* key;  // "primary_length": the file key is machine.primary_length
-  double low, high;
-  bool low_open;  // (low, high] rather than [low, high]
-  bool integer;
-  const char* unit;
-  const char* help;
-};
-
-// One choice of a plug-in's table ("variant" = "surface" | "interior").
-struct PluginChoice {
-  const char* key;
-  std::span<const char* const> allowed;
-  const char* help;
-};
-
-struct PluginEntry {
-  const char* type;         // machine.type / converter.type value: "lim", "2l", ...
+struct MachineEntry {
+  const char* type;         // machine.type value: "lim", "pmsm", ...
   const char* description;  // one line for --help and docs
-  std::span<const PluginNumber> numbers;
-  std::span<const PluginChoice> choices;
-  // Every parameter of the run's machine (or converter), defaults filled in, for summary.json.
+  const char* speed_unit;   // "m/s" or "rad/s"
+  double speed_max;         // |reference| allowed, in speed_unit
+  const char* load_unit;    // "N" or "N m"
+  double load_max;          // |load| allowed, in load_unit
+  bool has_rs_scale;        // [plant] takes rs_scale
+  // Its [machine] keys; [plant] takes the same keys (and rs_scale).
+  std::span<const Setting> settings;
+  // "" if the nominal machine and the plant of a run are physical, else one line.
+  std::string (*check)(const Scenario&);
+  // The parameters of the simulated plant, and of the nominal machine, for summary.json.
+  nlohmann::json (*plant_json)(const Scenario&);
+  nlohmann::json (*nominal_json)(const Scenario&);
+  // The machine's own experiment (reference, load, limits), applied when a run selects it.
+  void (*experiment)(Scenario&);
+};
+
+struct ConverterEntry {
+  const char* type;
+  const char* description;
+  std::span<const Setting> settings;  // its [converter] keys
+  std::string (*check)(const Scenario&);
   nlohmann::json (*parameters_json)(const Scenario&);
-  // "" if the run's parameters make a valid model, else one sentence.
-  std::string (*validate)(const Scenario&);
-  // Machines only: the range of reference speeds and load values, in the machine's units
-  // (the LIM: 10 m/s, 5000 N; rotary machines: rad/s, N m), and the controller settings the
-  // machine starts from when machine.type selects it (nullptr: the LIM's defaults). Converters:
-  // 0, nullptr.
-  double speed_max;
-  const char* speed_unit;
-  double load_max;
-  const char* load_unit;
-  void (*defaults)(Scenario&);
 };
 
-// A machine x converter pair the loop runs, the controllers defined on it, and the run.
-struct PairEntry {
-  const char* machine;
-  const char* converter;
-  std::span<const ControllerKind> controllers;
-  SimulationResult (*simulate)(const Scenario&, TraceSink*);
-};
-
-std::span<const PluginEntry* const> machine_entries();
-std::span<const PluginEntry* const> converter_entries();
-std::span<const PairEntry* const> pair_entries();
-
+std::span<const MachineEntry> machine_entries();
+std::span<const ConverterEntry> converter_entries();
+const MachineEntry* find_machine(const std::string& type);
+const ConverterEntry* find_converter(const std::string& type);
 std::vector<std::string> machine_types();    // in table order, "lim" first
 std::vector<std::string> converter_types();  // "2l" first
-const PluginEntry* find_machine(const std::string& type);
-const PluginEntry* find_converter(const std::string& type);
-const PairEntry* find_pair(const std::string& machine, const std::string& converter);
 
-// A key of the [machine] or [converter] table of `entry`: nullptr if it has none of that name.
-const PluginNumber* find_plugin_number(const PluginEntry& entry, const std::string& key);
-const PluginChoice* find_plugin_choice(const PluginEntry& entry, const std::string& key);
+// Sets the run's machine to `type` (known), with the machine's own experiment; keys given
+// after it override that (the file reader and the flags set the machine first).
+void select_machine(Scenario& run, const std::string& type);
 
-// `setting` (reference.speed, load.initial, load.step; any other is returned unchanged) with
-// the range and unit of machine `machine_type`'s entry.
-NumberSetting range_for_machine(const NumberSetting& setting, const std::string& machine_type);
-// True for the settings whose range is the machine's (those three).
-bool has_machine_range(const NumberSetting& setting);
+// A key of a run's plug-in table ("machine", "plant", "converter", "controller"): nullptr if
+// the run's plug-in of that table has none of that name.
+const Setting* find_plugin_setting(const Scenario& run, const std::string& table,
+                                   const std::string& key);
 
-// "" if the run's machine and converter types are known and the keys of their tables are
-// theirs and within range, else one sentence (what a scenario file checks key by key).
-std::string check_plugin_parameters(const Scenario& scenario);
+// "" if the plug-in types of the run are known and each key given in their tables is theirs
+// and within range, else one sentence (what a scenario file checks key by key).
+std::string check_plugin_tables(const Scenario& scenario);
 
-// "" if the run's machine, converter, their parameters and its controller go together, else
-// one sentence naming what is wrong and what is allowed.
+// "" if the run's machine, converter, controller and their parameters go together, else one
+// sentence naming what is wrong and what is allowed.
 std::string check_plugins(const Scenario& scenario);
 
-// {"type": ..., "parameters": {...}} of the run's machine and converter (summary.json).
+// {"type": ..., "parameters": {...}} of the run's machine and converter (summary.json); and the
+// parameters of the simulated plant.
 nlohmann::json machine_json(const Scenario& scenario);
 nlohmann::json converter_json(const Scenario& scenario);
+nlohmann::json plant_json(const Scenario& scenario);
 
-// The run of a validated scenario on its pair (simulate() calls it).
-SimulationResult simulate_pair(const Scenario& scenario, TraceSink* sink);
+// The nominal value of a number key of the run's machine (Monte-Carlo plants scale it).
+std::optional<double> nominal_machine_number(const Scenario& scenario, const std::string& key);
 
 }  // namespace enmpc::sim

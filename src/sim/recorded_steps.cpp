@@ -2,7 +2,6 @@
 
 #include <memory>
 
-#include "closed_loop.hpp"
 #include "enmpc_loop.hpp"
 
 namespace enmpc::sim {
@@ -23,10 +22,7 @@ class Recorder final : public EnmpcInputProbe<double> {
 }  // namespace
 
 EnmpcParams<double> controller_params(const Scenario& scenario) {
-  EnmpcParams<double> params = scenario.controller;
-  params.vdc = scenario.vdc;
-  params.current_weight = scenario.current_weight;
-  return params;
+  return enmpc_settings(scenario).params;
 }
 
 std::vector<RecordedStep> record_steps(const Scenario& scenario) {
@@ -34,9 +30,7 @@ std::vector<RecordedStep> record_steps(const Scenario& scenario) {
   const long steps = step_count(scenario);
   recorded.reserve(static_cast<std::size_t>(steps));
   Recorder recorder(recorded);
-  auto controller = std::make_unique<EnmpcLoop>(scenario);
-  controller->set_probe(&recorder);
-  LimClosedLoop loop = make_lim_closed_loop(scenario, std::move(controller));
+  LimClosedLoop loop = make_lim_enmpc_loop(scenario, &recorder);
   for (long k = 0; k < steps; ++k)
     if (loop.step().failed) break;
   return recorded;
@@ -45,10 +39,9 @@ std::vector<RecordedStep> record_steps(const Scenario& scenario) {
 Scenario experiment(double speed, int control_horizon, CostFormulation formulation, double pj) {
   Scenario s;
   s.reference = ramp_then_hold(speed, 0.2);
-  s.controller.control_horizon = control_horizon;
-  s.controller.formulation = formulation;
-  s.controller.P.fill(pj);
-  set_default_schedule(s.controller);
+  s.controller.set("formulation", formulation == CostFormulation::kTradeoff ? "tradeoff" : "paper");
+  s.controller.set("nu", static_cast<double>(control_horizon));
+  s.controller.set("pj", pj);
   return s;
 }
 

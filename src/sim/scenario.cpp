@@ -4,92 +4,36 @@
 
 #include <fmt/format.h>
 
+#include "controller_table.hpp"
 #include "plugin_registry.hpp"
 
 namespace enmpc::sim {
 
-const char* flux_estimator_name(FluxEstimatorKind kind) {
-  switch (kind) {
-    case FluxEstimatorKind::kVoltageModel:
-      return "voltage-model";
-    case FluxEstimatorKind::kLowPass:
-      return "low-pass";
-    case FluxEstimatorKind::kCurrentModelBlend:
-      return "current-model-blend";
-  }
-  return "unknown";
-}
-
-const char* controller_kind_name(ControllerKind kind) {
-  switch (kind) {
-    case ControllerKind::kEnmpc:
-      return "enmpc";
-    case ControllerKind::kDtc:
-      return "dtc";
-    case ControllerKind::kFoc:
-      return "foc";
-    case ControllerKind::kLmpc:
-      return "lmpc";
-  }
-  return "unknown";
+DriveLimits effective_limits(const Scenario& s) {
+  DriveLimits limits = s.limits;
+  // A controller's own limit keys (ENMPC's), where given, are the drive's for its run.
+  if (const std::optional<double> x = s.controller.number("flux_max")) limits.flux_max = *x;
+  if (const std::optional<double> x = s.controller.number("current_max")) limits.current_max = *x;
+  return limits;
 }
 
 double control_period(const Scenario& scenario) {
-  switch (scenario.controller_kind) {
-    case ControllerKind::kEnmpc:
-      return scenario.controller.Ts;
-    case ControllerKind::kDtc:
-      return scenario.dtc.Ts;
-    case ControllerKind::kFoc:
-      return scenario.foc.carrier_period();
-    case ControllerKind::kLmpc:
-      return scenario.lmpc.period();
-  }
-  return scenario.controller.Ts;
+  const ControllerEntry* e = find_controller(scenario.controller.type);
+  return e ? e->period(scenario) : 0.0;
 }
 
 long step_count(const Scenario& scenario) {
-  return std::lround(scenario.duration / control_period(scenario));
+  const double period = control_period(scenario);
+  return period > 0 ? std::lround(scenario.duration / period) : 0;
 }
 
 std::string validate(const Scenario& s) {
-  if (std::string e = check_plugins(s); !e.empty()) return e;  // machine x converter x controller
-  if (ParameterError e = s.plant.validate(); e != ParameterError::kNone)
-    return fmt::format("plant parameters: {}", describe(e));
-  if (ParameterError e = s.controller.model.validate(); e != ParameterError::kNone)
-    return fmt::format("controller model parameters: {}", describe(e));
   if (!std::isfinite(s.vdc) || s.vdc <= 0) return "Vdc must be a finite number > 0 V";
-  if (s.controller_kind == ControllerKind::kEnmpc) {
-    EnmpcParams<double> enmpc = s.controller;
-    enmpc.vdc = s.vdc;
-    enmpc.current_weight = s.current_weight;
-    if (EnmpcParamError e = enmpc.validate(); e != EnmpcParamError::kNone)
-      return fmt::format("controller: {}", describe(e));
-  }
-  if (s.controller_kind == ControllerKind::kDtc) {
-    DtcParams<double> dtc = s.dtc;
-    dtc.vdc = s.vdc;
-    if (DtcParamError e = dtc.validate(); e != DtcParamError::kNone)
-      return fmt::format("DTC: {}", describe(e));
-  }
-  if (s.controller_kind == ControllerKind::kFoc) {
-    FocParams<double> foc = s.foc;
-    foc.vdc = s.vdc;
-    if (FocParamError e = foc.validate(); e != FocParamError::kNone)
-      return fmt::format("FOC: {}", describe(e));
-  }
-  if (s.controller_kind == ControllerKind::kLmpc) {
-    LmpcParams<double> lmpc = s.lmpc;
-    lmpc.vdc = s.vdc;
-    lmpc.flux_max = s.controller.flux_max;
-    lmpc.current_max = s.controller.current_max;
-    if (LmpcParamError e = lmpc.validate(); e != LmpcParamError::kNone)
-      return fmt::format("controller: {}", describe(e));
-  }
-  if (!std::isfinite(s.flux_crossover) || s.flux_crossover <= 0)
-    return "flux estimator crossover must be a finite number > 0 rad/s";
-  if (!std::isfinite(s.controller.flux_max) || s.controller.flux_max <= 0 ||
-      !std::isfinite(s.controller.current_max) || s.controller.current_max <= 0)
+  // Machine x converter x controller and their keys.
+  if (std::string e = check_plugins(s); !e.empty()) return e;
+  const DriveLimits limits = effective_limits(s);
+  if (!std::isfinite(limits.flux_max) || limits.flux_max <= 0 ||
+      !std::isfinite(limits.current_max) || limits.current_max <= 0)
     return "flux and current limits must be finite and > 0";
   if (!std::isfinite(s.duration) || s.duration <= 0 || s.duration > 3600)
     return "duration must be a finite number in (0, 3600] s";

@@ -13,6 +13,7 @@
 
 #include "input_limits.hpp"
 #include "one_line.hpp"
+#include "controller_table.hpp"
 #include "plugin_registry.hpp"
 #include "scenario_table.hpp"
 #include "settings.hpp"
@@ -36,42 +37,51 @@ std::string where(const std::string& source, const toml::node& node) {
   throw Problem{one_line(fmt::format("{}: {}: {}", where(source, node), key, what))};
 }
 
+std::string alternatives_of(const std::vector<std::string>& names) {
+  std::string list;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    list += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  return list;
+}
+
 double number_of(const std::string& source, const toml::node& node, const std::string& key) {
   if (auto i = node.value_exact<int64_t>()) return static_cast<double>(*i);
   if (auto d = node.value_exact<double>()) return *d;
   fail(source, node, key, "must be a number");
 }
 
-// A setting applies in a table of `scope`; controller-wide ones in every controller table.
-bool applies(SettingScope setting, SettingScope scope) {
-  return setting == scope ||
-         (setting == SettingScope::kAnyController && scope != SettingScope::kRun);
-}
-
-const NumberSetting* find_number(const std::string& key, SettingScope scope) {
-  for (const NumberSetting& s : number_settings())
-    if (key == s.key && applies(s.scope, scope)) return &s;
-  return nullptr;
-}
-
-const ChoiceSetting* find_choice(const std::string& key, SettingScope scope) {
-  for (const ChoiceSetting& s : choice_settings())
-    if (key == s.key && applies(s.scope, scope)) return &s;
-  return nullptr;
-}
-
-SettingScope scope_of(ControllerKind kind) {
-  switch (kind) {
-    case ControllerKind::kEnmpc:
-      return SettingScope::kEnmpc;
-    case ControllerKind::kDtc:
-      return SettingScope::kDtc;
-    case ControllerKind::kFoc:
-      return SettingScope::kFoc;
-    case ControllerKind::kLmpc:
-      return SettingScope::kLmpc;
+// A value of a plug-in key as the file gives it: a number, a string (true/false for a
+// yes/no key), or a list of numbers where the key takes one.
+SettingValue plugin_value_of(const std::string& source, const toml::node& node,
+                             const std::string& key, const Setting& row) {
+  switch (row.kind) {
+    case SettingKind::kNumber: {
+      if (row.integer && !node.is_integer()) fail(source, node, key, "must be an integer");
+      return number_of(source, node, key);
+    }
+    case SettingKind::kChoice: {
+      if (auto b = node.value_exact<bool>()) return std::string(*b ? "true" : "false");
+      if (auto text = node.value_exact<std::string>()) return *text;
+      fail(source, node, key, "must be a string");
+    }
+    case SettingKind::kNumberList: {
+      const toml::array* list = node.as_array();
+      if (!list) {
+        if (row.integer && !node.is_integer()) fail(source, node, key, "must be an integer");
+        return number_of(source, node, key);
+      }
+      if (list->empty() || list->size() > row.max_entries)
+        fail(source, node, key,
+             fmt::format("must list 1..{} values (got {})", row.max_entries, list->size()));
+      std::vector<double> values;
+      for (const toml::node& item : *list) {
+        if (row.integer && !item.is_integer()) fail(source, item, key, "must list integers");
+        values.push_back(number_of(source, item, key));
+      }
+      return values;
+    }
   }
-  return SettingScope::kEnmpc;
+  fail(source, node, key, "is not a setting");
 }
 
 // [time, value] pairs: times in [0, 3600] s, values within the range of the setting
@@ -80,9 +90,7 @@ std::vector<Breakpoint> pairs_of(const std::string& source, const toml::node& no
                                  const std::string& key, const char* value_key,
                                  const Scenario& run) {
   // In the units of the run's machine (its [machine] table is read first).
-  const NumberSetting own_range =
-      range_for_machine(*find_number(value_key, SettingScope::kRun), run.machine.type);
-  const NumberSetting* range = &own_range;
+  const NumberSetting range = range_for_machine(*find_number(value_key, run), run.machine.type);
   const toml::array* list = node.as_array();
   if (!list) fail(source, node, key, "must be a list of [time, value] pairs");
   std::vector<Breakpoint> points;
@@ -93,30 +101,30 @@ std::vector<Breakpoint> pairs_of(const std::string& source, const toml::node& no
     const double value = number_of(source, *pair->get(1), key);
     if (!(t >= 0 && t <= 3600))
       fail(source, item, key, fmt::format("times must be in [0, 3600] s (got {})", t));
-    if (std::string e = check_number(*range, value); !e.empty())
+    if (std::string e = check_number(range, value); !e.empty())
       fail(source, item, key, fmt::format("values {}", e));
     points.push_back({t, value});
   }
   return points;
 }
 
-// One key of a table: a number or choice of the settings table, or one of the list keys.
-void apply_key(const std::string& source, const std::string& key, const toml::node& node,
-               SettingScope scope, Scenario& run, std::vector<int>* schedule) {
-  if (const NumberSetting* s = find_number(key, scope)) {
-    if (key == "controller.pj" && node.is_array()) {
-      const toml::array& list = *node.as_array();
-      if (list.empty() || static_cast<int>(list.size()) > kMaxControlHorizon)
-        fail(source, node, key, fmt::format("must list 1..{} weights", kMaxControlHorizon));
-      for (std::size_t j = 0; j < list.size(); ++j) {
-        const double p = number_of(source, *list.get(j), key);
-        if (std::string e = check_number(*s, p); !e.empty()) fail(source, node, key, e);
-        run.controller.P[j] = p;
-      }
-      for (std::size_t j = list.size(); j < run.controller.P.size(); ++j)
-        run.controller.P[j] = run.controller.P[list.size() - 1];
-      return;
-    }
+// One key `table`.`name` of a run: a setting of the run itself, of one of its plug-ins' tables,
+// or one of the run's list keys.
+void apply_key(const std::string& source, const std::string& table, const std::string& name,
+               const toml::node& node, Scenario& run) {
+  const std::string key = table.empty() ? name : table + "." + name;
+  if (table == "reference" && name == "breakpoints") {
+    run.reference = PiecewiseLinearProfile(pairs_of(source, node, key, "reference.speed", run));
+    if (std::string e = run.reference.check(); !e.empty()) fail(source, node, key, e);
+    return;
+  }
+  if (table == "load" && name == "steps") {
+    run.load = StepProfile(run.load.initial(), pairs_of(source, node, key, "load.initial", run));
+    if (std::string e = run.load.check(); !e.empty()) fail(source, node, key, e);
+    return;
+  }
+  // A run setting ([plant] holds the plant's sub-steps besides the machine's deviations).
+  if (const NumberSetting* s = find_number(key, run); s && s->scope.table == SettingTable::kRun) {
     if (s->integer && !node.is_integer()) fail(source, node, key, "must be an integer");
     const double value = number_of(source, node, key);
     if (std::string e = check_number(range_for_machine(*s, run.machine.type), value); !e.empty())
@@ -124,53 +132,30 @@ void apply_key(const std::string& source, const std::string& key, const toml::no
     s->set(run, value);
     return;
   }
-  if (const ChoiceSetting* s = find_choice(key, scope)) {
-    std::string value;
-    if (auto b = node.value_exact<bool>()) {
-      value = *b ? "true" : "false";
-    } else if (auto text = node.value_exact<std::string>()) {
-      value = *text;
-    } else {
-      fail(source, node, key, "must be a string");
+  if (table == "machine" || table == "plant" || table == "converter" || table == "controller") {
+    if (const Setting* row = find_plugin_setting(run, table, name)) {
+      const SettingValue value = plugin_value_of(source, node, key, *row);
+      if (std::string e = check_value(*row, value); !e.empty()) fail(source, node, key, e);
+      PluginSettings& settings = table == "machine"     ? run.machine
+                                 : table == "plant"     ? run.plant
+                                 : table == "converter" ? run.converter
+                                                        : run.controller;
+      settings.set(name, value);
+      return;
     }
-    if (std::string e = check_choice(*s, value); !e.empty()) fail(source, node, key, e);
-    s->set(run, value);
-    return;
-  }
-  if (scope == SettingScope::kRun && key == "reference.breakpoints") {
-    run.reference = PiecewiseLinearProfile(pairs_of(source, node, key, "reference.speed", run));
-    if (std::string e = run.reference.check(); !e.empty()) fail(source, node, key, e);
-    return;
-  }
-  if (scope == SettingScope::kRun && key == "load.steps") {
-    run.load = StepProfile(run.load.initial(), pairs_of(source, node, key, "load.initial", run));
-    if (std::string e = run.load.check(); !e.empty()) fail(source, node, key, e);
-    return;
-  }
-  if (scope == SettingScope::kEnmpc && key == "controller.schedule" && schedule) {
-    const toml::array* list = node.as_array();
-    if (!list) fail(source, node, key, "must be a list of step lengths in Ts");
-    schedule->clear();
-    if (list->size() > static_cast<std::size_t>(kMaxPredictionSteps))
-      fail(source, node, key,
-           fmt::format("must list at most {} step lengths (got {})", kMaxPredictionSteps,
-                       list->size()));
-    for (const toml::node& item : *list) {
-      if (!item.is_integer()) fail(source, item, key, "step lengths must be integers");
-      // Checked on the 64-bit value, before it is narrowed to int.
-      const int64_t n = *item.value_exact<int64_t>();
-      if (n < 1 || n > kMaxStepMultiple)
-        fail(
-            source, item, key,
-            fmt::format("step lengths must be integers in 1..{} Ts (got {})", kMaxStepMultiple, n));
-      schedule->push_back(static_cast<int>(n));
-    }
-    return;
+    // An unknown plug-in key is named by check_plugin_tables, with what is allowed.
+    Scenario named = run;
+    (table == "machine"     ? named.machine
+     : table == "plant"     ? named.plant
+     : table == "converter" ? named.converter
+                            : named.controller)
+        .set(name, 0.0);
+    if (std::string e = check_plugin_tables(named); !e.empty())
+      fail(source, node, key, e.rfind(key + " ", 0) == 0 ? e.substr(key.size() + 1) : e);
   }
   fail(source, node, key,
-       scope == SettingScope::kRun
-           ? "unknown key (see docs/scenarios.md)"
-           : "unknown key for this controller type (see docs/scenarios.md)");
+       table == "controller" ? "unknown key for this controller type (see docs/scenarios.md)"
+                             : "unknown key (see docs/scenarios.md)");
 }
 
 // Keys that set the same thing two ways: one would silently win over the other.
@@ -195,41 +180,25 @@ void apply_section(const std::string& source, const std::string& section, const 
                        x->source().begin.line));
   }
   for (auto&& [name, node] : table) {
-    const std::string key = section + "." + std::string(name.str());
-    if (node.is_table()) fail(source, node, key, "unknown table");
-    apply_key(source, key, node, SettingScope::kRun, base, nullptr);
+    const std::string own(name.str());
+    if (node.is_table()) fail(source, node, section + "." + own, "unknown table");
+    if ((section == "machine" || section == "converter") && own == "type") continue;
+    apply_key(source, section, own, node, base);
   }
 }
 
-// [machine] or [converter]: the type first, then the keys of that plug-in's table
-// (plugin_registry.hpp), each checked where it stands.
-void apply_plugin_section(const std::string& source, const std::string& section,
-                          const toml::table& table, Scenario& run) {
-  if (const toml::node* type = table.get("type"))
-    apply_key(source, section + ".type", *type, SettingScope::kRun, run, nullptr);
-  PluginSettings& settings = section == "machine" ? run.machine : run.converter;
-  const PluginEntry* entry =
-      section == "machine" ? find_machine(settings.type) : find_converter(settings.type);
-  for (auto&& [name, node] : table) {
-    const std::string own(name.str()), key = section + "." + own;
-    if (own == "type") continue;
-    if (node.is_table()) fail(source, node, key, "unknown table");
-    if (entry && find_plugin_number(*entry, own)) {
-      if (find_plugin_number(*entry, own)->integer && !node.is_integer())
-        fail(source, node, key, "must be an integer");
-      settings.numbers[own] = number_of(source, node, key);
-    } else if (entry && find_plugin_choice(*entry, own)) {
-      auto text = node.value_exact<std::string>();
-      if (!text) fail(source, node, key, "must be a string");
-      settings.choices[own] = *text;
-    }
-    // An unknown key is named by check_plugin_parameters, with what is allowed.
-    else {
-      settings.numbers[own] = 0;
-    }
-    if (std::string e = check_plugin_parameters(run); !e.empty())
-      fail(source, node, key, e.rfind(key + " ", 0) == 0 ? e.substr(key.size() + 1) : e);
-  }
+// [machine] or [converter]: the type first (the machine's own experiment with it), then the
+// keys of that plug-in's table, each checked where it stands.
+void apply_plugin_type(const std::string& source, const std::string& section,
+                       const toml::table& table, Scenario& run) {
+  const toml::node* type = table.get("type");
+  if (!type) return;
+  const std::string key = section + ".type";
+  auto text = type->value_exact<std::string>();
+  if (!text) fail(source, *type, key, "must be a string");
+  const ChoiceSetting* s = find_choice(key, run);
+  if (std::string e = check_choice(*s, *text); !e.empty()) fail(source, *type, key, e);
+  s->set(run, *text);
 }
 
 Scenario controller_run(const std::string& source, const toml::table& table, const Scenario& base,
@@ -237,19 +206,15 @@ Scenario controller_run(const std::string& source, const toml::table& table, con
   Scenario run = base;
   const toml::node* type = table.get("type");
   const std::string context = fmt::format("controller[{}]", index);
-  if (!type) fail(source, table, context + ".type", "missing: must be enmpc, dtc, foc or lmpc");
+  const std::string types = alternatives_of(controller_types());
+  if (!type) fail(source, table, context + ".type", fmt::format("missing: must be {}", types));
   const auto kind = type->value_exact<std::string>();
-  if (!kind || (*kind != "enmpc" && *kind != "dtc" && *kind != "foc" && *kind != "lmpc"))
+  const ControllerEntry* entry = kind ? find_controller(*kind) : nullptr;
+  if (!entry)
     fail(source, *type, context + ".type",
-         fmt::format("must be enmpc, dtc, foc or lmpc (got {})", kind ? *kind : "a non-string"));
-  run.controller_kind = *kind == "dtc"    ? ControllerKind::kDtc
-                        : *kind == "foc"  ? ControllerKind::kFoc
-                        : *kind == "lmpc" ? ControllerKind::kLmpc
-                                          : ControllerKind::kEnmpc;
-  run.label = *kind == "dtc" ? "DTC" : *kind == "foc" ? "FOC" : *kind == "lmpc" ? "LMPC" : "ENMPC";
-  const SettingScope scope = scope_of(run.controller_kind);
-  std::vector<int> schedule;
-  bool has_schedule = false;
+         fmt::format("must be {} (got {})", types, kind ? one_line(*kind) : "a non-string"));
+  run.controller = {entry->type, {}};
+  run.label = entry->label;
   for (auto&& [name, node] : table) {
     const std::string key(name.str());
     if (key == "type") continue;
@@ -261,9 +226,9 @@ Scenario controller_run(const std::string& source, const toml::table& table, con
       run.label = *label;
       continue;
     }
-    if (key == "schedule") has_schedule = true;
+    if (node.is_table()) fail(source, node, context + "." + key, "unknown table");
     try {
-      apply_key(source, "controller." + key, node, scope, run, &schedule);
+      apply_key(source, "controller", key, node, run);
     } catch (Problem& p) {
       // Name the controller by its index rather than the generic table name.
       const std::string generic = ": controller.";
@@ -271,11 +236,6 @@ Scenario controller_run(const std::string& source, const toml::table& table, con
         p.message.replace(at, generic.size(), ": " + context + ".");
       throw;
     }
-  }
-  if (has_schedule) {
-    if (std::string e = check_schedule(schedule, run.controller.control_horizon); !e.empty())
-      fail(source, *table.get("schedule"), context + ".schedule", e);
-    set_schedule(run.controller, schedule);
   }
   return run;
 }
@@ -315,11 +275,14 @@ bool parse_scenario_table(const toml::table& root, const std::string& source, Sc
       if (const toml::node* node = root.get(section)) {
         const toml::table* table = node->as_table();
         if (!table) fail(source, *node, section, "must be a table");
-        apply_plugin_section(source, section, *table, base);
+        apply_plugin_type(source, section, *table, base);
       }
+    for (const char* section : {"machine", "converter"})
+      if (const toml::node* node = root.get(section))
+        apply_section(source, section, *node->as_table(), base);
     for (auto&& [name, node] : root) {
       const std::string key(name.str());
-      if (key == "machine" || key == "converter") continue;  // read above
+      if (key == "machine" || key == "converter") continue;  // read first
       if (key == "name" || key == "title") {
         auto value = node.value_exact<std::string>();
         if (!value) fail(source, node, key, "must be a string");
@@ -335,16 +298,12 @@ bool parse_scenario_table(const toml::table& root, const std::string& source, Sc
         const toml::table* table = node.as_table();
         if (!table) fail(source, node, key, "must be a table");
         apply_section(source, key, *table, base);
-      } else if (key == "machine" || key == "converter") {
-        const toml::table* table = node.as_table();
-        if (!table) fail(source, node, key, "must be a table");
-        apply_plugin_section(source, key, *table, base);
       } else if (node.is_table()) {
         fail(source, node, key,
              "unknown table (allowed: reference, load, plant, limits, metrics, machine, "
              "converter, [[controller]])");
       } else {
-        apply_key(source, key, node, SettingScope::kRun, base, nullptr);
+        apply_key(source, "", key, node, base);
       }
     }
     file.name = base.name;

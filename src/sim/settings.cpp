@@ -1,47 +1,53 @@
 #include "settings.hpp"
 
-#include "lmpc_settings.hpp"
-#include "one_line.hpp"
-#include "plugin_registry.hpp"
-
-#include <cctype>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <optional>
 
 #include <fmt/format.h>
+
+#include "controller_table.hpp"
+#include "one_line.hpp"
+#include "plugin_registry.hpp"
+#include "plugins/machine_plugin.hpp"
 
 namespace enmpc::sim {
 namespace {
 
 using S = Scenario;
-constexpr double kBig = 1e12;
 
-// Lambdas without captures convert to the function pointers of the table.
-const NumberSetting kNumbers[] = {
-    {"duration", "--duration", SettingScope::kRun, 0, 3600, true, false, "s", "Simulated time",
+// The run's own number settings. Lambdas without captures convert to the function pointers.
+struct RunNumber {
+  const char* key;
+  const char* flag;
+  double low, high;
+  bool low_open, integer;
+  const char* unit;
+  const char* help;
+  void (*set)(Scenario&, double);
+  double (*get)(const Scenario&);
+};
+
+const RunNumber kRunNumbers[] = {
+    {"duration", "--duration", 0, 3600, true, false, "s", "Simulated time",
      [](S& s, double x) { s.duration = x; }, [](const S& s) { return s.duration; }},
-    {"vdc", "--vdc", SettingScope::kRun, 0, 10000, true, false, "V",
+    {"vdc", "--vdc", 0, 10000, true, false, "V",
      "DC-link voltage Vdc of eq (9) (active-vector amplitude)", [](S& s, double x) { s.vdc = x; },
      [](const S& s) { return s.vdc; }},
-    {"reference.speed", "--speed", SettingScope::kRun, -10, 10, false, false, "m/s",
+    {"reference.speed", "--speed", -10, 10, false, false, "m/s",
      "Final speed reference w (ramp from 0, then hold)",
      [](S& s, double x) {
        const auto& p = s.reference.points();
        s.reference = ramp_then_hold(x, p.size() == 2 ? p[1].t : 0.2);
      },
      [](const S& s) { return s.reference.points().back().value; }},
-    {"reference.ramp_time", "--ramp-time", SettingScope::kRun, 0, 100, false, false, "s",
+    {"reference.ramp_time", "--ramp-time", 0, 100, false, false, "s",
      "Time of the 0 -> speed ramp",
      [](S& s, double x) { s.reference = ramp_then_hold(s.reference.points().back().value, x); },
      [](const S& s) { return s.reference.settled_from(); }},
-    {"load.initial", "--load", SettingScope::kRun, -5000, 5000, false, false, "N",
-     "Load force F_L before the step",
+    {"load.initial", "--load", -5000, 5000, false, false, "N", "Load force F_L before the step",
      [](S& s, double x) { s.load = StepProfile(x, s.load.steps()); },
      [](const S& s) { return s.load.initial(); }},
-    {"load.step", "--load-step", SettingScope::kRun, -5000, 5000, false, false, "N",
-     "Load force F_L after the step",
+    {"load.step", "--load-step", -5000, 5000, false, false, "N", "Load force F_L after the step",
      [](S& s, double x) {
        const double t = s.load.steps().empty() ? 0.5 : s.load.steps()[0].t;
        s.load = StepProfile(s.load.initial(), {{t, x}});
@@ -49,375 +55,251 @@ const NumberSetting kNumbers[] = {
      [](const S& s) {
        return s.load.steps().empty() ? s.load.initial() : s.load.steps()[0].value;
      }},
-    {"load.step_time", "--load-step-time", SettingScope::kRun, 0, 3600, false, false, "s",
-     "Time of the load step",
+    {"load.step_time", nullptr, 0, 3600, false, false, "s", "Time of the load step",
      [](S& s, double x) {
        const double f = s.load.steps().empty() ? s.load.initial() : s.load.steps()[0].value;
        s.load = StepProfile(s.load.initial(), {{x, f}});
      },
      [](const S& s) { return s.load.steps().empty() ? 0.0 : s.load.steps()[0].t; }},
-    {"plant.rs_scale", "--rs-scale", SettingScope::kRun, 0, 10, true, false, "-",
-     "Plant Rs = scale x Table 2 Rs; the controller keeps the nominal Rs",
-     [](S& s, double x) { s.plant.Rs = LimParameters<double>{}.Rs * x; },
-     [](const S& s) { return s.plant.Rs / LimParameters<double>{}.Rs; }},
-    {"plant.substeps", "--substeps", SettingScope::kRun, 1, 1000, false, true, "-",
+    {"plant.substeps", "--substeps", 1, 1000, false, true, "-",
      "Plant RK4 sub-steps per control period",
      [](S& s, double x) { s.plant_substeps = static_cast<int>(x); },
      [](const S& s) { return static_cast<double>(s.plant_substeps); }},
-    {"plant.Rs", nullptr, SettingScope::kRun, 0, 1e3, true, false, "ohm", "Plant Rs",
-     [](S& s, double x) { s.plant.Rs = x; }, [](const S& s) { return s.plant.Rs; }},
-    {"plant.Rr", nullptr, SettingScope::kRun, 0, 1e3, true, false, "ohm", "Plant Rr",
-     [](S& s, double x) { s.plant.Rr = x; }, [](const S& s) { return s.plant.Rr; }},
-    {"plant.Ls", nullptr, SettingScope::kRun, 0, 10, true, false, "H", "Plant Ls",
-     [](S& s, double x) { s.plant.Ls = x; }, [](const S& s) { return s.plant.Ls; }},
-    {"plant.Lr", nullptr, SettingScope::kRun, 0, 10, true, false, "H", "Plant Lr",
-     [](S& s, double x) { s.plant.Lr = x; }, [](const S& s) { return s.plant.Lr; }},
-    {"plant.Lm", nullptr, SettingScope::kRun, 0, 10, true, false, "H", "Plant Lm",
-     [](S& s, double x) { s.plant.Lm = x; }, [](const S& s) { return s.plant.Lm; }},
-    {"plant.h", nullptr, SettingScope::kRun, 0, 10, true, false, "m", "Plant pole pitch",
-     [](S& s, double x) { s.plant.h = x; }, [](const S& s) { return s.plant.h; }},
-    {"plant.M", nullptr, SettingScope::kRun, 0, 1e6, true, false, "kg", "Plant mover mass",
-     [](S& s, double x) { s.plant.M = x; }, [](const S& s) { return s.plant.M; }},
-    {"plant.D", nullptr, SettingScope::kRun, 0, 1e6, false, false, "kg/s", "Plant friction",
-     [](S& s, double x) { s.plant.D = x; }, [](const S& s) { return s.plant.D; }},
-    {"plant.np", nullptr, SettingScope::kRun, 1, 100, false, true, "-", "Plant pole pairs",
-     [](S& s, double x) { s.plant.np = x; }, [](const S& s) { return s.plant.np; }},
-    {"limits.flux_max", "--flux-max", SettingScope::kRun, 0, 10, true, false, "Wb",
-     "Secondary-flux limit (ENMPC constraint; checked for every controller)",
-     [](S& s, double x) { s.controller.flux_max = x; },
-     [](const S& s) { return s.controller.flux_max; }},
-    {"limits.current_max", "--current-max", SettingScope::kRun, 0, 1000, true, false, "A",
-     "Primary-current limit (ENMPC constraint; checked for every controller)",
-     [](S& s, double x) { s.controller.current_max = x; },
-     [](const S& s) { return s.controller.current_max; }},
-    {"controller.flux_max", nullptr, SettingScope::kEnmpc, 0, 10, true, false, "Wb",
-     "This controller's secondary-flux limit (overrides limits.flux_max)",
-     [](S& s, double x) { s.controller.flux_max = x; },
-     [](const S& s) { return s.controller.flux_max; }},
-    {"controller.current_max", nullptr, SettingScope::kEnmpc, 0, 1000, true, false, "A",
-     "This controller's primary-current limit (overrides limits.current_max)",
-     [](S& s, double x) { s.controller.current_max = x; },
-     [](const S& s) { return s.controller.current_max; }},
-    {"metrics.settle_band", "--settle-band", SettingScope::kRun, 0, 10, true, false, "m/s",
+    {"limits.flux_max", "--flux-max", 0, 10, true, false, "Wb",
+     "Secondary-flux limit (ENMPC and LMPC constraint; checked for every controller)",
+     [](S& s, double x) { s.limits.flux_max = x; }, [](const S& s) { return s.limits.flux_max; }},
+    {"limits.current_max", "--current-max", 0, 1000, true, false, "A",
+     "Primary-current limit (ENMPC and LMPC constraint; checked for every controller)",
+     [](S& s, double x) { s.limits.current_max = x; },
+     [](const S& s) { return s.limits.current_max; }},
+    {"metrics.settle_band", nullptr, 0, 10, true, false, "m/s",
      "Settled: the windowed speed error stays within +- this",
      [](S& s, double x) { s.settle_band = x; }, [](const S& s) { return s.settle_band; }},
-    {"metrics.settle_window", "--settle-window", SettingScope::kRun, 0, 1, false, false, "s",
+    {"metrics.settle_window", nullptr, 0, 1, false, false, "s",
      "Window over which the speed error is averaged for settling",
      [](S& s, double x) { s.settle_window = x; }, [](const S& s) { return s.settle_window; }},
-    {"controller.nu", "--nu", SettingScope::kEnmpc, 1, kMaxControlHorizon, false, true, "-",
-     "ENMPC control horizon Nu; default schedule Ts,Ts,4Ts,4Ts for Nu <= 2, Nu x Ts then "
-     "4Ts,4Ts for Nu > 2 (tradeoff: then 8Ts, coarse steps scaled by 100 us / Ts)",
-     [](S& s, double x) {
-       s.controller.control_horizon = static_cast<int>(x);
-       set_default_schedule(s.controller);
-     },
-     [](const S& s) { return static_cast<double>(s.controller.control_horizon); }},
-    {"controller.Ts", "--ts", SettingScope::kEnmpc, 1e-6, 1e-2, false, false, "s",
-     "ENMPC sampling period Ts; the schedule is counted in periods: the paper objective's "
-     "default stays Ts,Ts,4Ts,4Ts, the tradeoff default keeps its coarse steps' time "
-     "(round(4 and 8 x 100 us / Ts)), a given --schedule is not rescaled (docs/controller.md)",
-     [](S& s, double x) {
-       // A default schedule follows Ts (tradeoff), whatever the order of the keys; a given one
-       // (controller.schedule, applied after every key) stays as given.
-       const bool follows = has_default_schedule(s.controller);
-       s.controller.Ts = x;
-       if (follows) set_default_schedule(s.controller);
-     },
-     [](const S& s) { return s.controller.Ts; }},
-    {"controller.Q", "--q", SettingScope::kEnmpc, 0, kBig, false, false, "1/(m/s)^2",
-     "ENMPC speed-error weight Q of objective (13)", [](S& s, double x) { s.controller.Q = x; },
-     [](const S& s) { return s.controller.Q; }},
-    {"controller.Pi", "--pi", SettingScope::kEnmpc, 0, kBig, false, false, "-",
-     "ENMPC integrated-error weight Pi of objective (13)",
-     [](S& s, double x) { s.controller.Pi = x; }, [](const S& s) { return s.controller.Pi; }},
-    {"controller.K", "--k", SettingScope::kEnmpc, 0, 1e9, false, false, "1/(m/s)",
-     "ENMPC integral gain K of eq (14)", [](S& s, double x) { s.controller.K = x; },
-     [](const S& s) { return s.controller.K; }},
-    {"controller.pj", "--pj", SettingScope::kEnmpc, 0, kBig, false, false, "-",
-     "ENMPC switching weight P_j of objective (13), every j (a file may give a list)",
-     [](S& s, double x) { s.controller.P.fill(x); }, [](const S& s) { return s.controller.P[0]; }},
-    {"controller.integral_limit", "--integral-limit", SettingScope::kEnmpc, 0, kBig, true, false,
-     "-", "ENMPC |E| at which eq (14) stops integrating",
-     [](S& s, double x) { s.controller.integral_limit = x; },
-     [](const S& s) { return s.controller.integral_limit; }},
-    {"controller.node_budget", "--node-budget", SettingScope::kEnmpc, 0, 1e9, false, true, "nodes",
-     "ENMPC anytime mode: prediction steps allowed per control step, 0 = unlimited (exact)",
-     [](S& s, double x) {
-       s.controller.node_budget =
-           x > 0 ? std::optional<std::uint32_t>(static_cast<std::uint32_t>(x)) : std::nullopt;
-     },
-     [](const S& s) {
-       return s.controller.node_budget ? static_cast<double>(*s.controller.node_budget) : 0.0;
-     }},
-    {"controller.delay", "--delay", SettingScope::kEnmpc, 0, 1, false, true, "periods",
-     "ENMPC computation delay: 0 (applied at once) or 1 (applied at k+1)",
-     [](S& s, double x) { s.controller.computation_delay = static_cast<int>(x); },
-     [](const S& s) { return static_cast<double>(s.controller.computation_delay); }},
-    {"controller.current_weight", "--current-weight", SettingScope::kEnmpc, 0, kBig, false, false,
-     "1/A^2",
-     "ENMPC copper-loss weight Q_i on |i_s|^2 at every predicted instant, both objectives and "
-     "every machine (0 = off; docs/controller.md)",
-     [](S& s, double x) { s.current_weight = x; }, [](const S& s) { return s.current_weight; }},
-    {"controller.terminal_weight", "--terminal-weight", SettingScope::kEnmpc, 0, kBig, false, false,
-     "-", "ENMPC trade-off formulation: terminal (cost-to-go) weight Q_T / Q",
-     [](S& s, double x) { s.controller.terminal_weight = x; },
-     [](const S& s) { return s.controller.terminal_weight; }},
-    {"controller.cost_to_go_time", "--cost-to-go", SettingScope::kEnmpc, 0, 1, false, false, "s",
-     "ENMPC trade-off formulation: time T_c over which the terminal speed error is extrapolated",
-     [](S& s, double x) { s.controller.cost_to_go_time = x; },
-     [](const S& s) { return s.controller.cost_to_go_time; }},
-    {"controller.flux_weight", "--flux-weight", SettingScope::kEnmpc, 0, kBig, false, false,
-     "1/Wb^2", "ENMPC trade-off formulation: terminal flux-magnitude weight Q_lambda",
-     [](S& s, double x) { s.controller.flux_weight = x; },
-     [](const S& s) { return s.controller.flux_weight; }},
-    {"controller.flux_reference", "--flux-reference", SettingScope::kEnmpc, 0, 10, false, false,
-     "Wb", "ENMPC trade-off formulation: secondary-flux magnitude lambda* to hold",
-     [](S& s, double x) { s.controller.flux_reference = x; },
-     [](const S& s) { return s.controller.flux_reference; }},
-    {"controller.flux_time", "--flux-time", SettingScope::kEnmpc, 0, 1, false, false, "s",
-     "ENMPC trade-off formulation: time T_lambda over which the terminal flux is extrapolated",
-     [](S& s, double x) { s.controller.flux_time = x; },
-     [](const S& s) { return s.controller.flux_time; }},
-    {"controller.offset_time", "--offset-time", SettingScope::kEnmpc, 0, 100, false, false, "s",
-     "ENMPC trade-off formulation: time constant of the offset-removing reference shift, 0 = off",
-     [](S& s, double x) { s.controller.offset_time = x; },
-     [](const S& s) { return s.controller.offset_time; }},
-    {"controller.load_observer_time", "--load-observer-time", SettingScope::kEnmpc, 0, 10, true,
-     false, "s", "ENMPC trade-off formulation: time constant of the load-force observer",
-     [](S& s, double x) { s.controller.load_observer_time = x; },
-     [](const S& s) { return s.controller.load_observer_time; }},
-    {"controller.flux_crossover", nullptr, SettingScope::kAnyController, 0, 1e5, true, false,
-     "rad/s", "Crossover of the drift-safe flux estimators",
-     [](S& s, double x) { s.flux_crossover = x; }, [](const S& s) { return s.flux_crossover; }},
-    {"controller.period", nullptr, SettingScope::kDtc, 1e-6, 1e-2, false, false, "s",
-     "DTC sampling period", [](S& s, double x) { s.dtc.Ts = x; },
-     [](const S& s) { return s.dtc.Ts; }},
-    {"controller.flux_reference", nullptr, SettingScope::kDtc, 0, 2, true, false, "Wb",
-     "DTC primary-flux reference", [](S& s, double x) { s.dtc.flux_reference = x; },
-     [](const S& s) { return s.dtc.flux_reference; }},
-    {"controller.flux_band", "--flux-band", SettingScope::kDtc, 0, 1, false, false, "Wb",
-     "DTC flux comparator half-width", [](S& s, double x) { s.dtc.flux_band = x; },
-     [](const S& s) { return s.dtc.flux_band; }},
-    {"controller.force_band", "--force-band", SettingScope::kDtc, 0, 5000, false, false, "N",
-     "DTC force comparator half-width", [](S& s, double x) { s.dtc.force_band = x; },
-     [](const S& s) { return s.dtc.force_band; }},
-    {"controller.speed_kp", nullptr, SettingScope::kDtc, 0, 1e7, false, false, "N/(m/s)",
-     "DTC speed PI proportional gain", [](S& s, double x) { s.dtc.speed_kp = x; },
-     [](const S& s) { return s.dtc.speed_kp; }},
-    {"controller.speed_ki", nullptr, SettingScope::kDtc, 0, 1e9, false, false, "N/m",
-     "DTC speed PI integral gain", [](S& s, double x) { s.dtc.speed_ki = x; },
-     [](const S& s) { return s.dtc.speed_ki; }},
-    {"controller.force_max", nullptr, SettingScope::kDtc, 0, 1e5, true, false, "N",
-     "DTC force limit (on the mean force or on F*: controller.force_limit)",
-     [](S& s, double x) { s.dtc.force_max = x; }, [](const S& s) { return s.dtc.force_max; }},
-    {"controller.carrier_frequency", nullptr, SettingScope::kFoc, 10, 1e6, false, false, "Hz",
-     "FOC PWM carrier (and sampling) frequency",
-     [](S& s, double x) { s.foc.carrier_frequency = x; },
-     [](const S& s) { return s.foc.carrier_frequency; }},
-    {"controller.rotor_flux_reference", nullptr, SettingScope::kFoc, 0, 2, true, false, "Wb",
-     "FOC secondary-flux reference", [](S& s, double x) { s.foc.rotor_flux_reference = x; },
-     [](const S& s) { return s.foc.rotor_flux_reference; }},
-    {"controller.speed_kp", nullptr, SettingScope::kFoc, 0, 1e7, false, false, "N/(m/s)",
-     "FOC speed PI proportional gain", [](S& s, double x) { s.foc.speed_kp = x; },
-     [](const S& s) { return s.foc.speed_kp; }},
-    {"controller.speed_ki", nullptr, SettingScope::kFoc, 0, 1e9, false, false, "N/m",
-     "FOC speed PI integral gain", [](S& s, double x) { s.foc.speed_ki = x; },
-     [](const S& s) { return s.foc.speed_ki; }},
-    {"controller.force_max", nullptr, SettingScope::kFoc, 0, 1e5, true, false, "N",
-     "FOC force reference limit", [](S& s, double x) { s.foc.force_max = x; },
-     [](const S& s) { return s.foc.force_max; }},
-    {"controller.current_kp", nullptr, SettingScope::kFoc, 0, 1e5, false, false, "V/A",
-     "FOC d/q current PI proportional gain", [](S& s, double x) { s.foc.current_kp = x; },
-     [](const S& s) { return s.foc.current_kp; }},
-    {"controller.current_ki", nullptr, SettingScope::kFoc, 0, 1e9, false, false, "V/(A s)",
-     "FOC d/q current PI integral gain", [](S& s, double x) { s.foc.current_ki = x; },
-     [](const S& s) { return s.foc.current_ki; }},
-    {"controller.current_limit", nullptr, SettingScope::kFoc, 0, 1000, true, false, "A",
-     "FOC current reference limit |i*|", [](S& s, double x) { s.foc.current_max = x; },
-     [](const S& s) { return s.foc.current_max; }},
 };
 
-const ChoiceSetting kChoices[] = {
-    {"controller.load_knowledge",
-     "--load-knowledge",
-     SettingScope::kEnmpc,
-     {"none", "measured"},
-     "What the ENMPC predictor knows of F_L: none (predicts F_L = 0) or measured",
-     [](S& s, const std::string& x) {
-       s.controller.load_knowledge =
-           x == "measured" ? LoadKnowledge::kMeasured : LoadKnowledge::kNone;
-     },
-     [](const S& s) -> std::string {
-       return s.controller.load_knowledge == LoadKnowledge::kMeasured ? "measured" : "none";
-     }},
-    {"controller.integral_prediction",
-     "--integral-prediction",
-     SettingScope::kEnmpc,
-     {"scaled", "per-step", "frozen"},
-     "ENMPC E-hat over a step of n Ts: scaled (n K (w - v)), per-step (K (w - v)) or frozen",
-     [](S& s, const std::string& x) {
-       s.controller.integral_prediction = x == "per-step" ? IntegralPrediction::kPerStep
-                                          : x == "frozen" ? IntegralPrediction::kFrozen
-                                                          : IntegralPrediction::kScaledByStepLength;
-     },
-     [](const S& s) -> std::string {
-       switch (s.controller.integral_prediction) {
-         case IntegralPrediction::kPerStep:
-           return "per-step";
-         case IntegralPrediction::kFrozen:
-           return "frozen";
-         default:
-           return "scaled";
-       }
-     }},
-    {"controller.formulation",
-     "--formulation",
-     SettingScope::kEnmpc,
-     {"paper", "tradeoff"},
-     "ENMPC objective: paper (objective 13 as printed, with Pi E-hat^2; the default) or "
-     "tradeoff (Q e^2 + terminal flux cost + estimated load, docs/TRADEOFF.md)",
-     [](S& s, const std::string& x) {
-       s.controller.formulation =
-           x == "paper" ? CostFormulation::kPaper : CostFormulation::kTradeoff;
-       // The schedule follows the formulation; a given schedule is applied after every key.
-       set_default_schedule(s.controller);
-     },
-     [](const S& s) -> std::string { return s.controller.tradeoff() ? "tradeoff" : "paper"; }},
-    {"controller.flux_source",
-     nullptr,
-     SettingScope::kEnmpc,
-     {"estimated", "true"},
-     "Flux given to ENMPC: the estimator's (Fig. 2) or the plant's true flux (flag --true-flux)",
-     [](S& s, const std::string& x) {
-       s.flux_source = x == "true" ? FluxSource::kTrue : FluxSource::kEstimated;
-     },
-     [](const S& s) -> std::string {
-       return s.flux_source == FluxSource::kTrue ? "true" : "estimated";
-     }},
-    {"controller.preview",
-     nullptr,
-     SettingScope::kEnmpc,
-     {"true", "false"},
-     "Preview the known reference w(k+j) (flag --no-preview holds w(k))",
-     [](S& s, const std::string& x) { s.controller.reference_preview = x == "true"; },
-     [](const S& s) -> std::string { return s.controller.reference_preview ? "true" : "false"; }},
-    {"controller.flux_estimator",
-     "--flux-estimator",
-     SettingScope::kAnyController,
-     {"voltage-model", "low-pass", "current-model-blend"},
-     "Secondary-flux estimator: voltage-model (eq 15), or the drift-safe low-pass or "
-     "current-model-blend variants",
-     [](S& s, const std::string& x) {
-       s.flux_estimator = x == "low-pass"              ? FluxEstimatorKind::kLowPass
-                          : x == "current-model-blend" ? FluxEstimatorKind::kCurrentModelBlend
-                                                       : FluxEstimatorKind::kVoltageModel;
-     },
-     [](const S& s) -> std::string { return flux_estimator_name(s.flux_estimator); }},
-    {"controller.decoupling",
-     nullptr,
-     SettingScope::kFoc,
-     {"true", "false"},
-     "FOC speed-voltage decoupling feed-forward",
-     [](S& s, const std::string& x) { s.foc.decoupling = x == "true"; },
-     [](const S& s) -> std::string { return s.foc.decoupling ? "true" : "false"; }},
-    {"controller.force_limit",
-     nullptr,
-     SettingScope::kDtc,
-     {"mean", "reference"},
-     "What the DTC force limit bounds: mean (the speed PI may ask force_max + force_band, so "
-     "the hysteresis's mean force reaches force_max; the default) or reference (F* <= "
-     "force_max, the former behaviour; docs/baselines.md)",
-     [](S& s, const std::string& x) {
-       s.dtc.force_limit = x == "reference" ? DtcForceLimit::kReference : DtcForceLimit::kMeanForce;
-     },
-     [](const S& s) -> std::string {
-       return s.dtc.force_limit == DtcForceLimit::kReference ? "reference" : "mean";
-     }},
-    {"controller.precision",
-     "--precision",
-     SettingScope::kEnmpc,
-     {"double", "float"},
-     "Arithmetic of ENMPC and its flux estimator: double, or float as on a single-precision "
-     "microcontroller (docs/EMBEDDED.md); the plant stays double",
-     [](S& s, const std::string& x) {
-       s.controller_precision =
-           x == "float" ? ControllerPrecision::kFloat : ControllerPrecision::kDouble;
-     },
-     [](const S& s) -> std::string {
-       return s.controller_precision == ControllerPrecision::kFloat ? "float" : "double";
-     }},
-    // The plug-ins (issue 12, plugin_registry.hpp): their tables' other keys are theirs.
-    {"machine.type", "--machine", SettingScope::kRun, machine_types(),
-     "Machine of the plant: lim (the paper's LIM, the default) or another of "
-     "docs/scenarios.md's machines; its parameters are the [machine] table",
-     [](S& s, const std::string& x) {
-       if (x == s.machine.type) return;
-       s.machine = {x, {}, {}};
-       // A machine with its own controller settings starts from them (keys given after
-       // machine.type override them: the scenario file and the flags apply it first).
-       if (const PluginEntry* e = find_machine(x); e && e->defaults) e->defaults(s);
-     },
-     [](const S& s) { return s.machine.type; }},
-    {"converter.type", "--converter", SettingScope::kRun, converter_types(),
-     "Converter driving it: 2l (the paper's two-level inverter, the default) or another of "
-     "docs/scenarios.md's converters; its parameters are the [converter] table",
-     [](S& s, const std::string& x) {
-       if (x != s.converter.type) s.converter = {x, {}, {}};
-     },
-     [](const S& s) { return s.converter.type; }},
+const char* table_name(SettingTable t) {
+  switch (t) {
+    case SettingTable::kMachine:
+      return "machine";
+    case SettingTable::kPlant:
+      return "plant";
+    case SettingTable::kConverter:
+      return "converter";
+    case SettingTable::kController:
+      return "controller";
+    case SettingTable::kRun:
+      break;
+  }
+  return "";
+}
+
+PluginSettings& table_of(Scenario& s, SettingTable t) {
+  switch (t) {
+    case SettingTable::kMachine:
+      return s.machine;
+    case SettingTable::kPlant:
+      return s.plant;
+    case SettingTable::kConverter:
+      return s.converter;
+    default:
+      return s.controller;
+  }
+}
+
+// The resolved value of a plug-in key of a run.
+SettingValue plugin_value(const Scenario& s, SettingTable t, const std::string& key) {
+  if (t == SettingTable::kController) {
+    const ControllerEntry* e = find_controller(s.controller.type);
+    return e ? e->value(s, key) : SettingValue(0.0);
+  }
+  const nlohmann::json j = t == SettingTable::kMachine ? find_machine(s.machine.type)->nominal_json(s)
+                           : t == SettingTable::kPlant ? plant_json(s)
+                                                       : converter_json(s)["parameters"];
+  if (t == SettingTable::kPlant && key == "rs_scale") return s.plant.number_or("rs_scale", 1.0);
+  if (!j.contains(key)) return 0.0;
+  if (j[key].is_number()) return j[key].get<double>();
+  if (j[key].is_string()) return j[key].get<std::string>();
+  return 0.0;
+}
+
+struct Views {
+  std::vector<NumberSetting> numbers;
+  std::vector<ChoiceSetting> choices;
+
+  void add(const Setting& row, SettingTable table, const char* owner) {
+    const std::string key = fmt::format("{}.{}", table_name(table), row.key);
+    if (row.kind == SettingKind::kChoice) {
+      std::vector<std::string> allowed(row.allowed.begin(), row.allowed.end());
+      choices.push_back({key, row.flag, {table, owner}, allowed, row.help, &row});
+    } else {
+      numbers.push_back({key, row.flag, {table, owner}, row.low, row.high, row.low_open,
+                         row.integer, row.unit, row.help, &row});
+    }
+  }
 };
+
+const Views& views() {
+  static const Views all = [] {
+    Views v;
+    for (const RunNumber& r : kRunNumbers)
+      v.numbers.push_back({r.key, r.flag, {}, r.low, r.high, r.low_open, r.integer, r.unit,
+                           r.help, nullptr, r.set, r.get});
+    v.choices.push_back(
+        {"machine.type", "--machine", {}, machine_types(),
+         "Machine of the plant: lim (the paper's LIM, the default) or another of "
+         "docs/machines.md; its parameters are the [machine] table, the plant's deviations "
+         "from it the [plant] table",
+         nullptr, [](S& s, const std::string& x) { select_machine(s, x); },
+         [](const S& s) { return s.machine.type; }});
+    v.choices.push_back({"converter.type", "--converter", {}, converter_types(),
+                         "Converter driving it: 2l (the paper's two-level inverter, the default) "
+                         "or another of docs/converters.md; its parameters are the [converter] "
+                         "table",
+                         nullptr,
+                         [](S& s, const std::string& x) {
+                           if (x != s.converter.type) s.converter = {x, {}};
+                         },
+                         [](const S& s) { return s.converter.type; }});
+    for (const MachineEntry& m : machine_entries()) {
+      for (const Setting& row : m.settings) v.add(row, SettingTable::kMachine, m.type);
+      for (const Setting& row : m.settings) v.add(row, SettingTable::kPlant, m.type);
+      if (m.has_rs_scale) {
+        v.add(kRsScale, SettingTable::kPlant, m.type);
+        v.numbers.back().flag = "--rs-scale";
+      }
+    }
+    for (const ConverterEntry& c : converter_entries())
+      for (const Setting& row : c.settings) v.add(row, SettingTable::kConverter, c.type);
+    for (const ControllerEntry* c : controller_entries())
+      for (const Setting& row : c->settings) v.add(row, SettingTable::kController, c->type);
+    return v;
+  }();
+  return all;
+}
 
 }  // namespace
 
-// The tables above, then the linearised MPC's (lmpc_settings.cpp).
-template <typename T, std::size_t Size>
-std::vector<T> joined(const T (&own)[Size], std::span<const T> more) {
-  std::vector<T> all(std::begin(own), std::end(own));
-  all.insert(all.end(), more.begin(), more.end());
-  return all;
+void NumberSetting::set(Scenario& run, double value) const {
+  if (run_set) return run_set(run, value);
+  table_of(run, scope.table).set(short_key(), value);
+}
+
+void NumberSetting::set_list(Scenario& run, const std::vector<double>& values) const {
+  if (run_set || values.size() == 1) return set(run, values.front());
+  table_of(run, scope.table).set(short_key(), values);
+}
+
+double NumberSetting::get(const Scenario& run) const {
+  if (run_get) return run_get(run);
+  const SettingValue v = plugin_value(run, scope.table, short_key());
+  if (const double* x = std::get_if<double>(&v)) return *x;
+  if (const auto* list = std::get_if<std::vector<double>>(&v); list && !list->empty())
+    return list->front();
+  return 0;
+}
+
+std::string NumberSetting::short_key() const {
+  return row ? row->key : key;
+}
+
+void ChoiceSetting::set(Scenario& run, const std::string& value) const {
+  if (run_set) return run_set(run, value);
+  table_of(run, scope.table).set(short_key(), value);
+}
+
+std::string ChoiceSetting::get(const Scenario& run) const {
+  if (run_get) return run_get(run);
+  const SettingValue v = plugin_value(run, scope.table, short_key());
+  const std::string* x = std::get_if<std::string>(&v);
+  return x ? *x : std::string();
+}
+
+std::string ChoiceSetting::short_key() const {
+  return row ? row->key : key;
 }
 
 std::span<const NumberSetting> number_settings() {
-  static const std::vector<NumberSetting> all = joined(kNumbers, lmpc_number_settings());
-  return all;
+  return views().numbers;
 }
 std::span<const ChoiceSetting> choice_settings() {
-  static const std::vector<ChoiceSetting> all = joined(kChoices, lmpc_choice_settings());
-  return all;
+  return views().choices;
 }
 
-std::string range_text(const NumberSetting& s) {
-  if (s.integer)
-    return fmt::format("{}..{}{}", s.low, s.high,
-                       std::string(s.unit) == "-" ? "" : fmt::format(" {}", s.unit));
-  return fmt::format("{}{}, {}]{}", s.low_open ? "(" : "[", s.low, s.high,
-                     std::string(s.unit) == "-" ? "" : fmt::format(" {}", s.unit));
+bool in_scope(const Scenario& run, const SettingScope& scope) {
+  switch (scope.table) {
+    case SettingTable::kRun:
+      return true;
+    case SettingTable::kMachine:
+    case SettingTable::kPlant:
+      return run.machine.type == scope.owner;
+    case SettingTable::kConverter:
+      return run.converter.type == scope.owner;
+    case SettingTable::kController:
+      return run.controller.type == scope.owner;
+  }
+  return false;
 }
 
-std::string check_number(const NumberSetting& s, double value) {
-  const bool inside = std::isfinite(value) && (s.low_open ? value > s.low : value >= s.low) &&
-                      value <= s.high && (!s.integer || value == std::floor(value));
-  if (inside) return {};
-  return fmt::format("must be {} in {} (got {})", s.integer ? "an integer" : "a finite number",
-                     range_text(s), value);
+const NumberSetting* find_number(const std::string& key, const Scenario& run) {
+  for (const NumberSetting& s : number_settings())
+    if (key == s.key && in_scope(run, s.scope)) return &s;
+  return nullptr;
 }
 
-std::string check_number_text(const NumberSetting& s, const std::string& text, double& value) {
-  const char* begin = text.c_str();
-  char* end = nullptr;
-  errno = 0;
-  value = std::strtod(begin, &end);
-  const bool number = !text.empty() && end == begin + text.size() && !std::isspace(text[0]);
-  if (!number)
-    return fmt::format("must be {} in {} (got {})", s.integer ? "an integer" : "a finite number",
-                       range_text(s), one_line(text));
-  return check_number(s, value);
+const ChoiceSetting* find_choice(const std::string& key, const Scenario& run) {
+  for (const ChoiceSetting& s : choice_settings())
+    if (key == s.key && in_scope(run, s.scope)) return &s;
+  return nullptr;
 }
 
 const NumberSetting& number_setting_of_flag(const std::string& flag) {
   for (const NumberSetting& s : number_settings())
     if (s.flag && flag == s.flag) return s;
-  std::abort();  // a programming error: the flag is not in the table
+  std::abort();  // a programming error: no setting has the flag
+}
+
+const NumberSetting& number_setting_of_key(const std::string& key, const std::string& owner) {
+  for (const NumberSetting& s : number_settings())
+    if (key == s.key && s.scope.owner && owner == s.scope.owner) return s;
+  std::abort();  // a programming error: the plug-in has no such key
+}
+
+bool known_key(const std::string& key) {
+  for (const NumberSetting& s : number_settings())
+    if (key == s.key) return true;
+  for (const ChoiceSetting& s : choice_settings())
+    if (key == s.key) return true;
+  return false;
+}
+
+namespace {
+
+Setting row_of(const NumberSetting& s) {
+  Setting row = s.row ? *s.row : Setting{"", nullptr, SettingKind::kNumber};
+  row.kind = SettingKind::kNumber;
+  row.low = s.low;
+  row.high = s.high;
+  row.low_open = s.low_open;
+  row.integer = s.integer;
+  row.unit = s.unit;
+  return row;
+}
+
+}  // namespace
+
+std::string range_text(const NumberSetting& s) {
+  return range_text(row_of(s));
+}
+
+std::string check_number(const NumberSetting& s, double value) {
+  return check_value(row_of(s), value);
+}
+
+std::string check_number_text(const NumberSetting& s, const std::string& text, double& value) {
+  return check_number_text(row_of(s), text, value);
 }
 
 std::string check_choice(const ChoiceSetting& s, const std::string& value) {
@@ -429,39 +311,20 @@ std::string check_choice(const ChoiceSetting& s, const std::string& value) {
   return fmt::format("must be {} (got {})", list, one_line(value));
 }
 
-std::string check_schedule(const std::vector<int>& steps, int control_horizon) {
-  const bool sizes = static_cast<int>(steps.size()) >= control_horizon &&
-                     static_cast<int>(steps.size()) <= kMaxPredictionSteps;
-  bool lengths = true;
-  for (int n : steps) lengths = lengths && n >= 1 && n <= kMaxStepMultiple;
-  if (sizes && lengths) return {};
-  return fmt::format("must list {}..{} step lengths of 1..{} Ts", control_horizon,
-                     kMaxPredictionSteps, kMaxStepMultiple);
+bool has_machine_range(const NumberSetting& setting) {
+  return setting.key == "reference.speed" || setting.key == "load.initial" ||
+         setting.key == "load.step";
 }
 
-void set_schedule(EnmpcParams<double>& params, const std::vector<int>& steps) {
-  params.step_multiples = {};
-  for (std::size_t j = 0; j < steps.size(); ++j)
-    params.step_multiples[j] = static_cast<std::uint8_t>(steps[j]);
-  params.prediction_steps = static_cast<int>(steps.size());
-}
-
-bool in_scope(const Scenario& run, SettingScope scope) {
-  switch (scope) {
-    case SettingScope::kRun:
-      return true;
-    case SettingScope::kEnmpc:
-      return run.controller_kind == ControllerKind::kEnmpc;
-    case SettingScope::kDtc:
-      return run.controller_kind == ControllerKind::kDtc;
-    case SettingScope::kFoc:
-      return run.controller_kind == ControllerKind::kFoc;
-    case SettingScope::kLmpc:
-      return run.controller_kind == ControllerKind::kLmpc;
-    case SettingScope::kAnyController:
-      return true;
-  }
-  return false;
+NumberSetting range_for_machine(const NumberSetting& setting, const std::string& machine_type) {
+  const MachineEntry* machine = find_machine(machine_type);
+  if (!machine || !has_machine_range(setting)) return setting;
+  const bool speed = setting.key == "reference.speed";
+  NumberSetting own = setting;
+  own.high = speed ? machine->speed_max : machine->load_max;
+  own.low = -own.high;
+  own.unit = speed ? machine->speed_unit : machine->load_unit;
+  return own;
 }
 
 }  // namespace enmpc::sim

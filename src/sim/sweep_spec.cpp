@@ -7,9 +7,11 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <toml++/toml.h>
 
 #include "one_line.hpp"
+#include "plugin_registry.hpp"
 #include "scenario_file.hpp"
 #include "scenario_table.hpp"
 #include "sweep_random.hpp"
@@ -45,43 +47,6 @@ std::string string_of(const std::string& source, const toml::node& node, const s
   auto s = node.value_exact<std::string>();
   if (!s) fail(source, node, key, "must be a string");
   return *s;
-}
-
-const NumberSetting* find_number(const std::string& key, const Scenario& run) {
-  for (const NumberSetting& s : number_settings())
-    if (key == s.key && in_scope(run, s.scope)) return &s;
-  return nullptr;
-}
-
-const ChoiceSetting* find_choice(const std::string& key, const Scenario& run) {
-  for (const ChoiceSetting& s : choice_settings())
-    if (key == s.key && in_scope(run, s.scope)) return &s;
-  return nullptr;
-}
-
-bool known_key(const std::string& key) {
-  for (const NumberSetting& s : number_settings())
-    if (key == s.key) return true;
-  for (const ChoiceSetting& s : choice_settings())
-    if (key == s.key) return true;
-  return false;
-}
-
-struct PlantParameter {
-  const char* name;
-  double LimParameters<double>::*member;
-};
-const PlantParameter kPlantParameters[] = {
-    {"Rs", &LimParameters<double>::Rs}, {"Rr", &LimParameters<double>::Rr},
-    {"Ls", &LimParameters<double>::Ls}, {"Lr", &LimParameters<double>::Lr},
-    {"Lm", &LimParameters<double>::Lm}, {"h", &LimParameters<double>::h},
-    {"M", &LimParameters<double>::M},   {"D", &LimParameters<double>::D},
-};
-
-double LimParameters<double>::*plant_member(const std::string& name) {
-  for (const PlantParameter& p : kPlantParameters)
-    if (name == p.name) return p.member;
-  return nullptr;
 }
 
 // The n values of linspace / logspace; the ends are exact.
@@ -195,9 +160,6 @@ MonteCarlo parse_montecarlo(const std::string& source, const toml::table& table)
       if (!list || list->empty()) fail(source, node, where, "must be a non-empty list");
       for (const toml::node& item : *list) {
         const std::string p = string_of(source, item, where);
-        if (!plant_member(p))
-          fail(source, item, where,
-               fmt::format("unknown plant parameter '{}' (allowed: Rs Rr Ls Lr Lm h M D)", p));
         if (std::find(mc.parameters.begin(), mc.parameters.end(), p) != mc.parameters.end())
           fail(source, item, where, fmt::format("'{}' is listed twice", p));
         mc.parameters.push_back(p);
@@ -208,7 +170,6 @@ MonteCarlo parse_montecarlo(const std::string& source, const toml::table& table)
     }
   }
   if (!has_samples) fail(source, table, "montecarlo.samples", "missing: how many plants to draw");
-  if (mc.parameters.empty()) mc.parameters = perturbable_parameters();
   return mc;
 }
 
@@ -343,6 +304,17 @@ void parse(const toml::table& root, const std::string& source, SweepSpec& spec) 
   if (montecarlo) spec.montecarlo = parse_montecarlo(source, *montecarlo);
 
   for (const Scenario& run : file.runs) spec.families.push_back({run, {}, 1, 0, {}});
+  if (spec.montecarlo) {
+    // The parameters of the base scenario's machine (every family has it) that are numbers.
+    MonteCarlo& mc = *spec.montecarlo;
+    const std::vector<std::string> allowed = perturbable_parameters(file.runs.front());
+    if (mc.parameters.empty()) mc.parameters = allowed;
+    for (const std::string& p : mc.parameters)
+      if (std::find(allowed.begin(), allowed.end(), p) == allowed.end())
+        fail(source, *montecarlo, "montecarlo.parameters",
+             fmt::format("'{}' is not a parameter of machine {} (allowed: {})", one_line(p),
+                         file.runs.front().machine.type, fmt::join(allowed, " ")));
+  }
   for (std::size_t i = 0; i < spec.axes.size(); ++i) {
     const SweepAxis& axis = spec.axes[i];
     const toml::table& table = *axes->get(i)->as_table();
@@ -355,7 +327,7 @@ void parse(const toml::table& root, const std::string& source, SweepSpec& spec) 
         if (!find_number(axis.key, family.base) && !find_choice(axis.key, family.base))
           fail(source, table, context + ".key",
                fmt::format("{} is not a key of controller '{}' (type {})", axis.key,
-                           family.base.label, controller_kind_name(family.base.controller_kind)));
+                           family.base.label, family.base.controller.type));
       } else if (!find_number(axis.key, family.base) && !find_choice(axis.key, family.base)) {
         continue;
       }
@@ -448,8 +420,11 @@ AxisValue axis_value(const SweepSpec& spec, const SweepFamily& family, std::size
 
 }  // namespace
 
-const std::vector<std::string>& perturbable_parameters() {
-  static const std::vector<std::string> names = {"Rs", "Rr", "Ls", "Lr", "Lm", "h", "M", "D"};
+std::vector<std::string> perturbable_parameters(const Scenario& run) {
+  std::vector<std::string> names;
+  if (const MachineEntry* machine = find_machine(run.machine.type))
+    for (const Setting& s : machine->settings)
+      if (s.kind == SettingKind::kNumber && !s.integer) names.emplace_back(s.key);
   return names;
 }
 
@@ -509,7 +484,8 @@ SweepPoint sweep_point(const SweepSpec& spec, long id) {
                                 ? 1.0 + mc.spread * random.normal()
                                 : 1.0 + mc.spread * (2.0 * random.uniform() - 1.0);
       point.factors.push_back(factor);
-      point.scenario.plant.*plant_member(name) *= factor;
+      // The plant's value of the parameter (nominal, or as [plant] or an axis set it).
+      point.scenario.plant.set(name, plant_json(point.scenario)[name].get<double>() * factor);
     }
     point.invalid = validate(point.scenario);
   }

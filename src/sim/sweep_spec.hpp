@@ -95,6 +95,6 @@ SweepPoint sweep_point(const SweepSpec& spec, long id);
 std::string check_points(const SweepSpec& spec);
 
 // Names of the plant parameters a Monte-Carlo sweep may perturb (Table 2).
-const std::vector<std::string>& perturbable_parameters();
+std::vector<std::string> perturbable_parameters(const Scenario& run);
 
 }  // namespace enmpc::sim

@@ -9,30 +9,12 @@
 
 #include <fmt/format.h>
 
-#include "lmpc_settings.hpp"
+#include "controller_table.hpp"
 #include "plugin_registry.hpp"
 
 namespace enmpc::sim {
 
-nlohmann::json parameters_json(const LimParameters<double>& p) {
-  return {{"Rs", p.Rs}, {"Rr", p.Rr},         {"Ls", p.Ls},   {"Lr", p.Lr},
-          {"Lm", p.Lm}, {"h", p.h},           {"M", p.M},     {"D", p.D},
-          {"np", p.np}, {"sigma", p.sigma()}, {"Tr", p.Tr()}, {"kf", p.kf()}};
-}
-
 namespace {
-
-const char* integral_prediction_name(IntegralPrediction mode) {
-  switch (mode) {
-    case IntegralPrediction::kScaledByStepLength:
-      return "scaled";
-    case IntegralPrediction::kPerStep:
-      return "per-step";
-    case IntegralPrediction::kFrozen:
-      return "frozen";
-  }
-  return "unknown";
-}
 
 nlohmann::json breakpoints_json(const std::vector<Breakpoint>& points) {
   nlohmann::json list = nlohmann::json::array();
@@ -40,92 +22,20 @@ nlohmann::json breakpoints_json(const std::vector<Breakpoint>& points) {
   return list;
 }
 
-const char* force_limit_name(DtcForceLimit limit) {
-  return limit == DtcForceLimit::kReference ? "reference" : "mean";
-}
-
 }  // namespace
 
-nlohmann::json controller_json(const Scenario& s) {
-  switch (s.controller_kind) {
-    case ControllerKind::kDtc:
-      return {{"type", "dtc"},
-              {"Ts", s.dtc.Ts},
-              {"flux_reference", s.dtc.flux_reference},
-              {"flux_band", s.dtc.flux_band},
-              {"force_band", s.dtc.force_band},
-              {"speed_kp", s.dtc.speed_kp},
-              {"speed_ki", s.dtc.speed_ki},
-              {"force_max", s.dtc.force_max},
-              {"force_limit", force_limit_name(s.dtc.force_limit)},
-              {"model", parameters_json(s.dtc.model)}};
-    case ControllerKind::kFoc:
-      return {{"type", "foc"},
-              {"carrier_frequency", s.foc.carrier_frequency},
-              {"rotor_flux_reference", s.foc.rotor_flux_reference},
-              {"speed_kp", s.foc.speed_kp},
-              {"speed_ki", s.foc.speed_ki},
-              {"force_max", s.foc.force_max},
-              {"current_kp", s.foc.current_kp},
-              {"current_ki", s.foc.current_ki},
-              {"current_limit", s.foc.current_max},
-              {"decoupling", s.foc.decoupling},
-              {"model", parameters_json(s.foc.model)}};
-    case ControllerKind::kLmpc:
-      return lmpc_json(s.lmpc);
-    case ControllerKind::kEnmpc:
-      break;
-  }
-  const EnmpcParams<double>& c = s.controller;
-  nlohmann::json steps = nlohmann::json::array();
-  for (int j = 0; j < c.prediction_steps; ++j) steps.push_back(c.step_multiples[j]);
-  nlohmann::json weights = nlohmann::json::array();
-  for (int j = 0; j < c.control_horizon; ++j) weights.push_back(c.P[j]);
-  return {{"type", "enmpc"},
-          {"Ts", c.Ts},
-          {"Nu", c.control_horizon},
-          {"prediction_step_periods", steps},
-          {"prediction_interval_periods", c.horizon_periods()},
-          {"Q", c.Q},
-          {"Pi", c.Pi},
-          {"K", c.K},
-          {"P", weights},
-          {"integral_limit", c.integral_limit},
-          {"integral_prediction", integral_prediction_name(c.integral_prediction)},
-          {"load_knowledge", c.load_knowledge == LoadKnowledge::kMeasured ? "measured" : "none"},
-          {"reference_preview", c.reference_preview},
-          {"computation_delay_periods", c.computation_delay},
-          {"node_budget", c.node_budget ? static_cast<double>(*c.node_budget) : 0.0},
-          {"formulation", c.tradeoff() ? "tradeoff" : "paper"},
-          {"terminal_weight", c.terminal_weight},
-          {"flux_weight", c.flux_weight},
-          {"flux_reference", c.flux_reference},
-          {"flux_time", c.flux_time},
-          {"cost_to_go_time", c.cost_to_go_time},
-          {"load_observer_time", c.load_observer_time},
-          {"offset_time", c.offset_time},
-          {"current_weight", s.current_weight},
-          {"flux_source", s.flux_source == FluxSource::kTrue ? "true" : "estimated"},
-          {"model", parameters_json(c.model)}};
-}
-
 nlohmann::json scenario_json(const Scenario& s) {
-  nlohmann::json controller = controller_json(s);
-  controller["flux_estimator"] = flux_estimator_name(s.flux_estimator);
-  controller["flux_crossover"] = s.flux_crossover;
-  // Written for float runs only, so the summaries of double runs stay what they were.
-  if (s.controller_kind == ControllerKind::kEnmpc &&
-      s.controller_precision == ControllerPrecision::kFloat)
-    controller["precision"] = "float";
+  const ControllerEntry* controller = find_controller(s.controller.type);
+  const DriveLimits limits = effective_limits(s);
   return {
       {"name", s.name},
       {"label", s.label},
-      {"plant", parameters_json(s.plant)},
+      {"plant", plant_json(s)},
       {"vdc", s.vdc},
       {"machine", machine_json(s)},
       {"converter", converter_json(s)},
-      {"limits", {{"flux_max", s.controller.flux_max}, {"current_max", s.controller.current_max}}},
-      {"controller", controller},
+      {"limits", {{"flux_max", limits.flux_max}, {"current_max", limits.current_max}}},
+      {"controller", controller ? controller->settings_json(s) : nlohmann::json{}},
       {"reference_breakpoints", breakpoints_json(s.reference.points())},
       {"load", {{"initial", s.load.initial()}, {"steps", breakpoints_json(s.load.steps())}}},
       {"duration", s.duration},

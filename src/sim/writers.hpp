@@ -13,9 +13,6 @@
 
 namespace enmpc::sim {
 
-// LIM parameters (Table 2 and the derived sigma, Tr, kf) as summary.json writes them.
-nlohmann::json parameters_json(const LimParameters<double>& p);
-
 // All settings of a scenario, as written into summary.json.
 nlohmann::json scenario_json(const Scenario& scenario);
 nlohmann::json summary_json(const Scenario& scenario, const SimulationResult& result,

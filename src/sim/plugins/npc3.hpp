@@ -1,0 +1,45 @@
+#pragma once
+// Converter plug-in: the three-level neutral-point-clamped inverter (converter.type = "npc3",
+// include/enmpc/inverter/npc3_converter.hpp, docs/converters.md): 27 states, -1 <-> +1 forbidden,
+// two dc-link capacitors. [converter] holds the capacitance; vdc stays the run's.
+
+#include <fmt/format.h>
+
+#include "converter_plugin.hpp"
+#include "enmpc/inverter/npc3_converter.hpp"
+
+namespace enmpc::sim {
+
+struct Npc3Plugin {
+  static constexpr const char* kType = "npc3";
+  static constexpr const char* kDescription =
+      "three-level neutral-point-clamped inverter: 27 states, -1 <-> +1 forbidden, two dc-link "
+      "capacitors (docs/converters.md)";
+  using Model = Npc3Converter<double>;
+  using Parameters = Npc3Parameters<double>;
+
+  static constexpr PluginField<Parameters> kFields[] = {
+      {number_key("capacitance", 0, 1, true, false, "F",
+                  "Each of the two dc-link capacitors; default 1e-3"),
+       &Parameters::capacitance},
+  };
+  static constexpr auto kSettings = field_settings(kFields);
+
+  static constexpr std::span<const Setting> settings() { return kSettings; }
+  static Parameters parameters(const Scenario& s) {
+    Parameters p;
+    p.vdc = s.vdc;
+    read_fields(s.converter, kFields, p);
+    return p;
+  }
+  static Model model(const Parameters& p) { return Model(p); }
+  static std::string check(const Parameters& p) {
+    const Npc3ParameterError e = p.validate();
+    return e == Npc3ParameterError::kNone ? std::string() : describe(e);
+  }
+  static nlohmann::json parameters_json(const Parameters& p) {
+    return {{"vdc", p.vdc}, {"capacitance", p.capacitance}};
+  }
+};
+
+}  // namespace enmpc::sim
