@@ -1,7 +1,7 @@
 // The Python module `enmpc` (pybind11): enmpc.run() simulates a scenario and returns its
 // summary (the summary.json of `enmpc run`, as a dict) and its trace (NumPy arrays), with no
 // file written; enmpc.Controller wraps the C interface (include/enmpc/enmpc.h) for closed
-// loops written in Python; enmpc.Plant gives such loops the scenario's plant, profiles and clock.
+// loops written in Python; enmpc.Plant gives such loops the scenario's own closed loop.
 // Bad input raises ValueError with the one-line message the CLI prints.
 
 #include <pybind11/numpy.h>
@@ -22,7 +22,8 @@
 #include "sim/column_trace.hpp"
 #include "sim/metrics.hpp"
 #include "sim/one_line.hpp"
-#include "sim/plant.hpp"
+#include "sim/external_loop.hpp"
+#include "sim/overrides.hpp"
 #include "sim/scenario_file.hpp"
 #include "sim/settings.hpp"
 #include "sim/simulation.hpp"
@@ -37,10 +38,21 @@ namespace {
   throw py::value_error(sim::one_line(message));
 }
 
-// A Python value as TOML (dicts become tables; lists arrays).
-void put(toml::table& table, const std::string& key, const py::handle& value);
+// Nesting deeper than any scenario file has (a table in a list in a table...): a cyclic or
+// absurdly deep dict is refused before it can exhaust the stack.
+constexpr int kMaxDictDepth = 16;
 
-toml::array to_array(const py::handle& list) {
+// A Python value as TOML (dicts become tables; lists arrays).
+void put(toml::table& table, const std::string& key, const py::handle& value, int depth);
+
+void check_depth(int depth) {
+  if (depth > kMaxDictDepth)
+    fail(fmt::format("scenario dict: nested more than {} levels deep (or it contains itself)",
+                     kMaxDictDepth));
+}
+
+toml::array to_array(const py::handle& list, int depth) {
+  check_depth(depth);
   toml::array array;
   for (const py::handle item : list) {
     if (py::isinstance<py::bool_>(item))
@@ -53,10 +65,10 @@ toml::array to_array(const py::handle& list) {
       array.push_back(item.cast<std::string>());
     else if (py::isinstance<py::dict>(item)) {
       toml::table t;
-      for (const auto& kv : item.cast<py::dict>()) put(t, py::str(kv.first), kv.second);
+      for (const auto& kv : item.cast<py::dict>()) put(t, py::str(kv.first), kv.second, depth + 1);
       array.push_back(std::move(t));
     } else if (py::isinstance<py::list>(item) || py::isinstance<py::tuple>(item)) {
-      array.push_back(to_array(item));
+      array.push_back(to_array(item, depth + 1));
     } else {
       fail(fmt::format("scenario dict: unsupported value {}", std::string(py::repr(item))));
     }
@@ -64,7 +76,8 @@ toml::array to_array(const py::handle& list) {
   return array;
 }
 
-void put(toml::table& table, const std::string& key, const py::handle& value) {
+void put(toml::table& table, const std::string& key, const py::handle& value, int depth) {
+  check_depth(depth);
   if (py::isinstance<py::bool_>(value))
     table.insert_or_assign(key, value.cast<bool>());
   else if (py::isinstance<py::int_>(value))
@@ -75,10 +88,10 @@ void put(toml::table& table, const std::string& key, const py::handle& value) {
     table.insert_or_assign(key, value.cast<std::string>());
   else if (py::isinstance<py::dict>(value)) {
     toml::table t;
-    for (const auto& kv : value.cast<py::dict>()) put(t, py::str(kv.first), kv.second);
+    for (const auto& kv : value.cast<py::dict>()) put(t, py::str(kv.first), kv.second, depth + 1);
     table.insert_or_assign(key, std::move(t));
   } else if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
-    table.insert_or_assign(key, to_array(value));
+    table.insert_or_assign(key, to_array(value, depth + 1));
   } else {
     fail(fmt::format("scenario dict: {}: unsupported value {}", key, std::string(py::repr(value))));
   }
@@ -97,7 +110,7 @@ sim::ScenarioFile scenario_from(const py::object& scenario) {
   }
   if (py::isinstance<py::dict>(scenario)) {
     toml::table table;
-    for (const auto& kv : scenario.cast<py::dict>()) put(table, py::str(kv.first), kv.second);
+    for (const auto& kv : scenario.cast<py::dict>()) put(table, py::str(kv.first), kv.second, 1);
     std::ostringstream text;
     text << table;
     if (!sim::parse_scenario(text.str(), "<dict>", file, error)) fail(error);
@@ -121,7 +134,7 @@ sim::ScenarioFile scenario_from(const py::object& scenario) {
   return file;
 }
 
-// "node_budget" -> "--node-budget".
+// "ramp_time" -> "--ramp-time".
 std::string flag_of(const std::string& name) {
   std::string flag = "--" + name;
   for (char& c : flag)
@@ -129,39 +142,60 @@ std::string flag_of(const std::string& name) {
   return flag;
 }
 
-// Applies keyword overrides as the CLI applies its flags (the same checks and messages).
+// A keyword's value as the command line would give it: a number as its shortest exact text, a
+// list of numbers separated by commas, a bool as true/false, a string as it is.
+std::string text_of(const std::string& what, const py::handle& value) {
+  if (py::isinstance<py::bool_>(value)) return value.cast<bool>() ? "true" : "false";
+  if (py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value))
+    return fmt::format("{}", value.cast<double>());
+  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
+    std::string text;
+    for (const py::handle item : value) {
+      if (!(py::isinstance<py::int_>(item) || py::isinstance<py::float_>(item)) ||
+          py::isinstance<py::bool_>(item))
+        fail(fmt::format("{}: a list holds numbers only (got {})", what, std::string(py::repr(item))));
+      text += fmt::format("{}{}", text.empty() ? "" : ",", item.cast<double>());
+    }
+    return text;
+  }
+  fail(fmt::format("{}: unsupported value {}", what, std::string(py::repr(value))));
+}
+
+// Applies keyword overrides as the CLI applies its flags (the same checks and messages):
+// `settings` is a dict of any keys of a scenario file ({"controller.node_budget": 4000}), the
+// other keywords are `enmpc run` flags without the dashes.
 void apply(sim::ScenarioFile& file, const py::kwargs& overrides) {
+  std::vector<std::pair<std::string, std::string>> keys;
   for (const auto& kv : overrides) {
     const std::string name = py::str(kv.first);
+    if (name == "settings") {
+      if (!py::isinstance<py::dict>(kv.second))
+        fail("settings must be a dict of scenario keys, e.g. {\"controller.node_budget\": 4000}");
+      for (const auto& setting : kv.second.cast<py::dict>()) {
+        const std::string key = py::str(setting.first);
+        keys.emplace_back(key, text_of("settings." + key, setting.second));
+      }
+      continue;
+    }
     const std::string flag = flag_of(name);
-    bool known = false;
-    for (const sim::NumberSetting& s : sim::number_settings()) {
-      if (!s.flag || flag != s.flag) continue;
-      known = true;
-      if (py::isinstance<py::bool_>(kv.second) ||
-          !(py::isinstance<py::int_>(kv.second) || py::isinstance<py::float_>(kv.second)))
-        fail(fmt::format("{} must be a number (got {})", flag, std::string(py::repr(kv.second))));
-      const double value = kv.second.cast<double>();
-      if (std::string e = sim::check_number(s, value); !e.empty())
-        fail(fmt::format("{} {}", s.flag, e));
-      for (sim::Scenario& run : file.runs)
-        if (sim::in_scope(run, s.scope)) s.set(run, value);
-    }
-    for (const sim::ChoiceSetting& s : sim::choice_settings()) {
-      if (!s.flag || flag != s.flag) continue;
-      known = true;
-      const std::string value = py::str(kv.second);
-      if (std::string e = sim::check_choice(s, value); !e.empty())
-        fail(fmt::format("{} {}", s.flag, e));
-      for (sim::Scenario& run : file.runs)
-        if (sim::in_scope(run, s.scope)) s.set(run, value);
-    }
-    if (!known)
-      fail(
-          fmt::format("unknown override {}: use the name of an `enmpc run` flag without the "
-                      "dashes, '-' written '_' (e.g. speed=0.1, node_budget=4000)",
-                      name));
+    if (sim::numbers_with_flag(flag).empty() && sim::choices_with_flag(flag).empty())
+      fail(fmt::format("unknown override {}: use the name of an `enmpc run` flag without the "
+                       "dashes, '-' written '_' (e.g. speed=0.1, nu=2), or settings={{KEY: "
+                       "VALUE}} for any key of a scenario file",
+                       name));
+    if (!sim::numbers_with_flag(flag).empty() &&
+        (py::isinstance<py::bool_>(kv.second) ||
+         !(py::isinstance<py::int_>(kv.second) || py::isinstance<py::float_>(kv.second) ||
+           py::isinstance<py::list>(kv.second) || py::isinstance<py::tuple>(kv.second))))
+      fail(fmt::format("{} must be a number (got {})", flag, std::string(py::repr(kv.second))));
+    if (std::string e = sim::apply_flag(file.runs, flag, text_of(flag, kv.second)); !e.empty())
+      fail(e);
   }
+  for (const auto& [key, text] : keys)
+    if (std::string e = sim::apply_setting_text(file.runs, key, text, "settings." + key);
+        !e.empty())
+      fail(e);
   for (const sim::Scenario& run : file.runs)
     if (std::string e = sim::validate(run); !e.empty()) fail(e);
 }
@@ -367,41 +401,42 @@ class Controller {
   enmpc_params params_{};
 };
 
-// --- Plant: the scenario's plant, profiles and clock -------------------------------------
+// --- Plant: the scenario's closed loop, driven from Python ----------------------------
 
 class PlantLoop {
  public:
   explicit PlantLoop(const py::object& scenario, const py::kwargs& overrides) {
     sim::ScenarioFile file = scenario_from(scenario);
     apply(file, overrides);
+    if (file.runs.size() != 1)
+      fail(fmt::format("Plant takes a scenario with one controller (its period is the loop's); "
+                       "this one has {}",
+                       file.runs.size()));
     scenario_ = file.runs.front();
-    plant_ = std::make_unique<sim::Plant>(scenario_.plant, scenario_.plant_substeps);
-    voltages_ = voltage_table(scenario_.vdc);
+    loop_ = sim::make_external_loop(scenario_);
   }
   py::dict state() const {
-    const LimState<double>& x = plant_->state();
     py::dict d;
-    d["i_alpha"] = x.i_alpha;
-    d["i_beta"] = x.i_beta;
-    d["lambda_alpha"] = x.lambda_alpha;
-    d["lambda_beta"] = x.lambda_beta;
-    d["v"] = x.v;
+    for (const auto& [name, value] : loop_->state()) d[py::str(name)] = value;
     return d;
   }
-  // Holds switch state u over one period Ts as the simulator does; false if it diverged.
-  bool advance(int u, double load_force) {
-    if (u < 0 || u > 7) fail("switch_state: an index 0..7 into U (eq 10)");
-    return plant_->advance(voltages_[u], load_force, Ts(), scenario_.plant_substeps);
+  // Holds switch state u over one period as the simulator does, under the scenario's load;
+  // False once the plant became non-finite or diverged.
+  bool advance(int u) {
+    if (u < 0 || u >= loop_->switch_states())
+      fail(fmt::format("switch_state: an index 0..{} of the converter's switch states",
+                       loop_->switch_states() - 1));
+    return loop_->advance(u).empty();
   }
   double reference(double t) const { return scenario_.reference(t); }
   double load(double t) const { return scenario_.load(t); }
-  double Ts() const { return sim::control_period(scenario_); }
+  double time() const { return loop_->time(); }
+  double Ts() const { return loop_->period(); }
   long steps() const { return sim::step_count(scenario_); }
 
  private:
   sim::Scenario scenario_;
-  std::unique_ptr<sim::Plant> plant_;
-  std::array<AlphaBeta<double>, kSwitchStateCount> voltages_{};
+  std::unique_ptr<sim::ExternalLoop> loop_;
 };
 
 }  // namespace
@@ -415,7 +450,8 @@ PYBIND11_MODULE(enmpc, m) {
 
 scenario: None (the paper's 2 m/s experiment), a path to a scenario file, TOML text, or a
 dict with the keys of a scenario file. Keyword overrides are `enmpc run` flags without the
-dashes ('-' written '_'): run(None, speed=0.1, nu=2, precision="float").
+dashes ('-' written '_'), and settings={KEY: VALUE} sets any key of a scenario file:
+run(None, speed=0.1, nu=2, precision="float", settings={"controller.node_budget": 4000}).
 
 Returns {"label", "summary", "trace"}: summary is the dict of summary.json, trace a dict of
 NumPy arrays (t, w, v, i_alpha, i_beta, lambda_alpha, lambda_beta, lambda_alpha_est,
@@ -448,16 +484,21 @@ limits_hit, budget_exhausted, fault.)")
       .def_property_readonly("Ts", &Controller::Ts, "Sampling period [s].")
       .def_property_readonly("control_horizon", &Controller::control_horizon, "Nu.");
 
-  py::class_<PlantLoop>(m, "Plant", R"(A scenario's simulated LIM (RK4), reference and load, for
-closed loops written in Python; the same arguments as run().)")
+  py::class_<PlantLoop>(m, "Plant", R"(A scenario's closed loop (the one `enmpc run` steps: its
+machine, converter, sub-steps, reference, load and limits) for a controller written in Python;
+the same arguments as run(), one controller (its period is the loop's).)")
       .def(py::init<const py::object&, const py::kwargs&>(), py::arg("scenario") = py::none())
       .def_property_readonly("state", &PlantLoop::state,
-                             "True plant state: i_alpha, i_beta [A], lambda_alpha, lambda_beta "
-                             "[Wb], v [m/s].")
-      .def("advance", &PlantLoop::advance, py::arg("switch_state"), py::arg("load_force"),
-           "Hold a switch state over one period; False if the state became non-finite.")
-      .def("reference", &PlantLoop::reference, py::arg("t"), "Speed reference w(t) [m/s].")
-      .def("load", &PlantLoop::load, py::arg("t"), "Load force F_L(t) [N].")
+                             "True plant state by name, in the machine's units: the LIM's "
+                             "i_alpha, i_beta [A], lambda_alpha, lambda_beta [Wb], v [m/s]; the "
+                             "PMSM's i_d, i_q [A], omega_m [rad/s], theta_e [rad]; the NPC's "
+                             "v_np [V].")
+      .def("advance", &PlantLoop::advance, py::arg("switch_state"),
+           "Hold a switch state (an index of the converter's states) over one period under the "
+           "scenario's load; False once the plant became non-finite or diverged.")
+      .def("reference", &PlantLoop::reference, py::arg("t"), "Speed reference w(t).")
+      .def("load", &PlantLoop::load, py::arg("t"), "Load F_L(t) [N] or torque [N m].")
+      .def_property_readonly("time", &PlantLoop::time, "Start of the next period [s].")
       .def_property_readonly("Ts", &PlantLoop::Ts, "Control period [s].")
       .def_property_readonly("steps", &PlantLoop::steps, "Control periods in the scenario.");
 }

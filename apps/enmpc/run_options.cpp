@@ -10,6 +10,7 @@
 #include "sim/controller_table.hpp"
 #include "sim/one_line.hpp"
 #include "sim/plugin_registry.hpp"
+#include "sim/overrides.hpp"
 #include "sim/settings.hpp"
 
 namespace enmpc::app {
@@ -49,125 +50,13 @@ sim::Scenario defaults_for(const sim::SettingScope& scope) {
   return s;
 }
 
-// Numbers separated by commas (a list key's flag value), each checked by `check`.
-bool parse_list(const std::string& text, std::vector<double>& values) {
-  std::stringstream stream(text);
-  std::string item;
-  values.clear();
-  while (std::getline(stream, item, ',')) {
-    char* end = nullptr;
-    const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || end != item.c_str() + item.size()) return false;
-    values.push_back(x);
-  }
-  return !values.empty();
-}
-
-// Every setting with `flag` (the owners that share it), in table order.
-std::vector<const sim::NumberSetting*> numbers_with_flag(const std::string& flag) {
-  std::vector<const sim::NumberSetting*> all;
-  for (const sim::NumberSetting& s : sim::number_settings())
-    if (s.flag && flag == s.flag) all.push_back(&s);
-  return all;
-}
-std::vector<const sim::ChoiceSetting*> choices_with_flag(const std::string& flag) {
-  std::vector<const sim::ChoiceSetting*> all;
-  for (const sim::ChoiceSetting& s : sim::choice_settings())
-    if (s.flag && flag == s.flag) all.push_back(&s);
-  return all;
-}
-
 // "controller.nu of enmpc, lmpc"
 std::string owners_text(const std::string& key, const std::vector<std::string>& owners) {
   if (owners.empty() || owners.front().empty()) return key;
   return fmt::format("{} of {}", key, fmt::join(owners, ", "));
 }
 
-// Sets a number setting from the text of a flag or of --set in one run.
-std::string set_number(sim::Scenario& run, const sim::NumberSetting& s, const std::string& text,
-                       const std::string& what) {
-  const sim::NumberSetting range = sim::range_for_machine(s, run.machine.type);
-  if (s.is_list()) {
-    std::vector<double> values;
-    if (!parse_list(text, values))
-      return fmt::format("{} must be numbers separated by commas, each {} (got {})", what,
-                         sim::range_text(range), sim::one_line(text));
-    if (values.size() > s.row->max_entries)
-      return fmt::format("{} must list 1..{} values (got {})", what, s.row->max_entries,
-                         values.size());
-    for (double x : values)
-      if (std::string e = sim::check_number(range, x); !e.empty())
-        return fmt::format("{} {}", what, e);
-    s.set_list(run, values);
-    return {};
-  }
-  double value = 0;
-  if (std::string e = sim::check_number_text(range, text, value); !e.empty())
-    return fmt::format("{} {}", what, e);
-  s.set(run, value);
-  return {};
-}
-
-std::string set_choice(sim::Scenario& run, const sim::ChoiceSetting& s, const std::string& text,
-                       const std::string& what) {
-  if (std::string e = sim::check_choice(s, text); !e.empty()) return fmt::format("{} {}", what, e);
-  s.set(run, text);
-  return {};
-}
-
-// Applies a flag to every run that has a setting with it; names the flag's owners if none has.
-std::string apply_flag(std::vector<sim::Scenario>& runs, const std::string& flag,
-                       const std::string& text) {
-  const auto numbers = numbers_with_flag(flag);
-  const auto choices = choices_with_flag(flag);
-  bool applied = false;
-  std::set<std::string> owners;
-  for (sim::Scenario& run : runs) {
-    for (const sim::NumberSetting* s : numbers) {
-      if (s->scope.owner) owners.insert(s->scope.owner);
-      if (!sim::in_scope(run, s->scope)) continue;
-      if (std::string e = set_number(run, *s, text, flag); !e.empty()) return e;
-      applied = true;
-      break;
-    }
-    for (const sim::ChoiceSetting* s : choices) {
-      if (s->scope.owner) owners.insert(s->scope.owner);
-      if (!sim::in_scope(run, s->scope)) continue;
-      if (std::string e = set_choice(run, *s, text, flag); !e.empty()) return e;
-      applied = true;
-      break;
-    }
-  }
-  if (applied) return {};
-  std::vector<std::string> types;
-  for (const sim::Scenario& run : runs) types.push_back(run.controller.type);
-  return fmt::format("{} is a setting of {}: no run here has one (the runs: {} on {})", flag,
-                     fmt::join(owners, ", "), fmt::join(types, ", "),
-                     runs.empty() ? "" : runs.front().machine.type);
-}
-
 }  // namespace
-
-std::string apply_setting_text(std::vector<sim::Scenario>& runs, const std::string& key,
-                               const std::string& text, const std::string& what) {
-  bool known = false, applied = false;
-  for (sim::Scenario& run : runs) {
-    if (const sim::NumberSetting* s = sim::find_number(key, run)) {
-      if (std::string e = set_number(run, *s, text, what); !e.empty()) return e;
-      applied = true;
-    } else if (const sim::ChoiceSetting* c = sim::find_choice(key, run)) {
-      if (std::string e = set_choice(run, *c, text, what); !e.empty()) return e;
-      applied = true;
-    }
-  }
-  if (applied) return {};
-  known = sim::known_key(key);
-  if (!known)
-    return fmt::format("{}: {} is no key of any table (docs/scenarios.md lists them)", what,
-                       sim::one_line(key));
-  return fmt::format("{}: {} is not a key of this run's machine, converter or controller", what,
-                     sim::one_line(key));
-}
 
 void add_run_options(CLI::App& cmd, RunOptions& o) {
   cmd.add_option("scenario", o.scenario_file,
@@ -216,10 +105,10 @@ void add_run_options(CLI::App& cmd, RunOptions& o) {
     if (!declared.insert(flag).second) return;
     std::vector<std::string> owners;
     std::string groups;
-    for (const sim::NumberSetting* s : numbers_with_flag(flag))
+    for (const sim::NumberSetting* s : sim::numbers_with_flag(flag))
       if (s->scope.owner && std::find(owners.begin(), owners.end(), s->scope.owner) == owners.end())
         owners.emplace_back(s->scope.owner);
-    for (const sim::ChoiceSetting* s : choices_with_flag(flag))
+    for (const sim::ChoiceSetting* s : sim::choices_with_flag(flag))
       if (s->scope.owner && std::find(owners.begin(), owners.end(), s->scope.owner) == owners.end())
         owners.emplace_back(s->scope.owner);
     const bool machines = scope.table == sim::SettingTable::kMachine ||
@@ -326,23 +215,23 @@ std::string runs_from(const RunOptions& o, sim::ScenarioFile& file) {
   // its own experiment, which the other flags override.
   for (const char* first : {"--machine", "--converter"})
     if (given(o, first))
-      if (std::string e = apply_flag(file.runs, first, o.values.at(first)); !e.empty()) return e;
+      if (std::string e = sim::apply_flag(file.runs, first, o.values.at(first)); !e.empty()) return e;
   std::set<std::string> done = {"--machine", "--converter"};
   for (const sim::ChoiceSetting& s : sim::choice_settings())
     if (s.flag && given(o, s.flag) && done.insert(s.flag).second)
-      if (std::string e = apply_flag(file.runs, s.flag, o.values.at(s.flag)); !e.empty()) return e;
+      if (std::string e = sim::apply_flag(file.runs, s.flag, o.values.at(s.flag)); !e.empty()) return e;
   for (const sim::NumberSetting& s : sim::number_settings())
     if (s.flag && given(o, s.flag) && done.insert(s.flag).second)
-      if (std::string e = apply_flag(file.runs, s.flag, o.values.at(s.flag)); !e.empty()) return e;
+      if (std::string e = sim::apply_flag(file.runs, s.flag, o.values.at(s.flag)); !e.empty()) return e;
   for (const std::string& set : o.sets) {
     const std::size_t at = set.find('=');
-    if (std::string e = apply_setting_text(file.runs, set.substr(0, at), set.substr(at + 1),
+    if (std::string e = sim::apply_setting_text(file.runs, set.substr(0, at), set.substr(at + 1),
                                            "--set " + sim::one_line(set.substr(0, at)));
         !e.empty())
       return e;
   }
   if (o.true_flux)
-    if (std::string e = apply_setting_text(file.runs, "controller.flux_source", "true",
+    if (std::string e = sim::apply_setting_text(file.runs, "controller.flux_source", "true",
                                            "--true-flux");
         !e.empty())
       return e;

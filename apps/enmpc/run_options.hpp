@@ -34,9 +34,4 @@ void add_run_options(CLI::App& command, RunOptions& options);
 // every flag that was given applied. Returns "" or one line naming the flag or key.
 std::string runs_from(const RunOptions& options, sim::ScenarioFile& file);
 
-// Sets `key` (a full file key: "duration", "controller.Q", "machine.Rs", ...) to the value of
-// `text` in every run that has it; "" or one line naming `what` (the flag) and what is allowed.
-std::string apply_setting_text(std::vector<sim::Scenario>& runs, const std::string& key,
-                               const std::string& text, const std::string& what);
-
 }  // namespace enmpc::app

@@ -7,6 +7,8 @@ add_library(enmpc_sim STATIC
   simulation.cpp
   flux_estimator.cpp
   settings.cpp
+  overrides.cpp
+  external_loop.cpp
   one_line.cpp
   scenario_file.cpp
   comparison.cpp

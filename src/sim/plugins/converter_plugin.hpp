@@ -5,6 +5,8 @@
 #include <concepts>
 #include <span>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -25,6 +27,8 @@ concept ConverterPlugin = requires(const Scenario& s, const typename P::Paramete
   { P::model(p) } -> std::same_as<typename P::Model>;
   { P::check(p) } -> std::same_as<std::string>;
   { P::parameters_json(p) } -> std::same_as<nlohmann::json>;
+  // The converter's own state by name (empty for a stiff dc link).
+  { P::state_values(typename P::Model::State{}) } -> std::same_as<std::vector<std::pair<std::string, double>>>;
 };
 
 }  // namespace enmpc::sim

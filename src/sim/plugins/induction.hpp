@@ -15,6 +15,8 @@ struct InductionPlugin {
       "rotary squirrel-cage induction machine (Krause's 3 hp; docs/machines.md): rad/s, N m";
   static constexpr MachineUnits kUnits = kRotaryUnits;
   using Parameters = InductionParameters<double>;
+  // The names of the state's entries (Model::State::to_array()), in the machine's units.
+  static constexpr const char* kStateNames[] = {"i_alpha", "i_beta", "lambda_alpha", "lambda_beta", "omega_m"};
   using Model = InductionMachine<double>;
 
   static constexpr PluginField<Parameters> kFields[] = {

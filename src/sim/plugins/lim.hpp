@@ -46,6 +46,8 @@ struct LimPlugin {
       "otherwise";
   static constexpr MachineUnits kUnits = kLinearUnits;
   using Parameters = LimParameters<double>;
+  // The names of the state's entries (Model::State::to_array()), in the machine's units.
+  static constexpr const char* kStateNames[] = {"i_alpha", "i_beta", "lambda_alpha", "lambda_beta", "v"};
   using Model = LimMachine<double>;
 
   // Parameters seen as a struct with one LimParameters member: the LIM itself.

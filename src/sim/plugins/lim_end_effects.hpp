@@ -15,6 +15,8 @@ struct LimEndEffectsPlugin {
       "the LIM with Duncan's end effects (docs/machines.md); controllers keep the plain LIM model";
   static constexpr MachineUnits kUnits = kLinearUnits;
   using Parameters = LimEndEffectsParameters<double>;
+  // The names of the state's entries (Model::State::to_array()), in the machine's units.
+  static constexpr const char* kStateNames[] = {"i_alpha", "i_beta", "lambda_alpha", "lambda_beta", "v"};
   using Model = LimEndEffectsMachine<double>;
 
   using Lim = LimFields<Parameters, &Parameters::lim>;

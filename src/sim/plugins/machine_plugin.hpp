@@ -41,6 +41,7 @@ concept MachinePlugin =
       { P::kUnits } -> std::convertible_to<MachineUnits>;
       typename P::Parameters;
       requires Machine<typename P::Model>;
+      requires std::size(P::kStateNames) == P::Model::State::kSize;
       // Keys of [machine] and [plant] (with kRsScale besides) and of the choices among them.
       { P::settings() } -> std::convertible_to<std::span<const Setting>>;
       // The parameters before any key of the run (a choice among the keys may pick them).

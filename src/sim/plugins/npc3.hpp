@@ -40,6 +40,9 @@ struct Npc3Plugin {
   static nlohmann::json parameters_json(const Parameters& p) {
     return {{"vdc", p.vdc}, {"capacitance", p.capacitance}};
   }
+  static std::vector<std::pair<std::string, double>> state_values(const Model::State& s) {
+    return {{"v_np", s.v_np}};  // [V]
+  }
 };
 
 }  // namespace enmpc::sim

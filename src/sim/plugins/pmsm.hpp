@@ -14,6 +14,8 @@ struct PmsmPlugin {
       "permanent-magnet synchronous machine, surface or interior (docs/machines.md): rad/s, N m";
   static constexpr MachineUnits kUnits = kRotaryUnits;
   using Parameters = PmsmParameters<double>;
+  // The names of the state's entries (Model::State::to_array()), in the machine's units.
+  static constexpr const char* kStateNames[] = {"i_d", "i_q", "omega_m", "theta_e"};
   using Model = PmsmMachine<double>;
 
   static constexpr PluginField<Parameters> kFields[] = {

@@ -19,6 +19,9 @@ struct TwoLevelPlugin {
   static Model model(const Parameters& p) { return Model(p); }
   static std::string check(const Parameters&) { return {}; }  // vdc is checked by the run
   static nlohmann::json parameters_json(const Parameters& p) { return {{"vdc", p.vdc}}; }
+  static std::vector<std::pair<std::string, double>> state_values(const Model::State&) {
+    return {};
+  }
 };
 
 }  // namespace enmpc::sim
