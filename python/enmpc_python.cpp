@@ -24,6 +24,7 @@
 #include "sim/one_line.hpp"
 #include "sim/external_loop.hpp"
 #include "sim/overrides.hpp"
+#include "sim/plugin_registry.hpp"
 #include "sim/scenario_file.hpp"
 #include "sim/settings.hpp"
 #include "sim/simulation.hpp"
@@ -203,10 +204,11 @@ void apply(sim::ScenarioFile& file, const py::kwargs& overrides) {
 // The trace as NumPy arrays, one per column of sim::ColumnTraceSink, handed over without a copy.
 py::dict arrays_of(sim::ColumnTraceSink& trace) {
   py::dict arrays;
-  for (std::size_t i = 0; i < sim::ColumnTraceSink::kColumns.size(); ++i) {
+  const std::vector<const char*> names = trace.names();
+  for (std::size_t i = 0; i < names.size(); ++i) {
     auto* column = new std::vector<double>(trace.take(i));
     py::capsule owner(column, [](void* p) { delete static_cast<std::vector<double>*>(p); });
-    arrays[sim::ColumnTraceSink::kColumns[i]] =
+    arrays[names[i]] =
         py::array_t<double>(static_cast<py::ssize_t>(column->size()), column->data(), owner);
   }
   return arrays;
@@ -219,7 +221,7 @@ py::object run(const py::object& scenario, const py::kwargs& overrides) {
   py::list results;
   for (const sim::Scenario& s : file.runs) {
     sim::SimulationResult result;
-    sim::ColumnTraceSink trace;
+    sim::ColumnTraceSink trace(1, sim::has_neutral_point(s));
     {
       py::gil_scoped_release release;
       result = sim::simulate(s, &trace);

@@ -1,5 +1,6 @@
 #include "run_options.hpp"
 
+#include <algorithm>
 #include <set>
 #include <sstream>
 
@@ -50,10 +51,22 @@ sim::Scenario defaults_for(const sim::SettingScope& scope) {
   return s;
 }
 
-// "controller.nu of enmpc, lmpc"
-std::string owners_text(const std::string& key, const std::vector<std::string>& owners) {
-  if (owners.empty() || owners.front().empty()) return key;
-  return fmt::format("{} of {}", key, fmt::join(owners, ", "));
+// "controller.nu of enmpc, lmpc", or "controller.Ts of enmpc, controller.period of dtc" where the
+// owners name their keys differently.
+std::string owners_text(const std::vector<std::pair<std::string, std::string>>& key_owner) {
+  std::vector<std::pair<std::string, std::vector<std::string>>> by_key;
+  for (const auto& [key, owner] : key_owner) {
+    auto it = std::find_if(by_key.begin(), by_key.end(), [&](const auto& e) { return e.first == key; });
+    if (it == by_key.end()) {
+      by_key.push_back({key, {}});
+      it = by_key.end() - 1;
+    }
+    if (!owner.empty()) it->second.push_back(owner);
+  }
+  std::vector<std::string> parts;
+  for (const auto& [key, owners] : by_key)
+    parts.push_back(owners.empty() ? key : fmt::format("{} of {}", key, fmt::join(owners, ", ")));
+  return fmt::format("{}", fmt::join(parts, ", "));
 }
 
 }  // namespace
@@ -99,20 +112,25 @@ void add_run_options(CLI::App& cmd, RunOptions& o) {
   // One option per flag of the settings tables; a flag several plug-ins share (--nu of ENMPC
   // and LMPC) is one option that sets the key of whichever the run has.
   std::set<std::string> declared;
-  const auto declare = [&](const std::string& flag, const std::string& key, const char* help,
+  const auto declare = [&](const std::string& flag, const char* help,
                            const sim::SettingScope& scope, const std::string& shown,
                            const std::string& range, const sim::NumberSetting* number) {
     if (!declared.insert(flag).second) return;
     std::vector<std::string> owners;
+    std::vector<std::pair<std::string, std::string>> key_owner;
     std::string groups;
-    for (const sim::NumberSetting* s : sim::numbers_with_flag(flag))
-      if (s->scope.owner && std::find(owners.begin(), owners.end(), s->scope.owner) == owners.end())
-        owners.emplace_back(s->scope.owner);
-    for (const sim::ChoiceSetting* s : sim::choices_with_flag(flag))
-      if (s->scope.owner && std::find(owners.begin(), owners.end(), s->scope.owner) == owners.end())
-        owners.emplace_back(s->scope.owner);
     const bool machines = scope.table == sim::SettingTable::kMachine ||
                           scope.table == sim::SettingTable::kPlant;
+    const auto add_owner = [&](const std::string& own_key, const char* owner) {
+      const std::string name = owner && !machines ? owner : "";
+      if (std::find(key_owner.begin(), key_owner.end(), std::pair(own_key, name)) ==
+          key_owner.end())
+        key_owner.emplace_back(own_key, name);
+      if (owner && std::find(owners.begin(), owners.end(), owner) == owners.end())
+        owners.emplace_back(owner);
+    };
+    for (const sim::NumberSetting* s : sim::numbers_with_flag(flag)) add_owner(s->key, s->scope.owner);
+    for (const sim::ChoiceSetting* s : sim::choices_with_flag(flag)) add_owner(s->key, s->scope.owner);
     groups = owners.size() > 1 && !machines
                  ? fmt::format("{}", fmt::join(owners, ", "))
                  : group_of(scope);
@@ -123,7 +141,7 @@ void add_run_options(CLI::App& cmd, RunOptions& o) {
     CLI::Option* option = cmd.add_option(
         flag, value,
         fmt::format("{}{} (file key {})", help, range.empty() ? "" : ", in " + range,
-                    owners_text(key, machines ? std::vector<std::string>{} : owners)));
+                    owners_text(key_owner)));
     option->capture_default_str()->group(groups);
     if (number && !number->is_list()) option->type_name(number->integer ? "INT" : "FLOAT")->check(number_check(*number));
     if (number && number->is_list()) option->type_name("LIST");
@@ -132,7 +150,7 @@ void add_run_options(CLI::App& cmd, RunOptions& o) {
   for (const sim::NumberSetting& s : sim::number_settings()) {
     if (!s.flag) continue;
     const sim::Scenario d = defaults_for(s.scope);
-    declare(s.flag, s.key, s.help, s.scope, fmt::format("{}", s.get(d)), sim::range_text(s), &s);
+    declare(s.flag, s.help, s.scope, fmt::format("{}", s.get(d)), sim::range_text(s), &s);
   }
   for (const sim::ChoiceSetting& s : sim::choice_settings()) {
     if (!s.flag) continue;
@@ -140,7 +158,7 @@ void add_run_options(CLI::App& cmd, RunOptions& o) {
     std::string allowed;
     for (std::size_t i = 0; i < s.allowed.size(); ++i)
       allowed += (i == 0 ? "" : i + 1 == s.allowed.size() ? " or " : ", ") + s.allowed[i];
-    declare(s.flag, s.key, s.help, s.scope, s.get(d), allowed, nullptr);
+    declare(s.flag, s.help, s.scope, s.get(d), allowed, nullptr);
   }
   o.options["--set"] =
       cmd.add_option("--set", o.sets,

@@ -58,6 +58,7 @@ struct StepOutcome {
   double error_sq_integral = 0;    // [(m/s)^2 s]
   double peak_error = 0;           // [m/s]
   double current_sq_integral = 0;  // integral of |i_s|^2 over the period, the same way [A^2 s]
+  double peak_neutral_point = 0;   // largest |v_np| at any sub-step of the period [V] (NPC)
   bool violation = false;          // the plant exceeded a limit in the period
   bool failed = false;             // non-finite or diverged: the run stops here
   std::string failure;             // why, with the time (set only when failed)
@@ -95,6 +96,7 @@ class ClosedLoop {
   const SwitchingPattern<double>& decide() {
     t_ = static_cast<double>(k_) * period_;
     sampled_ = x_;
+    sampled_neutral_point_ = neutral_point_voltage();
     load_now_ = (*load_)(t_);
     flux_estimate_ = controller_->secondary_flux_estimate();
     controller_->sense_converter(c_);
@@ -109,6 +111,7 @@ class ClosedLoop {
     o.state_changes = 0;
     int period_transitions = 0;
     double peak_flux = 0, peak_current = 0;
+    peak_neutral_point_ = std::fabs(neutral_point_voltage());
     PeriodIntegrals integrals;
     double segment_start = t_;
     bool finite = true;
@@ -126,7 +129,9 @@ class ClosedLoop {
       segment_start += segment.duration;
     }
     o.row = {t_,         (*reference_)(t_),  drive_view(machine_, sampled_),    flux_estimate_,
-             leg_duty(), period_transitions, double(machine_.thrust(sampled_)), load_now_};
+             leg_duty(), period_transitions, double(machine_.thrust(sampled_)), load_now_,
+             sampled_neutral_point_};
+    o.peak_neutral_point = peak_neutral_point_;
     o.peak_flux = peak_flux;
     o.peak_current = peak_current;
     o.error_sq_integral = integrals.sum_sq;
@@ -174,6 +179,7 @@ class ClosedLoop {
       x_ = rk4_step(machine_, x_, voltage, load_now_, dt);
       peak_flux = std::max(peak_flux, double(machine_.flux_magnitude(x_)));
       peak_current = std::max(peak_current, double(machine_.current_magnitude(x_)));
+      peak_neutral_point_ = std::max(peak_neutral_point_, std::fabs(neutral_point_voltage()));
       const double point = start + static_cast<double>(s + 1) * dt;  // [s]
       integrals.add(double(machine_.speed(x_)) - (*reference_)(point),
                     double(machine_.current_magnitude(x_)), s + 1, substeps, dt);
@@ -203,10 +209,29 @@ class ClosedLoop {
     if (M::kFluxLimited && peak_flux > kDivergenceFactor * flux_max_)
       return fmt::format("|lambda_r| = {:.4g} Wb, beyond {} x the flux limit {} Wb", peak_flux,
                          kDivergenceFactor, flux_max_);
+    // Beyond +-Vdc/2 one of the two capacitors would hold a negative voltage: no converter
+    // does that, the dc-link model has left its range (a capacitance far too small for the
+    // currents, or a controller that never balances).
+    if constexpr (HasNeutralPoint<C>) {
+      const double half_link = 0.5 * double(converter_.parameters().vdc);
+      if (!(peak_neutral_point_ <= half_link))
+        return fmt::format(
+            "|v_np| = {:.4g} V, beyond Vdc/2 = {} V (a dc-link capacitor would charge negative)",
+            peak_neutral_point_, half_link);
+    }
     const double speed = std::fabs(double(machine_.speed(x_)));
     if (speed > kDivergenceSpeed)
       return fmt::format("|v| = {:.4g} m/s, beyond {} m/s", speed, kDivergenceSpeed);
     return {};
+  }
+
+  // The converter's neutral-point voltage now [V]; 0 without a neutral point.
+  double neutral_point_voltage() const {
+    if constexpr (HasNeutralPoint<C>) {
+      return double(converter_.neutral_point_voltage(c_));
+    } else {
+      return 0.0;
+    }
   }
 
   M machine_;
@@ -223,6 +248,7 @@ class ClosedLoop {
   long k_ = 0;
   double t_ = 0, load_now_ = 0;
   typename M::State sampled_{};
+  double sampled_neutral_point_ = 0, peak_neutral_point_ = 0;
   AlphaBeta<double> flux_estimate_{};
   SwitchingPattern<double> pattern_{};
   StepOutcome outcome_{};

@@ -30,8 +30,17 @@ class ColumnTraceSink final : public TraceSink {
                                                            "F_L",
                                                            "transitions"};
 
-  // Keeps every `every`-th row (--trace-every).
-  explicit ColumnTraceSink(long every = 1) : every_(every) {}
+  // Keeps every `every`-th row (--trace-every); with `neutral_point` (a converter that has
+  // one) a last column v_np [V].
+  explicit ColumnTraceSink(long every = 1, bool neutral_point = false)
+      : every_(every), neutral_point_(neutral_point) {}
+
+  // The names of the columns kept: kColumns, then v_np with a neutral point.
+  std::vector<const char*> names() const {
+    std::vector<const char*> all(kColumns.begin(), kColumns.end());
+    if (neutral_point_) all.push_back("v_np");
+    return all;
+  }
 
   void row(const TraceRow& r) override {
     if (index_++ % every_ != 0) return;
@@ -51,6 +60,7 @@ class ColumnTraceSink final : public TraceSink {
                                             r.F_L,
                                             static_cast<double>(r.transitions)};
     for (std::size_t i = 0; i < kColumns.size(); ++i) columns_[i].push_back(values[i]);
+    if (neutral_point_) columns_[kColumns.size()].push_back(r.v_np);
   }
 
   const std::vector<double>& column(std::size_t i) const { return columns_[i]; }
@@ -59,8 +69,9 @@ class ColumnTraceSink final : public TraceSink {
 
  private:
   long every_;
+  bool neutral_point_;
   long index_ = 0;
-  std::array<std::vector<double>, kColumns.size()> columns_;
+  std::array<std::vector<double>, kColumns.size() + 1> columns_;
 };
 
 }  // namespace enmpc::sim

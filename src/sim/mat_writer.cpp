@@ -89,8 +89,7 @@ std::string write_mat(const std::filesystem::path& path, const ColumnTraceSink& 
   if (mat == nullptr) return fmt::format("cannot write {}", temporary.string());
 
   std::size_t dims[2] = {1, 1};
-  std::vector<const char*> fields(ColumnTraceSink::kColumns.begin(),
-                                  ColumnTraceSink::kColumns.end());
+  std::vector<const char*> fields = trace.names();
   matvar_t* trace_var =
       Mat_VarCreateStruct("trace", 2, dims, fields.data(), static_cast<unsigned>(fields.size()));
   for (std::size_t i = 0; i < fields.size(); ++i) {

@@ -1,5 +1,7 @@
 #include "metrics.hpp"
 
+#include "plugin_registry.hpp"
+
 #include <cmath>
 
 namespace enmpc::sim {
@@ -37,6 +39,7 @@ Metrics compute_metrics(const Scenario& scenario, const SimulationResult& result
   m.max_flux_estimate_error = s.max_flux_estimate_error;
   m.max_flux = result.peak_flux;
   m.max_current = result.peak_current;
+  if (has_neutral_point(scenario)) m.max_neutral_point_voltage = result.peak_neutral_point;
   m.constraint_violations = result.constraint_violations;
   m.infeasible_steps = result.infeasible_steps;
   m.fault_steps = result.fault_steps;

@@ -22,6 +22,8 @@ struct Metrics {
   double settling_time_load = 0;       // [s] after the first load step; -1 if never; 0 if no step
   double max_flux = 0;                 // [Wb]
   double max_current = 0;              // [A]
+  // Largest |v_np| of a converter with a neutral point [V]; NaN (null) without one.
+  double max_neutral_point_voltage = std::numeric_limits<double>::quiet_NaN();
   double max_flux_estimate_error = 0;  // largest |lambda_r estimate - true lambda_r| [Wb]
   long constraint_violations = 0;
   long infeasible_steps = 0;

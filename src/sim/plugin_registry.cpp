@@ -37,7 +37,7 @@ constexpr MachineEntry machine_entry() {
 
 template <ConverterPlugin P>
 constexpr ConverterEntry converter_entry() {
-  return {P::kType, P::kDescription, P::settings(),
+  return {P::kType, P::kDescription, HasNeutralPoint<typename P::Model>, P::settings(),
           [](const Scenario& s) -> std::string {
             if (std::string e = P::check(P::parameters(s)); !e.empty())
               return fmt::format("converter {}: {}", P::kType, e);
@@ -121,6 +121,11 @@ void select_machine(Scenario& run, const std::string& type) {
   run.machine = {type, {}};
   run.plant = {"", {}};
   if (const MachineEntry* e = find_machine(type)) e->experiment(run);
+}
+
+bool has_neutral_point(const Scenario& s) {
+  const ConverterEntry* e = find_converter(s.converter.type);
+  return e && e->neutral_point;
 }
 
 const Setting* find_plugin_setting(const Scenario& run, const std::string& table,

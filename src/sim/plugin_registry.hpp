@@ -37,6 +37,7 @@ struct MachineEntry {
 struct ConverterEntry {
   const char* type;
   const char* description;
+  bool neutral_point;  // it has a dc-link neutral point (the trace and summary show v_np)
   std::span<const Setting> settings;  // its [converter] keys
   std::string (*check)(const Scenario&);
   nlohmann::json (*parameters_json)(const Scenario&);
@@ -52,6 +53,9 @@ std::vector<std::string> converter_types();  // "2l" first
 // Sets the run's machine to `type` (known), with the machine's own experiment; keys given
 // after it override that (the file reader and the flags set the machine first).
 void select_machine(Scenario& run, const std::string& type);
+
+// Whether the run's converter has a dc-link neutral point.
+bool has_neutral_point(const Scenario& scenario);
 
 // A key of a run's plug-in table ("machine", "plant", "converter", "controller"): nullptr if
 // the run's plug-in of that table has none of that name.

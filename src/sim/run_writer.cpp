@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "mat_writer.hpp"
+#include "plugin_registry.hpp"
 #include "trace_writers.hpp"
 #include "writers.hpp"
 
@@ -27,11 +28,11 @@ RunRecord simulate_into(const Scenario& run, const std::filesystem::path& dir,
     std::optional<SwitchingCsvWriter> switching_csv;
     std::vector<TraceSink*> sinks;
     if (trace.enabled && mat) {
-      mat_trace.emplace(trace.every);
+      mat_trace.emplace(trace.every, has_neutral_point(run));
       switching_csv.emplace(switching_path, 1e-3);
       sinks = {&*mat_trace, &*switching_csv};
     } else if (trace.enabled) {
-      trace_csv.emplace(trace_path, trace.every);
+      trace_csv.emplace(trace_path, trace.every, has_neutral_point(run));
       switching_csv.emplace(switching_path, 1e-3);
       sinks = {&*trace_csv, &*switching_csv};
     }

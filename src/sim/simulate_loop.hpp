@@ -36,6 +36,7 @@ SimulationResult simulate_loop(ClosedLoop<M, C>& loop, const Scenario& scenario,
     }
     result.peak_flux = std::max(result.peak_flux, step.peak_flux);
     result.peak_current = std::max(result.peak_current, step.peak_current);
+    result.peak_neutral_point = std::max(result.peak_neutral_point, step.peak_neutral_point);
     result.constraint_violations += step.violation;
   }
   result.statistics = statistics.finish();

@@ -18,6 +18,7 @@ struct SimulationResult {
   long state_changes = 0;           // periods whose switch state differs from the previous one
   double peak_flux = 0.0;           // largest |lambda_r| at any plant sub-step [Wb]
   double peak_current = 0.0;        // largest |i_s| at any plant sub-step [A]
+  double peak_neutral_point = 0.0;  // largest |v_np| at any sub-step [V] (NPC; 0 without)
   long constraint_violations = 0;   // periods in which the plant exceeded a limit
   long infeasible_steps = 0;        // controller steps with no sequence inside the limits
   long fault_steps = 0;             // controller steps given unusable input

@@ -21,6 +21,8 @@ struct TraceRow {
   int transitions;  // leg transitions during [t, t+Tc), including the one entering the period
   double F_e;       // electromagnetic force [N] (eq 6)
   double F_L;       // load force [N]
+  // Neutral-point voltage of a converter with one (NPC) at t [V]; 0 without one.
+  double v_np = 0;
 };
 
 // Receives the rows of a run, once per control step and in order. row() may throw to abort

@@ -6,22 +6,27 @@
 
 namespace enmpc::sim {
 
-TraceCsvWriter::TraceCsvWriter(long every) : every_(std::max(1L, every)) {
-  fmt::format_to(std::back_inserter(out_.buffer()), "{}\n", kTraceHeader);
+TraceCsvWriter::TraceCsvWriter(long every, bool neutral_point)
+    : every_(std::max(1L, every)), neutral_point_(neutral_point) {
+  fmt::format_to(std::back_inserter(out_.buffer()), "{}{}\n", kTraceHeader,
+                 neutral_point_ ? ",v_np" : "");
 }
 
-TraceCsvWriter::TraceCsvWriter(const std::filesystem::path& path, long every)
-    : out_(path), every_(std::max(1L, every)) {
-  fmt::format_to(std::back_inserter(out_.buffer()), "{}\n", kTraceHeader);
+TraceCsvWriter::TraceCsvWriter(const std::filesystem::path& path, long every, bool neutral_point)
+    : out_(path), every_(std::max(1L, every)), neutral_point_(neutral_point) {
+  fmt::format_to(std::back_inserter(out_.buffer()), "{}{}\n", kTraceHeader,
+                 neutral_point_ ? ",v_np" : "");
 }
 
 void TraceCsvWriter::row(const TraceRow& r) {
   if (index_++ % every_ != 0) return;
   fmt::format_to(std::back_inserter(out_.buffer()),
                  "{:.7f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:"
-                 ".6g},{:.9g},{:.9g}\n",
+                 ".6g},{:.9g},{:.9g}",
                  r.t, r.w, r.x.v, r.x.i_alpha, r.x.i_beta, r.x.lambda_alpha, r.x.lambda_beta,
                  r.lambda_est.alpha, r.lambda_est.beta, r.u[0], r.u[1], r.u[2], r.F_e, r.F_L);
+  if (neutral_point_) fmt::format_to(std::back_inserter(out_.buffer()), ",{:.9g}", r.v_np);
+  out_.buffer().push_back('\n');
   out_.maybe_flush();
 }
 

@@ -15,11 +15,13 @@ inline constexpr const char* kTraceHeader =
     "t,w,v,i_alpha,i_beta,lambda_alpha,lambda_beta,lambda_alpha_est,lambda_beta_est,u1,u2,u3,F_e,F_"
     "L";
 
-// trace.csv: the header, then every `every`-th control step (k = 0, every, 2 every, ...).
+// trace.csv: the header, then every `every`-th control step (k = 0, every, 2 every, ...); with
+// `neutral_point` (a converter that has one) a last column v_np [V].
 class TraceCsvWriter : public TraceSink {
  public:
-  explicit TraceCsvWriter(long every = 1);                            // into memory
-  TraceCsvWriter(const std::filesystem::path& path, long every = 1);  // into a file
+  explicit TraceCsvWriter(long every = 1, bool neutral_point = false);  // into memory
+  TraceCsvWriter(const std::filesystem::path& path, long every = 1,
+                 bool neutral_point = false);  // into a file
   void row(const TraceRow& row) override;
   void close() { out_.close(); }
   std::string text() const { return out_.text(); }
@@ -28,6 +30,7 @@ class TraceCsvWriter : public TraceSink {
  private:
   CsvStream out_;
   long every_;
+  bool neutral_point_;
   long index_ = 0;
 };
 

@@ -70,6 +70,7 @@ nlohmann::json summary_json(const Scenario& scenario, const SimulationResult& re
   j["rms_current"] = m.rms_current;
   j["max_flux"] = m.max_flux;
   j["max_current"] = m.max_current;
+  j["max_neutral_point_voltage"] = m.max_neutral_point_voltage;
   j["max_flux_estimate_error"] = m.max_flux_estimate_error;
   j["constraint_violations"] = m.constraint_violations;
   j["infeasible_steps"] = m.infeasible_steps;

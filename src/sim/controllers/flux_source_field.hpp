@@ -22,7 +22,7 @@ constexpr ControllerField<Settings> flux_source_field(const char* summary) {
           [](const Settings& x) -> SettingValue {
             return std::string(x.*source == FluxSource::kTrue ? "true" : "estimated");
           },
-          summary, [](const Scenario& s, const Settings&) { return runs_estimator(s); }};
+          summary, [](const Scenario& run, const Settings&) { return runs_estimator(run); }};
 }
 
 }  // namespace enmpc::sim
