@@ -43,6 +43,7 @@ target_compile_features(enmpc_core INTERFACE cxx_std_20)
 
 add_subdirectory(src/sim)
 add_subdirectory(apps/enmpc)
+add_subdirectory(studies/reproduction)  # enmpc-reproduce, the study tool (studies/README.md)
 if(ENMPC_BUILD_TESTS)
   enable_testing()  # before the folders below register their tests
 endif()

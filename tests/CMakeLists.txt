@@ -21,6 +21,11 @@ enmpc_add_test(test_cli test_cli.cpp)
 target_compile_definitions(test_cli PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
   ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cli enmpc)
+# enmpc-reproduce, the study tool of studies/reproduction.
+enmpc_add_test(test_reproduce test_reproduce.cpp)
+target_compile_definitions(test_reproduce PRIVATE
+  ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc-reproduce>" ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_reproduce enmpc-reproduce)
 
 enmpc_add_test(test_search_exact test_search_exact.cpp)
 target_include_directories(test_search_exact PRIVATE ${PROJECT_SOURCE_DIR}/bench)

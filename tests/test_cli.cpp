@@ -177,60 +177,15 @@ TEST(CliScenario, BadFileIsRefusedWithFileLineAndKeyAndNothingWritten) {
 
 namespace {
 
-// --quick runs last 50 ms, which holds no load step: the figures adapt (issue 8) and all six
-// sets are drawn. Without gnuplot the command is refused up front, writing nothing.
-TEST(CliReproduce, QuickReproductionDrawsEveryFigureAndRefusesWithoutGnuplot) {
-  const fs::path dir = scratch("reproduce");
-  fs::remove_all(dir);
-  const std::string scenarios = std::string(ENMPC_SOURCE_DIR) + "/scenarios";
-  const Outcome o = run("reproduce --quick --scenarios " + scenarios + " --docs " +
-                        (dir / "docs").string() + " --out " + (dir / "out").string());
-  EXPECT_EQ(o.exit_code, 0) << o.err;
-  EXPECT_EQ(o.err, "");
-  const std::string report = slurp(dir / "docs" / "REPRODUCTION.md");
-  EXPECT_NE(report.find("| claim | paper | ours |"), std::string::npos);
-  EXPECT_NE(report.find("--quick"), std::string::npos);
-  EXPECT_NE(report.find("1542 /s"), std::string::npos);
-  EXPECT_EQ(report.find("figures not drawn"), std::string::npos);
-  for (const char* name : {"fig3_high_speed", "fig4_low_speed", "fig5_rs_plus50", "fig5_rs_minus50",
-                           "fig6_switching_weight", "fig7_constraints"})
-    for (const char* figure : {"speed.png", "currents.svg", "switching.png"})
-      EXPECT_GT(fs::file_size(dir / "docs" / "figures" / name / figure), 1000u) << name;
-  EXPECT_TRUE(fs::exists(dir / "out" / "fig3_high_speed" / "enmpc" / "summary.json"));
-  const Outcome bare = run("reproduce --quick --scenarios " + scenarios + " --docs " +
-                               (dir / "bare").string() + " --out " + (dir / "out2").string(),
-                           "PATH=/nonexistent");
-  EXPECT_EQ(bare.exit_code, 2) << bare.err;
-  EXPECT_NE(bare.err.find("gnuplot"), std::string::npos) << bare.err;
-  EXPECT_EQ(std::count(bare.err.begin(), bare.err.end(), '\n'), 1) << bare.err;
-  EXPECT_FALSE(fs::exists(dir / "bare"));
-  EXPECT_FALSE(fs::exists(dir / "out2"));
-}
-
-TEST(CliReproduce, MissingScenarioFolderIsRefused) {
-  const fs::path dir = scratch("reproduce_bad");
-  const Outcome o = run("reproduce --quick --scenarios " + (dir / "none").string() + " --docs " +
-                        (dir / "docs").string() + " --out " + (dir / "out").string());
-  EXPECT_EQ(o.exit_code, 2);
-  EXPECT_NE(o.err.find("fig3_high_speed.toml: cannot read the scenario file"), std::string::npos)
-      << o.err;
-  EXPECT_FALSE(fs::exists(dir / "docs"));
-}
-
-}  // namespace
-
-namespace {
-
 TEST(CliBenchRt, BadFlagsAreRefusedWithOneLine) {
-  for (const auto& [args, flag] :
-       std::vector<std::pair<std::string, std::string>>{{"bench --max-nu 9", "--max-nu"},
-                                                        {"bench --repeats 0", "--repeats"},
-                                                        {"rt --duration -1", "--duration"},
-                                                        {"rt --nu 0", "--nu"},
-                                                        {"rt --speed nan", "--speed"},
-                                                        {"run --node-budget -5", "--node-budget"},
-                                                        {"run --node-budget 2.5", "--node-budget"},
-                                                        {"reproduce --bogus", "--bogus"}}) {
+  for (const auto& [args, flag] : std::vector<std::pair<std::string, std::string>>{
+           {"bench --max-nu 9", "--max-nu"},
+           {"bench --repeats 0", "--repeats"},
+           {"rt --duration -1", "--duration"},
+           {"rt --nu 0", "--nu"},
+           {"rt --speed nan", "--speed"},
+           {"run --node-budget -5", "--node-budget"},
+           {"run --node-budget 2.5", "--node-budget"}}) {
     const Outcome o = run(args);
     EXPECT_EQ(o.exit_code, 2) << args;
     EXPECT_NE(o.err.find(flag), std::string::npos) << args << " -> " << o.err;

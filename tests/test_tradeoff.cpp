@@ -277,7 +277,7 @@ TEST(TradeoffSchedule, CoarseStepsKeepTheirTimeAtEveryTs) {
   EXPECT_EQ(default_schedule(kT, 1, 30e-6), (V{1, 1, 13, 13, 27}));    // 13.33, 26.67 rounded
   EXPECT_EQ(default_schedule(kT, 1, 1e-6), (V{1, 1, 100, 100, 100}));  // clamped to 100
   EXPECT_EQ(default_schedule(kT, 1, 1e-3), (V{1, 1, 1, 1, 1}));        // 0.4, 0.8: at least 1
-  // Objective (13) as printed, in periods, whatever Ts (enmpc reproduce).
+  // Objective (13) as printed, in periods, whatever Ts (enmpc-reproduce).
   for (double ts : {100e-6, 50e-6, 10e-6, 1e-6}) {
     EXPECT_EQ(default_schedule(kP, 1, ts), (V{1, 1, 4, 4})) << ts;
     EXPECT_EQ(default_schedule(kP, 3, ts), (V{1, 1, 1, 4, 4})) << ts;

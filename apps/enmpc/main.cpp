@@ -8,7 +8,6 @@
 
 #include "bench_command.hpp"
 #include "pareto_command.hpp"
-#include "reproduce_command.hpp"
 #include "rt_command.hpp"
 #include "run_command.hpp"
 #include "run_options.hpp"
@@ -30,13 +29,6 @@ int main(int argc, char** argv) {
       "trace.csv and summary.json");
   enmpc::app::add_run_options(*run, run_options);
 
-  enmpc::app::ReproduceOptions reproduce_options;
-  CLI::App* reproduce = app.add_subcommand(
-      "reproduce",
-      "Run every paper scenario (scenarios/fig*.toml) and the measurements behind each "
-      "difference; write docs/REPRODUCTION.md and its figures");
-  enmpc::app::add_reproduce_options(*reproduce, reproduce_options);
-
   enmpc::app::BenchOptions bench_options;
   CLI::App* bench = app.add_subcommand(
       "bench",
@@ -51,8 +43,9 @@ int main(int argc, char** argv) {
   enmpc::app::SweepOptions sweep_options;
   CLI::App* sweep = app.add_subcommand(
       "sweep",
-      "Run every point of a sweep spec (sweeps/*.toml: axes, grids, random/LHS designs, "
-      "Monte-Carlo plants) on threads or MPI ranks into OUT/results.sqlite and results.csv");
+      "Run every point of a sweep spec (TOML, e.g. studies/sweeps/*.toml: axes, grids, random/LHS "
+      "designs, Monte-Carlo plants) on threads or MPI ranks into OUT/results.sqlite and "
+      "results.csv");
   enmpc::app::add_sweep_options(*sweep, sweep_options);
   enmpc::app::ParetoOptions pareto_options;
   CLI::App* pareto =
@@ -74,12 +67,11 @@ int main(int argc, char** argv) {
       std::string first;
       for (int i = 1; i < argc && first.empty(); ++i)
         if (argv[i][0] != '-') first = argv[i];
-      message = first.empty()
-                    ? "a subcommand is required: run, reproduce, sweep, pareto, bench or rt"
-                    : fmt::format(
-                          "unknown subcommand '{}': must be run, reproduce, "
-                          "sweep, pareto, bench or rt",
-                          first);
+      message =
+          first.empty()
+              ? "a subcommand is required: run, sweep, pareto, bench or rt"
+              : fmt::format("unknown subcommand '{}': must be run, sweep, pareto, bench or rt",
+                            first);
     }
     fmt::print(stderr, "enmpc: error: {} (see enmpc --help)\n", enmpc::sim::one_line(message));
     return 2;
@@ -87,7 +79,6 @@ int main(int argc, char** argv) {
   // Whatever escapes (an allocation that fails) still ends in one line, not an abort.
   try {
     if (run->parsed()) return enmpc::app::run_command(run_options);
-    if (reproduce->parsed()) return enmpc::app::reproduce_command(reproduce_options);
     if (sweep->parsed()) return enmpc::app::sweep_command(sweep_options);
     if (pareto->parsed()) return enmpc::app::pareto_command(pareto_options);
     for (auto [command, error] : {std::pair{bench, enmpc::app::check_bench_options(bench_options)},

@@ -1,15 +1,19 @@
 #include "reproduce_command.hpp"
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <system_error>
 
 #include <fmt/format.h>
 
-#include "messages.hpp"
+#include "plots.hpp"
 #include "reproduction.hpp"
+#include "sim/one_line.hpp"
 #include "sim/simulation.hpp"
 #include "sim/writers.hpp"
 
-namespace enmpc::app {
+namespace enmpc::study {
 namespace {
 
 namespace fs = std::filesystem;
@@ -23,11 +27,11 @@ sim::Scenario experiment(double speed) {
   sim::Scenario s;
   s.controller.formulation = CostFormulation::kPaper;  // the paper's objective (13)
   set_default_schedule(s.controller);
-  // The baselines as the paper-era tuning had them (docs/REPRODUCTION.md); the tuned defaults
-  // are compared in docs/TRADEOFF.md.
+  // The baselines as the paper-era tuning had them (README.md here); the tuned defaults are
+  // compared in studies/tradeoff/README.md.
   s.dtc.speed_kp = 700;
   s.dtc.speed_ki = 50000;
-  s.dtc.force_limit = DtcForceLimit::kReference;  // F* <= force_max, as then (docs/baselines.md)
+  s.dtc.force_limit = DtcForceLimit::kReference;  // F* <= force_max, as then (studies/baselines)
   s.foc.speed_kp = 1076;
   s.foc.speed_ki = 111200;
   s.reference = sim::ramp_then_hold(speed, 0.2);
@@ -129,21 +133,70 @@ void run_probes(Reproduction& r) {
 
 }  // namespace
 
+void print_error(const std::string& text) {
+  fmt::print(stderr, "enmpc-reproduce: error: {}\n", sim::one_line(text));
+}
+
 void add_reproduce_options(CLI::App& cmd, ReproduceOptions& o) {
   cmd.add_option("--scenarios", o.scenarios, "Folder of the paper's scenario files")
       ->capture_default_str();
-  cmd.add_option("--docs", o.docs, "Folder for REPRODUCTION.md and figures/")
+  cmd.add_option("--template", o.page_template,
+                 "The page's Markdown text, its numbers as {name} fields (fmt syntax)")
       ->capture_default_str();
-  cmd.add_option("--out", o.out, "Folder for the traces and summaries of every run")
+  cmd.add_option("--out", o.out,
+                 "Folder for runs/<scenario>/ (traces, summaries) and page/ (README.md, figures/)")
       ->capture_default_str();
+  cmd.add_option("--study", o.study,
+                 "Also copy the page and its figures into this folder: --study "
+                 "studies/reproduction regenerates the committed study (only if every figure "
+                 "was drawn)");
   cmd.add_flag("--quick", o.quick,
-               "Shorten every run to 50 ms (checks the command, not the paper's figures)");
+               "Shorten every run to 50 ms (checks the tool, not the paper's figures)");
 }
+
+namespace {
+
+// "" or why `path` cannot be read whole into `text`.
+std::string read_file(const fs::path& path, std::string& text) {
+  std::error_code status;
+  if (!fs::is_regular_file(path, status))
+    return fmt::format("cannot read {}: {}", path.string(),
+                       fs::exists(path, status) ? "not a file" : "no such file");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (!in || in.bad()) return fmt::format("cannot read {}", path.string());
+  text = bytes.str();
+  return {};
+}
+
+// The page set's files (its manifest apart) over their namesakes in `study`, each replaced by
+// one rename; the rest of the study folder (the tool's own sources) is left alone.
+std::string copy_page(const fs::path& page, const fs::path& study) {
+  std::error_code walked;
+  for (fs::recursive_directory_iterator it(page, walked), end; !walked && it != end;
+       it.increment(walked)) {
+    const fs::path relative = fs::relative(it->path(), page);
+    if (!it->is_regular_file() || relative == sim::kManifestName) continue;
+    std::error_code made;
+    fs::create_directories((study / relative).parent_path(), made);
+    if (made)
+      return fmt::format("cannot create {}: {}", (study / relative).parent_path().string(),
+                         made.message());
+    std::string bytes;
+    if (std::string e = read_file(it->path(), bytes); !e.empty()) return e;
+    if (std::string e = sim::write_file_atomically(study / relative, bytes); !e.empty()) return e;
+  }
+  return walked ? fmt::format("cannot list {}: {}", page.string(), walked.message())
+                : std::string();
+}
+
+}  // namespace
 
 int reproduce_command(const ReproduceOptions& o) {
   Reproduction r;
   r.quick = o.quick;
-  // Read every file first: a bad one stops the command before anything is written.
+  // Read every input first: a bad one stops the tool before anything is written.
   for (const char* name : kPaperScenarios) {
     sim::ScenarioFile file;
     std::string error;
@@ -156,69 +209,103 @@ int reproduce_command(const ReproduceOptions& o) {
       for (sim::Scenario& run : file.runs) run.duration = 0.05;
     r.files[name] = file;
   }
-  if (!gnuplot_available()) {
+  std::string page_template;
+  if (std::string e = read_file(o.page_template, page_template); !e.empty()) {
     print_error(
-        "reproduce draws figures with gnuplot, which is not on PATH (Debian package "
+        fmt::format("--template: {} (run from the repository root, or give the path of "
+                    "studies/reproduction/README.template.md)",
+                    e));
+    return 2;
+  }
+  if (!o.study.empty() && !fs::is_directory(o.study)) {
+    print_error(
+        fmt::format("--study {}: not a folder (the committed study is "
+                    "studies/reproduction, from the repository root)",
+                    o.study));
+    return 2;
+  }
+  if (!app::gnuplot_available()) {
+    print_error(
+        "enmpc-reproduce draws figures with gnuplot, which is not on PATH (Debian package "
         "gnuplot-nox)");
     return 2;
   }
-  const fs::path docs = o.docs, out = o.out;
+  // Output sets (sim/output_set.hpp), each swapped in whole: one per scenario for its runs,
+  // and the page with every figure. All of them, and their lock files, are under --out.
+  const fs::path out = o.out;
+  sim::OutputSet page;
+  if (std::string e = page.open(out / "page", "--out " + o.out); !e.empty()) {
+    print_error(e);
+    return 2;
+  }
   bool figures_failed = false;
   for (const auto& [name, file] : r.files) {
     fmt::print("running {} ({} controllers)\n", name, file.runs.size());
-    // Two output sets a scenario: its runs under --out, its figures under --docs/figures;
-    // each is swapped in whole (sim/output_set.hpp).
-    sim::OutputSet runs, figures;
-    if (std::string e = runs.open(out / name, "--out " + o.out); !e.empty()) {
+    sim::OutputSet runs;
+    if (std::string e = runs.open(out / "runs" / name, "--out " + o.out); !e.empty()) {
       print_error(e);
       return 2;
     }
-    if (std::string e = figures.open(docs / "figures" / name, "--docs " + o.docs); !e.empty()) {
-      print_error(e);
-      return 2;
-    }
-    FileOutcome outcome = run_file(file, runs, true);
+    app::FileOutcome outcome = app::run_file(file, runs, true);
     if (!outcome.error.empty()) {
       print_error(outcome.error);
       return 1;
     }
-    const PlotOutcome plots = make_plots(runs.staging(), file.title, outcome.plot_runs());
+    const app::PlotOutcome plots = app::make_plots(runs.staging(), file.title, outcome.plot_runs());
     if (plots.ok) {
+      const fs::path figures = page.staging() / "figures" / name;
       std::error_code copied;
+      fs::create_directories(figures, copied);
       for (const std::string& figure : sim::plot_files()) {
-        fs::copy_file(runs.staging() / "figures" / figure, figures.staging() / figure, copied);
         if (copied) break;
+        fs::copy_file(runs.staging() / "figures" / figure, figures / figure, copied);
       }
       if (copied) {
-        print_error(fmt::format("cannot copy the figures of {} into {}: {}", name,
-                                figures.folder().string(), copied.message()));
+        print_error(fmt::format("cannot copy the figures of {} into {}: {}", name, figures.string(),
+                                copied.message()));
         return 1;
       }
     } else {
-      // The old figures go too (an empty set): none may stand beside new results.
+      // The page then holds no figures of this scenario: none may stand beside new results.
       print_error(fmt::format("{}: figures not drawn: {}", name, plots.message));
       figures_failed = true;
     }
-    for (sim::OutputSet* set : {&runs, &figures})
-      if (std::string e = set->commit(); !e.empty()) {
-        print_error(e);
-        return 1;
-      }
+    if (std::string e = runs.commit(); !e.empty()) {
+      print_error(e);
+      return 1;
+    }
     r.plotted[name] = plots.ok;
     r.outcomes[name] = std::move(outcome);
   }
   fmt::print("running the measurements behind the differences\n");
   run_probes(r);
-  const fs::path report = docs / "REPRODUCTION.md";
-  std::error_code made;
-  fs::create_directories(docs, made);
-  if (std::string e = sim::write_file_atomically(report, reproduction_report(r)); !e.empty()) {
+  std::string error;
+  const std::string text = reproduction_page(r, page_template, error);
+  if (!error.empty()) {
+    print_error(fmt::format("--template {}: {}", o.page_template, error));
+    return 2;
+  }
+  if (std::string e = sim::write_file_atomically(page.staging() / "README.md", text); !e.empty()) {
     print_error(e);
     return 1;
   }
-  fmt::print("Report: {} (figures in {}, runs in {})\n", report.string(),
-             (docs / "figures").string(), out.string());
-  return figures_failed ? 1 : 0;
+  if (std::string e = page.commit(); !e.empty()) {
+    print_error(e);
+    return 1;
+  }
+  fmt::print("Page: {} (figures in {}, runs in {})\n", (out / "page" / "README.md").string(),
+             (out / "page" / "figures").string(), (out / "runs").string());
+  if (o.study.empty()) return figures_failed ? 1 : 0;
+  if (figures_failed) {
+    print_error(fmt::format("figures not drawn: --study {} is left as it was", o.study));
+    return 1;
+  }
+  if (std::string e = copy_page(out / "page", o.study); !e.empty()) {
+    print_error(e);
+    return 1;
+  }
+  fmt::print("Study page: {}\n", (fs::path(o.study) / "README.md").string());
+  return 0;
 }
 
-}  // namespace enmpc::app
+}  // namespace enmpc::study
