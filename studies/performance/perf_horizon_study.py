@@ -1,14 +1,14 @@
 #!/usr/bin/env python3
-"""Horizon study of docs/PERFORMANCE.md: what a longer control horizon Nu buys.
+"""Horizon study (studies/performance/README.md): what a longer control horizon Nu buys.
 
 For Nu = 1..5 at 2 m/s and 0.1 m/s (the paper's experiments, `enmpc run` defaults otherwise):
   - at the paper's weights (Q = 1e6, Pi = 500, K = 150, Pj = 1);
   - at weights tuned for equal tracking error: Pj (every j) found by bisection on log Pj so
     that the RMS speed error after the ramp equals a common target per speed.
-Writes docs/figures/perf_horizon.dat, prints a Markdown table, and runs gnuplot
-(tools/perf_horizon.gp) to draw docs/figures/perf_horizon.png.
+Writes studies/performance/figures/perf_horizon.dat, prints a Markdown table, and runs gnuplot
+(studies/performance/perf_horizon.gp) to draw studies/performance/figures/perf_horizon.png.
 
-Usage: tools/perf_horizon_study.py [--enmpc build/release/apps/enmpc/enmpc]
+Usage: /usr/bin/python3 studies/performance/perf_horizon_study.py [--enmpc build/release/apps/enmpc/enmpc]
 """
 import argparse
 import json
@@ -17,7 +17,8 @@ import os
 import subprocess
 import tempfile
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
 TARGET_RMS = {2.0: 0.008, 0.1: 0.006}  # [m/s] common tracking error for the tuned weights
 
 
@@ -58,7 +59,7 @@ def main():
             rows.append(("paper", speed, nu, 1.0, t, e))
             pj, t, e = tune(args.enmpc, nu, speed, TARGET_RMS[speed])
             rows.append(("tuned", speed, nu, pj, t, e))
-    figures = os.path.join(ROOT, "docs", "figures")
+    figures = os.path.join(HERE, "figures")
     os.makedirs(figures, exist_ok=True)
     dat = os.path.join(figures, "perf_horizon.dat")
     with open(dat, "w") as f:
@@ -72,7 +73,7 @@ def main():
     print("|---|---|---|---|---|---|")
     for r in rows:
         print(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]:.3g} | {r[4]:.0f} | {r[5]:.5f} |")
-    subprocess.run(["gnuplot", os.path.join(ROOT, "tools", "perf_horizon.gp")], check=True,
+    subprocess.run(["gnuplot", os.path.join(HERE, "perf_horizon.gp")], check=True,
                    cwd=ROOT)
 
 

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Regenerates the Vdc table of docs/model.md: the default experiment at 2 m/s and 0.1 m/s for
-# a range of DC-link voltages. Needs a built enmpc (bash tools/run.sh) and python3 (stdlib).
+# Regenerates the Vdc table of studies/performance/README.md: the default experiment at 2 m/s and
+# 0.1 m/s for a range of DC-link voltages. Needs a built enmpc (bash tools/run.sh) and python3
+# (stdlib). Usage, from anywhere: bash studies/performance/vdc_sweep.sh [ENMPC]
 set -euo pipefail
-cd "$(dirname "$0")/.."
-enmpc=./build/release/apps/enmpc/enmpc
+root=$(cd "$(dirname "$0")/../.." && pwd)
+enmpc=$(realpath -e "${1:-$root/build/release/apps/enmpc/enmpc}")
+cd "$root"
 tmp=$(mktemp -d)
 echo "| Vdc [V] | speed [m/s] | transitions/s | rms error [m/s] | max error [m/s] | settle start [s] | settle load [s] | max flux [Wb] | max current [A] |"
 echo "|---|---|---|---|---|---|---|---|---|"
