@@ -243,8 +243,8 @@ Metrics run(const Scenario& s, double* sampled_rms_current = nullptr) {
   const SimulationResult r = simulate(s, &rows);
   EXPECT_FALSE(r.failed) << r.failure;
   if (sampled_rms_current) {
-    // The rms of |i_s| at the instants from the evaluation start, as tools/tradeoff_study.py
-    // reads it from trace.csv.
+    // The rms of |i_s| at the instants from the evaluation start, as
+    // studies/tradeoff/tradeoff_study.py reads it from trace.csv.
     double sum = 0;
     long count = 0;
     for (const TraceRow& row : rows.rows)
@@ -292,13 +292,13 @@ TEST(ContinuousError, ContinuousFocRippleConvergesWithTheSubSteps) {
 
 TEST(ContinuousError, EnmpcSwitchingOnlyAtItsInstantsLosesLittleToSampling) {
   // ENMPC (paper objective, Ts = 100 us) switches at its instants only, so the error between
-  // them adds little. Measured (docs/continuous_error.md): ripple 0.004619 sampled, 0.004642
-  // continuous at 2 m/s (+0.5 %), 0.003932 / 0.003940 at 0.1 m/s (+0.2 %); every DTC and ENMPC
-  // point of that table is within 0.5 %, FOC's ripple 35 % to 17 x off. The bound, 3 %, is six
-  // times the largest measured difference and a tenth of FOC's smallest. (The bound that
-  // always holds, |rms_c - rms_s| <= rms of v(t) - v(t_k) over the periods (Minkowski), is
-  // ~0.0015 m/s here if v drifts linearly between instants (rms of the per-period change of
-  // v - w, 0.0026 m/s at 2 m/s, over sqrt 3): a third of the rms, too loose to test anything.)
+  // them adds little. Measured (studies/continuous_error/README.md): ripple 0.004619 sampled,
+  // 0.004642 continuous at 2 m/s (+0.5 %), 0.003932 / 0.003940 at 0.1 m/s (+0.2 %); every DTC and
+  // ENMPC point of that table is within 0.5 %, FOC's ripple 35 % to 17 x off. The bound, 3 %, is
+  // six times the largest measured difference and a tenth of FOC's smallest. (The bound that always
+  // holds, |rms_c - rms_s| <= rms of v(t) - v(t_k) over the periods (Minkowski), is ~0.0015 m/s
+  // here if v drifts linearly between instants (rms of the per-period change of v - w, 0.0026 m/s
+  // at 2 m/s, over sqrt 3): a third of the rms, too loose to test anything.)
   for (double speed : {2.0, 0.1}) {
     double sampled_current = 0;
     const Metrics m = run(experiment(speed, ControllerKind::kEnmpc), &sampled_current);

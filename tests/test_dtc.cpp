@@ -179,7 +179,7 @@ TEST(DtcClosedLoop, At100usTransitionsCannotExceed30000PerSecond) {
 }
 TEST(DtcClosedLoop, NarrowBandsAt10usSwitchFarMore) {
   // How a DTC reaches the paper's tens of thousands of transitions per second: fast sampling
-  // and narrow bands (printed for docs/REPRODUCTION.md).
+  // and narrow bands (printed for studies/reproduction/README.md).
   DtcParams<double> p;
   p.force_band = 20;
   p.flux_band = 0.002;

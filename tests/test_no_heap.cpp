@@ -148,7 +148,8 @@ TEST(NoHeap, SimulatorStepEveryController) {
       s.controller_kind = kind;
       s.flux_estimator = estimator;
       // The trade-off formulation does not start from rest on the low-pass estimate
-      // (docs/TRADEOFF.md); this test is about allocations, so it runs objective (13) there.
+      // (studies/tradeoff/README.md); this test is about allocations, so it runs objective (13)
+      // there.
       if (estimator == sim::FluxEstimatorKind::kLowPass) {
         s.controller.formulation = CostFormulation::kPaper;
         set_default_schedule(s.controller);

@@ -1,4 +1,4 @@
-// The trade-off formulation (docs/TRADEOFF.md): its exact search against an exhaustive
+// The trade-off formulation (studies/tradeoff/README.md): its exact search against an exhaustive
 // enumeration of its cost written here, Pj as a monotone knob with start-up from rest over the
 // documented range, the tuned baselines' load-step dip, and the recommended setting's ratio
 // against DTC at 100 us.
@@ -24,8 +24,8 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// The trade-off cost of one sequence, from the definitions of docs/TRADEOFF.md: per step the
-// switching term (j < Nu), then the stage Q e^2 + Q_i |i_s|^2 (the copper-loss term of
+// The trade-off cost of one sequence, from the definitions of studies/tradeoff/README.md: per step
+// the switching term (j < Nu), then the stage Q e^2 + Q_i |i_s|^2 (the copper-loss term of
 // docs/controller.md, |i_s| the magnitude of the predicted primary current at the step's end);
 // a zero vector after the control horizon; at the end the
 // cost-to-go Q_T (e + T_c (dv/dt - dw/dt))^2 + Q_lambda (|lambda + T_lambda dlambda/dt| -
@@ -266,7 +266,7 @@ TEST(TradeoffSchedule, CoarseStepsKeepTheirTimeAtEveryTs) {
   using V = std::vector<int>;
   constexpr auto kT = CostFormulation::kTradeoff;
   constexpr auto kP = CostFormulation::kPaper;
-  // At 100 us exactly the schedules measured in docs/TRADEOFF.md.
+  // At 100 us exactly the schedules measured in studies/tradeoff/README.md.
   EXPECT_EQ(default_schedule(kT, 1, 100e-6), (V{1, 1, 4, 4, 8}));
   EXPECT_EQ(default_schedule(kT, 2, 100e-6), (V{1, 1, 4, 4, 8}));
   EXPECT_EQ(default_schedule(kT, 3, 100e-6), (V{1, 1, 1, 4, 4, 8}));
@@ -345,7 +345,8 @@ struct Figures {
   double transitions_per_s, rms, ripple_rms, load_dip;
 };
 
-// ripple_rms and load_dip as docs/TRADEOFF.md defines them (and tools/tradeoff_lib.py).
+// ripple_rms and load_dip as studies/tradeoff/README.md defines them (and
+// studies/tradeoff/tradeoff_lib.py).
 Figures run(const sim::Scenario& s) {
   sim::TraceRecorder rows;
   const sim::SimulationResult r = sim::simulate(s, &rows);
@@ -420,8 +421,8 @@ sim::Scenario dtc_at(double speed, double period) {
 }
 
 TEST(TunedBaselines, LoadStepDipStaysBelowTheMeasuredBound) {
-  // Measured (docs/TRADEOFF.md): DTC 100 us 0.080 / 0.090 m/s, FOC 5 kHz 0.032 m/s; with the
-  // former speed loops 0.171 / 0.157 and 0.103 / 0.101 m/s.
+  // Measured (studies/tradeoff/README.md): DTC 100 us 0.080 / 0.090 m/s, FOC 5 kHz 0.032 m/s; with
+  // the former speed loops 0.171 / 0.157 and 0.103 / 0.101 m/s.
   for (double speed : {2.0, 0.1}) {
     EXPECT_LT(run(dtc_at(speed, 100e-6)).load_dip, 0.1) << speed;
     sim::Scenario foc = dtc_at(speed, 100e-6);
@@ -430,7 +431,7 @@ TEST(TunedBaselines, LoadStepDipStaysBelowTheMeasuredBound) {
   }
 }
 
-// DTC at every Ts of the study with the bands chosen for it (docs/baselines.md,
+// DTC at every Ts of the study with the bands chosen for it (studies/baselines/README.md,
 // scenarios/baselines/tuned.toml). Measured load_dip (m/s, 2 / 0.1 m/s): 10 us 0.0811 / 0.0797,
 // 25 us 0.0803 / 0.0823, 50 us 0.0790 / 0.0798, 100 us 0.0804 / 0.0902; the bounds are 10 %
 // above the largest at each speed. Wide bands dip far more (0.04 Wb / 200 N at 100 us: 0.25).
@@ -450,8 +451,8 @@ TEST(TunedBaselines, DtcLoadStepDipWithTheTunedBandsAtEveryTs) {
     }
 }
 
-// The defect of docs/baselines.md: with F* limited at force_max the hysteresis's mean force
-// stopped ~117 N short of it (Ts = 100 us, 150 N band), and under the paper's 500 N the mover
+// The defect of studies/baselines/README.md: with F* limited at force_max the hysteresis's mean
+// force stopped ~117 N short of it (Ts = 100 us, 150 N band), and under the paper's 500 N the mover
 // stalled at 2.28 m/s against 3 m/s (rms 0.72 m/s over the hold). With force_max bounding the
 // mean force it holds 3 m/s: rms 0.016 m/s over 1.5-2.0 s (scenarios/machines/end_effects.toml's
 // profile on the plain LIM, load 350 -> 500 N at 0.5 s).
@@ -476,16 +477,16 @@ void expect_ratio(const Figures& enmpc, const Figures& dtc, double reported) {
 }
 
 TEST(TradeoffFront, RecommendedSettingKeepsItsRatioAgainstDtc100us) {
-  // Reported in docs/TRADEOFF.md: Nu = 2, Pj = 3000 at 2 m/s: 2918 transitions/s against
+  // Reported in studies/tradeoff/README.md: Nu = 2, Pj = 3000 at 2 m/s: 2918 transitions/s against
   // DTC's 8269 (35.3 %), with rms and ripple at or below DTC's.
   const Figures dtc = run(dtc_at(2.0, 100e-6));
   const Figures enmpc = run(enmpc_at(2.0, 2, 3000));
   expect_ratio(enmpc, dtc, 0.353);
 }
 
-// ENMPC's sampling period as a front variable (docs/TRADEOFF.md, section 8): at Ts = 10 us with the
-// schedule scaled to keep the prediction interval (1,1,40,40,80 Ts = 1.62 ms), no flux term and
-// a 10 ms offset time, against DTC at the same 10 us. Reported: 2241 transitions/s against
+// ENMPC's sampling period as a front variable (studies/tradeoff/README.md, section 8): at Ts = 10
+// us with the schedule scaled to keep the prediction interval (1,1,40,40,80 Ts = 1.62 ms), no flux
+// term and a 10 ms offset time, against DTC at the same 10 us. Reported: 2241 transitions/s against
 // 13430 (16.7 %), rms 0.0024 against 0.0079 m/s, ripple 0.0008 against 0.0014 m/s.
 TEST(TradeoffFront, TenMicrosecondSettingKeepsItsRatioAgainstDtc10us) {
   const Figures dtc = run(dtc_at(2.0, 10e-6));
@@ -498,9 +499,9 @@ TEST(TradeoffFront, TenMicrosecondSettingKeepsItsRatioAgainstDtc10us) {
   expect_ratio(enmpc, dtc, 0.167);
 }
 
-// The low-speed front (docs/TRADEOFF.md, section 9): the secondary flux held at 0.04 Wb (weight
-// 1e7 /Wb^2) with a 1 ms load observer, at Ts = 25 us (schedule 1,1,16,16,32 = 1.65 ms), Nu = 2,
-// Pj = 3000, against the tuned DTC at 100 us at 0.1 m/s. Reported: 1899 transitions/s against
+// The low-speed front (studies/tradeoff/README.md, section 9): the secondary flux held at 0.04 Wb
+// (weight 1e7 /Wb^2) with a 1 ms load observer, at Ts = 25 us (schedule 1,1,16,16,32 = 1.65 ms), Nu
+// = 2, Pj = 3000, against the tuned DTC at 100 us at 0.1 m/s. Reported: 1899 transitions/s against
 // 4232 (44.9 %), rms and ripple at or below DTC's. (It runs six-step at high slip, at about
 // 2.5 x DTC's rms current: section 9.3.)
 TEST(TradeoffFront, LowSpeedFluxHoldKeepsItsRatioAgainstDtc100us) {

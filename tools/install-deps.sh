@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs, from Debian's packages, whatever of the build's dependencies is missing.
 set -euo pipefail
-# gnuplot-nox draws the figures of `enmpc run --plot` and `enmpc reproduce` (optional at run
+# gnuplot-nox draws the figures of `enmpc run --plot` and `enmpc-reproduce` (optional at run
 # time: without it the tool says so and skips the figures).
 # libsqlite3-dev holds the results store of `enmpc sweep`; libopenmpi-dev and openmpi-bin spread a
 # sweep over MPI ranks (ENMPC_WITH_MPI, on when found).

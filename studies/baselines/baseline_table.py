@@ -1,7 +1,7 @@
 #!/usr/bin/python3
-"""The tuned-baselines table of docs/baselines.md, from `enmpc run scenarios/baselines/tuned.toml`.
+"""The tuned-baselines table of studies/baselines/README.md, from `enmpc run scenarios/baselines/tuned.toml`.
 
-  /usr/bin/python3 tools/baseline_table.py OUT_2MS [OUT_0.1MS ...]
+  /usr/bin/python3 studies/baselines/baseline_table.py OUT_2MS [OUT_0.1MS ...]
 
 Per controller: transitions/s, rms_speed_error, ripple_rms, load_dip, load_recovery_time (from
 summary.json), and from trace.csv over 0.25-1 s (after the ramp's corner): the rms primary

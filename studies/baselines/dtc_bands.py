@@ -1,7 +1,7 @@
 #!/usr/bin/python3
-"""Choose DTC's hysteresis bands from `enmpc sweep sweeps/dtc_bands.toml` (docs/baselines.md).
+"""Choose DTC's hysteresis bands from `enmpc sweep studies/baselines/dtc_bands.toml` (studies/baselines/README.md).
 
-  /usr/bin/python3 tools/dtc_bands.py OUT/dtc_bands/results.csv
+  /usr/bin/python3 studies/baselines/dtc_bands.py OUT/dtc_bands/results.csv
 
 A pair (flux_band, force_band) is admissible at a sampling period Ts if it starts from rest and
 tracks both experiments: status ok and rms_speed_error <= 0.1 m/s at 2 m/s and at 0.1 m/s.
@@ -10,7 +10,7 @@ transitions/s. Rules, per Ts, among the admissible pairs:
 
   knee (the one used): minimise r * n, the point of the (n, r) front where halving the ripple
       would cost doubling the transitions; pairs within 2 % go to the fewer transitions.
-  min-ripple (the issue's suggestion, printed for comparison): minimise r; pairs within 2 % go
+  min-ripple (printed for comparison): minimise r; pairs within 2 % go
       to the fewer transitions. It picks the grid's narrowest bands wherever Ts allows them.
 
 The Ts-independent default: the pair whose worst excess over the per-Ts knee, max over Ts of
@@ -21,7 +21,7 @@ import csv
 import sys
 from collections import defaultdict
 
-TRACK_RMS = 0.1  # m/s: "tracks" (issue 10)
+TRACK_RMS = 0.1  # m/s: "tracks"
 NEAR_TIE = 0.02  # relative
 
 

@@ -1,16 +1,16 @@
 #!/usr/bin/python3
-"""Sampled against continuous-time speed error (issue 10, docs/metrics.md "Continuous-time error").
+"""Sampled against continuous-time speed error (docs/metrics.md "Continuous-time error").
 
-  /usr/bin/python3 tools/continuous_error_study.py [--enmpc PATH]
+  /usr/bin/python3 studies/continuous_error/continuous_error_study.py [--enmpc PATH]
 
 Runs `enmpc run --no-trace --quiet` (one process at a time) on the paper's two experiments
 (0 -> w in 0.2 s, load 350 -> 500 N at 0.5 s, 1 s, Vdc = 400 V) for the tuned baselines of
-docs/TRADEOFF.md section 1 (DTC at 10, 25, 50, 100 us; FOC at 2, 5, 10 kHz) and a few ENMPC
-points (the paper's objective at its defaults; the trade-off settings of
-sweeps/tradeoff_*_speed.toml), each at the default 10 plant sub-steps and again at 20, and
-prints one Markdown table: rms_speed_error, ripple_rms and load_dip sampled and continuous, and
-the continuous ripple at 20 sub-steps, and rms_current. Every number is read from summary.json; nothing is typed
-in. About 15 s on one core.
+studies/tradeoff/README.md section 1 (DTC at 10, 25, 50, 100 us; FOC at 2, 5, 10 kHz) and a few
+ENMPC points (the paper's objective at its defaults; the trade-off settings of
+studies/tradeoff/tradeoff_*_speed.toml), each at the default 10 plant sub-steps and again at 20,
+and prints one Markdown table: rms_speed_error, ripple_rms and load_dip sampled and continuous,
+the continuous ripple at 20 sub-steps, and rms_current. Every number is read from summary.json;
+nothing is typed in. About 15 s on one core.
 """
 import argparse
 import json
@@ -19,7 +19,9 @@ import subprocess
 import sys
 import tempfile
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+# tradeoff_lib.py, the trade-off study's helpers, is in studies/tradeoff beside this folder.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                                "tradeoff"))
 import tradeoff_lib as L  # noqa: E402
 
 POINTS = [("DTC 10 us", {"type": "dtc", "period": 10e-6}),

@@ -1,16 +1,16 @@
 #!/usr/bin/python3
-"""The figures of docs/TRADEOFF.md section 9 from the trade-off sweeps' stores.
+"""The figures of studies/tradeoff/README.md section 9 from the trade-off sweeps' stores.
 
-  /usr/bin/python3 tools/tradeoff_figure.py --store out/tradeoff_high_speed --out docs/figures/tradeoff/high_speed_loss.png
-  /usr/bin/python3 tools/tradeoff_figure.py --store out/tradeoff_low_speed --out docs/figures/tradeoff/low_speed_loss.png
+  /usr/bin/python3 studies/tradeoff/tradeoff_figure.py --store out/tradeoff_high_speed --out studies/tradeoff/figures/high_speed_loss.png
+  /usr/bin/python3 studies/tradeoff/tradeoff_figure.py --store out/tradeoff_low_speed --out studies/tradeoff/figures/low_speed_loss.png
 
 Two panels over transitions/s, for the points that track (rms error <= 0.1 m/s): the
 continuous-time ripple, and the copper loss (primary + secondary, from each trace; see
-tools/tradeoff_study.py). ENMPC points are grouped by kind (the flux held low, the copper-loss
+studies/tradeoff/tradeoff_study.py). ENMPC points are grouped by kind (the flux held low, the copper-loss
 term, the paper's objective (13), the offline reference, the other trade-off families), DTC and
 FOC are marked per point. The paper's operating point (objective (13), Nu 1, Ts 100 us, Pj 1)
 lies among the objective-(13) triangles: the specs start at Pj = 10, which behaves as Pj = 1
-(docs/TRADEOFF.md, section 2). Nothing is typed in.
+(studies/tradeoff/README.md, section 2). Nothing is typed in.
 """
 import argparse
 import os

@@ -1,4 +1,4 @@
-"""Helpers of the switching/tracking trade-off study (docs/TRADEOFF.md).
+"""Helpers of the switching/tracking trade-off study (studies/tradeoff/README.md).
 
 Runs `enmpc run` on generated scenario files and reads summary.json; ripple_rms, load_dip and
 load_recovery_time come from summary.json, or, from a build that does not write them, are

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Tables of the copper-loss study (issue 10, sweeps/tradeoff_loss.toml): per point the
+"""Tables of the copper-loss study (studies/tradeoff/tradeoff_loss.toml): per point the
 transitions/s, rms_speed_error, ripple_rms (from results.csv) and, from each point's trace
 (enmpc sweep --trace-every 1), the rms primary current |i_s| and the mean primary and secondary
 copper losses 3/2 Rs |i_s|^2 and 3/2 Rr |i_r|^2, i_r = (lambda_r - Lm i_s) / Lr (plant flux,
@@ -7,7 +7,7 @@ Table 2 parameters of the row), all from t = 0.2 s on, sampled at the controller
 (the trace rows). Then, per tuned baseline point B, the ENMPC point with fewest transitions
 whose rms_speed_error and ripple_rms are both <= B's and whose rms current is <= BOUND x B's.
 
-    /usr/bin/python3 tools/tradeoff_loss.py out/tradeoff_loss [--bound 1.2] [--all]
+    /usr/bin/python3 studies/tradeoff/tradeoff_loss.py out/tradeoff_loss [--bound 1.2] [--all]
 """
 import argparse
 import csv

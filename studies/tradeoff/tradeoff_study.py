@@ -1,18 +1,18 @@
 #!/usr/bin/python3
-"""The switching/tracking trade-off study of docs/TRADEOFF.md, over `enmpc run`.
+"""The switching/tracking trade-off study of studies/tradeoff/README.md, over `enmpc run`.
 
-  /usr/bin/python3 tools/tradeoff_study.py [--enmpc PATH] [--offline] [--only baselines|knob|front]
-  /usr/bin/python3 tools/tradeoff_study.py --store OUT/tradeoff_high_speed [--store OUT/...]
+  /usr/bin/python3 studies/tradeoff/tradeoff_study.py [--enmpc PATH] [--offline] [--only baselines|knob|front]
+  /usr/bin/python3 studies/tradeoff/tradeoff_study.py --store OUT/tradeoff_high_speed [--store OUT/...]
 
-Prints the Markdown tables of docs/TRADEOFF.md: the tuned baselines (DTC at 10, 25, 50,
+Prints the Markdown tables of studies/tradeoff/README.md: the tuned baselines (DTC at 10, 25, 50,
 100 us, FOC at 2, 5, 10 kHz), the knob curve (transitions, rms and ripple against Pj for
 Nu = 1..3), and for every baseline point B at 2 m/s and 0.1 m/s the ENMPC point with the fewest
 transitions whose rms_speed_error and ripple_rms are both <= B's. --offline adds the offline
 reference (Nu = 5, exact, no time limit; ~20 s per run). Every number is computed here from
-enmpc's outputs; nothing is typed in. It stands in for `enmpc sweep`/`enmpc pareto` (issue 9),
+enmpc's outputs; nothing is typed in. It stands in for `enmpc sweep`/`enmpc pareto`,
 which had not landed when this study was made.
 
---store DIR reads the results.csv of `enmpc sweep sweeps/tradeoff_*_speed.toml` (docs/TRADEOFF.md,
+--store DIR reads the results.csv of `enmpc sweep studies/tradeoff/tradeoff_*_speed.toml` (studies/tradeoff/README.md,
 sections 8 and 9) instead of running anything, and prints from it every point (with its rms
 current, mean flux and copper losses from its trace) and the dominance tables (best ENMPC point
 per baseline point B, and the ratio; also with the copper loss bounded to 1.2 and 2 x B's).
