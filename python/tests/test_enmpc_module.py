@@ -134,8 +134,8 @@ def test_python_closed_loop_matches_enmpc_run_step_for_step(nu):
     np.testing.assert_array_equal(np.array(speeds), same["trace"]["v"])
 
 
-# TRADEOFF.md 9.6's "fewest transitions" setting, with the copper-loss term on, as run() takes it
-# and as the C interface's params name it.
+# studies/tradeoff/README.md 9.6's "fewest transitions" setting, with the copper-loss term on, as
+# run() takes it and as the C interface's params name it.
 TRADEOFF_RUN = {"formulation": "tradeoff", "ts": 25e-6, "nu": 2, "pj": 3000.0,
                 "flux_weight": 1e7, "flux_reference": 0.04, "load_observer_time": 1e-3,
                 "offset_time": 0.01, "current_weight": 30.0}
