@@ -4,7 +4,7 @@ add_library(enmpc_cli_support STATIC scenario_runner.cpp plots.cpp gnuplot_run.c
 target_include_directories(enmpc_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(enmpc_cli_support PUBLIC enmpc::sim fmt::fmt)
 
-add_executable(enmpc main.cpp run_options.cpp run_command.cpp
+add_executable(enmpc main.cpp run_options.cpp run_command.cpp settings_command.cpp
   bench_command.cpp bench_lmpc.cpp rt_command.cpp)
 target_link_libraries(enmpc PRIVATE enmpc::sim enmpc_cli_support CLI11::CLI11 fmt::fmt)
 # Sweeps and Pareto fronts (issue 9).

@@ -11,6 +11,7 @@
 #include "rt_command.hpp"
 #include "run_command.hpp"
 #include "run_options.hpp"
+#include "settings_command.hpp"
 #include "sim/one_line.hpp"
 #include "sweep_command.hpp"
 
@@ -28,6 +29,13 @@ int main(int argc, char** argv) {
       "experiment (0 -> 2 m/s in 0.2 s, load 350 -> 500 N at 0.5 s, 1 s, ENMPC), and write "
       "trace.csv and summary.json");
   enmpc::app::add_run_options(*run, run_options);
+
+  enmpc::app::SettingsOptions settings_options;
+  CLI::App* settings = app.add_subcommand(
+      "settings",
+      "List every key of a scenario file (and its flag, range, unit and default): the run's and "
+      "each machine's, converter's and controller's");
+  enmpc::app::add_settings_options(*settings, settings_options);
 
   enmpc::app::BenchOptions bench_options;
   CLI::App* bench = app.add_subcommand(
@@ -69,8 +77,9 @@ int main(int argc, char** argv) {
         if (argv[i][0] != '-') first = argv[i];
       message =
           first.empty()
-              ? "a subcommand is required: run, sweep, pareto, bench or rt"
-              : fmt::format("unknown subcommand '{}': must be run, sweep, pareto, bench or rt",
+              ? "a subcommand is required: run, sweep, pareto, settings, bench or rt"
+              : fmt::format(
+                    "unknown subcommand '{}': must be run, sweep, pareto, settings, bench or rt",
                             first);
     }
     fmt::print(stderr, "enmpc: error: {} (see enmpc --help)\n", enmpc::sim::one_line(message));
@@ -81,6 +90,7 @@ int main(int argc, char** argv) {
     if (run->parsed()) return enmpc::app::run_command(run_options);
     if (sweep->parsed()) return enmpc::app::sweep_command(sweep_options);
     if (pareto->parsed()) return enmpc::app::pareto_command(pareto_options);
+    if (settings->parsed()) return enmpc::app::settings_command(settings_options);
     for (auto [command, error] : {std::pair{bench, enmpc::app::check_bench_options(bench_options)},
                                   std::pair{rt, enmpc::app::check_rt_options(rt_options)}}) {
       if (command->parsed() && !error.empty()) {

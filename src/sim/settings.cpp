@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "controller_table.hpp"
 #include "one_line.hpp"
@@ -199,6 +200,14 @@ double NumberSetting::get(const Scenario& run) const {
   if (const auto* list = std::get_if<std::vector<double>>(&v); list && !list->empty())
     return list->front();
   return 0;
+}
+
+std::string NumberSetting::get_text(const Scenario& run) const {
+  if (run_get) return fmt::format("{}", run_get(run));
+  const SettingValue v = plugin_value(run, scope.table, short_key());
+  if (const auto* list = std::get_if<std::vector<double>>(&v))
+    return fmt::format("{}", fmt::join(*list, ", "));
+  return fmt::format("{}", get(run));
 }
 
 std::string NumberSetting::short_key() const {

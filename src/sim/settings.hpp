@@ -39,6 +39,8 @@ struct NumberSetting {
   bool is_list() const { return row && row->kind == SettingKind::kNumberList; }
   // The value the run resolves to (the plug-in's default where not given).
   double get(const Scenario& run) const;
+  // The same as text: a list key's whole list, "1, 1, 4, 4".
+  std::string get_text(const Scenario& run) const;
   std::string short_key() const;  // within its table: "Q"
 };
 
