@@ -42,6 +42,28 @@ constexpr bool is_boolean(const Setting& s) {
   return s.kind == SettingKind::kChoice && s.allowed.data() == kBooleanChoices;
 }
 
+// A Setting row of a number key.
+constexpr Setting number_setting(const char* key, const char* flag, double low, double high,
+                                 bool low_open, bool integer, const char* unit, const char* help) {
+  Setting s{key, flag, SettingKind::kNumber};
+  s.low = low;
+  s.high = high;
+  s.low_open = low_open;
+  s.integer = integer;
+  s.unit = unit;
+  s.help = help;
+  return s;
+}
+
+// A Setting row of a choice key.
+constexpr Setting choice_setting(const char* key, const char* flag,
+                                 std::span<const char* const> allowed, const char* help) {
+  Setting s{key, flag, SettingKind::kChoice};
+  s.allowed = allowed;
+  s.help = help;
+  return s;
+}
+
 // A value as given in a file, by a flag or by a sweep.
 using SettingValue = std::variant<double, std::string, std::vector<double>>;
 

@@ -70,26 +70,48 @@ constexpr ControllerField<Settings> number_field(Setting setting, const char* su
           summary};
 }
 
-// A Setting row of a number key.
-constexpr Setting number_setting(const char* key, const char* flag, double low, double high,
-                                 bool low_open, bool integer, const char* unit, const char* help) {
-  Setting s{key, flag, SettingKind::kNumber};
-  s.low = low;
-  s.high = high;
-  s.low_open = low_open;
-  s.integer = integer;
-  s.unit = unit;
-  s.help = help;
-  return s;
+// One name of a choice key and the value it stands for.
+template <class E>
+struct Named {
+  const char* name;
+  E value;
+};
+
+// The names of `named`, as a choice Setting's allowed values.
+template <const auto& named>
+inline constexpr auto kNamesOf = [] {
+  std::array<const char*, std::size(named)> names{};
+  for (std::size_t i = 0; i < names.size(); ++i) names[i] = named[i].name;
+  return names;
+}();
+
+// A choice key stored in settings.*Outer.*Member, one of the values `named` names.
+template <class Settings, auto Outer, auto Member, const auto& named>
+constexpr ControllerField<Settings> enum_field(const char* key, const char* flag, const char* help,
+                                               const char* summary) {
+  return {choice_setting(key, flag, kNamesOf<named>, help),
+          [](Settings& x, const SettingValue& v) {
+            for (const auto& n : named)
+              if (choice_of(v) == n.name) (x.*Outer).*Member = n.value;
+          },
+          [](const Settings& x) -> SettingValue {
+            for (const auto& n : named)
+              if ((x.*Outer).*Member == n.value) return std::string(n.name);
+            return std::string();
+          },
+          summary};
 }
 
-// A Setting row of a choice key.
-constexpr Setting choice_setting(const char* key, const char* flag,
-                                 std::span<const char* const> allowed, const char* help) {
-  Setting s{key, flag, SettingKind::kChoice};
-  s.allowed = allowed;
-  s.help = help;
-  return s;
+// A yes/no key stored in the bool settings.*Outer.*Member (summary.json: a JSON boolean).
+template <class Settings, auto Outer, auto Member>
+constexpr ControllerField<Settings> bool_field(const char* key, const char* help,
+                                               const char* summary) {
+  return {choice_setting(key, nullptr, kBooleanChoices, help),
+          [](Settings& x, const SettingValue& v) { (x.*Outer).*Member = choice_of(v) == "true"; },
+          [](const Settings& x) -> SettingValue {
+            return std::string((x.*Outer).*Member ? "true" : "false");
+          },
+          summary};
 }
 
 // The machine x converter pair of a run, as plug-in types: f.template operator()<MP, CP>(), or

@@ -14,7 +14,8 @@ struct DtcSettings {
   EstimatorSettings estimator;
 };
 
-constexpr const char* kForceLimits[] = {"mean", "reference"};
+constexpr Named<DtcForceLimit> kForceLimits[] = {{"mean", DtcForceLimit::kMeanForce},
+                                                 {"reference", DtcForceLimit::kReference}};
 
 struct DtcPlugin {
   static constexpr const char* kType = "dtc";
@@ -54,19 +55,12 @@ struct DtcPlugin {
           number_setting("force_max", nullptr, 0, 1e5, true, false, "N",
                          "DTC force limit (on the mean force or on F*: force_limit)"),
           "force_max"),
-      {choice_setting("force_limit", nullptr, kForceLimits,
-                      "What the DTC force limit bounds: mean (the speed PI may ask force_max + "
-                      "force_band, so the hysteresis's mean force reaches force_max; the default) "
-                      "or reference (F* <= force_max; docs/baselines.md)"),
-       [](S& s, const SettingValue& v) {
-         s.params.force_limit =
-             choice_of(v) == "reference" ? DtcForceLimit::kReference : DtcForceLimit::kMeanForce;
-       },
-       [](const S& s) -> SettingValue {
-         return std::string(s.params.force_limit == DtcForceLimit::kReference ? "reference"
-                                                                               : "mean");
-       },
-       "force_limit"},
+      enum_field<S, &S::params, &P::force_limit, kForceLimits>(
+          "force_limit", nullptr,
+          "What the DTC force limit bounds: mean (the speed PI may ask force_max + force_band, so "
+          "the hysteresis's mean force reaches force_max; the default) or reference (F* <= "
+          "force_max; studies/baselines)",
+          "force_limit"),
       EstimatorFields<S, &S::estimator>::kind(),
       EstimatorFields<S, &S::estimator>::crossover(),
   };

@@ -17,7 +17,8 @@ using S = EnmpcSettings;
 using P = EnmpcParams<double>;
 constexpr double kBig = 1e12;
 constexpr const char* kFormulations[] = {"paper", "tradeoff"};
-constexpr const char* kLoadKnowledge[] = {"none", "measured"};
+constexpr Named<LoadKnowledge> kLoadKnowledge[] = {{"none", LoadKnowledge::kNone},
+                                                   {"measured", LoadKnowledge::kMeasured}};
 constexpr const char* kPrecisions[] = {"double", "float"};
 
 template <auto Member>
@@ -188,24 +189,12 @@ struct EnmpcPlugin {
       {number_setting("current_max", nullptr, 0, 1000, true, false, "A",
                       "This run's primary-current limit (overrides limits.current_max)"),
        [](S&, const SettingValue&) {}, [](const S& s) -> SettingValue { return s.params.current_max; }},
-      {choice_setting("load_knowledge", "--load-knowledge", kLoadKnowledge,
-                      "What the ENMPC predictor knows of F_L: none (predicts F_L = 0) or measured"),
-       [](S& s, const SettingValue& v) {
-         s.params.load_knowledge =
-             choice_of(v) == "measured" ? LoadKnowledge::kMeasured : LoadKnowledge::kNone;
-       },
-       [](const S& s) -> SettingValue {
-         return std::string(s.params.load_knowledge == LoadKnowledge::kMeasured ? "measured"
-                                                                                 : "none");
-       },
-       "load_knowledge"},
-      {choice_setting("preview", nullptr, kBooleanChoices,
-                      "Preview the known reference w(k+j) (false holds w(k))"),
-       [](S& s, const SettingValue& v) { s.params.reference_preview = choice_of(v) == "true"; },
-       [](const S& s) -> SettingValue {
-         return std::string(s.params.reference_preview ? "true" : "false");
-       },
-       "reference_preview"},
+      enum_field<S, &S::params, &P::load_knowledge, kLoadKnowledge>(
+          "load_knowledge", "--load-knowledge",
+          "What the ENMPC predictor knows of F_L: none (predicts F_L = 0) or measured",
+          "load_knowledge"),
+      bool_field<S, &S::params, &P::reference_preview>(
+          "preview", "Preview the known reference w(k+j) (false holds w(k))", "reference_preview"),
       flux_source_field<S, &S::flux_source>("flux_source"),
       EstimatorFields<S, &S::estimator>::kind(),
       EstimatorFields<S, &S::estimator>::crossover(),

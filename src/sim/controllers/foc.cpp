@@ -94,15 +94,13 @@ struct FocPlugin {
           number_setting("current_limit", nullptr, 0, 1000, true, false, "A",
                          "FOC current reference limit |i*|"),
           "current_limit"),
-      {[] {
-         Setting s = choice_setting("decoupling", nullptr, kBooleanChoices,
-                                    "FOC speed-voltage decoupling feed-forward");
-         s.condition = "on the LIM family and the induction machine";
-         return s;
-       }(),
-       [](S& s, const SettingValue& v) { s.lim.decoupling = choice_of(v) == "true"; },
-       [](const S& s) -> SettingValue { return std::string(s.lim.decoupling ? "true" : "false"); },
-       "decoupling", on_lim_family},
+      [] {
+        ControllerField<S> f = bool_field<S, &S::lim, &L::decoupling>(
+            "decoupling", "FOC speed-voltage decoupling feed-forward", "decoupling");
+        f.setting.condition = "on the LIM family and the induction machine";
+        f.read = on_lim_family;
+        return f;
+      }(),
       pmsm_number<&Q::current_bandwidth>(
           number_setting("current_bandwidth", nullptr, 0, 1e6, true, false, "rad/s",
                          "PMSM FOC current-loop bandwidth omega_c"),

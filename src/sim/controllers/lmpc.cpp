@@ -10,22 +10,17 @@ namespace {
 
 using S = LmpcSettings;
 using P = LmpcParams<double>;
-constexpr const char* kSolvers[] = {"ipopt", "active-set"};
-constexpr const char* kDiscretisations[] = {"zoh", "euler"};
-constexpr const char* kLoadKnowledge[] = {"none", "measured"};
+constexpr Named<LmpcSolver> kSolvers[] = {{"ipopt", LmpcSolver::kIpopt},
+                                          {"active-set", LmpcSolver::kActiveSet}};
+constexpr Named<LmpcDiscretisation> kDiscretisations[] = {
+    {"zoh", LmpcDiscretisation::kZeroOrderHold}, {"euler", LmpcDiscretisation::kEuler}};
+constexpr Named<LmpcLoadKnowledge> kLoadKnowledge[] = {{"none", LmpcLoadKnowledge::kNone},
+                                                       {"measured", LmpcLoadKnowledge::kMeasured}};
 constexpr double kBig = 1e12;
 
 template <auto Member>
 constexpr ControllerField<S> number(Setting setting, const char* summary) {
   return number_field<S, &S::params, Member>(setting, summary);
-}
-
-template <bool P::*Member>
-constexpr ControllerField<S> boolean(const char* key, const char* help, const char* summary) {
-  return {choice_setting(key, nullptr, kBooleanChoices, help),
-          [](S& s, const SettingValue& v) { s.params.*Member = choice_of(v) == "true"; },
-          [](const S& s) -> SettingValue { return std::string(s.params.*Member ? "true" : "false"); },
-          summary};
 }
 
 struct LmpcPlugin {
@@ -89,46 +84,23 @@ struct LmpcPlugin {
       number<&P::tolerance>(number_setting("tolerance", nullptr, 0, 1e-3, true, false, "-",
                                            "LMPC solver convergence tolerance (Ipopt tol)"),
                             "tolerance"),
-      {choice_setting("solver", nullptr, kSolvers,
-                      "LMPC QP solver: ipopt (interior point) or active-set (tailored dense "
-                      "Goldfarb-Idnani)"),
-       [](S& s, const SettingValue& v) {
-         s.params.solver =
-             choice_of(v) == "active-set" ? LmpcSolver::kActiveSet : LmpcSolver::kIpopt;
-       },
-       [](const S& s) -> SettingValue {
-         return std::string(s.params.solver == LmpcSolver::kActiveSet ? "active-set" : "ipopt");
-       },
-       "solver"},
-      {choice_setting("discretisation", nullptr, kDiscretisations,
-                      "LMPC discretisation of the linearised model: zoh (matrix exponential) or "
-                      "euler"),
-       [](S& s, const SettingValue& v) {
-         s.params.discretisation = choice_of(v) == "euler" ? LmpcDiscretisation::kEuler
-                                                           : LmpcDiscretisation::kZeroOrderHold;
-       },
-       [](const S& s) -> SettingValue {
-         return std::string(s.params.discretisation == LmpcDiscretisation::kEuler ? "euler"
-                                                                                   : "zoh");
-       },
-       "discretisation"},
-      boolean<&P::warm_start>("warm_start",
-                              "LMPC: start the solver from the previous solution, shifted",
-                              "warm_start"),
-      boolean<&P::reference_preview>(
+      enum_field<S, &S::params, &P::solver, kSolvers>(
+          "solver", nullptr,
+          "LMPC QP solver: ipopt (interior point) or active-set (tailored dense Goldfarb-Idnani)",
+          "solver"),
+      enum_field<S, &S::params, &P::discretisation, kDiscretisations>(
+          "discretisation", nullptr,
+          "LMPC discretisation of the linearised model: zoh (matrix exponential) or euler",
+          "discretisation"),
+      bool_field<S, &S::params, &P::warm_start>(
+          "warm_start", "LMPC: start the solver from the previous solution, shifted", "warm_start"),
+      bool_field<S, &S::params, &P::reference_preview>(
           "preview", "LMPC: preview the known reference w(k+j) (false holds w(k))",
           "reference_preview"),
-      {choice_setting("load_knowledge", "--load-knowledge", kLoadKnowledge,
-                      "What the LMPC predictor knows of F_L: none (predicts F_L = 0) or measured"),
-       [](S& s, const SettingValue& v) {
-         s.params.load_knowledge =
-             choice_of(v) == "measured" ? LmpcLoadKnowledge::kMeasured : LmpcLoadKnowledge::kNone;
-       },
-       [](const S& s) -> SettingValue {
-         return std::string(
-             s.params.load_knowledge == LmpcLoadKnowledge::kMeasured ? "measured" : "none");
-       },
-       "load_knowledge"},
+      enum_field<S, &S::params, &P::load_knowledge, kLoadKnowledge>(
+          "load_knowledge", "--load-knowledge",
+          "What the LMPC predictor knows of F_L: none (predicts F_L = 0) or measured",
+          "load_knowledge"),
       flux_source_field<S, &S::flux_source>(nullptr),
       EstimatorFields<S, &S::estimator>::kind(),
       EstimatorFields<S, &S::estimator>::crossover(),

@@ -19,16 +19,16 @@ struct LimFields {
   }
   using L = LimParameters<double>;
   static constexpr PluginField<Parameters> kFields[] = {
-      field<&L::Rs>(number_key("Rs", 0, 1e3, true, false, "ohm", "Primary resistance Rs")),
-      field<&L::Rr>(number_key("Rr", 0, 1e3, true, false, "ohm", "Secondary resistance Rr")),
-      field<&L::Ls>(number_key("Ls", 0, 10, true, false, "H", "Primary inductance Ls")),
-      field<&L::Lr>(number_key("Lr", 0, 10, true, false, "H", "Secondary inductance Lr")),
-      field<&L::Lm>(number_key("Lm", 0, 10, true, false, "H", "Magnetizing inductance Lm")),
-      field<&L::h>(number_key("h", 0, 10, true, false, "m", "Pole pitch h")),
-      field<&L::M>(number_key("M", 0, 1e6, true, false, "kg", "Mover mass M")),
-      field<&L::D>(number_key("D", 0, 1e6, false, false, "kg/s",
+      field<&L::Rs>(number_setting("Rs", nullptr, 0, 1e3, true, false, "ohm", "Primary resistance Rs")),
+      field<&L::Rr>(number_setting("Rr", nullptr, 0, 1e3, true, false, "ohm", "Secondary resistance Rr")),
+      field<&L::Ls>(number_setting("Ls", nullptr, 0, 10, true, false, "H", "Primary inductance Ls")),
+      field<&L::Lr>(number_setting("Lr", nullptr, 0, 10, true, false, "H", "Secondary inductance Lr")),
+      field<&L::Lm>(number_setting("Lm", nullptr, 0, 10, true, false, "H", "Magnetizing inductance Lm")),
+      field<&L::h>(number_setting("h", nullptr, 0, 10, true, false, "m", "Pole pitch h")),
+      field<&L::M>(number_setting("M", nullptr, 0, 1e6, true, false, "kg", "Mover mass M")),
+      field<&L::D>(number_setting("D", nullptr, 0, 1e6, false, false, "kg/s",
                               "Viscous friction and iron-loss coefficient D")),
-      field<&L::np>(number_key("np", 1, 100, false, true, "-", "Pole pairs np")),
+      field<&L::np>(number_setting("np", nullptr, 1, 100, false, true, "-", "Pole pairs np")),
   };
 };
 

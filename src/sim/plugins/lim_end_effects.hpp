@@ -21,10 +21,10 @@ struct LimEndEffectsPlugin {
 
   using Lim = LimFields<Parameters, &Parameters::lim>;
   static constexpr PluginField<Parameters> kOwnFields[] = {
-      {number_key("primary_length", 0, 100, true, false, "m",
+      {number_setting("primary_length", nullptr, 0, 100, true, false, "m",
                   "Primary length l of Duncan's Q = l Rr / ((Lm + Llr) v); default 0.216 = 2 np h"),
        &Parameters::primary_length},
-      {number_key("secondary_leakage_share", 0, 1, false, false, "-",
+      {number_setting("secondary_leakage_share", nullptr, 0, 1, false, false, "-",
                   "Share of Ls + Lr - 2 Lm that is secondary leakage Llr; default: Lr - Lm (the "
                   "split of the LIM keys)"),
        nullptr, [](Parameters& p, double x) { p.secondary_leakage_share = x; },

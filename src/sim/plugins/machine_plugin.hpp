@@ -29,8 +29,8 @@ inline constexpr MachineUnits kLinearUnits{"m/s", 10, "N", 5000};
 inline constexpr MachineUnits kRotaryUnits{"rad/s", 1e4, "N m", 1e5};
 
 // The [plant] key every machine with a primary resistance has beside its own keys.
-inline constexpr Setting kRsScale = number_key(
-    "rs_scale", 0, 10, true, false, "-",
+inline constexpr Setting kRsScale = number_setting(
+    "rs_scale", nullptr, 0, 10, true, false, "-",
     "Plant Rs = scale x the machine's Rs; the controllers keep the machine's (nominal) Rs");
 
 template <class P>

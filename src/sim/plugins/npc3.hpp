@@ -19,7 +19,7 @@ struct Npc3Plugin {
   using Parameters = Npc3Parameters<double>;
 
   static constexpr PluginField<Parameters> kFields[] = {
-      {number_key("capacitance", 0, 1, true, false, "F",
+      {number_setting("capacitance", nullptr, 0, 1, true, false, "F",
                   "Each of the two dc-link capacitors; default 1e-3"),
        &Parameters::capacitance},
   };

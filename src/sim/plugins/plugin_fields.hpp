@@ -22,19 +22,6 @@ struct PluginField {
   double (*load)(const Parameters&) = nullptr;
 };
 
-// A number key of a plug-in table, in the shape of the registry's rows.
-constexpr Setting number_key(const char* key, double low, double high, bool low_open,
-                             bool integer, const char* unit, const char* help) {
-  Setting s{key, nullptr, SettingKind::kNumber};
-  s.low = low;
-  s.high = high;
-  s.low_open = low_open;
-  s.integer = integer;
-  s.unit = unit;
-  s.help = help;
-  return s;
-}
-
 // The registry's view of the fields: their Setting rows, in order.
 template <class Parameters, std::size_t N>
 constexpr std::array<Setting, N> field_settings(const PluginField<Parameters> (&fields)[N]) {

@@ -19,16 +19,16 @@ struct PmsmPlugin {
   using Model = PmsmMachine<double>;
 
   static constexpr PluginField<Parameters> kFields[] = {
-      {number_key("Rs", 0, 100, true, false, "ohm",
+      {number_setting("Rs", nullptr, 0, 100, true, false, "ohm",
                   "Stator resistance; default per variant (docs/machines.md)"),
        &Parameters::Rs},
-      {number_key("Ld", 0, 10, true, false, "H", "d-axis inductance"), &Parameters::Ld},
-      {number_key("Lq", 0, 10, true, false, "H", "q-axis inductance"), &Parameters::Lq},
-      {number_key("psi_pm", 0, 100, false, false, "Wb", "Magnet flux linkage (peak per phase)"),
+      {number_setting("Ld", nullptr, 0, 10, true, false, "H", "d-axis inductance"), &Parameters::Ld},
+      {number_setting("Lq", nullptr, 0, 10, true, false, "H", "q-axis inductance"), &Parameters::Lq},
+      {number_setting("psi_pm", nullptr, 0, 100, false, false, "Wb", "Magnet flux linkage (peak per phase)"),
        &Parameters::psi_pm},
-      {number_key("pole_pairs", 1, 50, false, true, "-", "Pole pairs p"), &Parameters::pole_pairs},
-      {number_key("J", 0, 1e4, true, false, "kg m^2", "Rotor inertia"), &Parameters::J},
-      {number_key("B", 0, 1e4, false, false, "N m s", "Viscous friction; default 0"),
+      {number_setting("pole_pairs", nullptr, 1, 50, false, true, "-", "Pole pairs p"), &Parameters::pole_pairs},
+      {number_setting("J", nullptr, 0, 1e4, true, false, "kg m^2", "Rotor inertia"), &Parameters::J},
+      {number_setting("B", nullptr, 0, 1e4, false, false, "N m s", "Viscous friction; default 0"),
        &Parameters::B},
   };
   static constexpr const char* kVariants[] = {"surface", "interior"};
