@@ -101,8 +101,8 @@ void fuzz_enmpc(Bytes& in) {
   p.load_knowledge = in.byte() % 2 ? enmpc::LoadKnowledge::kMeasured : enmpc::LoadKnowledge::kNone;
   if (in.byte() % 4 == 0) p.node_budget = in.byte() * 16u;
   enmpc::Enmpc<double> controller;
-  const bool valid = controller.configure(p) == enmpc::EnmpcParamError::kNone;
-  require(valid == (p.validate() == enmpc::EnmpcParamError::kNone));
+  const bool valid = controller.configure(p) == enmpc::Error::kNone;
+  require(valid == (p.validate() == enmpc::Error::kNone));
   for (int k = 0; k < 64 && !in.empty(); ++k) {
     enmpc::EnmpcInput<double> input;
     input.measured = {in.number(2), in.number(20), in.number(20), in.number(0.2), in.number(0.2)};
@@ -133,8 +133,8 @@ void fuzz_dtc(Bytes& in) {
   p.speed_ki = in.maybe(p.speed_ki, 5e4);
   p.force_max = in.maybe(p.force_max, 700);
   enmpc::Dtc<double> controller;
-  const bool valid = controller.configure(p) == enmpc::DtcParamError::kNone;
-  require(valid == (p.validate() == enmpc::DtcParamError::kNone));
+  const bool valid = controller.configure(p) == enmpc::Error::kNone;
+  require(valid == (p.validate() == enmpc::Error::kNone));
   for (int k = 0; k < 64 && !in.empty(); ++k) {
     const enmpc::DtcInput<double> input{{in.number(20), in.number(20)}, in.number(2), in.number(2)};
     const bool input_finite = std::isfinite(input.current.alpha) &&
@@ -161,8 +161,8 @@ void fuzz_foc(Bytes& in) {
   p.current_max = in.maybe(p.current_max, 50);
   p.decoupling = in.byte() % 2 == 0;
   enmpc::Foc<double> controller;
-  const bool valid = controller.configure(p) == enmpc::FocParamError::kNone;
-  require(valid == (p.validate() == enmpc::FocParamError::kNone));
+  const bool valid = controller.configure(p) == enmpc::Error::kNone;
+  require(valid == (p.validate() == enmpc::Error::kNone));
   for (int k = 0; k < 64 && !in.empty(); ++k) {
     const enmpc::FocInput<double> input{{in.number(20), in.number(20)}, in.number(2), in.number(2)};
     const bool input_finite = std::isfinite(input.current.alpha) &&
@@ -187,7 +187,7 @@ void fuzz_foc(Bytes& in) {
 
 void fuzz_estimators(Bytes& in) {
   const enmpc::LimParameters<double> m = fuzz_model(in);
-  if (m.validate() != enmpc::ParameterError::kNone) return;  // set up from valid settings only
+  if (m.validate() != enmpc::Error::kNone) return;  // set up from valid settings only
   const double Ts = 1e-4;
   enmpc::VoltageModelFluxEstimator<double> voltage_model(m, Ts);
   enmpc::DriftCompensationParams<double> dp;

@@ -87,7 +87,7 @@ TEST(Dtc, ZeroVectorNeedsFewestTransitions) {
 TEST(Dtc, ForceAndFluxComparatorsPickTheTableVector) {
   DtcParams<double> p;
   Dtc<double> dtc(p);
-  ASSERT_EQ(dtc.error(), DtcParamError::kNone);
+  ASSERT_EQ(dtc.error(), Error::kNone);
   // Flux zero (below the reference), speed far below its reference: flux up, force up, sector 0.
   const DtcDecision<double> d = dtc.step({{0, 0}, 0, 1});
   EXPECT_FALSE(d.fault);
@@ -109,9 +109,9 @@ TEST(Dtc, NonFiniteInputGivesAZeroStateAndAFault) {
   DtcParams<double> bad;
   bad.Ts = -1;
   Dtc<double> broken(bad);
-  EXPECT_EQ(broken.error(), DtcParamError::kNonPositiveTs);
+  EXPECT_EQ(broken.error(), Error::kDtcNonPositiveTs);
   EXPECT_TRUE(broken.step({{0, 0}, 0, 1}).fault);
-  EXPECT_STRNE(describe(DtcParamError::kNegativeBand), "unknown");
+  EXPECT_STRNE(describe(Error::kDtcNegativeBand), "unknown");
 }
 
 TEST(Dtc, FloatCompiles) {

@@ -255,10 +255,10 @@ TEST(EnmpcIntegral, AnInfiniteLimitIsNotASetting) {
   EnmpcParams<double> p;
   p.integral_limit = INFINITY;
   Enmpc<double> controller;
-  EXPECT_EQ(controller.configure(p), EnmpcParamError::kNonPositiveIntegralLimit);
+  EXPECT_EQ(controller.configure(p), Error::kEnmpcNonPositiveIntegralLimit);
   p.integral_limit = 1e300;  // huge but finite: E saturates there and stays finite
   p.K = 1e300;
-  ASSERT_EQ(controller.configure(p), EnmpcParamError::kNone);
+  ASSERT_EQ(controller.configure(p), Error::kNone);
   EnmpcInput<double> input;
   input.measured = {1, 0, 0.1, 0, 0.0};
   input.w.fill(1.0);
@@ -270,12 +270,12 @@ TEST(EnmpcFaults, InvalidSettingsAreReportedAndEveryStepFaults) {
   EnmpcParams<double> p;
   p.control_horizon = 0;
   Enmpc<double> controller;
-  EXPECT_EQ(controller.configure(p), EnmpcParamError::kControlHorizonRange);
+  EXPECT_EQ(controller.configure(p), Error::kEnmpcControlHorizonRange);
   p.control_horizon = 7;
-  EXPECT_EQ(controller.configure(p), EnmpcParamError::kControlHorizonRange);
+  EXPECT_EQ(controller.configure(p), Error::kEnmpcControlHorizonRange);
   p = {};
   p.vdc = -1;
-  EXPECT_EQ(controller.configure(p), EnmpcParamError::kNonPositiveVdc);
+  EXPECT_EQ(controller.configure(p), Error::kEnmpcNonPositiveVdc);
   EnmpcInput<double> input;
   const auto d = controller.step(input);
   EXPECT_TRUE(d.fault);

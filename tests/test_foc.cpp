@@ -36,8 +36,8 @@ TEST(PiController, ConditionalIntegrationStopsWindup) {
 }
 
 TEST(PiController, ValidatesAndIgnoresNonFinite) {
-  EXPECT_EQ((PiParams<double>{-1, 0, -1, 1}.validate()), PiParamError::kNegativeGain);
-  EXPECT_EQ((PiParams<double>{1, 0, 1, -1}.validate()), PiParamError::kLimitsReversed);
+  EXPECT_EQ((PiParams<double>{-1, 0, -1, 1}.validate()), Error::kPiNegativeGain);
+  EXPECT_EQ((PiParams<double>{1, 0, 1, -1}.validate()), Error::kPiLimitsReversed);
   PiController<double> pi(PiParams<double>{1, 1, -1, 1});
   EXPECT_DOUBLE_EQ(pi.step(NAN, 0.1), 0.0);
   EXPECT_DOUBLE_EQ(pi.integral(), 0.0);
@@ -132,7 +132,7 @@ TEST(Foc, FaultsAndValidation) {
   EXPECT_DOUBLE_EQ(d.pattern.period(), 200e-6);
   FocParams<double> bad;
   bad.rotor_flux_reference = 2.0;  // id* = 83 A > 50 A
-  EXPECT_EQ(bad.validate(), FocParamError::kFluxNeedsTooMuchCurrent);
+  EXPECT_EQ(bad.validate(), Error::kFocFluxNeedsTooMuchCurrent);
   EXPECT_TRUE(Foc<double>(bad).step({{0, 0}, 0, 1}).fault);
 }
 

@@ -163,8 +163,7 @@ bool expect_search_exact(const EnmpcParams<double>& p, const C& converter, Weigh
                          int n) {
   const Lim machine(p.model);
   GenericSearch<Lim, C> search;
-  EXPECT_EQ(search.configure(p, machine, converter, qnp.np, qnp.current),
-            GenericSearchError::kNone);
+  EXPECT_EQ(search.configure(p, machine, converter, qnp.np, qnp.current), Error::kNone);
   const Optimum best = enumerate_all(p, machine, converter, qnp, x, s, E, previous, w.data(), load);
   const auto out = search.solve(x, s, E, static_cast<SwitchIndex>(previous), w.data(), load,
                                 nullptr, kUnlimitedNodes);
@@ -229,8 +228,8 @@ TEST(GenericSearch, CopperLossTermChangesDecisions) {
   // So the test above tells a search that drops the term from one that weighs it.
   const EnmpcParams<double> p = params_for(1);
   GenericSearch<Lim, TwoLevel> plain, lossy;
-  ASSERT_EQ(plain.configure(p, Lim(p.model), TwoLevel{}), GenericSearchError::kNone);
-  ASSERT_EQ(lossy.configure(p, Lim(p.model), TwoLevel{}, 0, 1e3), GenericSearchError::kNone);
+  ASSERT_EQ(plain.configure(p, Lim(p.model), TwoLevel{}), Error::kNone);
+  ASSERT_EQ(lossy.configure(p, Lim(p.model), TwoLevel{}, 0, 1e3), Error::kNone);
   std::mt19937_64 rng(36);
   int differ = 0;
   for (int n = 0; n < 300; ++n) {
@@ -290,7 +289,7 @@ TEST(GenericSearch, NeverTakesAForbiddenTransition) {
   const Lim machine(p.model);
   const Npc3 npc;
   GenericSearch<Lim, Npc3> search;
-  ASSERT_EQ(search.configure(p, machine, npc, kNpWeight), GenericSearchError::kNone);
+  ASSERT_EQ(search.configure(p, machine, npc, kNpWeight), Error::kNone);
   std::mt19937_64 rng(70);
   for (int n = 0; n < 20; ++n) {
     const LimState<double> x = random_lim_state(rng);
@@ -315,7 +314,7 @@ void expect_same_as_fast(const EnmpcParams<double>& p, const LimState<double>& x
   fast.configure(p);
   GenericSearch<Lim, TwoLevel> generic;
   ASSERT_EQ(generic.configure(p, Lim(p.model), TwoLevel({p.vdc}), 0.0, p.current_weight),
-            GenericSearchError::kNone);
+            Error::kNone);
   const auto a = fast.solve(x, E, previous, w, load, nullptr, kUnlimitedNodes);
   const auto b = generic.solve(x, {}, E, previous, w, load, nullptr, kUnlimitedNodes);
   ASSERT_EQ(a.found, b.found) << n;
@@ -420,7 +419,7 @@ struct Npc3Loop {
 
   Npc3Loop(int nu, double qnp) : p(params_for(nu)), machine(p.model) {
     p.P.fill(1);
-    EXPECT_EQ(controller.configure(p, machine, npc, qnp), GenericSearchError::kNone);
+    EXPECT_EQ(controller.configure(p, machine, npc, qnp), Error::kNone);
   }
   static double reference(double t) { return t < 0.2 ? 2.0 * t / 0.2 : 2.0; }  // [m/s]
   GenericEnmpcInput<Lim, Npc3> input(long k) const {
@@ -562,17 +561,17 @@ TEST(GenericSearch, RefusesWhatItDoesNotImplement) {
   GenericSearch<Lim, Npc3> search;
   EnmpcParams<double> p;
   p.formulation = CostFormulation::kTradeoff;
-  EXPECT_EQ(search.configure(p, Lim{}, Npc3{}), GenericSearchError::kFormulation);
+  EXPECT_EQ(search.configure(p, Lim{}, Npc3{}), Error::kSearchFormulation);
   p = EnmpcParams<double>{};
-  EXPECT_EQ(search.configure(p, Lim{}, Npc3{}, -1.0), GenericSearchError::kNeutralPointWeight);
-  EXPECT_EQ(search.configure(p, Lim{}, Npc3{}, NAN), GenericSearchError::kNeutralPointWeight);
-  EXPECT_EQ(search.configure(p, Lim{}, Npc3{}, 0, -1.0), GenericSearchError::kCurrentWeight);
+  EXPECT_EQ(search.configure(p, Lim{}, Npc3{}, -1.0), Error::kSearchNeutralPointWeight);
+  EXPECT_EQ(search.configure(p, Lim{}, Npc3{}, NAN), Error::kSearchNeutralPointWeight);
+  EXPECT_EQ(search.configure(p, Lim{}, Npc3{}, 0, -1.0), Error::kSearchCurrentWeight);
   p.Q = -1;
-  EXPECT_EQ(search.configure(p, Lim{}, Npc3{}), GenericSearchError::kParams);
+  EXPECT_EQ(search.configure(p, Lim{}, Npc3{}), Error::kSearchParams);
   const std::vector<double> w(5, 1.0);
   EXPECT_FALSE(search.solve({}, {}, 0, 13, w.data(), 0, nullptr, kUnlimitedNodes).found);
   GenericEnmpc<Lim, Npc3> controller;
-  EXPECT_EQ(controller.configure(p, Lim{}, Npc3{}), GenericSearchError::kParams);
+  EXPECT_EQ(controller.configure(p, Lim{}, Npc3{}), Error::kSearchParams);
   GenericEnmpcInput<Lim, Npc3> in;
   const auto d = controller.step(in);
   EXPECT_TRUE(d.fault);
@@ -582,7 +581,7 @@ TEST(GenericSearch, RefusesWhatItDoesNotImplement) {
 TEST(GenericSearch, NodeBudgetStopsEarlyAndSaysSo) {
   EnmpcParams<double> p = params_for(3);
   GenericSearch<Lim, Npc3> search;
-  ASSERT_EQ(search.configure(p, Lim(p.model), Npc3{}, kNpWeight), GenericSearchError::kNone);
+  ASSERT_EQ(search.configure(p, Lim(p.model), Npc3{}, kNpWeight), Error::kNone);
   std::mt19937_64 rng(90);
   const LimState<double> x = random_lim_state(rng);
   const std::vector<double> w = random_reference(rng, p, x.v);
@@ -593,7 +592,7 @@ TEST(GenericSearch, NodeBudgetStopsEarlyAndSaysSo) {
 
 TEST(GenericEnmpc, FaultOnNonFiniteInputReturnsAnAllowedZeroVector) {
   GenericEnmpc<Lim, Npc3> controller;
-  ASSERT_EQ(controller.configure(params_for(1), Lim{}, Npc3{}), GenericSearchError::kNone);
+  ASSERT_EQ(controller.configure(params_for(1), Lim{}, Npc3{}), Error::kNone);
   controller.reset(npc3_index({1, 1, -1}));
   GenericEnmpcInput<Lim, Npc3> in;
   in.measured.v = NAN;
@@ -617,7 +616,7 @@ TEST(GenericSearch, FloatCompilesAndDecides) {
   set_default_schedule(p);
   GenericEnmpc<LimMachine<float>, Npc3Converter<float>> controller;
   ASSERT_EQ(controller.configure(p, LimMachine<float>(p.model), Npc3Converter<float>{}, 100.f),
-            GenericSearchError::kNone);
+            Error::kNone);
   GenericEnmpcInput<LimMachine<float>, Npc3Converter<float>> in;
   in.measured = {5.f, 0.f, 0.2f, 0.f, 1.f};
   in.converter.v_np = 1.f;
@@ -657,8 +656,7 @@ std::pair<double, double> pmsm_run(double current_weight) {
   params.K = 1.5;
   params.current_max = 300;
   GenericEnmpc<PmsmMachine<double>, TwoLevel> enmpc;
-  EXPECT_EQ(enmpc.configure(params, plant, converter, 0.0, current_weight),
-            GenericSearchError::kNone);
+  EXPECT_EQ(enmpc.configure(params, plant, converter, 0.0, current_weight), Error::kNone);
   const auto w = [](double t) { return t < 0.2 ? 500.0 * t : 100.0; };
   const auto load = [](double t) { return t < 0.5 ? 100.0 : 200.0; };
   PmsmState<double> x{};

@@ -126,7 +126,7 @@ TEST(Nonsense, EnmpcInvalidSettingsAreRefusedAndEveryStepFaults) {
   bad[7].integral_limit = kNan;
   for (const EnmpcParams<double>& p : bad) {
     Enmpc<double> c;
-    EXPECT_NE(c.configure(p), EnmpcParamError::kNone);
+    EXPECT_NE(c.configure(p), Error::kNone);
     const EnmpcDecision<double> d = c.step(enmpc_input());
     EXPECT_TRUE(d.fault);
     EXPECT_LT(d.switch_state, kSwitchStateCount);
@@ -166,7 +166,7 @@ TEST(Nonsense, DtcNonFiniteAbsurdAndNegativeInput) {
   DtcParams<double> zero_inductance;
   zero_inductance.model.Lr = 0;
   Dtc<double> refused;
-  EXPECT_NE(refused.configure(zero_inductance), DtcParamError::kNone);
+  EXPECT_NE(refused.configure(zero_inductance), Error::kNone);
   EXPECT_TRUE(refused.step({{8, -3}, 1.95, 2.0}).fault);
 }
 
@@ -215,7 +215,7 @@ TEST(Nonsense, RegressionFocAngleOverflowFaultsAndKeepsTheAngle) {
   p.carrier_frequency = 1.0481e-303;
   p.force_max = 8.66497e-275;
   Foc<double> c;
-  ASSERT_EQ(c.configure(p), FocParamError::kNone);
+  ASSERT_EQ(c.configure(p), Error::kNone);
   (void)c.step({{-3.99902, 2.0828e-273}, 0, 0.0400391});
   const FocDecision<double> d = c.step({{-1e300, -1e300}, -1e300, -1e300});
   EXPECT_TRUE(d.fault);
@@ -234,7 +234,7 @@ TEST(Nonsense, RegressionFocSubnormalCarrierIsRefused) {
   FocParams<double> p;
   p.carrier_frequency = 5.12279e-314;
   Foc<double> c;
-  EXPECT_EQ(c.configure(p), FocParamError::kNonPositiveCarrier);
+  EXPECT_EQ(c.configure(p), Error::kFocNonPositiveCarrier);
   const FocDecision<double> d = c.step({{78.7, 0}, 1e300, kInf});
   EXPECT_TRUE(d.fault);
   EXPECT_TRUE(c.step({{5.8e-275, 0}, 0, 0}).fault);

@@ -112,22 +112,22 @@ TEST(EndEffects, NoEndEffectIsThePlainLim) {
 
 TEST(EndEffects, ValidateNamesTheError) {
   LimEndEffectsParameters<double> p;
-  EXPECT_EQ(p.validate(), LimEndEffectsParameterError::kNone);
+  EXPECT_EQ(p.validate(), Error::kNone);
   p.primary_length = 0;
-  EXPECT_EQ(p.validate(), LimEndEffectsParameterError::kNonPositivePrimaryLength);
+  EXPECT_EQ(p.validate(), Error::kEndEffectsNonPositivePrimaryLength);
   p = {};
   p.primary_length = std::nan("");
-  EXPECT_EQ(p.validate(), LimEndEffectsParameterError::kNotFinite);
+  EXPECT_EQ(p.validate(), Error::kEndEffectsNotFinite);
   p = {};
   p.secondary_leakage_share = 1.0;
-  EXPECT_EQ(p.validate(), LimEndEffectsParameterError::kLeakageShareRange);
+  EXPECT_EQ(p.validate(), Error::kEndEffectsLeakageShareRange);
   p = {};
   p.lim.Ls = 0.02;  // < Lm: no primary leakage
   p.lim.Lr = 0.04;
-  EXPECT_EQ(p.validate(), LimEndEffectsParameterError::kNonPositiveLeakage);
+  EXPECT_EQ(p.validate(), Error::kEndEffectsNonPositiveLeakage);
   p = {};
   p.lim.Rs = -1;
-  EXPECT_EQ(p.validate(), LimEndEffectsParameterError::kLim);
+  EXPECT_EQ(p.validate(), Error::kEndEffectsLim);
   // The leakage split: 0.5 of Table 2's equal leakages changes nothing; 0.3 moves it.
   p = {};
   p.secondary_leakage_share = 0.5;
@@ -240,8 +240,8 @@ TEST(EndEffects, Rk4AgreesWithAdaptiveReference) {
 
 TEST(Induction, MapsOntoTheLimStructure) {
   const InductionParameters<double> p;
-  EXPECT_EQ(p.validate(), InductionParameterError::kNone);
-  EXPECT_EQ(p.as_lim_parameters().validate(), ParameterError::kNone);
+  EXPECT_EQ(p.validate(), Error::kNone);
+  EXPECT_EQ(p.as_lim_parameters().validate(), Error::kNone);
   const LimCoefficients<double> c = induction_coefficients(p);
   expect_coefficients_near(LimCoefficients<double>::from(p.as_lim_parameters()), c, 1e-14);
   EXPECT_NEAR(c.flux_rotation, 2.0, 1e-15);
@@ -252,13 +252,13 @@ TEST(Induction, MapsOntoTheLimStructure) {
   EXPECT_NEAR(p.Ls - p.Lm, 0.754 / (2 * kPi * 60), 1e-12);
   InductionParameters<double> bad;
   bad.J = 0;
-  EXPECT_EQ(bad.validate(), InductionParameterError::kNonPositiveInertia);
+  EXPECT_EQ(bad.validate(), Error::kInductionNonPositiveInertia);
   bad = {};
   bad.Lm = bad.Ls * 1.01;
-  EXPECT_EQ(bad.validate(), InductionParameterError::kMagnetizingNotBelowCoupling);
+  EXPECT_EQ(bad.validate(), Error::kInductionMagnetizingNotBelowCoupling);
   bad = {};
   bad.B = -1;
-  EXPECT_EQ(bad.validate(), InductionParameterError::kNegativeFriction);
+  EXPECT_EQ(bad.validate(), Error::kInductionNegativeFriction);
 }
 
 // Torque at slip s from the per-phase equivalent circuit (with peak phasors
@@ -312,7 +312,7 @@ template <typename M, typename Reference, typename Load>
 LoopFigures enmpc_loop(const M& plant, const EnmpcParams<double>& params, Reference w, Load load,
                        double duration, double from) {
   Enmpc<double> controller;
-  EXPECT_EQ(controller.configure(params), EnmpcParamError::kNone);
+  EXPECT_EQ(controller.configure(params), Error::kNone);
   LoopFigures out;
   LimState<double> x{};
   const double ts = params.Ts;
@@ -376,7 +376,7 @@ template <typename M, typename Reference, typename Load>
 LoopFigures foc_lim_loop(const M& plant, const FocParams<double>& params, Reference w, Load load,
                          double duration, double from, double* final_flux = nullptr) {
   Foc<double> foc;
-  EXPECT_EQ(foc.configure(params), FocParamError::kNone);
+  EXPECT_EQ(foc.configure(params), Error::kNone);
   LoopFigures out;
   LimState<double> x{};
   const double tc = params.carrier_period();
@@ -407,7 +407,7 @@ template <typename M, typename Reference, typename Load>
 LoopFigures dtc_lim_loop(const M& plant, const DtcParams<double>& params, Reference w, Load load,
                          double duration, double from) {
   Dtc<double> dtc;
-  EXPECT_EQ(dtc.configure(params), DtcParamError::kNone);
+  EXPECT_EQ(dtc.configure(params), Error::kNone);
   LoopFigures out;
   LimState<double> x{};
   double sum = 0;
@@ -515,18 +515,18 @@ TEST(EndEffects, DtcAndFocWithThePlainLimModelTrack) {
 TEST(Pmsm, ParametersAndValidate) {
   const PmsmParameters<double> s = surface_pmsm_parameters<double>();
   EXPECT_TRUE(s.surface());
-  EXPECT_EQ(s.validate(), PmsmParameterError::kNone);
+  EXPECT_EQ(s.validate(), Error::kNone);
   EXPECT_NEAR(s.Ld, 0.4 / (2 * kPi * 50), 1e-15);
   EXPECT_NEAR(s.psi_pm * 2 * kPi * 50 / std::sqrt(2.0), 112.3, 1e-9);  // open-circuit voltage
   const PmsmParameters<double> i = interior_pmsm_parameters<double>();
   EXPECT_FALSE(i.surface());
-  EXPECT_EQ(i.validate(), PmsmParameterError::kNone);
+  EXPECT_EQ(i.validate(), Error::kNone);
   PmsmParameters<double> bad;
   bad.psi_pm = -0.1;
-  EXPECT_EQ(bad.validate(), PmsmParameterError::kNegativeMagnetFlux);
+  EXPECT_EQ(bad.validate(), Error::kPmsmNegativeMagnetFlux);
   bad = {};
   bad.Lq = 0;
-  EXPECT_EQ(bad.validate(), PmsmParameterError::kNonPositiveInductance);
+  EXPECT_EQ(bad.validate(), Error::kPmsmNonPositiveInductance);
   static_assert(!PmsmMachine<double>::kFluxLimited);
 }
 
@@ -589,7 +589,7 @@ template <typename Reference, typename Load>
 FocFigures foc_loop(const PmsmMachine<double>& plant, const PmsmFocParams<double>& params,
                     Reference w, Load load, double duration, double from) {
   PmsmFoc<double> foc;
-  EXPECT_EQ(foc.configure(params), PmsmFocParamError::kNone);
+  EXPECT_EQ(foc.configure(params), Error::kNone);
   FocFigures out;
   PmsmState<double> x{};
   const double tc = params.carrier_period();
@@ -675,7 +675,7 @@ TEST(Pmsm, EnmpcWithTheGenericSearchTracks) {
   params.K = 1.5;
   params.current_max = 300;
   GenericEnmpc<PmsmMachine<double>, TwoLevelConverter<double>> enmpc;
-  ASSERT_EQ(enmpc.configure(params, plant, converter), GenericSearchError::kNone);
+  ASSERT_EQ(enmpc.configure(params, plant, converter), Error::kNone);
   const auto w = [](double t) { return t < 0.2 ? 500.0 * t : 100.0; };
   const auto load = [](double t) { return t < 0.5 ? 100.0 : 200.0; };
   PmsmState<double> x{};
@@ -771,7 +771,7 @@ TEST(Pmsm, FocGivenNonsenseReturnsAZeroVectorAndAFault) {
   EXPECT_EQ(d.pattern.segments[0].state, kZeroLow);
   PmsmFocParams<double> bad;
   bad.model.psi_pm = 0;
-  EXPECT_EQ(PmsmFoc<double>().configure(bad), PmsmFocParamError::kNoMagnet);
+  EXPECT_EQ(PmsmFoc<double>().configure(bad), Error::kPmsmFocNoMagnet);
 }
 
 // The float instantiations (microcontroller) evaluate the same equations.

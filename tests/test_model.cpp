@@ -37,18 +37,18 @@ TEST(Model, FloatInstantiationAgreesWithDouble) {
 
 TEST(Model, ValidationNamesImpossibleParameters) {
   LimParameters<double> p;
-  EXPECT_EQ(p.validate(), ParameterError::kNone);
+  EXPECT_EQ(p.validate(), Error::kNone);
   p.Lm = std::sqrt(p.Ls * p.Lr);
-  EXPECT_EQ(p.validate(), ParameterError::kMagnetizingNotBelowCoupling);
+  EXPECT_EQ(p.validate(), Error::kLimMagnetizingNotBelowCoupling);
   p = {};
   p.M = -1;
-  EXPECT_EQ(p.validate(), ParameterError::kNonPositiveMass);
+  EXPECT_EQ(p.validate(), Error::kLimNonPositiveMass);
   p = {};
   p.Ls = 0;
-  EXPECT_EQ(p.validate(), ParameterError::kNonPositiveInductance);
+  EXPECT_EQ(p.validate(), Error::kLimNonPositiveInductance);
   p = {};
   p.Rs = NAN;
-  EXPECT_EQ(p.validate(), ParameterError::kNotFinite);
+  EXPECT_EQ(p.validate(), Error::kLimNotFinite);
 }
 
 TEST(Model, ForceIsEq6) {

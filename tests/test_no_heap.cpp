@@ -191,7 +191,7 @@ TEST(NoHeap, GenericEnmpcOnNpc3StepNu1To3) {
       Controller controller;  // setup
       ASSERT_EQ(
           controller.configure(p, LimMachine<double>(p.model), Npc3Converter<double>{}, 100, 1e-3),
-          GenericSearchError::kNone);
+          Error::kNone);
       Controller::Input input;
       input.w.fill(2.0);
       CountAllocations count;

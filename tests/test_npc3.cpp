@@ -193,14 +193,12 @@ TEST(Npc3, NeutralPointVoltageFollowsTheAnalyticSolutionForAConstantCurrent) {
 }
 
 TEST(Npc3, ValidateNamesTheBadParameter) {
-  EXPECT_EQ(Npc3Parameters<double>{}.validate(), Npc3ParameterError::kNone);
-  EXPECT_EQ((Npc3Parameters<double>{0, 1e-3}.validate()), Npc3ParameterError::kNonPositiveVdc);
-  EXPECT_EQ((Npc3Parameters<double>{NAN, 1e-3}.validate()), Npc3ParameterError::kNonPositiveVdc);
-  EXPECT_EQ((Npc3Parameters<double>{400, -1}.validate()),
-            Npc3ParameterError::kNonPositiveCapacitance);
-  EXPECT_EQ((Npc3Parameters<double>{400, INFINITY}.validate()),
-            Npc3ParameterError::kNonPositiveCapacitance);
-  EXPECT_STREQ(describe(Npc3ParameterError::kNonPositiveCapacitance),
+  EXPECT_EQ(Npc3Parameters<double>{}.validate(), Error::kNone);
+  EXPECT_EQ((Npc3Parameters<double>{0, 1e-3}.validate()), Error::kNpc3NonPositiveVdc);
+  EXPECT_EQ((Npc3Parameters<double>{NAN, 1e-3}.validate()), Error::kNpc3NonPositiveVdc);
+  EXPECT_EQ((Npc3Parameters<double>{400, -1}.validate()), Error::kNpc3NonPositiveCapacitance);
+  EXPECT_EQ((Npc3Parameters<double>{400, INFINITY}.validate()), Error::kNpc3NonPositiveCapacitance);
+  EXPECT_STREQ(describe(Error::kNpc3NonPositiveCapacitance),
                "converter capacitance must be a finite number > 0 F");
 }
 

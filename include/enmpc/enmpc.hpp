@@ -6,6 +6,7 @@
 /// here allocates, throws, does I/O or reads a clock. The simulation library is apart:
 /// <enmpc/sim/*.hpp>, target enmpc::sim.
 
+#include "enmpc/error.hpp"
 #include "enmpc/model/induction_machine.hpp"
 #include "enmpc/model/integrators.hpp"
 #include "enmpc/model/lim_dynamics.hpp"

@@ -40,38 +40,39 @@ void copy_message(char* out, std::size_t size, const char* field, const char* wh
 }
 
 // The enmpc_params field an EnmpcParams error is about.
-const char* field_of(enmpc::EnmpcParamError error) {
-  using E = enmpc::EnmpcParamError;
+const char* field_of(enmpc::Error error) {
+  using E = enmpc::Error;
   switch (error) {
     case E::kNone:
       return "params";
-    case E::kModel:
+    case E::kEnmpcModel:
       return "params.model";
-    case E::kNonPositiveVdc:
+    case E::kEnmpcNonPositiveVdc:
       return "params.vdc";
-    case E::kNonPositiveTs:
+    case E::kEnmpcNonPositiveTs:
       return "params.Ts";
-    case E::kControlHorizonRange:
+    case E::kEnmpcControlHorizonRange:
       return "params.control_horizon";
-    case E::kPredictionStepsRange:
+    case E::kEnmpcPredictionStepsRange:
       return "params.prediction_steps";
-    case E::kStepMultipleRange:
+    case E::kEnmpcStepMultipleRange:
       return "params.step_multiples";
-    case E::kNegativeWeight:
+    case E::kEnmpcNegativeWeight:
       return "params.Q/Pi/K/P";
-    case E::kNonPositiveLimit:
+    case E::kEnmpcNonPositiveLimit:
       return "params.flux_max/current_max";
-    case E::kNonPositiveIntegralLimit:
+    case E::kEnmpcNonPositiveIntegralLimit:
       return "params.integral_limit";
-    case E::kDelayRange:
+    case E::kEnmpcDelayRange:
       return "params.computation_delay";
-    case E::kTradeoffSetting:
+    case E::kEnmpcTradeoffSetting:
       return "params.flux_weight/flux_reference/flux_time/terminal_weight/cost_to_go_time/"
              "load_observer_time/offset_time";
-    case E::kCurrentWeight:
+    case E::kEnmpcCurrentWeight:
       return "params.current_weight";
+    default:
+      return "params";  // not an EnmpcParams error
   }
-  return "params";
 }
 
 enmpc::EnmpcParams<Real> to_core(const enmpc_params& c) {
@@ -215,11 +216,11 @@ enmpc_status enmpc_configure(enmpc_controller* c, const enmpc_params* params) {
       params->formulation != ENMPC_FORMULATION_TRADEOFF)
     return fail("params.formulation", "must be 0 (paper, objective 13) or 1 (tradeoff)");
   const enmpc::EnmpcParams<Real> core = to_core(*params);
-  const enmpc::EnmpcParamError error = core.validate();
-  if (error == enmpc::EnmpcParamError::kModel)
+  const enmpc::Error error = core.validate();
+  if (error == enmpc::Error::kEnmpcModel)
     return fail("params.model", enmpc::describe(core.model.validate()));
-  if (error != enmpc::EnmpcParamError::kNone) return fail(field_of(error), enmpc::describe(error));
-  if (c->controller.configure(core) != enmpc::EnmpcParamError::kNone)
+  if (error != enmpc::Error::kNone) return fail(field_of(error), enmpc::describe(error));
+  if (c->controller.configure(core) != enmpc::Error::kNone)
     return fail("params", "rejected by the controller");
   c->estimator = enmpc::VoltageModelFluxEstimator<Real>(core.model, core.Ts);  // eq 15
   c->flux_source = static_cast<enmpc_flux_source>(params->flux_source);

@@ -48,7 +48,7 @@ GenericBenchRow measure_generic_search(const std::vector<Step>& steps,
   if (steps.empty() || repeats < 1 ||
       search.configure(params, LimMachine<double>(params.model),
                        Npc3Converter<double>({params.vdc, capacitance}),
-                       neutral_point_weight) != GenericSearchError::kNone)
+                       neutral_point_weight) != Error::kNone)
     return row;
   row.exhaustive_nodes = static_cast<double>(search.exhaustive_nodes());
   row.ns.reserve(steps.size() * static_cast<std::size_t>(repeats));

@@ -54,36 +54,34 @@ long step_count(const Scenario& scenario) {
 
 std::string validate(const Scenario& s) {
   if (std::string e = check_plugins(s); !e.empty()) return e;  // machine x converter x controller
-  if (ParameterError e = s.plant.validate(); e != ParameterError::kNone)
+  if (Error e = s.plant.validate(); e != Error::kNone)
     return fmt::format("plant parameters: {}", describe(e));
-  if (ParameterError e = s.controller.model.validate(); e != ParameterError::kNone)
+  if (Error e = s.controller.model.validate(); e != Error::kNone)
     return fmt::format("controller model parameters: {}", describe(e));
   if (!std::isfinite(s.vdc) || s.vdc <= 0) return "Vdc must be a finite number > 0 V";
   if (s.controller_kind == ControllerKind::kEnmpc) {
     EnmpcParams<double> enmpc = s.controller;
     enmpc.vdc = s.vdc;
     enmpc.current_weight = s.current_weight;
-    if (EnmpcParamError e = enmpc.validate(); e != EnmpcParamError::kNone)
+    if (Error e = enmpc.validate(); e != Error::kNone)
       return fmt::format("controller: {}", describe(e));
   }
   if (s.controller_kind == ControllerKind::kDtc) {
     DtcParams<double> dtc = s.dtc;
     dtc.vdc = s.vdc;
-    if (DtcParamError e = dtc.validate(); e != DtcParamError::kNone)
-      return fmt::format("DTC: {}", describe(e));
+    if (Error e = dtc.validate(); e != Error::kNone) return fmt::format("DTC: {}", describe(e));
   }
   if (s.controller_kind == ControllerKind::kFoc) {
     FocParams<double> foc = s.foc;
     foc.vdc = s.vdc;
-    if (FocParamError e = foc.validate(); e != FocParamError::kNone)
-      return fmt::format("FOC: {}", describe(e));
+    if (Error e = foc.validate(); e != Error::kNone) return fmt::format("FOC: {}", describe(e));
   }
   if (s.controller_kind == ControllerKind::kLmpc) {
     LmpcParams<double> lmpc = s.lmpc;
     lmpc.vdc = s.vdc;
     lmpc.flux_max = s.controller.flux_max;
     lmpc.current_max = s.controller.current_max;
-    if (LmpcParamError e = lmpc.validate(); e != LmpcParamError::kNone)
+    if (Error e = lmpc.validate(); e != Error::kNone)
       return fmt::format("controller: {}", describe(e));
   }
   if (!std::isfinite(s.flux_crossover) || s.flux_crossover <= 0)

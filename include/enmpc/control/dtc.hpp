@@ -44,6 +44,8 @@
 #include <cstdint>
 #include <numbers>
 
+#include "enmpc/error.hpp"
+
 #include "enmpc/control/pi_controller.hpp"
 #include "enmpc/estimation/stator_flux_estimator.hpp"
 #include "enmpc/inverter/switch_state.hpp"
@@ -91,40 +93,6 @@ constexpr SwitchIndex nearest_zero_state(SwitchIndex applied) {
   return transitions(applied, kZeroHigh) < transitions(applied, kZeroLow) ? kZeroHigh : kZeroLow;
 }
 
-/// Why a DTC setting is impossible.
-enum class DtcParamError : std::uint8_t {
-  kNone,
-  kModel,                ///< the controller's motor model is not physical
-  kNonPositiveVdc,       ///< Vdc <= 0 or not finite
-  kNonPositiveTs,        ///< Ts <= 0 or not finite
-  kNonPositiveFlux,      ///< flux reference <= 0 or not finite
-  kNegativeBand,         ///< a hysteresis band < 0 or not finite
-  kSpeedLoop,            ///< speed PI gains negative or not finite
-  kNonPositiveForceMax,  ///< force limit <= 0 or not finite
-};
-
-constexpr const char* describe(DtcParamError error) {
-  switch (error) {
-    case DtcParamError::kNone:
-      return "valid";
-    case DtcParamError::kModel:
-      return "the controller's motor model is not physical";
-    case DtcParamError::kNonPositiveVdc:
-      return "Vdc must be a finite number > 0 V";
-    case DtcParamError::kNonPositiveTs:
-      return "DTC sampling period must be a finite number > 0 s";
-    case DtcParamError::kNonPositiveFlux:
-      return "DTC flux reference must be a finite number > 0 Wb";
-    case DtcParamError::kNegativeBand:
-      return "DTC flux and force bands must be finite and >= 0";
-    case DtcParamError::kSpeedLoop:
-      return "DTC speed PI gains must be finite and >= 0";
-    case DtcParamError::kNonPositiveForceMax:
-      return "DTC force limit must be a finite number > 0 N";
-  }
-  return "unknown";
-}
-
 /// What force_max bounds (see the file comment).
 enum class DtcForceLimit : std::uint8_t {
   kMeanForce,  ///< the mean force: the speed PI's output is limited at force_max + force_band
@@ -145,19 +113,18 @@ struct DtcParams {
   Scalar force_max = Scalar(700);        ///< force limit [N], on the mean force or on F*
   DtcForceLimit force_limit = DtcForceLimit::kMeanForce;  ///< what force_max bounds
 
-  DtcParamError validate() const {
+  Error validate() const {
     const auto finite_pos = [](Scalar x) { return std::isfinite(x) && x > 0; };
     const auto finite_nonneg = [](Scalar x) { return std::isfinite(x) && x >= 0; };
-    if (model.validate() != ParameterError::kNone) return DtcParamError::kModel;
-    if (!finite_pos(vdc)) return DtcParamError::kNonPositiveVdc;
-    if (!finite_pos(Ts)) return DtcParamError::kNonPositiveTs;
-    if (!finite_pos(flux_reference)) return DtcParamError::kNonPositiveFlux;
-    if (!finite_nonneg(flux_band) || !finite_nonneg(force_band))
-      return DtcParamError::kNegativeBand;
-    if (!finite_nonneg(speed_kp) || !finite_nonneg(speed_ki)) return DtcParamError::kSpeedLoop;
-    if (!finite_pos(force_max)) return DtcParamError::kNonPositiveForceMax;
-    if (!std::isfinite(force_reference_max())) return DtcParamError::kNonPositiveForceMax;
-    return DtcParamError::kNone;
+    if (model.validate() != Error::kNone) return Error::kDtcModel;
+    if (!finite_pos(vdc)) return Error::kDtcNonPositiveVdc;
+    if (!finite_pos(Ts)) return Error::kDtcNonPositiveTs;
+    if (!finite_pos(flux_reference)) return Error::kDtcNonPositiveFlux;
+    if (!finite_nonneg(flux_band) || !finite_nonneg(force_band)) return Error::kDtcNegativeBand;
+    if (!finite_nonneg(speed_kp) || !finite_nonneg(speed_ki)) return Error::kDtcSpeedLoop;
+    if (!finite_pos(force_max)) return Error::kDtcNonPositiveForceMax;
+    if (!std::isfinite(force_reference_max())) return Error::kDtcNonPositiveForceMax;
+    return Error::kNone;
   }
 
   /// |F*| limit of the speed PI [N].
@@ -194,10 +161,10 @@ class Dtc {
   explicit Dtc(const DtcParams<Scalar>& params) { configure(params); }
 
   /// Sets up the controller; with invalid settings every step returns a zero state and a fault.
-  DtcParamError configure(const DtcParams<Scalar>& params) {
+  Error configure(const DtcParams<Scalar>& params) {
     params_ = params;
     error_ = params.validate();
-    if (error_ != DtcParamError::kNone) return error_;
+    if (error_ != Error::kNone) return error_;
     estimator_ = StatorFluxEstimator<Scalar>(params.model, params.Ts);
     voltages_ = voltage_table(params.vdc);
     PiParams<Scalar> pi;
@@ -224,7 +191,7 @@ class Dtc {
 
   DtcDecision<Scalar> step(const DtcInput<Scalar>& input) {
     DtcDecision<Scalar> decision;
-    if (error_ != DtcParamError::kNone || !is_finite(input)) return fault(decision);
+    if (error_ != Error::kNone || !is_finite(input)) return fault(decision);
     if (started_) {
       estimator_.update(voltages_[applied_], input.current);  // eq 15, over the last period
     } else {
@@ -270,7 +237,7 @@ class Dtc {
   }
 
   const DtcParams<Scalar>& params() const { return params_; }
-  DtcParamError error() const { return error_; }
+  Error error() const { return error_; }
   /// Switch state held over the coming period.
   SwitchIndex applied() const { return applied_; }
   AlphaBeta<Scalar> primary_flux() const { return estimator_.primary_flux(); }
@@ -293,7 +260,7 @@ class Dtc {
   }
 
   DtcParams<Scalar> params_{};
-  DtcParamError error_ = DtcParamError::kNone;
+  Error error_ = Error::kNone;
   StatorFluxEstimator<Scalar> estimator_{};
   PiController<Scalar> speed_loop_{};
   std::array<AlphaBeta<Scalar>, kSwitchStateCount> voltages_{};

@@ -51,10 +51,10 @@ class Enmpc {
 
   /// Sets up the controller; with invalid settings it stays in a fault state in which every
   /// step returns a zero vector with the fault flag raised.
-  EnmpcParamError configure(const EnmpcParams<Scalar>& params) {
+  Error configure(const EnmpcParams<Scalar>& params) {
     params_ = params;
     error_ = params.validate();
-    if (error_ != EnmpcParamError::kNone) return error_;
+    if (error_ != Error::kNone) return error_;
     model_ = LimCoefficients<Scalar>::from(params.model);
     voltages_ = voltage_table(params.vdc);
     for (int j = 0; j < params.prediction_steps; ++j) {
@@ -109,7 +109,7 @@ class Enmpc {
   /// One sampling instant: decides the switch state and advances E by eq (14).
   EnmpcDecision<Scalar> step(const EnmpcInput<Scalar>& input) {
     EnmpcDecision<Scalar> decision;
-    if (error_ != EnmpcParamError::kNone || !input_is_finite(input)) {
+    if (error_ != Error::kNone || !input_is_finite(input)) {
       return fault(decision);
     }
     LimState<Scalar> x = input.measured;
@@ -190,7 +190,7 @@ class Enmpc {
   }
 
   const EnmpcParams<Scalar>& params() const { return params_; }
-  EnmpcParamError error() const { return error_; }
+  Error error() const { return error_; }
   Scalar integral_error() const { return integral_error_; }
   /// Switch state the inverter holds over the coming period (the decision, or with a delay
   /// the previous one).
@@ -318,7 +318,7 @@ class Enmpc {
   }
 
   EnmpcParams<Scalar> params_{};
-  EnmpcParamError error_ = EnmpcParamError::kNone;
+  Error error_ = Error::kNone;
   LimCoefficients<Scalar> model_{};
   std::array<AlphaBeta<Scalar>, kSwitchStateCount> voltages_{};
   std::array<Scalar, kMaxPredictionSteps> step_length_{};

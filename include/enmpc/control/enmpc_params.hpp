@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <optional>
 
+#include "enmpc/error.hpp"
+
 #include "enmpc/model/lim_parameters.hpp"
 
 namespace enmpc {
@@ -48,56 +50,6 @@ enum class CostFormulation : std::uint8_t {
   /// (Pi and K are not used). The switching/tracking trade-off of docs/TRADEOFF.md.
   kTradeoff,
 };
-
-/// Why a controller setting is impossible.
-enum class EnmpcParamError : std::uint8_t {
-  kNone,
-  kModel,                     ///< the prediction model is not a physical LIM (see ParameterError)
-  kNonPositiveVdc,            ///< Vdc <= 0 or not finite
-  kNonPositiveTs,             ///< Ts <= 0 or not finite
-  kControlHorizonRange,       ///< Nu outside 1..kMaxControlHorizon
-  kPredictionStepsRange,      ///< N outside Nu..kMaxPredictionSteps
-  kStepMultipleRange,         ///< a step length outside 1..kMaxStepMultiple periods
-  kNegativeWeight,            ///< Q, Pi, K or a P_j negative or not finite
-  kNonPositiveLimit,          ///< flux or current limit <= 0 or not finite
-  kNonPositiveIntegralLimit,  ///< |E| limit <= 0 or NaN
-  kDelayRange,                ///< computation delay not 0 or 1 period
-  kTradeoffSetting,           ///< a setting of the trade-off formulation out of range
-  kCurrentWeight,             ///< the copper-loss weight Q_i negative or not finite
-};
-
-constexpr const char* describe(EnmpcParamError error) {
-  switch (error) {
-    case EnmpcParamError::kNone:
-      return "valid";
-    case EnmpcParamError::kModel:
-      return "the controller's motor model is not physical";
-    case EnmpcParamError::kNonPositiveVdc:
-      return "Vdc must be a finite number > 0 V";
-    case EnmpcParamError::kNonPositiveTs:
-      return "Ts must be a finite number > 0 s";
-    case EnmpcParamError::kControlHorizonRange:
-      return "control horizon Nu must be in 1..6";
-    case EnmpcParamError::kPredictionStepsRange:
-      return "the prediction schedule must have between Nu and 16 steps";
-    case EnmpcParamError::kStepMultipleRange:
-      return "each prediction step must be 1..100 sampling periods long";
-    case EnmpcParamError::kNegativeWeight:
-      return "Q, Pi, K and P_j must be finite and >= 0";
-    case EnmpcParamError::kNonPositiveLimit:
-      return "flux and current limits must be finite and > 0";
-    case EnmpcParamError::kNonPositiveIntegralLimit:
-      return "the |E| limit must be a finite number > 0";
-    case EnmpcParamError::kDelayRange:
-      return "computation delay must be 0 or 1 period";
-    case EnmpcParamError::kTradeoffSetting:
-      return "terminal and flux weights, cost-to-go time and flux reference must be finite and "
-             ">= 0, the load observer time finite and > 0";
-    case EnmpcParamError::kCurrentWeight:
-      return "the copper-loss weight Q_i (current_weight) must be a finite number >= 0 [1/A^2]";
-  }
-  return "unknown";
-}
 
 /// Everything the ENMPC controller needs. Defaults are the paper's (Section IV-A).
 template <typename Scalar>
@@ -165,33 +117,32 @@ struct EnmpcParams {
     return total;
   }
 
-  EnmpcParamError validate() const {
+  Error validate() const {
     const auto finite_nonneg = [](Scalar x) { return std::isfinite(x) && x >= 0; };
     const auto finite_pos = [](Scalar x) { return std::isfinite(x) && x > 0; };
-    if (model.validate() != ParameterError::kNone) return EnmpcParamError::kModel;
-    if (!finite_pos(vdc)) return EnmpcParamError::kNonPositiveVdc;
-    if (!finite_pos(Ts)) return EnmpcParamError::kNonPositiveTs;
+    if (model.validate() != Error::kNone) return Error::kEnmpcModel;
+    if (!finite_pos(vdc)) return Error::kEnmpcNonPositiveVdc;
+    if (!finite_pos(Ts)) return Error::kEnmpcNonPositiveTs;
     if (control_horizon < 1 || control_horizon > kMaxControlHorizon)
-      return EnmpcParamError::kControlHorizonRange;
+      return Error::kEnmpcControlHorizonRange;
     if (prediction_steps < control_horizon || prediction_steps > kMaxPredictionSteps)
-      return EnmpcParamError::kPredictionStepsRange;
+      return Error::kEnmpcPredictionStepsRange;
     for (int j = 0; j < prediction_steps; ++j)
       if (step_multiples[j] < 1 || step_multiples[j] > kMaxStepMultiple)
-        return EnmpcParamError::kStepMultipleRange;
+        return Error::kEnmpcStepMultipleRange;
     if (!finite_nonneg(Q) || !finite_nonneg(Pi) || !finite_nonneg(K))
-      return EnmpcParamError::kNegativeWeight;
+      return Error::kEnmpcNegativeWeight;
     for (int j = 0; j < control_horizon; ++j)
-      if (!finite_nonneg(P[j])) return EnmpcParamError::kNegativeWeight;
-    if (!finite_pos(flux_max) || !finite_pos(current_max))
-      return EnmpcParamError::kNonPositiveLimit;
-    if (!finite_pos(integral_limit)) return EnmpcParamError::kNonPositiveIntegralLimit;
-    if (computation_delay < 0 || computation_delay > 1) return EnmpcParamError::kDelayRange;
+      if (!finite_nonneg(P[j])) return Error::kEnmpcNegativeWeight;
+    if (!finite_pos(flux_max) || !finite_pos(current_max)) return Error::kEnmpcNonPositiveLimit;
+    if (!finite_pos(integral_limit)) return Error::kEnmpcNonPositiveIntegralLimit;
+    if (computation_delay < 0 || computation_delay > 1) return Error::kEnmpcDelayRange;
     if (!finite_nonneg(terminal_weight) || !finite_nonneg(cost_to_go_time) ||
         !finite_nonneg(flux_weight) || !finite_nonneg(flux_reference) ||
         !finite_nonneg(flux_time) || !finite_nonneg(offset_time) || !finite_pos(load_observer_time))
-      return EnmpcParamError::kTradeoffSetting;
-    if (!finite_nonneg(current_weight)) return EnmpcParamError::kCurrentWeight;
-    return EnmpcParamError::kNone;
+      return Error::kEnmpcTradeoffSetting;
+    if (!finite_nonneg(current_weight)) return Error::kEnmpcCurrentWeight;
+    return Error::kNone;
   }
 };
 

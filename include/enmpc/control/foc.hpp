@@ -67,10 +67,10 @@ class Foc {
   Foc() = default;
   explicit Foc(const FocParams<Scalar>& params) { configure(params); }
 
-  FocParamError configure(const FocParams<Scalar>& params) {
+  Error configure(const FocParams<Scalar>& params) {
     params_ = params;
     error_ = params.validate();
-    if (error_ != FocParamError::kNone) return error_;
+    if (error_ != Error::kNone) return error_;
     const LimParameters<Scalar>& m = params.model;
     period_ = params.carrier_period();
     kf_ = m.kf();
@@ -109,7 +109,7 @@ class Foc {
 
   FocDecision<Scalar> step(const FocInput<Scalar>& input) {
     FocDecision<Scalar> decision;
-    if (error_ != FocParamError::kNone || !is_finite(input)) return fault();
+    if (error_ != Error::kNone || !is_finite(input)) return fault();
     const Scalar c = std::cos(angle_), s = std::sin(angle_);
     decision.angle = angle_;
     decision.current = {c * input.current.alpha + s * input.current.beta,
@@ -153,7 +153,7 @@ class Foc {
   }
 
   const FocParams<Scalar>& params() const { return params_; }
-  FocParamError error() const { return error_; }
+  Error error() const { return error_; }
   Scalar angle() const { return angle_; }
   Scalar carrier_period() const { return period_; }
   std::uint32_t fault_steps() const { return fault_steps_; }
@@ -164,8 +164,8 @@ class Foc {
     ++fault_steps_;
     FocDecision<Scalar> decision;
     decision.fault = true;
-    decision.pattern = SwitchingPattern<Scalar>::hold(
-        kZeroLow, error_ == FocParamError::kNone ? period_ : Scalar(0));
+    decision.pattern =
+        SwitchingPattern<Scalar>::hold(kZeroLow, error_ == Error::kNone ? period_ : Scalar(0));
     return decision;
   }
   static bool is_finite(const FocInput<Scalar>& in) {
@@ -181,7 +181,7 @@ class Foc {
   }
 
   FocParams<Scalar> params_{};
-  FocParamError error_ = FocParamError::kNone;
+  Error error_ = Error::kNone;
   Scalar period_{}, kf_{}, electrical_rad_per_m_{}, slip_gain_{}, leakage_inductance_{};
   Scalar id_reference_{}, iq_max_{}, voltage_max_{};
   PiController<Scalar> speed_loop_{}, d_loop_{}, q_loop_{};

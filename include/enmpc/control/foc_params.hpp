@@ -15,42 +15,11 @@
 #include <cmath>
 #include <cstdint>
 
+#include "enmpc/error.hpp"
+
 #include "enmpc/model/lim_parameters.hpp"
 
 namespace enmpc {
-
-enum class FocParamError : std::uint8_t {
-  kNone,
-  kModel,                    ///< the controller's motor model is not physical
-  kNonPositiveVdc,           ///< Vdc <= 0 or not finite
-  kNonPositiveCarrier,       ///< carrier frequency or its period <= 0 or not finite
-  kNonPositiveFlux,          ///< rotor flux reference <= 0 or not finite
-  kNegativeGain,             ///< a PI gain negative or not finite
-  kNonPositiveLimit,         ///< force or current limit <= 0 or not finite
-  kFluxNeedsTooMuchCurrent,  ///< id* = flux/Lm is not below the current limit
-};
-
-constexpr const char* describe(FocParamError error) {
-  switch (error) {
-    case FocParamError::kNone:
-      return "valid";
-    case FocParamError::kModel:
-      return "the controller's motor model is not physical";
-    case FocParamError::kNonPositiveVdc:
-      return "Vdc must be a finite number > 0 V";
-    case FocParamError::kNonPositiveCarrier:
-      return "FOC carrier frequency must be a finite number > 0 Hz with a finite period";
-    case FocParamError::kNonPositiveFlux:
-      return "FOC rotor flux reference must be a finite number > 0 Wb";
-    case FocParamError::kNegativeGain:
-      return "FOC PI gains must be finite and >= 0";
-    case FocParamError::kNonPositiveLimit:
-      return "FOC force and current limits must be finite and > 0";
-    case FocParamError::kFluxNeedsTooMuchCurrent:
-      return "FOC flux reference / Lm must be below the current limit";
-  }
-  return "unknown";
-}
 
 template <typename Scalar>
 struct FocParams {
@@ -68,22 +37,21 @@ struct FocParams {
 
   constexpr Scalar carrier_period() const { return Scalar(1) / carrier_frequency; }
 
-  FocParamError validate() const {
+  Error validate() const {
     const auto finite_pos = [](Scalar x) { return std::isfinite(x) && x > 0; };
     const auto finite_nonneg = [](Scalar x) { return std::isfinite(x) && x >= 0; };
-    if (model.validate() != ParameterError::kNone) return FocParamError::kModel;
-    if (!finite_pos(vdc)) return FocParamError::kNonPositiveVdc;
+    if (model.validate() != Error::kNone) return Error::kFocModel;
+    if (!finite_pos(vdc)) return Error::kFocNonPositiveVdc;
     // A subnormal frequency is finite and > 0 but its period is not.
     if (!finite_pos(carrier_frequency) || !finite_pos(carrier_period()))
-      return FocParamError::kNonPositiveCarrier;
-    if (!finite_pos(rotor_flux_reference)) return FocParamError::kNonPositiveFlux;
+      return Error::kFocNonPositiveCarrier;
+    if (!finite_pos(rotor_flux_reference)) return Error::kFocNonPositiveFlux;
     if (!finite_nonneg(speed_kp) || !finite_nonneg(speed_ki) || !finite_nonneg(current_kp) ||
         !finite_nonneg(current_ki))
-      return FocParamError::kNegativeGain;
-    if (!finite_pos(force_max) || !finite_pos(current_max)) return FocParamError::kNonPositiveLimit;
-    if (!(rotor_flux_reference / model.Lm < current_max))
-      return FocParamError::kFluxNeedsTooMuchCurrent;
-    return FocParamError::kNone;
+      return Error::kFocNegativeGain;
+    if (!finite_pos(force_max) || !finite_pos(current_max)) return Error::kFocNonPositiveLimit;
+    if (!(rotor_flux_reference / model.Lm < current_max)) return Error::kFocFluxNeedsTooMuchCurrent;
+    return Error::kNone;
   }
 };
 

@@ -37,9 +37,8 @@ class GenericEnmpc {
 
   /// Sets up the controller; with invalid settings every step returns a zero vector with the
   /// fault flag raised.
-  GenericSearchError configure(const EnmpcParams<Scalar>& params, const M& machine,
-                               const C& converter, Scalar neutral_point_weight = Scalar(0),
-                               Scalar current_weight = Scalar(0)) {
+  Error configure(const EnmpcParams<Scalar>& params, const M& machine, const C& converter,
+                  Scalar neutral_point_weight = Scalar(0), Scalar current_weight = Scalar(0)) {
     params_ = params;
     error_ = search_.configure(params, machine, converter, neutral_point_weight, current_weight);
     machine_ = machine;
@@ -74,7 +73,7 @@ class GenericEnmpc {
 
   EnmpcDecision<Scalar> step(const Input& input) {
     EnmpcDecision<Scalar> decision;
-    if (error_ != GenericSearchError::kNone || !input_is_finite(input)) return fault(decision);
+    if (error_ != Error::kNone || !input_is_finite(input)) return fault(decision);
     typename M::State x = input.measured;
     typename C::State s = input.converter;
     Scalar integral = integral_error_;
@@ -130,7 +129,7 @@ class GenericEnmpc {
   }
 
   const EnmpcParams<Scalar>& params() const { return params_; }
-  GenericSearchError error() const { return error_; }
+  Error error() const { return error_; }
   Scalar integral_error() const { return integral_error_; }
   SwitchIndex applied() const { return applied_; }
   std::uint32_t infeasible_steps() const { return infeasible_steps_; }
@@ -183,7 +182,7 @@ class GenericEnmpc {
   }
 
   EnmpcParams<Scalar> params_{};
-  GenericSearchError error_ = GenericSearchError::kParams;
+  Error error_ = Error::kSearchParams;
   M machine_{};
   C converter_{};
   GenericSearch<M, C> search_{};

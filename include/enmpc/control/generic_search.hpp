@@ -37,6 +37,8 @@
 #include <limits>
 #include <type_traits>
 
+#include "enmpc/error.hpp"
+
 #include "enmpc/control/enmpc_params.hpp"
 #include "enmpc/control/enmpc_search.hpp"
 #include "enmpc/inverter/converter.hpp"
@@ -45,35 +47,6 @@
 #include "enmpc/model/machine.hpp"
 
 namespace enmpc {
-
-/// Why a generic search cannot be configured.
-enum class GenericSearchError : std::uint8_t {
-  kNone,
-  kParams,               ///< EnmpcParams::validate() failed (see EnmpcParamError)
-  kFormulation,          ///< only the paper's objective (13) is implemented generically
-  kNeutralPointWeight,   ///< Q_np negative or not finite
-  kCurrentWeight,        ///< Q_i negative or not finite
-  kControlHorizonRange,  ///< kStateCount^Nu does not fit the 32-bit sequence index
-};
-
-constexpr const char* describe(GenericSearchError error) {
-  switch (error) {
-    case GenericSearchError::kNone:
-      return "valid";
-    case GenericSearchError::kParams:
-      return "the ENMPC settings are invalid";
-    case GenericSearchError::kFormulation:
-      return "the generic ENMPC search implements the paper's objective only (formulation = "
-             "paper)";
-    case GenericSearchError::kNeutralPointWeight:
-      return "the neutral-point weight must be a finite number >= 0";
-    case GenericSearchError::kCurrentWeight:
-      return "the current (copper-loss) weight must be a finite number >= 0";
-    case GenericSearchError::kControlHorizonRange:
-      return "the control horizon is too long for this converter's number of switch states";
-  }
-  return "unknown";
-}
 
 template <Machine M, Converter C>
 requires std::is_same_v<typename M::Scalar, typename C::Scalar>
@@ -88,11 +61,10 @@ class GenericSearch {
   /// not read: the machine and the converter carry their own parameters. Q_np [1/V^2] weighs
   /// v_np^2 per predicted step (ignored without a neutral point); Q_i [1/A^2] weighs the
   /// squared primary-current magnitude per predicted step (copper loss).
-  GenericSearchError configure(const EnmpcParams<Scalar>& p, const M& machine, const C& converter,
-                               Scalar neutral_point_weight = Scalar(0),
-                               Scalar current_weight = Scalar(0)) {
+  Error configure(const EnmpcParams<Scalar>& p, const M& machine, const C& converter,
+                  Scalar neutral_point_weight = Scalar(0), Scalar current_weight = Scalar(0)) {
     error_ = check(p, neutral_point_weight, current_weight);
-    if (error_ != GenericSearchError::kNone) return error_;
+    if (error_ != Error::kNone) return error_;
     machine_ = machine;
     converter_ = converter;
     nu_ = p.control_horizon;
@@ -124,7 +96,7 @@ class GenericSearch {
     return error_;
   }
 
-  GenericSearchError error() const { return error_; }
+  Error error() const { return error_; }
   const M& machine() const { return machine_; }
   const C& converter() const { return converter_; }
   int control_horizon() const { return nu_; }
@@ -147,7 +119,7 @@ class GenericSearch {
                               SwitchIndex previous, const Scalar* reference, Scalar load,
                               const SwitchIndex* seed, std::uint32_t node_budget) {
     out_ = SearchOutcome<Scalar>{};
-    if (error_ != GenericSearchError::kNone || previous >= kStates) return out_;
+    if (error_ != Error::kNone || previous >= kStates) return out_;
     reference_ = reference;
     load_ = load;
     budget_ = node_budget;
@@ -177,18 +149,17 @@ class GenericSearch {
     Scalar integral;
   };
 
-  static GenericSearchError check(const EnmpcParams<Scalar>& p, Scalar neutral_point_weight,
-                                  Scalar current_weight) {
-    if (p.validate() != EnmpcParamError::kNone) return GenericSearchError::kParams;
-    if (p.formulation != CostFormulation::kPaper) return GenericSearchError::kFormulation;
+  static Error check(const EnmpcParams<Scalar>& p, Scalar neutral_point_weight,
+                     Scalar current_weight) {
+    if (p.validate() != Error::kNone) return Error::kSearchParams;
+    if (p.formulation != CostFormulation::kPaper) return Error::kSearchFormulation;
     if (!(std::isfinite(neutral_point_weight) && neutral_point_weight >= 0))
-      return GenericSearchError::kNeutralPointWeight;
-    if (!(std::isfinite(current_weight) && current_weight >= 0))
-      return GenericSearchError::kCurrentWeight;
+      return Error::kSearchNeutralPointWeight;
+    if (!(std::isfinite(current_weight) && current_weight >= 0)) return Error::kSearchCurrentWeight;
     std::uint64_t count = 1;
     for (int j = 0; j < p.control_horizon; ++j) count *= kStates;
-    if (count > 0xFFFFFFFFull) return GenericSearchError::kControlHorizonRange;
-    return GenericSearchError::kNone;
+    if (count > 0xFFFFFFFFull) return Error::kSearchControlHorizonRange;
+    return Error::kNone;
   }
 
   /// E-hat(k+j+1) from the prediction at k+j (eq 14): fixed before u(k+j) is chosen.
@@ -353,7 +324,7 @@ class GenericSearch {
     offer(cost, index, sequence);
   }
 
-  GenericSearchError error_ = GenericSearchError::kParams;  ///< until configured
+  Error error_ = Error::kSearchParams;  ///< until configured
   M machine_{};
   C converter_{};
   std::array<Scalar, kMaxPredictionSteps> step_length_{};    ///< [s]

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "enmpc/error.hpp"
+
 #include "enmpc/model/lim_parameters.hpp"
 
 namespace enmpc {
@@ -36,51 +38,6 @@ enum class LmpcLoadKnowledge : std::uint8_t {
   kNone,      ///< predicts with F_L = 0; the integral term absorbs the load (default)
   kMeasured,  ///< predicts with the measured F_L
 };
-
-enum class LmpcParamError : std::uint8_t {
-  kNone,
-  kModel,                 ///< the prediction model is not a physical LIM
-  kNonPositiveVdc,        ///< Vdc <= 0 or not finite
-  kCarrierRange,          ///< carrier frequency outside [100, 100000] Hz or not finite
-  kControlHorizonRange,   ///< Nu outside 1..kLmpcMaxControlHorizon
-  kPredictionRange,       ///< N outside Nu..kLmpcMaxPredictionSteps
-  kNegativeWeight,        ///< Q, Pi, K, flux weight or a slack weight negative or not finite
-  kNonPositiveIncrement,  ///< R or the quadratic slack weight <= 0 (the QP must be strictly convex)
-  kNonPositiveFlux,       ///< flux reference <= 0 or not finite
-  kPolygonRange,          ///< polygon sides outside 12..24
-  kNonPositiveLimit,      ///< flux or current limit <= 0 or not finite
-  kSolverLimits,          ///< iteration limit < 1 or tolerance not in (0, 1e-3]
-};
-
-constexpr const char* describe(LmpcParamError error) {
-  switch (error) {
-    case LmpcParamError::kNone:
-      return "valid";
-    case LmpcParamError::kModel:
-      return "the controller's motor model is not physical";
-    case LmpcParamError::kNonPositiveVdc:
-      return "Vdc must be a finite number > 0 V";
-    case LmpcParamError::kCarrierRange:
-      return "LMPC carrier frequency must be in [100, 100000] Hz";
-    case LmpcParamError::kControlHorizonRange:
-      return "LMPC control horizon Nu must be in 1..5";
-    case LmpcParamError::kPredictionRange:
-      return "LMPC prediction horizon N must be in Nu..20";
-    case LmpcParamError::kNegativeWeight:
-      return "LMPC weights Q, Pi, K, flux_weight and slack weights must be finite and >= 0";
-    case LmpcParamError::kNonPositiveIncrement:
-      return "LMPC voltage-increment weight R and slack_quadratic must be finite numbers > 0";
-    case LmpcParamError::kNonPositiveFlux:
-      return "LMPC flux reference must be a finite number > 0 Wb";
-    case LmpcParamError::kPolygonRange:
-      return "LMPC polygon sides must be in 12..24";
-    case LmpcParamError::kNonPositiveLimit:
-      return "flux and current limits must be finite and > 0";
-    case LmpcParamError::kSolverLimits:
-      return "LMPC iteration limit must be >= 1 and tolerance in (0, 1e-3]";
-  }
-  return "unknown";
-}
 
 /// Everything the linearised MPC needs. Defaults: docs/lmpc.md says where each comes from.
 template <typename Scalar>
@@ -114,31 +71,30 @@ struct LmpcParams {
   /// Decision variables: (V_alpha, V_beta) per move, then the flux and the current slack.
   constexpr int variable_count() const { return 2 * control_horizon + 2; }
 
-  LmpcParamError validate() const {
+  Error validate() const {
     const auto finite_nonneg = [](Scalar x) { return std::isfinite(x) && x >= 0; };
     const auto finite_pos = [](Scalar x) { return std::isfinite(x) && x > 0; };
-    if (model.validate() != ParameterError::kNone) return LmpcParamError::kModel;
-    if (!finite_pos(vdc)) return LmpcParamError::kNonPositiveVdc;
+    if (model.validate() != Error::kNone) return Error::kLmpcModel;
+    if (!finite_pos(vdc)) return Error::kLmpcNonPositiveVdc;
     if (!(carrier_frequency >= Scalar(100) && carrier_frequency <= Scalar(100000)))
-      return LmpcParamError::kCarrierRange;
+      return Error::kLmpcCarrierRange;
     if (control_horizon < 1 || control_horizon > kLmpcMaxControlHorizon)
-      return LmpcParamError::kControlHorizonRange;
+      return Error::kLmpcControlHorizonRange;
     if (prediction_steps < control_horizon || prediction_steps > kLmpcMaxPredictionSteps)
-      return LmpcParamError::kPredictionRange;
+      return Error::kLmpcPredictionRange;
     if (!finite_nonneg(Q) || !finite_nonneg(Pi) || !finite_nonneg(K) ||
         !finite_nonneg(flux_weight) || !finite_nonneg(slack_linear) ||
         !finite_nonneg(slack_quadratic) || !finite_nonneg(R))
-      return LmpcParamError::kNegativeWeight;
-    if (!finite_pos(R) || !finite_pos(slack_quadratic))
-      return LmpcParamError::kNonPositiveIncrement;
-    if (!finite_pos(flux_reference)) return LmpcParamError::kNonPositiveFlux;
+      return Error::kLmpcNegativeWeight;
+    if (!finite_pos(R) || !finite_pos(slack_quadratic)) return Error::kLmpcNonPositiveIncrement;
+    if (!finite_pos(flux_reference)) return Error::kLmpcNonPositiveFlux;
     if (polygon_sides < kLmpcMinPolygonSides || polygon_sides > kLmpcMaxPolygonSides)
-      return LmpcParamError::kPolygonRange;
-    if (!finite_pos(flux_max) || !finite_pos(current_max)) return LmpcParamError::kNonPositiveLimit;
-    if (!finite_pos(integral_limit)) return LmpcParamError::kNegativeWeight;
+      return Error::kLmpcPolygonRange;
+    if (!finite_pos(flux_max) || !finite_pos(current_max)) return Error::kLmpcNonPositiveLimit;
+    if (!finite_pos(integral_limit)) return Error::kLmpcNegativeWeight;
     if (max_iterations < 1 || !(tolerance > 0) || !(tolerance <= Scalar(1e-3)))
-      return LmpcParamError::kSolverLimits;
-    return LmpcParamError::kNone;
+      return Error::kLmpcSolverLimits;
+    return Error::kNone;
   }
 };
 

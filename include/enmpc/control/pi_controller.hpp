@@ -9,26 +9,9 @@
 #include <cmath>
 #include <cstdint>
 
+#include "enmpc/error.hpp"
+
 namespace enmpc {
-
-/// Why a PI setting is impossible.
-enum class PiParamError : std::uint8_t {
-  kNone,
-  kNegativeGain,    ///< Kp or Ki negative or not finite
-  kLimitsReversed,  ///< output_min > output_max, or a limit is NaN
-};
-
-constexpr const char* describe(PiParamError error) {
-  switch (error) {
-    case PiParamError::kNone:
-      return "valid";
-    case PiParamError::kNegativeGain:
-      return "PI gains Kp and Ki must be finite and >= 0";
-    case PiParamError::kLimitsReversed:
-      return "PI output limits must satisfy min <= max (and not be NaN)";
-  }
-  return "unknown";
-}
 
 /// Gains and output limits of a PI controller; the units follow the loop it closes
 /// (e.g. [N/(m/s)] and [N/m] for a speed loop giving a force).
@@ -39,12 +22,11 @@ struct PiParams {
   Scalar output_min = Scalar(-1);  ///< lower output limit [output]
   Scalar output_max = Scalar(1);   ///< upper output limit [output]
 
-  PiParamError validate() const {
-    if (!std::isfinite(kp) || !std::isfinite(ki) || kp < 0 || ki < 0)
-      return PiParamError::kNegativeGain;
+  Error validate() const {
+    if (!std::isfinite(kp) || !std::isfinite(ki) || kp < 0 || ki < 0) return Error::kPiNegativeGain;
     if (std::isnan(output_min) || std::isnan(output_max) || output_min > output_max)
-      return PiParamError::kLimitsReversed;
-    return PiParamError::kNone;
+      return Error::kPiLimitsReversed;
+    return Error::kNone;
   }
 };
 
@@ -54,7 +36,7 @@ class PiController {
   PiController() = default;
   explicit PiController(const PiParams<Scalar>& params) { configure(params); }
 
-  PiParamError configure(const PiParams<Scalar>& params) {
+  Error configure(const PiParams<Scalar>& params) {
     params_ = params;
     lower_ = params.output_min;
     upper_ = params.output_max;

@@ -25,42 +25,14 @@
 #include <cstdint>
 #include <numbers>
 
+#include "enmpc/error.hpp"
+
 #include "enmpc/control/pi_controller.hpp"
 #include "enmpc/inverter/space_vector_pwm.hpp"
 #include "enmpc/inverter/switching_pattern.hpp"
 #include "enmpc/model/pmsm_machine.hpp"
 
 namespace enmpc {
-
-enum class PmsmFocParamError : std::uint8_t {
-  kNone,
-  kModel,                 ///< the controller's motor model is not physical (PmsmParameterError)
-  kNonPositiveVdc,        ///< Vdc <= 0 or not finite
-  kNonPositiveCarrier,    ///< carrier frequency or its period <= 0 or not finite
-  kNonPositiveBandwidth,  ///< a loop bandwidth <= 0 or not finite
-  kNonPositiveLimit,      ///< torque or current limit <= 0 or not finite
-  kNoMagnet,              ///< psi_PM = 0: i_d = 0 control gives no torque
-};
-
-constexpr const char* describe(PmsmFocParamError error) {
-  switch (error) {
-    case PmsmFocParamError::kNone:
-      return "valid";
-    case PmsmFocParamError::kModel:
-      return "the controller's PMSM model is not physical";
-    case PmsmFocParamError::kNonPositiveVdc:
-      return "Vdc must be a finite number > 0 V";
-    case PmsmFocParamError::kNonPositiveCarrier:
-      return "PMSM FOC carrier frequency must be a finite number > 0 Hz with a finite period";
-    case PmsmFocParamError::kNonPositiveBandwidth:
-      return "PMSM FOC current and speed bandwidths must be finite and > 0 rad/s";
-    case PmsmFocParamError::kNonPositiveLimit:
-      return "PMSM FOC torque and current limits must be finite and > 0";
-    case PmsmFocParamError::kNoMagnet:
-      return "PMSM FOC needs a magnet flux psi_pm > 0 Wb";
-  }
-  return "unknown";
-}
 
 template <typename Scalar>
 struct PmsmFocParams {
@@ -76,18 +48,17 @@ struct PmsmFocParams {
 
   constexpr Scalar carrier_period() const { return Scalar(1) / carrier_frequency; }
 
-  PmsmFocParamError validate() const {
+  Error validate() const {
     const auto finite_pos = [](Scalar x) { return std::isfinite(x) && x > 0; };
-    if (model.validate() != PmsmParameterError::kNone) return PmsmFocParamError::kModel;
-    if (!(model.psi_pm > 0)) return PmsmFocParamError::kNoMagnet;
-    if (!finite_pos(vdc)) return PmsmFocParamError::kNonPositiveVdc;
+    if (model.validate() != Error::kNone) return Error::kPmsmFocModel;
+    if (!(model.psi_pm > 0)) return Error::kPmsmFocNoMagnet;
+    if (!finite_pos(vdc)) return Error::kPmsmFocNonPositiveVdc;
     if (!finite_pos(carrier_frequency) || !finite_pos(carrier_period()))
-      return PmsmFocParamError::kNonPositiveCarrier;
+      return Error::kPmsmFocNonPositiveCarrier;
     if (!finite_pos(current_bandwidth) || !finite_pos(speed_bandwidth))
-      return PmsmFocParamError::kNonPositiveBandwidth;
-    if (!finite_pos(torque_max) || !finite_pos(current_max))
-      return PmsmFocParamError::kNonPositiveLimit;
-    return PmsmFocParamError::kNone;
+      return Error::kPmsmFocNonPositiveBandwidth;
+    if (!finite_pos(torque_max) || !finite_pos(current_max)) return Error::kPmsmFocNonPositiveLimit;
+    return Error::kNone;
   }
 };
 
@@ -117,10 +88,10 @@ class PmsmFoc {
   PmsmFoc() = default;
   explicit PmsmFoc(const PmsmFocParams<Scalar>& params) { configure(params); }
 
-  PmsmFocParamError configure(const PmsmFocParams<Scalar>& params) {
+  Error configure(const PmsmFocParams<Scalar>& params) {
     params_ = params;
     error_ = params.validate();
-    if (error_ != PmsmFocParamError::kNone) return error_;
+    if (error_ != Error::kNone) return error_;
     const PmsmParameters<Scalar>& m = params.model;
     period_ = params.carrier_period();
     voltage_max_ = std::numbers::sqrt3_v<Scalar> / Scalar(2) * params.vdc;
@@ -154,7 +125,7 @@ class PmsmFoc {
 
   PmsmFocDecision<Scalar> step(const PmsmFocInput<Scalar>& input) {
     PmsmFocDecision<Scalar> decision;
-    if (error_ != PmsmFocParamError::kNone || !is_finite(input)) return fault();
+    if (error_ != Error::kNone || !is_finite(input)) return fault();
     const PmsmParameters<Scalar>& m = params_.model;
     const Scalar theta = input.rotor_angle;
     const Scalar c = std::cos(theta), s = std::sin(theta);
@@ -200,7 +171,7 @@ class PmsmFoc {
   }
 
   const PmsmFocParams<Scalar>& params() const { return params_; }
-  PmsmFocParamError error() const { return error_; }
+  Error error() const { return error_; }
   Scalar carrier_period() const { return period_; }
   std::uint32_t fault_steps() const { return fault_steps_; }
 
@@ -209,8 +180,8 @@ class PmsmFoc {
     ++fault_steps_;
     PmsmFocDecision<Scalar> decision;
     decision.fault = true;
-    decision.pattern = SwitchingPattern<Scalar>::hold(
-        kZeroLow, error_ == PmsmFocParamError::kNone ? period_ : Scalar(0));
+    decision.pattern =
+        SwitchingPattern<Scalar>::hold(kZeroLow, error_ == Error::kNone ? period_ : Scalar(0));
     return decision;
   }
   static bool is_finite(const PmsmFocInput<Scalar>& in) {
@@ -220,7 +191,7 @@ class PmsmFoc {
   }
 
   PmsmFocParams<Scalar> params_{};
-  PmsmFocParamError error_ = PmsmFocParamError::kNone;
+  Error error_ = Error::kNone;
   Scalar period_{}, voltage_max_{}, torque_per_iq_{}, saliency_{};
   PiController<Scalar> speed_loop_{}, d_loop_{}, q_loop_{};
   std::uint32_t fault_steps_ = 0;

@@ -41,30 +41,13 @@
 #include <cstdint>
 #include <numbers>
 
+#include "enmpc/error.hpp"
+
 #include "enmpc/inverter/converter.hpp"
 #include "enmpc/inverter/switch_state.hpp"
 #include "enmpc/model/lim_state.hpp"
 
 namespace enmpc {
-
-/// Why a three-level parameter set is impossible.
-enum class Npc3ParameterError : std::uint8_t {
-  kNone,
-  kNonPositiveVdc,          ///< Vdc <= 0 or not finite
-  kNonPositiveCapacitance,  ///< C <= 0 or not finite
-};
-
-constexpr const char* describe(Npc3ParameterError error) {
-  switch (error) {
-    case Npc3ParameterError::kNone:
-      return "valid";
-    case Npc3ParameterError::kNonPositiveVdc:
-      return "converter vdc must be a finite number > 0 V";
-    case Npc3ParameterError::kNonPositiveCapacitance:
-      return "converter capacitance must be a finite number > 0 F";
-  }
-  return "unknown";
-}
 
 template <typename Scalar>
 struct Npc3Parameters {
@@ -77,11 +60,10 @@ struct Npc3Parameters {
   /// (docs/converters.md).
   Scalar capacitance = Scalar(1e-3);
 
-  Npc3ParameterError validate() const {
-    if (!(std::isfinite(vdc) && vdc > 0)) return Npc3ParameterError::kNonPositiveVdc;
-    if (!(std::isfinite(capacitance) && capacitance > 0))
-      return Npc3ParameterError::kNonPositiveCapacitance;
-    return Npc3ParameterError::kNone;
+  Error validate() const {
+    if (!(std::isfinite(vdc) && vdc > 0)) return Error::kNpc3NonPositiveVdc;
+    if (!(std::isfinite(capacitance) && capacitance > 0)) return Error::kNpc3NonPositiveCapacitance;
+    return Error::kNone;
   }
 };
 

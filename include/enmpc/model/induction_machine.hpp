@@ -18,44 +18,12 @@
 #include <cmath>
 #include <numbers>
 
+#include "enmpc/error.hpp"
+
 #include "enmpc/model/lim_dynamics.hpp"
 #include "enmpc/model/machine.hpp"
 
 namespace enmpc {
-
-/// Why a parameter set cannot describe an induction machine.
-enum class InductionParameterError {
-  kNone,
-  kNotFinite,                    ///< a field is NaN or infinite
-  kNonPositiveResistance,        ///< Rs or Rr <= 0
-  kNonPositiveInductance,        ///< Ls, Lr or Lm <= 0
-  kMagnetizingNotBelowCoupling,  ///< Lm >= sqrt(Ls Lr), so sigma <= 0
-  kNonPositivePolePairs,         ///< p <= 0
-  kNonPositiveInertia,           ///< J <= 0
-  kNegativeFriction,             ///< B < 0
-};
-
-constexpr const char* describe(InductionParameterError error) {
-  switch (error) {
-    case InductionParameterError::kNone:
-      return "valid";
-    case InductionParameterError::kNotFinite:
-      return "every induction-machine parameter must be a finite number";
-    case InductionParameterError::kNonPositiveResistance:
-      return "Rs and Rr must be > 0 ohm";
-    case InductionParameterError::kNonPositiveInductance:
-      return "Ls, Lr and Lm must be > 0 H";
-    case InductionParameterError::kMagnetizingNotBelowCoupling:
-      return "Lm must be < sqrt(Ls*Lr) (leakage coefficient sigma > 0)";
-    case InductionParameterError::kNonPositivePolePairs:
-      return "pole pairs p must be > 0";
-    case InductionParameterError::kNonPositiveInertia:
-      return "inertia J must be > 0 kg m^2";
-    case InductionParameterError::kNegativeFriction:
-      return "friction coefficient B must be >= 0 N m s";
-  }
-  return "unknown";
-}
 
 namespace detail {
 /// Inductance [H] of a reactance [ohm] given at 60 Hz.
@@ -96,17 +64,17 @@ struct InductionParameters {
     return {Rs, Rr, Ls, Lr, Lm, std::numbers::pi_v<Scalar>, J, B, pole_pairs};
   }
 
-  InductionParameterError validate() const {
+  Error validate() const {
     const Scalar all[] = {Rs, Rr, Ls, Lr, Lm, pole_pairs, J, B};
     for (Scalar value : all)
-      if (!std::isfinite(value)) return InductionParameterError::kNotFinite;
-    if (!(Rs > 0) || !(Rr > 0)) return InductionParameterError::kNonPositiveResistance;
-    if (!(Ls > 0) || !(Lr > 0) || !(Lm > 0)) return InductionParameterError::kNonPositiveInductance;
-    if (!(Lm * Lm < Ls * Lr)) return InductionParameterError::kMagnetizingNotBelowCoupling;
-    if (!(pole_pairs > 0)) return InductionParameterError::kNonPositivePolePairs;
-    if (!(J > 0)) return InductionParameterError::kNonPositiveInertia;
-    if (!(B >= 0)) return InductionParameterError::kNegativeFriction;
-    return InductionParameterError::kNone;
+      if (!std::isfinite(value)) return Error::kInductionNotFinite;
+    if (!(Rs > 0) || !(Rr > 0)) return Error::kInductionNonPositiveResistance;
+    if (!(Ls > 0) || !(Lr > 0) || !(Lm > 0)) return Error::kInductionNonPositiveInductance;
+    if (!(Lm * Lm < Ls * Lr)) return Error::kInductionMagnetizingNotBelowCoupling;
+    if (!(pole_pairs > 0)) return Error::kInductionNonPositivePolePairs;
+    if (!(J > 0)) return Error::kInductionNonPositiveInertia;
+    if (!(B >= 0)) return Error::kInductionNegativeFriction;
+    return Error::kNone;
   }
 };
 

@@ -28,38 +28,12 @@
 #include <limits>
 #include <optional>
 
+#include "enmpc/error.hpp"
+
 #include "enmpc/model/lim_dynamics.hpp"
 #include "enmpc/model/machine.hpp"
 
 namespace enmpc {
-
-/// Why a parameter set cannot describe a LIM with end effects.
-enum class LimEndEffectsParameterError {
-  kNone,
-  kLim,                       ///< the LIM part is not physical (see lim.validate())
-  kNotFinite,                 ///< primary length or leakage share NaN or infinite
-  kNonPositivePrimaryLength,  ///< l <= 0
-  kNonPositiveLeakage,        ///< a leakage inductance Lls or Llr <= 0
-  kLeakageShareRange,         ///< the secondary share of the leakage outside (0, 1)
-};
-
-constexpr const char* describe(LimEndEffectsParameterError error) {
-  switch (error) {
-    case LimEndEffectsParameterError::kNone:
-      return "valid";
-    case LimEndEffectsParameterError::kLim:
-      return "the LIM parameters are not physical";
-    case LimEndEffectsParameterError::kNotFinite:
-      return "primary length and leakage share must be finite numbers";
-    case LimEndEffectsParameterError::kNonPositivePrimaryLength:
-      return "primary length l must be > 0 m";
-    case LimEndEffectsParameterError::kNonPositiveLeakage:
-      return "leakage inductances Ls - Lm and Lr - Lm must be > 0 H";
-    case LimEndEffectsParameterError::kLeakageShareRange:
-      return "secondary leakage share must be in (0, 1)";
-  }
-  return "unknown";
-}
 
 /// The LIM of Table 2 plus what Duncan's circuit adds.
 template <typename Scalar>
@@ -98,18 +72,18 @@ struct LimEndEffectsParameters {
     return p;
   }
 
-  LimEndEffectsParameterError validate() const {
-    if (lim.validate() != ParameterError::kNone) return LimEndEffectsParameterError::kLim;
+  Error validate() const {
+    if (lim.validate() != Error::kNone) return Error::kEndEffectsLim;
     if (!std::isfinite(primary_length) ||
         (secondary_leakage_share && !std::isfinite(*secondary_leakage_share)))
-      return LimEndEffectsParameterError::kNotFinite;
-    if (!(primary_length > 0)) return LimEndEffectsParameterError::kNonPositivePrimaryLength;
+      return Error::kEndEffectsNotFinite;
+    if (!(primary_length > 0)) return Error::kEndEffectsNonPositivePrimaryLength;
     if (secondary_leakage_share &&
         !(*secondary_leakage_share > 0 && *secondary_leakage_share < Scalar(1)))
-      return LimEndEffectsParameterError::kLeakageShareRange;
+      return Error::kEndEffectsLeakageShareRange;
     if (!(primary_leakage() > 0) || !(secondary_leakage() > 0))
-      return LimEndEffectsParameterError::kNonPositiveLeakage;
-    return LimEndEffectsParameterError::kNone;
+      return Error::kEndEffectsNonPositiveLeakage;
+    return Error::kNone;
   }
 };
 

@@ -5,45 +5,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "enmpc/error.hpp"
+
 namespace enmpc {
-
-/// Why a parameter set cannot describe a physical LIM.
-enum class ParameterError {
-  kNone,
-  kNotFinite,                    ///< a field is NaN or infinite
-  kNonPositiveResistance,        ///< Rs or Rr <= 0
-  kNonPositiveInductance,        ///< Ls, Lr or Lm <= 0
-  kMagnetizingNotBelowCoupling,  ///< Lm >= sqrt(Ls*Lr), so sigma <= 0
-  kNonPositivePolePitch,         ///< h <= 0
-  kNonPositiveMass,              ///< M <= 0
-  kNegativeFriction,             ///< D < 0
-  kNonPositivePolePairs,         ///< np <= 0
-};
-
-/// Short text naming the violated condition (static storage, no allocation).
-constexpr const char* describe(ParameterError error) {
-  switch (error) {
-    case ParameterError::kNone:
-      return "valid";
-    case ParameterError::kNotFinite:
-      return "every parameter must be a finite number";
-    case ParameterError::kNonPositiveResistance:
-      return "Rs and Rr must be > 0 ohm";
-    case ParameterError::kNonPositiveInductance:
-      return "Ls, Lr and Lm must be > 0 H";
-    case ParameterError::kMagnetizingNotBelowCoupling:
-      return "Lm must be < sqrt(Ls*Lr) (leakage coefficient sigma > 0)";
-    case ParameterError::kNonPositivePolePitch:
-      return "pole pitch h must be > 0 m";
-    case ParameterError::kNonPositiveMass:
-      return "mover mass M must be > 0 kg";
-    case ParameterError::kNegativeFriction:
-      return "friction coefficient D must be >= 0 kg/s";
-    case ParameterError::kNonPositivePolePairs:
-      return "pole pairs np must be > 0";
-  }
-  return "unknown";
-}
 
 /// Electrical and mechanical data of the LIM, per phase, in SI units.
 /// Defaults are Table 2 of the paper with np = 4 (an 8-pole machine, Section V).
@@ -71,20 +35,20 @@ struct LimParameters {
   /// Electrical angular speed per unit mover speed, np*pi/h [rad/m] (eqs 1-4).
   constexpr Scalar electrical_rad_per_m() const { return np * std::numbers::pi_v<Scalar> / h; }
 
-  /// The first condition this set violates, or ParameterError::kNone.
-  ParameterError validate() const {
+  /// The first condition this set violates, or Error::kNone.
+  Error validate() const {
     const Scalar all[] = {Rs, Rr, Ls, Lr, Lm, h, M, D, np};
     for (Scalar value : all) {
-      if (!std::isfinite(value)) return ParameterError::kNotFinite;
+      if (!std::isfinite(value)) return Error::kLimNotFinite;
     }
-    if (!(Rs > 0) || !(Rr > 0)) return ParameterError::kNonPositiveResistance;
-    if (!(Ls > 0) || !(Lr > 0) || !(Lm > 0)) return ParameterError::kNonPositiveInductance;
-    if (!(Lm * Lm < Ls * Lr)) return ParameterError::kMagnetizingNotBelowCoupling;
-    if (!(h > 0)) return ParameterError::kNonPositivePolePitch;
-    if (!(M > 0)) return ParameterError::kNonPositiveMass;
-    if (!(D >= 0)) return ParameterError::kNegativeFriction;
-    if (!(np > 0)) return ParameterError::kNonPositivePolePairs;
-    return ParameterError::kNone;
+    if (!(Rs > 0) || !(Rr > 0)) return Error::kLimNonPositiveResistance;
+    if (!(Ls > 0) || !(Lr > 0) || !(Lm > 0)) return Error::kLimNonPositiveInductance;
+    if (!(Lm * Lm < Ls * Lr)) return Error::kLimMagnetizingNotBelowCoupling;
+    if (!(h > 0)) return Error::kLimNonPositivePolePitch;
+    if (!(M > 0)) return Error::kLimNonPositiveMass;
+    if (!(D >= 0)) return Error::kLimNegativeFriction;
+    if (!(np > 0)) return Error::kLimNonPositivePolePairs;
+    return Error::kNone;
   }
 
   /// The same parameter set in another scalar type.

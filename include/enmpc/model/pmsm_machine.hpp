@@ -17,6 +17,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "enmpc/error.hpp"
+
 #include "enmpc/model/lim_state.hpp"
 #include "enmpc/model/machine.hpp"
 
@@ -42,40 +44,6 @@ struct PmsmState {
   }
 };
 
-/// Why a parameter set cannot describe a PMSM.
-enum class PmsmParameterError {
-  kNone,
-  kNotFinite,              ///< a field is NaN or infinite
-  kNonPositiveResistance,  ///< Rs <= 0
-  kNonPositiveInductance,  ///< Ld or Lq <= 0
-  kNegativeMagnetFlux,     ///< psi_PM < 0
-  kNonPositivePolePairs,   ///< p <= 0
-  kNonPositiveInertia,     ///< J <= 0
-  kNegativeFriction,       ///< B < 0
-};
-
-constexpr const char* describe(PmsmParameterError error) {
-  switch (error) {
-    case PmsmParameterError::kNone:
-      return "valid";
-    case PmsmParameterError::kNotFinite:
-      return "every PMSM parameter must be a finite number";
-    case PmsmParameterError::kNonPositiveResistance:
-      return "Rs must be > 0 ohm";
-    case PmsmParameterError::kNonPositiveInductance:
-      return "Ld and Lq must be > 0 H";
-    case PmsmParameterError::kNegativeMagnetFlux:
-      return "magnet flux psi_pm must be >= 0 Wb";
-    case PmsmParameterError::kNonPositivePolePairs:
-      return "pole pairs p must be > 0";
-    case PmsmParameterError::kNonPositiveInertia:
-      return "inertia J must be > 0 kg m^2";
-    case PmsmParameterError::kNegativeFriction:
-      return "friction coefficient B must be >= 0 N m s";
-  }
-  return "unknown";
-}
-
 /// Data of the machine, SI units, amplitude-invariant. Defaults: the surface-magnet machine of
 /// the Modelica Standard Library (Modelica.Electrical.Machines.Utilities.ParameterRecords.
 /// SM_PermanentMagnetData: p = 2, 50 Hz, Rs = 0.03 ohm, Lssigma = 0.1/(2 pi 50) H,
@@ -95,17 +63,17 @@ struct PmsmParameters {
 
   constexpr bool surface() const { return Ld == Lq; }
 
-  PmsmParameterError validate() const {
+  Error validate() const {
     const Scalar all[] = {Rs, Ld, Lq, psi_pm, pole_pairs, J, B};
     for (Scalar value : all)
-      if (!std::isfinite(value)) return PmsmParameterError::kNotFinite;
-    if (!(Rs > 0)) return PmsmParameterError::kNonPositiveResistance;
-    if (!(Ld > 0) || !(Lq > 0)) return PmsmParameterError::kNonPositiveInductance;
-    if (!(psi_pm >= 0)) return PmsmParameterError::kNegativeMagnetFlux;
-    if (!(pole_pairs > 0)) return PmsmParameterError::kNonPositivePolePairs;
-    if (!(J > 0)) return PmsmParameterError::kNonPositiveInertia;
-    if (!(B >= 0)) return PmsmParameterError::kNegativeFriction;
-    return PmsmParameterError::kNone;
+      if (!std::isfinite(value)) return Error::kPmsmNotFinite;
+    if (!(Rs > 0)) return Error::kPmsmNonPositiveResistance;
+    if (!(Ld > 0) || !(Lq > 0)) return Error::kPmsmNonPositiveInductance;
+    if (!(psi_pm >= 0)) return Error::kPmsmNegativeMagnetFlux;
+    if (!(pole_pairs > 0)) return Error::kPmsmNonPositivePolePairs;
+    if (!(J > 0)) return Error::kPmsmNonPositiveInertia;
+    if (!(B >= 0)) return Error::kPmsmNegativeFriction;
+    return Error::kNone;
   }
 };
 

@@ -51,8 +51,8 @@ nlohmann::json json_of(const Scenario& s) {
 }
 
 std::string check(const Scenario& s) {
-  const InductionParameterError e = parameters_of(s).validate();
-  if (e == InductionParameterError::kNone) return {};
+  const Error e = parameters_of(s).validate();
+  if (e == Error::kNone) return {};
   return fmt::format("machine induction: {}", describe(e));
 }
 

@@ -42,8 +42,8 @@ nlohmann::json json_of(const Scenario& s) {
 }
 
 std::string check(const Scenario& s) {
-  const LimEndEffectsParameterError e = parameters_of(s).validate();
-  if (e == LimEndEffectsParameterError::kNone) return {};
+  const Error e = parameters_of(s).validate();
+  if (e == Error::kNone) return {};
   return fmt::format("machine lim-end-effects: {}", describe(e));
 }
 

@@ -42,7 +42,7 @@ nlohmann::json json_of(const Scenario& s) {
 }
 
 std::string check(const Scenario& s) {
-  if (const Npc3ParameterError e = parameters_of(s).validate(); e != Npc3ParameterError::kNone)
+  if (const Error e = parameters_of(s).validate(); e != Error::kNone)
     return fmt::format("converter npc3: {}", describe(e));
   if (s.controller_kind == ControllerKind::kEnmpc && s.controller.tradeoff())
     return "converter npc3: ENMPC's generic search has objective (13) only: give "

@@ -73,10 +73,10 @@ PmsmFocParams<double> foc_params_of(const Scenario& s) {
 }
 
 std::string check(const Scenario& s) {
-  if (const PmsmParameterError e = parameters_of(s).validate(); e != PmsmParameterError::kNone)
+  if (const Error e = parameters_of(s).validate(); e != Error::kNone)
     return fmt::format("machine pmsm: {}", describe(e));
   if (s.controller_kind == ControllerKind::kFoc)
-    if (const PmsmFocParamError e = foc_params_of(s).validate(); e != PmsmFocParamError::kNone)
+    if (const Error e = foc_params_of(s).validate(); e != Error::kNone)
       return fmt::format("machine pmsm, FOC: {}", describe(e));
   if (s.controller_kind == ControllerKind::kEnmpc && s.controller.tradeoff())
     return "machine pmsm: ENMPC's generic search has objective (13) only: give "
