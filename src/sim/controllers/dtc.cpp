@@ -81,8 +81,8 @@ struct DtcPlugin {
   }
   static void finish(S&, const Scenario&) {}
   static std::string check(const S& s, const Scenario&) {
-    const DtcParamError e = s.params.validate();
-    return e == DtcParamError::kNone ? std::string() : fmt::format("DTC: {}", describe(e));
+    const Error e = s.params.validate();
+    return e == Error::kNone ? std::string() : fmt::format("DTC: {}", describe(e));
   }
   static void json(const S& s, const Scenario&, nlohmann::json& j) {
     j["model"] = lim_parameters_json(s.params.model);

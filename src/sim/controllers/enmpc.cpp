@@ -276,7 +276,7 @@ struct EnmpcPlugin {
     if (s.params.prediction_steps < s.params.control_horizon)
       return fmt::format("controller.schedule must list {}..{} step lengths of 1..{} Ts",
                          s.params.control_horizon, kMaxPredictionSteps, kMaxStepMultiple);
-    if (const EnmpcParamError e = s.params.validate(); e != EnmpcParamError::kNone)
+    if (const Error e = s.params.validate(); e != Error::kNone)
       return fmt::format("controller: {}", describe(e));
     if (!fast_search(scenario) && s.params.tradeoff())
       return fmt::format(

@@ -133,12 +133,11 @@ struct FocPlugin {
   static void finish(S&, const Scenario&) {}
   static std::string check(const S& s, const Scenario&) {
     if (s.on_pmsm) {
-      const PmsmFocParamError e = s.pmsm.validate();
-      return e == PmsmFocParamError::kNone ? std::string()
-                                           : fmt::format("machine pmsm, FOC: {}", describe(e));
+      const Error e = s.pmsm.validate();
+      return e == Error::kNone ? std::string() : fmt::format("machine pmsm, FOC: {}", describe(e));
     }
-    const FocParamError e = s.lim.validate();
-    return e == FocParamError::kNone ? std::string() : fmt::format("FOC: {}", describe(e));
+    const Error e = s.lim.validate();
+    return e == Error::kNone ? std::string() : fmt::format("FOC: {}", describe(e));
   }
   static void json(const S& s, const Scenario& scenario, nlohmann::json& j) {
     j["model"] = s.on_pmsm ? PmsmPlugin::parameters_json(scenario.machine, s.pmsm.model)

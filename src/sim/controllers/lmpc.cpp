@@ -125,8 +125,8 @@ struct LmpcPlugin {
     settings.params.current_max = limits.current_max;
   }
   static std::string check(const S& s, const Scenario&) {
-    const LmpcParamError e = s.params.validate();
-    return e == LmpcParamError::kNone ? std::string() : fmt::format("controller: {}", describe(e));
+    const Error e = s.params.validate();
+    return e == Error::kNone ? std::string() : fmt::format("controller: {}", describe(e));
   }
   static void json(const S& s, const Scenario&, nlohmann::json& j) {
     const LimParameters<double>& m = s.params.model;

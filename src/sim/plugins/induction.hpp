@@ -55,8 +55,7 @@ struct InductionPlugin {
   }
   static Model model(const Parameters& p) { return Model(p); }
   static std::string check(const Parameters& p) {
-    const InductionParameterError e = p.validate();
-    return e == InductionParameterError::kNone ? std::string() : describe(e);
+    return message_of(p.validate());
   }
   static nlohmann::json parameters_json(const PluginSettings&, const Parameters& p) {
     nlohmann::json j = nlohmann::json::object();

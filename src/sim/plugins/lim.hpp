@@ -70,8 +70,7 @@ struct LimPlugin {
   }
   static Model model(const Parameters& p) { return Model(p); }
   static std::string check(const Parameters& p) {
-    const ParameterError e = p.validate();
-    return e == ParameterError::kNone ? std::string() : describe(e);
+    return message_of(p.validate());
   }
   static nlohmann::json parameters_json(const PluginSettings&, const Parameters& p) { return lim_parameters_json(p); }
   static LimParameters<double> lim_model(const Parameters& p) { return p; }

@@ -51,8 +51,7 @@ struct LimEndEffectsPlugin {
   }
   static Model model(const Parameters& p) { return Model(p); }
   static std::string check(const Parameters& p) {
-    const LimEndEffectsParameterError e = p.validate();
-    return e == LimEndEffectsParameterError::kNone ? std::string() : describe(e);
+    return message_of(p.validate());
   }
   static nlohmann::json parameters_json(const PluginSettings&, const Parameters& p) {
     nlohmann::json j = lim_parameters_json(p.lim);

@@ -34,8 +34,7 @@ struct Npc3Plugin {
   }
   static Model model(const Parameters& p) { return Model(p); }
   static std::string check(const Parameters& p) {
-    const Npc3ParameterError e = p.validate();
-    return e == Npc3ParameterError::kNone ? std::string() : describe(e);
+    return message_of(p.validate());
   }
   static nlohmann::json parameters_json(const Parameters& p) {
     return {{"vdc", p.vdc}, {"capacitance", p.capacitance}};

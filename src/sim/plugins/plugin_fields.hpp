@@ -8,9 +8,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "enmpc/error.hpp"
 #include "sim/setting.hpp"
 
 namespace enmpc::sim {
+
+// "" for Error::kNone, else its message.
+inline std::string message_of(Error e) {
+  return e == Error::kNone ? std::string() : describe(e);
+}
 
 template <class Parameters>
 struct PluginField {

@@ -66,8 +66,7 @@ struct PmsmPlugin {
   }
   static Model model(const Parameters& p) { return Model(p); }
   static std::string check(const Parameters& p) {
-    const PmsmParameterError e = p.validate();
-    return e == PmsmParameterError::kNone ? std::string() : describe(e);
+    return message_of(p.validate());
   }
   static nlohmann::json parameters_json(const PluginSettings& machine, const Parameters& p) {
     nlohmann::json j = {{"variant", variant(machine)}};
