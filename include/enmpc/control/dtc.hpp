@@ -46,6 +46,7 @@
 
 #include "enmpc/error.hpp"
 
+#include "enmpc/control/lim_measurement.hpp"
 #include "enmpc/control/pi_controller.hpp"
 #include "enmpc/estimation/stator_flux_estimator.hpp"
 #include "enmpc/inverter/switch_state.hpp"
@@ -133,17 +134,10 @@ struct DtcParams {
   }
 };
 
-/// What the DTC is given at a sampling instant.
+/// What the DTC decided (its pattern: switch_state held over the period), with the internal
+/// signals for traces.
 template <typename Scalar>
-struct DtcInput {
-  AlphaBeta<Scalar> current{};  ///< measured primary current [A]
-  Scalar speed{};               ///< measured mover speed [m/s]
-  Scalar speed_reference{};     ///< w(k) [m/s]
-};
-
-/// What the DTC decided, with the internal signals for traces.
-template <typename Scalar>
-struct DtcDecision {
+struct DtcDecision : Decision<Scalar> {
   SwitchIndex switch_state = kZeroLow;  ///< index into U (eq 10), held over the coming period
   Scalar force_reference{};             ///< F* from the speed PI [N]
   Scalar force_estimate{};              ///< kf_s (lambda_s x i_s) [N]
@@ -151,12 +145,17 @@ struct DtcDecision {
   int sector = 0;                       ///< sector of lambda_s, 0..5
   FluxDemand flux_demand = FluxDemand::kIncrease;
   ForceDemand force_demand = ForceDemand::kHold;
-  bool fault = false;  ///< the input or the settings were unusable; a zero state was returned
 };
 
-template <typename Scalar>
+template <typename ScalarType>
 class Dtc {
  public:
+  using Scalar = ScalarType;
+  /// It measures the primary current and the speed (measured.i_alpha, i_beta, v) and reads
+  /// w(k); the flux entries are not read (DTC integrates its own primary flux, eq 15).
+  using Input = LimMeasurement<Scalar>;
+  using Output = DtcDecision<Scalar>;
+
   Dtc() = default;
   explicit Dtc(const DtcParams<Scalar>& params) { configure(params); }
 
@@ -189,13 +188,15 @@ class Dtc {
     fault_steps_ = 0;
   }
 
-  DtcDecision<Scalar> step(const DtcInput<Scalar>& input) {
+  DtcDecision<Scalar> step(const Input& input) {
     DtcDecision<Scalar> decision;
     if (error_ != Error::kNone || !is_finite(input)) return fault(decision);
+    const AlphaBeta<Scalar> current{input.measured.i_alpha, input.measured.i_beta};
+    const Scalar speed = input.measured.v, speed_reference = input.w[0];
     if (started_) {
-      estimator_.update(voltages_[applied_], input.current);  // eq 15, over the last period
+      estimator_.update(voltages_[applied_], current);  // eq 15, over the last period
     } else {
-      estimator_.reset(input.current, estimator_.primary_flux());
+      estimator_.reset(current, estimator_.primary_flux());
       started_ = true;
     }
     const AlphaBeta<Scalar> flux = estimator_.primary_flux();
@@ -208,7 +209,7 @@ class Dtc {
     decision.flux_estimate = estimator_.flux_magnitude();
     decision.force_estimate = estimator_.force();
     decision.force_reference =
-        speed_loop_.step(input.speed_reference - input.speed, params_.Ts);  // PI speed loop
+        speed_loop_.step(speed_reference - speed, params_.Ts);  // PI speed loop
 
     // Two-level flux comparator: hold the demand inside +-flux_band.
     const Scalar flux_error = params_.flux_reference - decision.flux_estimate;
@@ -233,20 +234,25 @@ class Dtc {
                                 ? nearest_zero_state(applied_)
                                 : takahashi_vector(decision.sector, flux_demand_, force_demand_);
     applied_ = decision.switch_state;
+    decision.pattern = SwitchingPattern<Scalar>::hold(applied_, params_.Ts);
     return decision;
   }
 
   const DtcParams<Scalar>& params() const { return params_; }
   Error error() const { return error_; }
+  Scalar period() const { return params_.Ts; }
+  int reference_count() const { return 1; }  // w(k) only
+  int reference_time(int) const { return 0; }
+  StepCounters counters() const { return {fault_steps_, 0, 0, 0}; }
   /// Switch state held over the coming period.
   SwitchIndex applied() const { return applied_; }
   AlphaBeta<Scalar> primary_flux() const { return estimator_.primary_flux(); }
   std::uint32_t fault_steps() const { return fault_steps_; }
 
  private:
-  static bool is_finite(const DtcInput<Scalar>& in) {
-    return std::isfinite(in.current.alpha) && std::isfinite(in.current.beta) &&
-           std::isfinite(in.speed) && std::isfinite(in.speed_reference);
+  static bool is_finite(const Input& in) {
+    return std::isfinite(in.measured.i_alpha) && std::isfinite(in.measured.i_beta) &&
+           std::isfinite(in.measured.v) && std::isfinite(in.w[0]);
   }
 
   /// A safe answer: the zero state nearest the applied one; flux and PI are left as they are.
@@ -255,6 +261,9 @@ class Dtc {
     decision.switch_state = nearest_zero_state(applied_);
     decision.fault = true;
     applied_ = decision.switch_state;
+    // Held over the period; over none with settings that have no period.
+    decision.pattern =
+        SwitchingPattern<Scalar>::hold(applied_, error_ == Error::kNone ? params_.Ts : Scalar(0));
     started_ = false;  // the current of this instant is unusable: restart the trapezoid
     return decision;
   }
@@ -270,5 +279,7 @@ class Dtc {
   bool started_ = false;
   std::uint32_t fault_steps_ = 0;
 };
+
+static_assert(Controller<Dtc<double>> && Controller<Dtc<float>>);
 
 }  // namespace enmpc

@@ -27,6 +27,7 @@
 #include "enmpc/control/foc_params.hpp"
 #include "enmpc/control/pi_controller.hpp"
 #include "enmpc/inverter/space_vector_pwm.hpp"
+#include "enmpc/control/lim_measurement.hpp"
 #include "enmpc/inverter/switching_pattern.hpp"
 #include "enmpc/model/lim_state.hpp"
 
@@ -39,16 +40,10 @@ struct DirectQuadrature {
   Scalar q{};  ///< 90 deg ahead of it
 };
 
+/// What FOC decided (its pattern: the SVPWM switch states over the coming carrier period), with
+/// the internal signals for traces.
 template <typename Scalar>
-struct FocInput {
-  AlphaBeta<Scalar> current{};  ///< measured primary current at the start of the period [A]
-  Scalar speed{};               ///< measured mover speed [m/s]
-  Scalar speed_reference{};     ///< w(k) [m/s]
-};
-
-template <typename Scalar>
-struct FocDecision {
-  SwitchingPattern<Scalar> pattern{};            ///< switch states over the coming carrier period
+struct FocDecision : Decision<Scalar> {
   AlphaBeta<Scalar> voltage_command{};           ///< V* before the modulator [V]
   AlphaBeta<Scalar> voltage_applied{};           ///< the pattern's average voltage [V]
   Scalar force_reference{};                      ///< F* [N]
@@ -58,12 +53,18 @@ struct FocDecision {
   Scalar angle{};                                ///< rotor-flux angle theta at the sample [rad]
   Scalar slip_speed{};                           ///< omega_slip [rad/s]
   bool overmodulated = false;                    ///< V* was outside the hexagon and was scaled
-  bool fault = false;  ///< input or settings unusable: 000 over the period, loops held
 };
 
-template <typename Scalar>
+template <typename ScalarType>
 class Foc {
  public:
+  using Scalar = ScalarType;
+  /// It measures the primary current at the start of the period and the speed
+  /// (measured.i_alpha, i_beta, v) and reads w(k); the flux entries are not read (indirect
+  /// orientation integrates its own angle).
+  using Input = LimMeasurement<Scalar>;
+  using Output = FocDecision<Scalar>;
+
   Foc() = default;
   explicit Foc(const FocParams<Scalar>& params) { configure(params); }
 
@@ -107,21 +108,23 @@ class Foc {
     fault_steps_ = 0;
   }
 
-  FocDecision<Scalar> step(const FocInput<Scalar>& input) {
+  FocDecision<Scalar> step(const Input& input) {
     FocDecision<Scalar> decision;
     if (error_ != Error::kNone || !is_finite(input)) return fault();
+    const AlphaBeta<Scalar> current{input.measured.i_alpha, input.measured.i_beta};
+    const Scalar speed = input.measured.v, speed_reference = input.w[0];
     const Scalar c = std::cos(angle_), s = std::sin(angle_);
     decision.angle = angle_;
-    decision.current = {c * input.current.alpha + s * input.current.beta,
-                        -s * input.current.alpha + c * input.current.beta};  // Park
+    decision.current = {c * current.alpha + s * current.beta,
+                        -s * current.alpha + c * current.beta};  // Park
 
-    decision.force_reference = speed_loop_.step(input.speed_reference - input.speed, period_);
+    decision.force_reference = speed_loop_.step(speed_reference - speed, period_);
     Scalar iq_reference = decision.force_reference / (kf_ * params_.rotor_flux_reference);
     iq_reference = std::fmax(-iq_max_, std::fmin(iq_max_, iq_reference));  // |i*| <= current_max
     decision.current_reference = {id_reference_, iq_reference};
     decision.slip_speed = slip_gain_ * iq_reference;  // omega_slip = Lm iq*/(Tr lambda_r*)
     const Scalar electrical_speed =
-        electrical_rad_per_m_ * input.speed + decision.slip_speed;  // eqs 3-4
+        electrical_rad_per_m_ * speed + decision.slip_speed;  // eqs 3-4
 
     Scalar feedforward_d = 0, feedforward_q = 0;
     if (params_.decoupling) {
@@ -156,6 +159,10 @@ class Foc {
   Error error() const { return error_; }
   Scalar angle() const { return angle_; }
   Scalar carrier_period() const { return period_; }
+  Scalar period() const { return period_; }
+  int reference_count() const { return 1; }  // w(k) only
+  int reference_time(int) const { return 0; }
+  StepCounters counters() const { return {fault_steps_, 0, 0, 0}; }
   std::uint32_t fault_steps() const { return fault_steps_; }
 
  private:
@@ -168,9 +175,9 @@ class Foc {
         SwitchingPattern<Scalar>::hold(kZeroLow, error_ == Error::kNone ? period_ : Scalar(0));
     return decision;
   }
-  static bool is_finite(const FocInput<Scalar>& in) {
-    return std::isfinite(in.current.alpha) && std::isfinite(in.current.beta) &&
-           std::isfinite(in.speed) && std::isfinite(in.speed_reference);
+  static bool is_finite(const Input& in) {
+    return std::isfinite(in.measured.i_alpha) && std::isfinite(in.measured.i_beta) &&
+           std::isfinite(in.measured.v) && std::isfinite(in.w[0]);
   }
   static Scalar wrap(Scalar angle) {
     const Scalar two_pi = Scalar(2) * std::numbers::pi_v<Scalar>;
@@ -188,5 +195,7 @@ class Foc {
   Scalar angle_{};
   std::uint32_t fault_steps_ = 0;
 };
+
+static_assert(Controller<Foc<double>> && Controller<Foc<float>>);
 
 }  // namespace enmpc

@@ -27,7 +27,9 @@
 
 #include "enmpc/error.hpp"
 
+#include "enmpc/control/controller.hpp"
 #include "enmpc/control/pi_controller.hpp"
+#include "enmpc/inverter/two_level_converter.hpp"
 #include "enmpc/inverter/space_vector_pwm.hpp"
 #include "enmpc/inverter/switching_pattern.hpp"
 #include "enmpc/model/pmsm_machine.hpp"
@@ -62,29 +64,28 @@ struct PmsmFocParams {
   }
 };
 
+/// What the PMSM's FOC decided (its pattern: the SVPWM switch states over the coming carrier
+/// period), with the internal signals for traces.
 template <typename Scalar>
-struct PmsmFocInput {
-  AlphaBeta<Scalar> current{};  ///< measured stator current at the start of the period [A]
-  Scalar speed{};               ///< measured shaft speed omega_m [rad/s]
-  Scalar rotor_angle{};         ///< measured electrical rotor angle theta_e [rad]
-  Scalar speed_reference{};     ///< w(k) [rad/s]
-};
-
-template <typename Scalar>
-struct PmsmFocDecision {
-  SwitchingPattern<Scalar> pattern{};       ///< switch states over the coming carrier period
+struct PmsmFocDecision : Decision<Scalar> {
   AlphaBeta<Scalar> voltage_command{};      ///< V* before the modulator [V]
   AlphaBeta<Scalar> voltage_applied{};      ///< the pattern's average voltage [V]
   Scalar torque_reference{};                ///< T* [N m]
   Scalar i_d_reference{}, i_q_reference{};  ///< [A]
   Scalar i_d{}, i_q{};                      ///< measured, rotor frame [A]
   bool overmodulated = false;               ///< V* was outside the hexagon and was scaled
-  bool fault = false;  ///< input or settings unusable: 000 over the period, loops held
 };
 
-template <typename Scalar>
+template <typename ScalarType>
 class PmsmFoc {
  public:
+  using Scalar = ScalarType;
+  /// It measures the stator current at the start of the period, the shaft speed and the rotor
+  /// angle (a position sensor): the PMSM state itself; it reads w(k).
+  using Input =
+      Measurement<Scalar, PmsmState<Scalar>, typename TwoLevelConverter<Scalar>::State>;
+  using Output = PmsmFocDecision<Scalar>;
+
   PmsmFoc() = default;
   explicit PmsmFoc(const PmsmFocParams<Scalar>& params) { configure(params); }
 
@@ -93,6 +94,7 @@ class PmsmFoc {
     error_ = params.validate();
     if (error_ != Error::kNone) return error_;
     const PmsmParameters<Scalar>& m = params.model;
+    machine_ = PmsmMachine<Scalar>(m);
     period_ = params.carrier_period();
     voltage_max_ = std::numbers::sqrt3_v<Scalar> / Scalar(2) * params.vdc;
     torque_per_iq_ = Scalar(1.5) * m.pole_pairs * m.psi_pm;
@@ -123,16 +125,20 @@ class PmsmFoc {
     fault_steps_ = 0;
   }
 
-  PmsmFocDecision<Scalar> step(const PmsmFocInput<Scalar>& input) {
+  PmsmFocDecision<Scalar> step(const Input& input) {
     PmsmFocDecision<Scalar> decision;
-    if (error_ != Error::kNone || !is_finite(input)) return fault();
+    if (error_ != Error::kNone || !input.measured.is_finite() || !std::isfinite(input.w[0]))
+      return fault();
     const PmsmParameters<Scalar>& m = params_.model;
-    const Scalar theta = input.rotor_angle;
+    // The phase currents the drive measures, in alpha-beta, and the encoder's angle.
+    const AlphaBeta<Scalar> current = machine_.primary_current(input.measured);
+    const Scalar theta = input.measured.theta_e;
+    const Scalar speed = input.measured.omega_m, speed_reference = input.w[0];
     const Scalar c = std::cos(theta), s = std::sin(theta);
-    decision.i_d = c * input.current.alpha + s * input.current.beta;  // Park
-    decision.i_q = -s * input.current.alpha + c * input.current.beta;
+    decision.i_d = c * current.alpha + s * current.beta;  // Park
+    decision.i_q = -s * current.alpha + c * current.beta;
 
-    decision.torque_reference = speed_loop_.step(input.speed_reference - input.speed, period_);
+    decision.torque_reference = speed_loop_.step(speed_reference - speed, period_);
     Scalar id_ref = 0, iq_ref = decision.torque_reference / torque_per_iq_;
     if (params_.mtpa && saliency_ > 0) {
       const Scalar a = m.psi_pm / (Scalar(2) * saliency_);
@@ -150,7 +156,7 @@ class PmsmFoc {
     decision.i_d_reference = id_ref;
     decision.i_q_reference = iq_ref;
 
-    const Scalar omega_e = m.pole_pairs * input.speed;
+    const Scalar omega_e = m.pole_pairs * speed;
     const Scalar feedforward_d = -omega_e * m.Lq * iq_ref;
     const Scalar feedforward_q = omega_e * (m.Ld * id_ref + m.psi_pm);
     const Scalar vd = d_loop_.step(id_ref - decision.i_d, period_, feedforward_d);
@@ -173,6 +179,10 @@ class PmsmFoc {
   const PmsmFocParams<Scalar>& params() const { return params_; }
   Error error() const { return error_; }
   Scalar carrier_period() const { return period_; }
+  Scalar period() const { return period_; }
+  int reference_count() const { return 1; }  // w(k) only
+  int reference_time(int) const { return 0; }
+  StepCounters counters() const { return {fault_steps_, 0, 0, 0}; }
   std::uint32_t fault_steps() const { return fault_steps_; }
 
  private:
@@ -184,17 +194,15 @@ class PmsmFoc {
         SwitchingPattern<Scalar>::hold(kZeroLow, error_ == Error::kNone ? period_ : Scalar(0));
     return decision;
   }
-  static bool is_finite(const PmsmFocInput<Scalar>& in) {
-    return std::isfinite(in.current.alpha) && std::isfinite(in.current.beta) &&
-           std::isfinite(in.speed) && std::isfinite(in.rotor_angle) &&
-           std::isfinite(in.speed_reference);
-  }
 
   PmsmFocParams<Scalar> params_{};
+  PmsmMachine<Scalar> machine_{};  ///< the nominal model: alpha-beta currents of the state
   Error error_ = Error::kNone;
   Scalar period_{}, voltage_max_{}, torque_per_iq_{}, saliency_{};
   PiController<Scalar> speed_loop_{}, d_loop_{}, q_loop_{};
   std::uint32_t fault_steps_ = 0;
 };
+
+static_assert(Controller<PmsmFoc<double>> && Controller<PmsmFoc<float>>);
 
 }  // namespace enmpc

@@ -4,7 +4,8 @@
 
 #include "enmpc/control/induction_tuning.hpp"
 #include "estimator_fields.hpp"
-#include "sim/baseline_loops.hpp"
+#include "enmpc/control/dtc.hpp"
+#include "sim/controller_loop.hpp"
 
 namespace enmpc::sim {
 namespace {
@@ -92,13 +93,19 @@ struct DtcPlugin {
   template <class MP, class CP>
   static constexpr bool kRunsOn = LimStructuredPlugin<MP> && std::is_same_v<CP, TwoLevelPlugin>;
 
+  // DTC measures currents and speed only (it integrates its own primary flux, eq 15); the
+  // run's secondary-flux estimator runs beside it for the trace.
   template <class MP, class CP>
   static auto make(const Scenario& scenario, const S& s, const typename MP::Parameters&,
-                   const typename CP::Model&) {
+                   const typename CP::Model& converter) {
     using M = typename MP::Model;
-    return std::unique_ptr<BasicLoopController<M, TwoLevelConverter<double>>>(
-        std::make_unique<BaselineLoop<Dtc<double>, M>>(s.params, scenario.reference,
-                                                       s.estimator));
+    using C = typename CP::Model;
+    FluxObserver<M, C> observer(converter, s.estimator, s.params.model, s.params.Ts,
+                                s.params.vdc, FluxSource::kEstimated);
+    return std::unique_ptr<BasicLoopController<M, C>>(
+        std::make_unique<ControllerLoop<M, C, Dtc<double>>>(Dtc<double>(s.params),
+                                                             std::move(observer),
+                                                             scenario.reference));
   }
 };
 

@@ -4,8 +4,9 @@
 
 #include "enmpc/control/induction_tuning.hpp"
 #include "estimator_fields.hpp"
-#include "sim/baseline_loops.hpp"
-#include "sim/pmsm_foc_loop.hpp"
+#include "enmpc/control/foc.hpp"
+#include "enmpc/control/pmsm_foc.hpp"
+#include "sim/controller_loop.hpp"
 
 namespace enmpc::sim {
 namespace {
@@ -151,17 +152,23 @@ struct FocPlugin {
   static constexpr bool kRunsOn = (LimStructuredPlugin<MP> || std::is_same_v<MP, PmsmPlugin>) &&
                                   std::is_same_v<CP, TwoLevelPlugin>;
 
+  // FOC measures currents and speed (and on the PMSM the rotor angle); on the LIM family the
+  // run's secondary-flux estimator runs beside it for the trace.
   template <class MP, class CP>
   static auto make(const Scenario& scenario, const S& s, const typename MP::Parameters&,
-                   const typename CP::Model&) {
+                   const typename CP::Model& converter) {
     using M = typename MP::Model;
-    using Result = std::unique_ptr<BasicLoopController<M, TwoLevelConverter<double>>>;
+    using C = typename CP::Model;
+    using Result = std::unique_ptr<BasicLoopController<M, C>>;
     if constexpr (std::is_same_v<MP, PmsmPlugin>) {
-      return Result(std::make_unique<PmsmFocLoop>(
-          s.pmsm, MP::model(plant_parameters<MP>(scenario)), scenario.reference));
+      FluxObserver<M, C> observer(converter, MP::model(plant_parameters<MP>(scenario)));
+      return Result(std::make_unique<ControllerLoop<M, C, PmsmFoc<double>>>(
+          PmsmFoc<double>(s.pmsm), std::move(observer), scenario.reference));
     } else {
-      return Result(
-          std::make_unique<BaselineLoop<Foc<double>, M>>(s.lim, scenario.reference, s.estimator));
+      FluxObserver<M, C> observer(converter, s.estimator, s.lim.model, s.lim.carrier_period(),
+                                  s.lim.vdc, FluxSource::kEstimated);
+      return Result(std::make_unique<ControllerLoop<M, C, Foc<double>>>(
+          Foc<double>(s.lim), std::move(observer), scenario.reference));
     }
   }
 };
