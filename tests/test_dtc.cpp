@@ -1,15 +1,19 @@
 // Classical DTC: the switching table against Takahashi & Noguchi's published table written here
 // in its textbook form, the sectors, the zero-vector choice, faults, and the closed loop of the
-// paper's experiment on sim::Plant.
+// paper's experiment through the product's loop (sim::simulate).
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <numbers>
+#include <utility>
 
-#include "baseline_harness.hpp"
 #include "enmpc/control/dtc.hpp"
+#include "sim/metrics.hpp"
+#include "sim/simulation.hpp"
+#include "sim/trace_sink.hpp"
 
 namespace enmpc {
 namespace {
@@ -119,35 +123,50 @@ TEST(Dtc, FloatCompiles) {
   EXPECT_FALSE(dtc.step({{1.0f, 0.0f}, 0.0f, 1.0f}).fault);
 }
 
-test::RunFigures run_dtc(double speed, double Ts, DtcParams<double> p = {}) {
-  p.Ts = Ts;
-  Dtc<double> dtc(p);
-  test::Experiment e;
-  e.final_speed = speed;
-  e.settle_band = 0.02;  // the 5 ms mean of the DTC speed ripple stays above 0.003 m/s
-  e.substeps = Ts > 50e-6 ? 4 : 1;
-  const test::RunFigures f =
-      test::run_experiment(e, p.vdc, [&](const LimState<double>& x, double w, double) {
-        const DtcDecision<double> d = dtc.step({{x.i_alpha, x.i_beta}, x.v, w});
-        return SwitchingPattern<double>::hold(d.switch_state, p.Ts);
-      });
+// The paper's experiment (Section V: ramp to `speed` in 0.2 s, 350 N stepping to 500 N at
+// 0.5 s, 1 s) with DTC at period `Ts` and the given keys, run by the product's loop
+// (sim::simulate) and judged by its metrics (docs/metrics.md).
+struct DtcRun {
+  sim::Metrics metrics;
+  double final_speed = 0;  // at the last control instant [m/s]
+};
+
+DtcRun run_dtc(double speed, double Ts,
+               std::initializer_list<std::pair<const char*, double>> keys = {}) {
+  sim::Scenario s;
+  s.label = "DTC";
+  s.controller = {"dtc", {}};
+  s.controller.set("period", Ts);
+  for (const auto& [key, value] : keys) s.controller.set(key, value);
+  s.reference = sim::ramp_then_hold(speed, 0.2);
+  s.settle_band = 0.02;  // the 5 ms mean of the DTC speed ripple stays above 0.003 m/s
+  EXPECT_EQ(sim::validate(s), "");
+  sim::TraceRecorder rows;
+  const sim::SimulationResult r = sim::simulate(s, &rows);
+  EXPECT_FALSE(r.failed) << r.failure;
+  DtcRun run;
+  run.metrics = sim::compute_metrics(s, r);
+  run.final_speed = rows.rows.empty() ? NAN : rows.rows.back().x.v;
+  const sim::Metrics& m = run.metrics;
   std::printf(
       "DTC Ts=%g us v*=%g: rms %.4f max %.4f settle(+-0.02) start %.4f load %.4f "
       "transitions/s %.0f |i|max %.1f |lambda_r|max %.3f\n",
-      Ts * 1e6, speed, f.rms_speed_error, f.max_speed_error, f.settling_start, f.settling_load,
-      f.transitions_per_s, f.max_current, f.max_flux);
-  return f;
+      Ts * 1e6, speed, m.rms_speed_error, m.max_speed_error, m.settling_time_start,
+      m.settling_time_load, m.transitions_per_s, m.max_current, m.max_flux);
+  return run;
 }
 
-// Bounds: measured with the defaults (rms ~0.020-0.021 m/s, load settling 0.034-0.038 s,
-// 8262 / 4159 transitions/s at 100 us, 11461 / 5032 at 25 us), with margin.
-void expect_dtc_tracks(const test::RunFigures& f, double speed, double max_transitions) {
-  ASSERT_TRUE(f.finite);
-  EXPECT_NEAR(f.final_speed, speed, 0.03);
-  EXPECT_LT(f.rms_speed_error, 0.03);
+// Bounds: measured with the defaults in the product's loop (10 RK4 sub-steps a period), 2 and
+// 0.1 m/s: at 100 us rms 0.0096 / 0.0095 m/s, max 0.080 / 0.090 m/s, load settling 0.018 s,
+// 8269 / 4232 transitions/s; at 25 us rms 0.0081 / 0.0083 m/s, 11408 / 5039 transitions/s. The
+// rms bound is 1.5 x the largest; the load settling bound is the paper's (about 0.1 s).
+void expect_dtc_tracks(const DtcRun& run, double speed, double max_transitions) {
+  const sim::Metrics& f = run.metrics;
+  EXPECT_NEAR(run.final_speed, speed, 0.03);
+  EXPECT_LT(f.rms_speed_error, 0.015);
   EXPECT_LT(f.max_speed_error, 0.25);
-  EXPECT_GE(f.settling_load, 0);
-  EXPECT_LT(f.settling_load, 0.1);  // the paper: about 0.1 s after the load step
+  EXPECT_GE(f.settling_time_load, 0);
+  EXPECT_LT(f.settling_time_load, 0.1);  // the paper: about 0.1 s after the load step
   EXPECT_LT(f.max_current, 50);
   EXPECT_LT(f.max_flux, 0.45);
   EXPECT_GT(f.transitions_per_s, 1000);
@@ -162,8 +181,8 @@ TEST(DtcClosedLoop, TracksTwoMetresPerSecondAt100us) {
 TEST(DtcClosedLoop, TracksATenthOfAMetrePerSecondAt100us) {
   const auto f = run_dtc(0.1, 100e-6);
   expect_dtc_tracks(f, 0.1, 8000);
-  EXPECT_GE(f.settling_start, 0);
-  EXPECT_LT(f.settling_start, 0.1);
+  EXPECT_GE(f.metrics.settling_time_start, 0);
+  EXPECT_LT(f.metrics.settling_time_start, 0.1);
 }
 TEST(DtcClosedLoop, TracksAt25us) {
   expect_dtc_tracks(run_dtc(2.0, 25e-6), 2.0, 16000);
@@ -171,20 +190,14 @@ TEST(DtcClosedLoop, TracksAt25us) {
 }
 TEST(DtcClosedLoop, At100usTransitionsCannotExceed30000PerSecond) {
   // 3 legs at most per period: 3/Ts. Narrow bands push towards the bound.
-  DtcParams<double> p;
-  p.force_band = 1;
-  p.flux_band = 0.001;
-  const auto f = run_dtc(2.0, 100e-6, p);
-  EXPECT_LE(f.transitions_per_s, 30000);
+  const auto f = run_dtc(2.0, 100e-6, {{"force_band", 1}, {"flux_band", 0.001}});
+  EXPECT_LE(f.metrics.transitions_per_s, 30000);
 }
 TEST(DtcClosedLoop, NarrowBandsAt10usSwitchFarMore) {
   // How a DTC reaches the paper's tens of thousands of transitions per second: fast sampling
   // and narrow bands (printed for studies/reproduction/README.md).
-  DtcParams<double> p;
-  p.force_band = 20;
-  p.flux_band = 0.002;
-  const auto f = run_dtc(2.0, 10e-6, p);
-  EXPECT_GT(f.transitions_per_s, 2 * run_dtc(2.0, 10e-6).transitions_per_s);
+  const auto f = run_dtc(2.0, 10e-6, {{"force_band", 20}, {"flux_band", 0.002}});
+  EXPECT_GT(f.metrics.transitions_per_s, 2 * run_dtc(2.0, 10e-6).metrics.transitions_per_s);
 }
 
 }  // namespace

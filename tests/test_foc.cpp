@@ -1,15 +1,20 @@
-// PI controller (anti-windup), and indirect rotor-flux-oriented control with SVPWM on
-// sim::Plant: tracking, field orientation against the plant's true secondary flux, transitions.
+// PI controller (anti-windup), and indirect rotor-flux-oriented control with SVPWM in the
+// product's closed loop: tracking, field orientation against the plant's true secondary flux,
+// transitions.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <numbers>
 
-#include "baseline_harness.hpp"
 #include "enmpc/control/foc.hpp"
 #include "enmpc/control/pi_controller.hpp"
+#include "sim/closed_loop.hpp"
+#include "sim/metrics.hpp"
+#include "sim/simulate_loop.hpp"
+#include "sim/simulation.hpp"
 
 namespace enmpc {
 namespace {
@@ -43,52 +48,94 @@ TEST(PiController, ValidatesAndIgnoresNonFinite) {
   EXPECT_DOUBLE_EQ(pi.integral(), 0.0);
 }
 
-struct FocRun {
-  test::RunFigures figures;
+// The product's FOC adapter (sim/baseline_loops.hpp) with what the test needs of the core
+// controller recorded: its angle against the plant's true secondary flux and the true flux
+// magnitude after 0.3 s, and the overmodulated periods.
+class RecordingFoc final
+    : public sim::BasicLoopController<LimMachine<double>, TwoLevelConverter<double>> {
+ public:
+  RecordingFoc(const FocParams<double>& p, const sim::PiecewiseLinearProfile& reference)
+      : foc_(p), reference_(&reference) {}
+  double period() const override { return foc_.carrier_period(); }
+  SwitchingPattern<double> step(double t, const LimState<double>& x, double) override {
+    const FocDecision<double> d = foc_.step({{x.i_alpha, x.i_beta}, x.v, (*reference_)(t)});
+    overmodulated += d.overmodulated;
+    if (t > 0.3) {
+      const double true_angle = std::atan2(x.lambda_beta, x.lambda_alpha);
+      worst_angle_error = std::max(
+          worst_angle_error, std::abs(std::remainder(d.angle - true_angle, 2 * std::numbers::pi)));
+      flux_min = std::min(flux_min, x.flux_magnitude());
+      flux_max = std::max(flux_max, x.flux_magnitude());
+    }
+    return d.pattern;
+  }
+  void observe(const SwitchingPattern<double>&, const LimState<double>&) override {}
+  AlphaBeta<double> secondary_flux_estimate() const override { return {}; }
+  sim::LoopCounters counters() const override { return {0, foc_.fault_steps(), 0, 0}; }
+
   double worst_angle_error = 0;  // |controller angle - true lambda_r angle| after 0.3 s [rad]
   double flux_min = 1e9, flux_max = 0;  // true |lambda_r| after 0.3 s [Wb]
   int overmodulated = 0;
+
+ private:
+  Foc<double> foc_;
+  const sim::PiecewiseLinearProfile* reference_;
 };
 
+struct FocRun {
+  sim::Metrics metrics;
+  double final_speed = 0;  // at the last control instant [m/s]
+  double worst_angle_error = 0, flux_min = 0, flux_max = 0;
+  int overmodulated = 0;
+};
+
+// The paper's experiment (Section V) at `speed` with the run's FOC (carrier of `p`) on the
+// plant of Table 2, in the product's closed loop (sim::ClosedLoop, sim::simulate_loop) and
+// judged by its metrics; the controller's model is p.model.
 FocRun run_foc(double speed, FocParams<double> p = {}) {
-  Foc<double> foc(p);
-  test::Experiment e;
-  e.final_speed = speed;
+  sim::Scenario s;
+  s.label = "FOC";
+  s.controller = {"foc", {}};
+  s.controller.set("carrier_frequency", p.carrier_frequency);
+  s.reference = sim::ramp_then_hold(speed, 0.2);
+  EXPECT_EQ(sim::validate(s), "");
+  p.vdc = s.vdc;
+  auto adapter = std::make_unique<RecordingFoc>(p, s.reference);
+  RecordingFoc& foc = *adapter;
+  sim::LimClosedLoop loop(LimMachine<double>(LimParameters<double>{}),
+                          TwoLevelConverter<double>({s.vdc}), std::move(adapter), s);
+  sim::TraceRecorder rows;
+  const sim::SimulationResult r = sim::simulate_loop(loop, s, &rows);
+  EXPECT_FALSE(r.failed) << r.failure;
   FocRun run;
-  run.figures = test::run_experiment(e, p.vdc, [&](const LimState<double>& x, double w, double t) {
-    const FocDecision<double> d = foc.step({{x.i_alpha, x.i_beta}, x.v, w});
-    run.overmodulated += d.overmodulated;
-    if (t > 0.3) {
-      const double true_angle = std::atan2(x.lambda_beta, x.lambda_alpha);
-      run.worst_angle_error =
-          std::max(run.worst_angle_error,
-                   std::abs(std::remainder(d.angle - true_angle, 2 * std::numbers::pi)));
-      run.flux_min = std::min(run.flux_min, x.flux_magnitude());
-      run.flux_max = std::max(run.flux_max, x.flux_magnitude());
-    }
-    return d.pattern;
-  });
-  const auto& f = run.figures;
+  run.metrics = sim::compute_metrics(s, r);
+  run.final_speed = rows.rows.empty() ? NAN : rows.rows.back().x.v;
+  run.worst_angle_error = foc.worst_angle_error;
+  run.flux_min = foc.flux_min;
+  run.flux_max = foc.flux_max;
+  run.overmodulated = foc.overmodulated;
+  const sim::Metrics& f = run.metrics;
   std::printf(
       "FOC fc=%g Hz v*=%g: rms %.5f max %.4f settle(+-%.3f) start %.4f load %.4f "
       "transitions/s %.0f |i|max %.1f |lambda_r| %.4f..%.4f angle err %.4f rad\n",
-      p.carrier_frequency, speed, f.rms_speed_error, f.max_speed_error, e.settle_band,
-      f.settling_start, f.settling_load, f.transitions_per_s, f.max_current, run.flux_min,
+      p.carrier_frequency, speed, f.rms_speed_error, f.max_speed_error, s.settle_band,
+      f.settling_time_start, f.settling_time_load, f.transitions_per_s, f.max_current, run.flux_min,
       run.flux_max, run.worst_angle_error);
   return run;
 }
 
-// Bounds: measured with the defaults (rms 0.011 m/s at both speeds, mostly the load-step dip
-// of ~0.10 m/s; settling within +-0.003 m/s), with margin.
+// Bounds: measured with the defaults in the product's loop (10 RK4 sub-steps a period), 2 and
+// 0.1 m/s: rms 0.00123 / 0.00118 m/s, mostly the load-step dip of 0.032 m/s (max error); load
+// settling within +-0.003 m/s after 0.0066 s; true |lambda_r| 0.1975..0.2000 Wb, angle error
+// 0.006 / 0.009 rad. The rms bound is 1.5 x, the max-error bound 1.25 x the measured.
 void expect_foc_tracks(const FocRun& run, double speed) {
-  const auto& f = run.figures;
-  ASSERT_TRUE(f.finite);
-  EXPECT_NEAR(f.final_speed, speed, 0.005);
-  EXPECT_LT(f.rms_speed_error, 0.015);
-  EXPECT_LT(f.max_speed_error, 0.12);
-  EXPECT_GE(f.settling_load, 0);
-  EXPECT_LT(f.settling_load, 0.05);
-  EXPECT_GE(f.settling_start, 0);
+  const sim::Metrics& f = run.metrics;
+  EXPECT_NEAR(run.final_speed, speed, 0.005);
+  EXPECT_LT(f.rms_speed_error, 0.0018);
+  EXPECT_LT(f.max_speed_error, 0.04);
+  EXPECT_GE(f.settling_time_load, 0);
+  EXPECT_LT(f.settling_time_load, 0.05);
+  EXPECT_GE(f.settling_time_start, 0);
   EXPECT_LT(f.max_current, 50);
   EXPECT_LT(f.max_flux, 0.45);
   // 3 legs x 2 transitions x 5 kHz.
@@ -98,6 +145,19 @@ void expect_foc_tracks(const FocRun& run, double speed) {
   EXPECT_LT(run.worst_angle_error, 0.05);
   EXPECT_GT(run.flux_min, 0.19);
   EXPECT_LT(run.flux_max, 0.21);
+}
+
+// The adapter is the product's FOC loop with a recorder: the same run by sim::simulate (its
+// FOC plug-in) gives the same figures to the bit.
+TEST(FocClosedLoop, TheRecordingAdapterIsTheProductsLoop) {
+  const FocRun adapter = run_foc(2.0);
+  sim::Scenario s;
+  s.controller = {"foc", {}};
+  ASSERT_EQ(sim::validate(s), "");
+  const sim::Metrics product = sim::compute_metrics(s, sim::simulate(s));
+  EXPECT_EQ(adapter.metrics.rms_speed_error, product.rms_speed_error);
+  EXPECT_EQ(adapter.metrics.max_current, product.max_current);
+  EXPECT_EQ(adapter.metrics.transitions_per_s, product.transitions_per_s);
 }
 
 TEST(FocClosedLoop, TracksTwoMetresPerSecond) {
@@ -111,7 +171,7 @@ TEST(FocClosedLoop, TransitionsScaleWithTheCarrier) {
   FocParams<double> p;
   p.carrier_frequency = 2000;
   const FocRun run = run_foc(2.0, p);
-  EXPECT_NEAR(run.figures.transitions_per_s, 12000, 100);
+  EXPECT_NEAR(run.metrics.transitions_per_s, 12000, 100);
 }
 
 TEST(FocClosedLoop, WithoutOrientationTheFluxIsLost) {
