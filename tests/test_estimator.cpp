@@ -6,10 +6,21 @@
 
 #include "enmpc/estimation/voltage_model_flux_estimator.hpp"
 #include "enmpc/inverter/switch_state.hpp"
-#include "sim/plant.hpp"
+#include "enmpc/model/integrators.hpp"
+#include "enmpc/model/lim_machine.hpp"
 
 namespace enmpc {
 namespace {
+
+// The plant's RK4 (integrators.hpp, the product's plant model) over one period Ts [s] in 10
+// sub-steps with V [V] held and no load. The experiments here are open loop (a fixed six-step
+// sequence, the mover started at speed), which the product's closed loop, started at rest
+// under a controller, does not run.
+LimState<double> advance(const LimMachine<double>& plant, LimState<double> x, AlphaBeta<double> V,
+                         double Ts) {
+  for (int s = 0; s < 10; ++s) x = rk4_step(plant, x, V, 0.0, Ts / 10);
+  return x;
+}
 
 // Six-step operation at 20 Hz with the mover at a fixed speed; returns the largest estimation
 // error [Wb] over the last half of `duration`.
@@ -18,8 +29,8 @@ double six_step_estimation_error(double plant_rs_scale, double speed, double dur
   LimParameters<double> plant_parameters = nominal;
   plant_parameters.Rs *= plant_rs_scale;
   plant_parameters.M = 1e12;  // hold the speed
-  sim::Plant plant(plant_parameters, 10);
-  plant.set_state({0, 0, 0, 0, speed});
+  const LimMachine<double> plant(plant_parameters);
+  LimState<double> x{0, 0, 0, 0, speed};
   const double Ts = 100e-6, vdc = 60;
   const auto voltages = voltage_table(vdc);
   VoltageModelFluxEstimator<double> estimator(nominal, Ts);
@@ -30,12 +41,11 @@ double six_step_estimation_error(double plant_rs_scale, double speed, double dur
   double worst = 0;
   for (long k = 0; k < steps; ++k) {
     const auto V = voltages[order[(k / per_sector) % 6]];
-    plant.advance(V, 0.0, Ts);
-    estimator.update(V, {plant.state().i_alpha, plant.state().i_beta});
+    x = advance(plant, x, V, Ts);
+    estimator.update(V, {x.i_alpha, x.i_beta});
     if (k > steps / 2) {
       const auto est = estimator.secondary_flux();
-      worst = std::max(worst, std::hypot(est.alpha - plant.state().lambda_alpha,
-                                         est.beta - plant.state().lambda_beta));
+      worst = std::max(worst, std::hypot(est.alpha - x.lambda_alpha, est.beta - x.lambda_beta));
     }
   }
   return worst;

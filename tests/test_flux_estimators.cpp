@@ -13,8 +13,9 @@
 #include "enmpc/estimation/stator_flux_estimator.hpp"
 #include "enmpc/estimation/voltage_model_flux_estimator.hpp"
 #include "enmpc/inverter/switch_state.hpp"
+#include "enmpc/model/integrators.hpp"
 #include "enmpc/model/lim_dynamics.hpp"
-#include "sim/plant.hpp"
+#include "enmpc/model/lim_machine.hpp"
 
 namespace enmpc {
 namespace {
@@ -68,15 +69,16 @@ struct EstimationErrors {
 };
 
 // Six-step operation at 20 Hz, Vdc = 60 V, the mover held at `speed` (the harness of
-// tests/test_estimator.cpp); largest secondary-flux error [Wb] over the last half.
+// tests/test_estimator.cpp: open loop on the plant's RK4 of integrators.hpp, 10 sub-steps a
+// period); largest secondary-flux error [Wb] over the last half.
 EstimationErrors six_step(double plant_rs_scale, double speed, double duration,
                           DriftCompensationParams<double> params = {}) {
   const LimParameters<double> nominal;
   LimParameters<double> plant_parameters = nominal;
   plant_parameters.Rs *= plant_rs_scale;
   plant_parameters.M = 1e12;  // hold the speed
-  sim::Plant plant(plant_parameters, 10);
-  plant.set_state({0, 0, 0, 0, speed});
+  const LimMachine<double> plant(plant_parameters);
+  LimState<double> x{0, 0, 0, 0, speed};
   const auto c = LimCoefficients<double>::from(plant_parameters);
   const double Ts = 100e-6, vdc = 60;
   const auto voltages = voltage_table(vdc);
@@ -93,13 +95,12 @@ EstimationErrors six_step(double plant_rs_scale, double speed, double duration,
   const SwitchIndex order[6] = {0, 5, 2, 4, 1, 3};
   const long steps = std::lround(duration / Ts), per_sector = 83;  // ~20 Hz
   EstimationErrors e;
-  const auto error = [&](AlphaBeta<double> est, const LimState<double>& x) {
-    return std::hypot(est.alpha - x.lambda_alpha, est.beta - x.lambda_beta);
+  const auto error = [](AlphaBeta<double> est, const LimState<double>& y) {
+    return std::hypot(est.alpha - y.lambda_alpha, est.beta - y.lambda_beta);
   };
   for (long k = 0; k < steps; ++k) {
     const auto V = voltages[order[(k / per_sector) % 6]];
-    plant.advance(V, 0.0, Ts);
-    const LimState<double>& x = plant.state();
+    for (int s = 0; s < 10; ++s) x = rk4_step(plant, x, V, 0.0, Ts / 10);
     const AlphaBeta<double> i{x.i_alpha, x.i_beta};
     pure.update(V, i);
     low_pass.update(V, i);
