@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "enmpc/control/lmpc_qp.hpp"
+#include "sim/lmpc_loop.hpp"
 #include "sim/simulation.hpp"
 
 namespace enmpc::test {
@@ -22,10 +23,10 @@ struct RecordedInstant {
 inline sim::Scenario lmpc_experiment(double speed, double duration, double rs_scale = 1.0,
                                      LmpcSolver solver = LmpcSolver::kActiveSet) {
   sim::Scenario s;
-  s.controller_kind = sim::ControllerKind::kLmpc;
+  s.controller = {"lmpc", {}};
   s.label = "LMPC";
-  s.lmpc.solver = solver;
-  s.plant.Rs *= rs_scale;
+  s.controller.set("solver", solver == LmpcSolver::kIpopt ? "ipopt" : "active-set");
+  if (rs_scale != 1.0) s.plant.set("rs_scale", rs_scale);
   s.reference = sim::ramp_then_hold(speed, 0.1);
   s.load = sim::StepProfile(350.0, {{0.6 * duration, 500.0}});
   s.duration = duration;
@@ -34,11 +35,7 @@ inline sim::Scenario lmpc_experiment(double speed, double duration, double rs_sc
 
 // The controller settings the loop uses for `s` (vdc and limits are the run's).
 inline LmpcParams<double> lmpc_params_of(const sim::Scenario& s) {
-  LmpcParams<double> p = s.lmpc;
-  p.vdc = s.vdc;
-  p.flux_max = s.controller.flux_max;
-  p.current_max = s.controller.current_max;
-  return p;
+  return sim::lmpc_settings(s).params;
 }
 
 inline std::vector<RecordedInstant> record_instants(const sim::Scenario& s,

@@ -13,8 +13,7 @@ namespace {
 // The paper's objective (13); the trade-off formulation has its own tests (test_tradeoff.cpp).
 Scenario at_speed(double speed) {
   Scenario s;
-  s.controller.formulation = CostFormulation::kPaper;
-  set_default_schedule(s.controller);
+  s.controller.set("formulation", "paper");
   s.reference = ramp_then_hold(speed, 0.2);
   return s;
 }
@@ -49,14 +48,14 @@ TEST(ClosedLoop, LowSpeedTenthMetrePerSecondTracks) {
 
 TEST(ClosedLoop, TrueFluxAlsoTracks) {
   Scenario s = at_speed(2.0);
-  s.flux_source = FluxSource::kTrue;
+  s.controller.set("flux_source", "true");
   expect_tracks(s, 0.008);
 }
 
 TEST(ClosedLoop, WithoutLoadKnowledgeTheIntegralTermRemovesTheOffset) {
   // Anti-test: with Pi = 0 the unknown 350-500 N load leaves a large steady error.
   Scenario s = at_speed(2.0);
-  s.controller.Pi = 0;
+  s.controller.set("Pi", 0.0);
   const Metrics without = compute_metrics(s, simulate(s));
   const Metrics with = compute_metrics(at_speed(2.0), simulate(at_speed(2.0)));
   EXPECT_GT(without.rms_speed_error, 5 * with.rms_speed_error);

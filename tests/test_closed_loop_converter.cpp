@@ -41,14 +41,15 @@ TEST(ClosedLoopConverter, TheNeutralPointIntegratesTheClampedPhaseCurrent) {
   s.plant_substeps = 100;
   const double C = 1e-3;
   const SwitchIndex u = npc3_index({1, 0, 0});  // legs b and c at the neutral point
-  ClosedLoop<Lim, Npc3> loop(Lim(s.plant), Npc3({s.vdc, C}), std::make_unique<HoldState>(u), s);
+  const Lim machine{LimParameters<double>{}};   // Table 2
+  ClosedLoop<Lim, Npc3> loop(machine, Npc3({s.vdc, C}), std::make_unique<HoldState>(u), s);
   std::vector<double> i_np;        // i_b + i_c at each period start [A]
   for (int k = 0; k < 200; ++k) {  // 20 ms: the current rises towards (V/Rs)
-    const ThreePhase<double> i = to_three_phase(Lim(s.plant).primary_current(loop.plant()));
+    const ThreePhase<double> i = to_three_phase(machine.primary_current(loop.plant()));
     i_np.push_back(i.b + i.c);
     ASSERT_FALSE(loop.step().failed);
   }
-  const ThreePhase<double> last = to_three_phase(Lim(s.plant).primary_current(loop.plant()));
+  const ThreePhase<double> last = to_three_phase(machine.primary_current(loop.plant()));
   i_np.push_back(last.b + last.c);
   double charge = 0;  // integral of i_np over 20 ms, trapezoidal [A s]
   for (std::size_t k = 1; k < i_np.size(); ++k) charge += 0.5 * (i_np[k - 1] + i_np[k]) * 1e-4;

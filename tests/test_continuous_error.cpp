@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <numbers>
+#include <string>
 
 #include "sim/closed_loop.hpp"
 #include "sim/error_quadrature.hpp"
@@ -91,7 +92,7 @@ Metrics synthetic(const Scenario& s, const std::function<double(double)>& error,
 
 TEST(ContinuousError, SineSynchronousToThePeriodIsInvisibleSampledButNotContinuous) {
   Scenario s;  // Ts = 100 us, ramp to 0.2 s, load step at 0.5 s, 1 s
-  const double A = 0.01, f = 1 / s.controller.Ts;  // [m/s], [Hz]: one cycle per period
+  const double A = 0.01, f = 1 / control_period(s);  // [m/s], [Hz]: one cycle per period
   const Metrics m = synthetic(s, [&](double t) { return A * std::sin(2 * kPi * f * t); });
   // Sampled at t = k Ts the sine is 0 (to the rounding of sin(2 pi k)).
   EXPECT_LT(m.rms_speed_error, 1e-9);
@@ -106,7 +107,7 @@ TEST(ContinuousError, SineSynchronousToThePeriodIsInvisibleSampledButNotContinuo
 
 TEST(ContinuousError, SineOfAnotherFrequencyIsWithinTheQuadratureError) {
   Scenario s;
-  const double A = 0.01, f = 1 / (7.3 * s.controller.Ts);
+  const double A = 0.01, f = 1 / (7.3 * control_period(s));
   // 7 odd sub-steps: Simpson and the 3/8 rule mixed.
   const Metrics m = synthetic(
       s, [&](double t) { return A * std::sin(2 * kPi * f * t); }, 7);
@@ -119,7 +120,7 @@ TEST(ContinuousError, LinearDriftBetweenInstantsIsIntegratedExactly) {
   // The error grows by c Ts within each period and is 0 at each instant (a sawtooth): sampled
   // 0, continuous sqrt(c^2 Ts^2 / 3), exact for Simpson and 3/8 (a quadratic integrand).
   Scenario s;
-  const double Ts = s.controller.Ts, c = 50;  // [m/s^2]
+  const double Ts = control_period(s), c = 50;  // [m/s^2]
   const auto saw = [&](double t) {
     const double k = std::floor(t / Ts + 1e-9);
     return c * (t - k * Ts);
@@ -142,7 +143,7 @@ TEST(ContinuousError, RmsCurrentIsTheCurrentsContinuousRmsOverTheEvaluationWindo
   // period after: the mean of (5 + 4 x)^2 over x in [0, 1] is 25 + 20 + 16/3, exact for
   // Simpson and 3/8.
   Scenario s;
-  const double Ts = s.controller.Ts;
+  const double Ts = control_period(s);
   for (int n : {3, 10}) {
     const Metrics m = synthetic_periods(
         s, n, [](double) { return 0.0; },
@@ -159,7 +160,7 @@ TEST(ContinuousError, RippleWindowLeavesOutTheTransientsLikeTheSampledOne) {
   // half a period inside, so no included period touches it), 0.01 m/s elsewhere: both
   // ripples see 0.01, both rms see the burst.
   Scenario s;
-  const double Ts = s.controller.Ts;
+  const double Ts = control_period(s);
   const Metrics m =
       synthetic(s, [&](double t) { return t >= 0.5 + Ts / 2 && t < 0.55 - Ts / 2 ? 0.5 : 0.01; });
   EXPECT_NEAR(m.ripple_rms, 0.01, 1e-12);
@@ -216,7 +217,9 @@ TEST(ContinuousError, ClosedLoopTakesTheReferenceAtEachSubStep) {
     s.load = StepProfile(0, {});
     s.reference = ramp_then_hold(2.0, 0.2);
     const double a = 2.0 / 0.2, Tc = 100e-6;  // [m/s^2], [s]
-    LimClosedLoop loop = make_lim_closed_loop(s, std::make_unique<ZeroVoltage>(Tc, segments));
+    LimClosedLoop loop(LimMachine<double>(LimParameters<double>{}),
+                       TwoLevelConverter<double>({s.vdc}),
+                       std::make_unique<ZeroVoltage>(Tc, segments), s);
     for (long k = 0; k < 600; ++k) {
       const StepOutcome& o = loop.step();
       ASSERT_FALSE(o.failed);
@@ -230,10 +233,10 @@ TEST(ContinuousError, ClosedLoopTakesTheReferenceAtEachSubStep) {
 }
 
 // Closed loops: the paper's experiments with the tuned baselines and ENMPC.
-Scenario experiment(double speed, ControllerKind kind) {
+Scenario experiment(double speed, const std::string& controller) {
   Scenario s;
   s.reference = ramp_then_hold(speed, 0.2);
-  s.controller_kind = kind;
+  s.controller = {controller, {}};
   return s;
 }
 
@@ -260,8 +263,8 @@ Metrics run(const Scenario& s, double* sampled_rms_current = nullptr) {
 TEST(ContinuousError, FocRippleBetweenCarrierInstantsIsSeen) {
   // FOC at 2 kHz, 0.1 m/s: sampled at the carrier instants its ripple is aliased to ~0.
   // Measured: sampled 4.73e-5 m/s, continuous 8.08e-4 m/s (17 x; docs/metrics.md).
-  Scenario s = experiment(0.1, ControllerKind::kFoc);
-  s.foc.carrier_frequency = 2000;
+  Scenario s = experiment(0.1, "foc");
+  s.controller.set("carrier_frequency", 2000.0);
   const Metrics m = run(s);
   EXPECT_GT(m.ripple_rms_continuous, 10 * m.ripple_rms);
   EXPECT_GT(m.ripple_rms_continuous, 5e-4);
@@ -275,8 +278,8 @@ TEST(ContinuousError, ContinuousFocRippleConvergesWithTheSubSteps) {
   // 8.281e-4, 8.302e-4 m/s (160 sub-steps: 8.301e-4), so 10 sub-steps are 2.6 % low, 20 are
   // 0.25 % low. The sampled figures do not change (the RK4 plant has converged at 10): what
   // converges is the resolution of the ripple between the instants.
-  Scenario s = experiment(0.1, ControllerKind::kFoc);
-  s.foc.carrier_frequency = 2000;
+  Scenario s = experiment(0.1, "foc");
+  s.controller.set("carrier_frequency", 2000.0);
   double ripple[3], rms[3];
   for (int i = 0; i < 3; ++i) {
     s.plant_substeps = 10 << i;
@@ -301,7 +304,7 @@ TEST(ContinuousError, EnmpcSwitchingOnlyAtItsInstantsLosesLittleToSampling) {
   // at 2 m/s, over sqrt 3): a third of the rms, too loose to test anything.)
   for (double speed : {2.0, 0.1}) {
     double sampled_current = 0;
-    const Metrics m = run(experiment(speed, ControllerKind::kEnmpc), &sampled_current);
+    const Metrics m = run(experiment(speed, "enmpc"), &sampled_current);
     EXPECT_NEAR(m.ripple_rms_continuous, m.ripple_rms, 0.03 * m.ripple_rms) << speed;
     EXPECT_NEAR(m.rms_speed_error_continuous, m.rms_speed_error, 0.03 * m.rms_speed_error);
     EXPECT_GE(m.load_dip_continuous, m.load_dip);

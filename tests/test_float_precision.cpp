@@ -78,8 +78,9 @@ EnsembleMean closed_loop(double speed, sim::ControllerPrecision precision) {
   EnsembleMean mean;
   for (int i = 0; i < kRuns; ++i) {
     sim::Scenario s = bench::experiment(speed, 1);
-    s.controller_precision = precision;
-    s.plant.Rs *= 1 + (i - 3.5) * 2e-7;  // below any measurement of Rs
+    s.controller.set("precision",
+                     precision == sim::ControllerPrecision::kFloat ? "float" : "double");
+    s.plant.set("rs_scale", 1 + (i - 3.5) * 2e-7);  // below any measurement of Rs
     const sim::SimulationResult result = sim::simulate(s);
     EXPECT_FALSE(result.failed) << result.failure;
     const sim::Metrics m = sim::compute_metrics(s, result);
@@ -112,7 +113,7 @@ TEST(FloatClosedLoop, IsNotTheDoubleLoop) {
   sim::Scenario s = bench::experiment(2.0, 1);
   sim::TraceRecorder d, f;
   sim::simulate(s, &d);
-  s.controller_precision = sim::ControllerPrecision::kFloat;
+  s.controller.set("precision", "float");
   sim::simulate(s, &f);
   bool estimate_differs = false;
   for (std::size_t k = 0; k < d.rows.size() && k < f.rows.size(); ++k)

@@ -393,7 +393,7 @@ TEST(GenericSearch, LimTwoLevelIsTheFastSearchWithACopperLossTerm) {
     }
   for (int nu = 1; nu <= 2; ++nu) {
     sim::Scenario scenario = bench::experiment(0.1, nu);
-    scenario.current_weight = 30;
+    scenario.controller.set("current_weight", 30.0);
     const EnmpcParams<double> p = bench::controller_params(scenario);
     ASSERT_EQ(p.current_weight, 30);
     const std::vector<bench::RecordedStep> steps = bench::record_steps(scenario);

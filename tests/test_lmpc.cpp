@@ -7,9 +7,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <memory>
 #include <numbers>
 #include <random>
+#include <string>
+#include <utility>
 
 #include "enmpc/control/lmpc_active_set.hpp"
 #include "enmpc/control/lmpc_qp.hpp"
@@ -220,7 +223,7 @@ TEST(LmpcClosedLoop, HexagonAndLimitsHoldAtNominalRs) {
 
   // The QP bounds the current at the sampling instants (inside a 16-gon, so <= 25 A); the
   // SVPWM ripple between them adds a few tenths of an ampere (measured 25.31 A peak).
-  s.controller.current_max = 25.0;
+  s.limits.current_max = 25.0;
   const LoopRun tight = run(s);
   print("2 m/s, |i| <= 25 A", tight.metrics);
   EXPECT_EQ(tight.result.solver_failures, 0);
@@ -277,8 +280,8 @@ TEST(LmpcClosedLoop, TracksAtHighAndLowSpeed) {
 TEST(LmpcClosedLoop, RobustToRsPlusMinus50PercentAtLowSpeed) {
   for (double scale : {1.5, 0.5}) {
     sim::Scenario s = test::lmpc_experiment(0.1, 0.35, scale);
-    s.flux_estimator = sim::FluxEstimatorKind::kCurrentModelBlend;
-    s.flux_crossover = 3000.0;
+    s.controller.set("flux_estimator", "current-model-blend");
+    s.controller.set("flux_crossover", 3000.0);
     const LoopRun r = run(s);
     print(scale > 1 ? "0.1 m/s, Rs +50 %" : "0.1 m/s, Rs -50 %", r.metrics);
     // Measured 0.00036 / 0.00032 m/s rms and 0.0092 / 0.0085 m/s max (+50 % / -50 %). With
@@ -293,7 +296,7 @@ TEST(LmpcClosedLoop, RobustToRsPlusMinus50PercentAtLowSpeed) {
 // previous voltage projected into the hexagon, here 0 V from the start), counted, no NaN.
 TEST(LmpcClosedLoop, InjectedSolverFailureUsesTheFallbackAndIsCounted) {
   sim::Scenario s = test::lmpc_experiment(2.0, 0.01, 1.0, LmpcSolver::kIpopt);
-  s.lmpc.max_iterations = 1;
+  s.controller.set("max_iterations", 1.0);
   const LoopRun r = run(s);
   const long steps = sim::step_count(s);
   EXPECT_EQ(r.result.solver_failures, steps);
@@ -305,7 +308,7 @@ TEST(LmpcClosedLoop, InjectedSolverFailureUsesTheFallbackAndIsCounted) {
   EXPECT_EQ(sim::summary_json(s, r.result, r.metrics)["solver_failures"].get<long>(), steps);
 
   // Directly: the loop reports the fallback and a voltage inside the hexagon.
-  sim::LmpcLoop loop(s);
+  sim::LmpcLoop loop(sim::lmpc_settings(s), s.reference);
   const LimState<double> x{10, -5, 0.2, 0.05, 1.0};
   loop.step(0.0, x, 350);
   EXPECT_TRUE(loop.last_step().solver_failed);
@@ -313,14 +316,14 @@ TEST(LmpcClosedLoop, InjectedSolverFailureUsesTheFallbackAndIsCounted) {
   EXPECT_EQ(loop.counters().solver_failures, 1);
 
   // The same run with the default limit converges every step (20 steps: Ipopt is slow).
-  s.lmpc.max_iterations = 200;
+  s.controller.set("max_iterations", 200.0);
   s.duration = 0.002;
   EXPECT_EQ(run(s).result.solver_failures, 0);
 }
 
 TEST(LmpcClosedLoop, NonsenseInputGivesTheZeroVectorAndAFault) {
   sim::Scenario s = test::lmpc_experiment(2.0, 0.01);
-  sim::LmpcLoop loop(s);
+  sim::LmpcLoop loop(sim::lmpc_settings(s), s.reference);
   const SwitchingPattern<double> p = loop.step(0.0, {std::nan(""), 0, 0, 0, 0}, 350);
   EXPECT_EQ(p.count, 1);
   EXPECT_EQ(p.segments[0].state, kZeroLow);
@@ -330,23 +333,35 @@ TEST(LmpcClosedLoop, NonsenseInputGivesTheZeroVectorAndAFault) {
 }
 
 TEST(LmpcSettings, ImpossibleSettingsAreNamed) {
-  const auto error_of = [](auto change) {
+  // Keys each within their range that together are not a controller: LmpcParams::validate().
+  const auto error_of = [](std::initializer_list<std::pair<const char*, double>> keys) {
     sim::Scenario s = test::lmpc_experiment(2.0, 0.1);
-    change(s.lmpc);
+    for (const auto& [key, value] : keys) s.controller.set(key, value);
     return sim::validate(s);
   };
-  EXPECT_NE(error_of([](auto& p) {
-              p.prediction_steps = 1, p.control_horizon = 2;
-            }).find("prediction horizon N"),
+  EXPECT_NE(error_of({{"n", 1}, {"nu", 2}}).find("prediction horizon N"), std::string::npos);
+  EXPECT_EQ(error_of({}), "");
+  // Values no key allows are refused by the key's own range, which names the key; the
+  // parameters' own check names the same settings (LmpcParams::validate, as the loop sees it).
+  EXPECT_NE(error_of({{"n", 0}}).find("controller.n must be an integer in 1.."), std::string::npos);
+  EXPECT_NE(error_of({{"Q", -1}}).find("controller.Q must be"), std::string::npos);
+  EXPECT_NE(error_of({{"flux_weight", std::nan("")}}).find("controller.flux_weight must be"),
             std::string::npos);
-  EXPECT_NE(error_of([](auto& p) { p.prediction_steps = 0; }).find("prediction horizon N"),
+  EXPECT_NE(error_of({{"R", 0}}).find("controller.R must be"), std::string::npos);
+  EXPECT_NE(error_of({{"polygon_sides", 8}}).find("controller.polygon_sides must be"),
             std::string::npos);
-  EXPECT_NE(error_of([](auto& p) { p.Q = -1; }).find("weights"), std::string::npos);
-  EXPECT_NE(error_of([](auto& p) { p.flux_weight = std::nan(""); }).find("weights"),
+  const auto params_error = [](auto change) {
+    LmpcParams<double> p = sim::lmpc_settings(test::lmpc_experiment(2.0, 0.1)).params;
+    change(p);
+    return std::string(describe(p.validate()));
+  };
+  EXPECT_NE(params_error([](auto& p) { p.prediction_steps = 0; }).find("prediction horizon N"),
             std::string::npos);
-  EXPECT_NE(error_of([](auto& p) { p.R = 0; }).find("R"), std::string::npos);
-  EXPECT_NE(error_of([](auto& p) { p.polygon_sides = 8; }).find("polygon"), std::string::npos);
-  EXPECT_EQ(error_of([](auto&) {}), "");
+  EXPECT_NE(params_error([](auto& p) { p.Q = -1; }).find("weights"), std::string::npos);
+  EXPECT_NE(params_error([](auto& p) { p.flux_weight = std::nan(""); }).find("weights"),
+            std::string::npos);
+  EXPECT_NE(params_error([](auto& p) { p.R = 0; }).find("R"), std::string::npos);
+  EXPECT_NE(params_error([](auto& p) { p.polygon_sides = 8; }).find("polygon"), std::string::npos);
 }
 
 }  // namespace

@@ -22,8 +22,8 @@ TEST(LmpcAgreement, ActiveSetAgreesWithIpoptOnTenThousandRecordedQps) {
   for (const auto& r : runs) {
     sim::Scenario s = test::lmpc_experiment(r.speed, 0.25, r.rs);
     if (r.rs != 1.0) {
-      s.flux_estimator = sim::FluxEstimatorKind::kCurrentModelBlend;
-      s.flux_crossover = 3000.0;
+      s.controller.set("flux_estimator", "current-model-blend");
+      s.controller.set("flux_crossover", 3000.0);
     }
     sim::TraceRecorder recorder;
     ASSERT_FALSE(sim::simulate(s, &recorder).failed);

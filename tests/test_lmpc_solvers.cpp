@@ -24,8 +24,8 @@ std::vector<test::RecordedInstant> recorded(double duration, LmpcParams<double>&
   for (const auto& r : runs) {
     sim::Scenario s = test::lmpc_experiment(r.speed, duration, r.rs);
     if (r.rs != 1.0) {
-      s.flux_estimator = sim::FluxEstimatorKind::kCurrentModelBlend;
-      s.flux_crossover = 3000.0;
+      s.controller.set("flux_estimator", "current-model-blend");
+      s.controller.set("flux_crossover", 3000.0);
     }
     sim::TraceRecorder recorder;
     const sim::SimulationResult result = sim::simulate(s, &recorder);

@@ -33,7 +33,7 @@ SimulationResult synthetic(const Scenario& s, double (*error)(double)) {
   StatisticsAccumulator statistics(s);
   const long steps = step_count(s);
   for (long k = 0; k < steps; ++k) {
-    const double t = static_cast<double>(k) * s.controller.Ts;
+    const double t = static_cast<double>(k) * control_period(s);
     TraceRow row{};
     row.t = t;
     row.w = s.reference(t);

@@ -11,9 +11,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "counting_allocator.hpp"
+#include "sim/flux_estimator.hpp"
 #include "sim/simulation.hpp"
 
 namespace enmpc::sim {
@@ -23,7 +25,7 @@ Scenario soak(double duration, FluxEstimatorKind estimator) {
   Scenario s;
   s.name = "soak";
   s.duration = duration;
-  s.flux_estimator = estimator;
+  s.controller.set("flux_estimator", std::string(flux_estimator_name(estimator)));
   std::vector<Breakpoint> steps;
   for (int second = 1; second < static_cast<int>(duration); ++second)
     steps.push_back({static_cast<double>(second), second % 2 ? 500.0 : 350.0});

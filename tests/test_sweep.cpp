@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <string>
 
+#include "sim/enmpc_loop.hpp"
+#include "sim/settings.hpp"
 #include "sim/sweep_pareto.hpp"
 #include "sim/sweep_random.hpp"
 #include "sim/sweep_record.hpp"
@@ -16,6 +19,13 @@
 namespace {
 
 using namespace enmpc::sim;
+
+// The value a point's run resolves for full key `key` (the plug-in's default where not given);
+// 0 for a key its plug-ins do not have.
+double value_of(const SweepPoint& p, const std::string& key) {
+  const NumberSetting* s = find_number(key, p.scenario);
+  return s ? s->get(p.scenario) : 0.0;
+}
 
 const char* kBase = R"(
 [base]
@@ -79,28 +89,29 @@ values = [380, 420]
   EXPECT_EQ(spec.points, 72);
   // Logspace ends exact, decades between; last axis fastest.
   const SweepPoint p0 = sweep_point(spec, 0), p1 = sweep_point(spec, 1), p6 = sweep_point(spec, 6);
-  EXPECT_EQ(p0.scenario.controller.P[0], 1e-3);
+  EXPECT_EQ(value_of(p0, "controller.pj"), 1e-3);
   EXPECT_EQ(p0.scenario.vdc, 380);
   EXPECT_EQ(p1.scenario.vdc, 420);
-  EXPECT_EQ(p6.scenario.controller.P[0], 1e-2);
-  EXPECT_EQ(p6.scenario.controller.control_horizon, 1);
-  EXPECT_EQ(sweep_point(spec, 41).scenario.controller.P[0], 1e3);
-  EXPECT_EQ(sweep_point(spec, 41).scenario.controller.control_horizon, 3);
+  EXPECT_EQ(value_of(p6, "controller.pj"), 1e-2);
+  EXPECT_EQ(value_of(p6, "controller.nu"), 1);
+  EXPECT_EQ(value_of(sweep_point(spec, 41), "controller.pj"), 1e3);
+  EXPECT_EQ(value_of(sweep_point(spec, 41), "controller.nu"), 3);
   const SweepPoint dtc = sweep_point(spec, 42 + 23);
   EXPECT_EQ(dtc.scenario.label, "DTC");
-  EXPECT_EQ(dtc.scenario.dtc.Ts, 100e-6);
-  EXPECT_EQ(dtc.scenario.dtc.force_band, 50);
-  EXPECT_EQ(sweep_point(spec, 42 + 2).scenario.dtc.force_band, 30);
+  EXPECT_EQ(value_of(dtc, "controller.period"), 100e-6);
+  EXPECT_EQ(value_of(dtc, "controller.force_band"), 50);
+  EXPECT_EQ(value_of(sweep_point(spec, 42 + 2), "controller.force_band"), 30);
   // Every point distinct within a family.
   std::set<std::string> seen;
   SweepColumns columns = sweep_columns(spec);
   for (long id = 0; id < spec.points; ++id) {
     const SweepPoint p = sweep_point(spec, id);
-    seen.insert(
-        std::to_string(p.family) + ":" + std::to_string(p.scenario.controller.P[0]) + ":" +
-        std::to_string(p.scenario.controller.control_horizon) + ":" +
-        std::to_string(p.scenario.dtc.Ts) + ":" + std::to_string(p.scenario.dtc.force_band) + ":" +
-        std::to_string(p.scenario.foc.carrier_frequency) + ":" + std::to_string(p.scenario.vdc));
+    seen.insert(std::to_string(p.family) + ":" + std::to_string(value_of(p, "controller.pj")) +
+                ":" + std::to_string(value_of(p, "controller.nu")) + ":" +
+                std::to_string(value_of(p, "controller.period")) + ":" +
+                std::to_string(value_of(p, "controller.force_band")) + ":" +
+                std::to_string(value_of(p, "controller.carrier_frequency")) + ":" +
+                std::to_string(p.scenario.vdc));
   }
   EXPECT_EQ(seen.size(), 72u);
   EXPECT_EQ(check_points(spec), "");
@@ -118,8 +129,8 @@ key = "controller.Q"
 values = [1e5, 1e6, 1e7]
 )");
   EXPECT_EQ(spec.points, 3 + 1 + 1);
-  EXPECT_EQ(sweep_point(spec, 2).scenario.controller.P[0], 100);
-  EXPECT_EQ(sweep_point(spec, 2).scenario.controller.Q, 1e7);
+  EXPECT_EQ(value_of(sweep_point(spec, 2), "controller.pj"), 100);
+  EXPECT_EQ(value_of(sweep_point(spec, 2), "controller.Q"), 1e7);
   EXPECT_NE(refused_with(R"(
 mode = "zip"
 [[axis]]
@@ -152,8 +163,8 @@ range = [300, 500]
   std::set<int> strata_pj, strata_vdc;
   for (long id = 0; id < 50; ++id) {
     const SweepPoint p = sweep_point(a, id);
-    EXPECT_EQ(p.scenario.controller.P[0], sweep_point(b, id).scenario.controller.P[0]);
-    const double u = (std::log10(p.scenario.controller.P[0]) + 2) / 4;
+    EXPECT_EQ(value_of(p, "controller.pj"), value_of(sweep_point(b, id), "controller.pj"));
+    const double u = (std::log10(value_of(p, "controller.pj")) + 2) / 4;
     strata_pj.insert(static_cast<int>(u * 50));
     strata_vdc.insert(static_cast<int>((p.scenario.vdc - 300) / 200 * 50));
   }
@@ -185,12 +196,13 @@ spread = 0.2
       lo = std::min(lo, f);
       hi = std::max(hi, f);
     }
-    EXPECT_DOUBLE_EQ(p.scenario.plant.Rs, nominal.Rs * p.factors[0]);
-    EXPECT_EQ(p.scenario.controller.model.Rs, nominal.Rs);  // the controller keeps Table 2
+    EXPECT_DOUBLE_EQ(value_of(p, "plant.Rs"), nominal.Rs * p.factors[0]);
+    // The controller keeps Table 2.
+    EXPECT_EQ(enmpc_settings(p.scenario).params.model.Rs, nominal.Rs);
     invalid += !p.invalid.empty();
     // Common random numbers: design 1 and the other controllers meet the same plants.
-    EXPECT_EQ(sweep_point(spec, 200 + id).scenario.plant.Lm, p.scenario.plant.Lm);
-    EXPECT_EQ(sweep_point(spec, 400 + id).scenario.plant.Lm, p.scenario.plant.Lm);
+    EXPECT_EQ(value_of(sweep_point(spec, 200 + id), "plant.Lm"), value_of(p, "plant.Lm"));
+    EXPECT_EQ(value_of(sweep_point(spec, 400 + id), "plant.Lm"), value_of(p, "plant.Lm"));
   }
   EXPECT_GE(lo, 0.8);
   EXPECT_LT(hi, 1.2);

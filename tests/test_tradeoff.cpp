@@ -13,6 +13,7 @@
 
 #include "enmpc/control/enmpc.hpp"
 #include "recorded_states.hpp"
+#include "sim/enmpc_loop.hpp"
 #include "sim/metrics.hpp"
 #include "sim/scenario_file.hpp"
 #include "sim/settings.hpp"
@@ -204,7 +205,7 @@ void recorded_states(int nu, double speed, double pj, int stride, double duratio
                      double current_weight = 0) {
   sim::Scenario scenario = bench::experiment(speed, nu, CostFormulation::kTradeoff, pj);
   scenario.duration = duration;  // the start-up and ramp for the long horizons (test time)
-  scenario.current_weight = current_weight;  // Q_i, mapped by controller_params()
+  scenario.controller.set("current_weight", current_weight);  // Q_i
   const std::vector<bench::RecordedStep> steps = bench::record_steps(scenario);
   ASSERT_EQ(steps.size(), static_cast<std::size_t>(std::lround(duration / 100e-6)));
   Enmpc<double> controller(bench::controller_params(scenario));
@@ -232,7 +233,7 @@ TEST(TradeoffExact, RecordedStatesNu1To5) {
 TEST(TradeoffExact, RecordedStatesWithTheCopperLossNu1To5) {
   ASSERT_EQ(bench::controller_params([] {
               sim::Scenario s;
-              s.current_weight = 30;
+              s.controller.set("current_weight", 30.0);
               return s;
             }())
                 .current_weight,
@@ -299,20 +300,20 @@ TEST(TradeoffSchedule, TheOrderOfTheSettingsDoesNotMatter) {
       if (which == 1) ts.set(s, 10e-6);
       if (which == 2) formulation->set(s, "tradeoff");
     }
-    EXPECT_EQ(schedule_of(s.controller), (std::vector<int>{1, 1, 40, 40, 80}))
+    EXPECT_EQ(schedule_of(sim::enmpc_settings(s).params), (std::vector<int>{1, 1, 40, 40, 80}))
         << order[0] << order[1] << order[2];
   } while (std::next_permutation(order.begin(), order.end()));
   // A given schedule is the user's: Ts does not rescale it.
   sim::Scenario s;
   formulation->set(s, "tradeoff");
-  sim::set_schedule(s.controller, {1, 2, 3});
+  s.controller.set("schedule", std::vector<double>{1, 2, 3});
   ts.set(s, 10e-6);
-  EXPECT_EQ(schedule_of(s.controller), (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(schedule_of(sim::enmpc_settings(s).params), (std::vector<int>{1, 2, 3}));
   // The paper's objective keeps its schedule in periods.
   sim::Scenario paper;
   ts.set(paper, 10e-6);
   nu.set(paper, 2);
-  EXPECT_EQ(schedule_of(paper.controller), (std::vector<int>{1, 1, 4, 4}));
+  EXPECT_EQ(schedule_of(sim::enmpc_settings(paper).params), (std::vector<int>{1, 1, 4, 4}));
 }
 
 TEST(TradeoffSchedule, ScenarioFilesScaleTheDefaultAndKeepAGivenSchedule) {
@@ -335,8 +336,10 @@ schedule = [1, 1, 4, 4, 8]
                                   "t.toml", file, error))
       << error;
   ASSERT_EQ(file.runs.size(), 2u);
-  EXPECT_EQ(schedule_of(file.runs[0].controller), (std::vector<int>{1, 1, 16, 16, 32}));
-  EXPECT_EQ(schedule_of(file.runs[1].controller), (std::vector<int>{1, 1, 4, 4, 8}));
+  EXPECT_EQ(schedule_of(sim::enmpc_settings(file.runs[0]).params),
+            (std::vector<int>{1, 1, 16, 16, 32}));
+  EXPECT_EQ(schedule_of(sim::enmpc_settings(file.runs[1]).params),
+            (std::vector<int>{1, 1, 4, 4, 8}));
 }
 
 // Closed loop.
@@ -371,10 +374,9 @@ Figures run(const sim::Scenario& s) {
 sim::Scenario enmpc_at(double speed, int nu, double pj) {
   sim::Scenario s;
   s.reference = sim::ramp_then_hold(speed, 0.2);
-  s.controller = tradeoff_params<double>();
-  s.controller.control_horizon = nu;
-  set_default_schedule(s.controller);
-  s.controller.P.fill(pj);
+  s.controller.set("formulation", "tradeoff");
+  s.controller.set("nu", static_cast<double>(nu));
+  s.controller.set("pj", pj);
   return s;
 }
 
@@ -415,8 +417,8 @@ TEST(TradeoffKnob, StartsFromRestAtTheTopOfTheRange) {
 sim::Scenario dtc_at(double speed, double period) {
   sim::Scenario s;
   s.reference = sim::ramp_then_hold(speed, 0.2);
-  s.controller_kind = sim::ControllerKind::kDtc;
-  s.dtc.Ts = period;
+  s.controller = {"dtc", {}};
+  s.controller.set("period", period);
   return s;
 }
 
@@ -426,7 +428,7 @@ TEST(TunedBaselines, LoadStepDipStaysBelowTheMeasuredBound) {
   for (double speed : {2.0, 0.1}) {
     EXPECT_LT(run(dtc_at(speed, 100e-6)).load_dip, 0.1) << speed;
     sim::Scenario foc = dtc_at(speed, 100e-6);
-    foc.controller_kind = sim::ControllerKind::kFoc;
+    foc.controller = {"foc", {}};
     EXPECT_LT(run(foc).load_dip, 0.04) << speed;
   }
 }
@@ -443,8 +445,8 @@ TEST(TunedBaselines, DtcLoadStepDipWithTheTunedBandsAtEveryTs) {
                              Tuned{50e-6, 0.005, 75}, Tuned{100e-6, 0.01, 150}})
     for (double speed : {2.0, 0.1}) {
       sim::Scenario s = dtc_at(speed, tuned.period);
-      s.dtc.flux_band = tuned.flux_band;
-      s.dtc.force_band = tuned.force_band;
+      s.controller.set("flux_band", tuned.flux_band);
+      s.controller.set("force_band", tuned.force_band);
       const Figures f = run(s);
       EXPECT_LT(f.load_dip, speed == 2.0 ? 0.09 : 0.1) << tuned.period << " s at " << speed;
       EXPECT_LE(f.rms, 0.1) << tuned.period << " s at " << speed;
@@ -458,7 +460,7 @@ TEST(TunedBaselines, DtcLoadStepDipWithTheTunedBandsAtEveryTs) {
 // profile on the plain LIM, load 350 -> 500 N at 0.5 s).
 TEST(TunedBaselines, DtcHolds3MetresPerSecondUnder500N) {
   sim::Scenario s;
-  s.controller_kind = sim::ControllerKind::kDtc;
+  s.controller = {"dtc", {}};
   s.duration = 2.0;
   s.reference = sim::PiecewiseLinearProfile(
       {{0.0, 0.0}, {0.1, 0.1}, {0.5, 0.1}, {0.7, 2.0}, {1.2, 2.0}, {1.5, 3.0}});
@@ -491,10 +493,10 @@ TEST(TradeoffFront, RecommendedSettingKeepsItsRatioAgainstDtc100us) {
 TEST(TradeoffFront, TenMicrosecondSettingKeepsItsRatioAgainstDtc10us) {
   const Figures dtc = run(dtc_at(2.0, 10e-6));
   sim::Scenario s = enmpc_at(2.0, 2, 100);
-  s.controller.Ts = 10e-6;
-  sim::set_schedule(s.controller, {1, 1, 40, 40, 80});
-  s.controller.flux_weight = 0;
-  s.controller.offset_time = 0.01;
+  s.controller.set("Ts", 10e-6);
+  s.controller.set("schedule", std::vector<double>{1, 1, 40, 40, 80});
+  s.controller.set("flux_weight", 0.0);
+  s.controller.set("offset_time", 0.01);
   const Figures enmpc = run(s);
   expect_ratio(enmpc, dtc, 0.167);
 }
@@ -507,12 +509,12 @@ TEST(TradeoffFront, TenMicrosecondSettingKeepsItsRatioAgainstDtc10us) {
 TEST(TradeoffFront, LowSpeedFluxHoldKeepsItsRatioAgainstDtc100us) {
   const Figures dtc = run(dtc_at(0.1, 100e-6));
   sim::Scenario s = enmpc_at(0.1, 2, 3000);
-  s.controller.Ts = 25e-6;
-  sim::set_schedule(s.controller, {1, 1, 16, 16, 32});
-  s.controller.flux_weight = 1e7;
-  s.controller.flux_reference = 0.04;
-  s.controller.load_observer_time = 1e-3;
-  s.controller.offset_time = 0.01;
+  s.controller.set("Ts", 25e-6);
+  s.controller.set("schedule", std::vector<double>{1, 1, 16, 16, 32});
+  s.controller.set("flux_weight", 1e7);
+  s.controller.set("flux_reference", 0.04);
+  s.controller.set("load_observer_time", 1e-3);
+  s.controller.set("offset_time", 0.01);
   const Figures enmpc = run(s);
   expect_ratio(enmpc, dtc, 0.449);
 }
