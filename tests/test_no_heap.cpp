@@ -1,10 +1,14 @@
 // No heap in the loop (STYLE.md, item 5): with every global operator new/delete (and, outside
 // sanitizer builds, malloc/calloc/realloc) counted, the controller steps, the estimator updates
-// and one simulator step after setup allocate nothing. Setup may allocate.
+// and the product's loop after setup allocate nothing. Setup may allocate.
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "counting_allocator.hpp"
@@ -16,9 +20,8 @@
 #include "enmpc/estimation/voltage_model_flux_estimator.hpp"
 #include "enmpc/inverter/npc3_converter.hpp"
 #include "enmpc/model/lim_machine.hpp"
-#include "sim/loop_controller.hpp"
-#include "sim/plant.hpp"
 #include "sim/simulation.hpp"
+#include "sim/trace_sink.hpp"
 
 namespace enmpc {
 namespace {
@@ -114,49 +117,54 @@ TEST(NoHeap, FluxEstimatorUpdates) {
   EXPECT_TRUE(std::isfinite(sum));
 }
 
-// One simulator step as simulation.cpp takes it: estimate, controller step, plant over every
-// segment of the pattern, observe.
-void expect_loop_step_allocates_nothing(sim::Scenario s) {
-  ASSERT_EQ(sim::validate(s), "");
-  const std::unique_ptr<sim::LoopController> controller = sim::make_loop_controller(s);
-  sim::Plant plant(s.plant, s.plant_substeps);
-  const auto voltages = voltage_table(s.vdc);
-  const double Tc = controller->period();
-  double checksum = 0;
-  CountAllocations count;
-  for (long k = 0; k < 2000; ++k) {
-    const double t = static_cast<double>(k) * Tc;
-    checksum += controller->secondary_flux_estimate().alpha;
-    const SwitchingPattern<double> pattern = controller->step(t, plant.state(), s.load(t));
-    for (int i = 0; i < pattern.count; ++i)
-      ASSERT_TRUE(plant.advance(voltages[pattern.segments[i].state], s.load(t),
-                                pattern.segments[i].duration, 2));
-    controller->observe(pattern, plant.state());
+// Counts the allocations of the product's loop (simulate()) between two of its rows: every
+// control step in between (sample, estimate, decide, apply over each segment, observe, the
+// statistics) runs after setup.
+class CountingSink final : public sim::TraceSink {
+ public:
+  static constexpr long kFrom = 100, kTo = 2100;  // rows
+  void row(const sim::TraceRow& r) override {
+    if (rows_ == kFrom) count_.emplace();
+    if (rows_ == kTo) {
+      allocations = count_->allocations();
+      count_.reset();
+    }
+    ++rows_;
+    speed = r.x.v;
+    checksum += r.lambda_est.alpha;
   }
-  EXPECT_EQ(count.allocations(), 0u) << s.label;
-  EXPECT_TRUE(std::isfinite(checksum));
-  EXPECT_GT(plant.state().v, 0.1) << "the loop did not run the motor";
+  std::uint64_t allocations = ~std::uint64_t{0};  // none counted yet
+  double speed = 0, checksum = 0;
+
+ private:
+  long rows_ = 0;
+  std::optional<CountAllocations> count_;
+};
+
+void expect_loop_steps_allocate_nothing(sim::Scenario s) {
+  s.duration = static_cast<double>(CountingSink::kTo + 10) * sim::control_period(s);
+  ASSERT_EQ(sim::validate(s), "");
+  CountingSink sink;
+  ASSERT_FALSE(sim::simulate(s, &sink).failed) << s.label;
+  EXPECT_EQ(sink.allocations, 0u) << s.label;
+  EXPECT_TRUE(std::isfinite(sink.checksum));
+  // The loop moved the motor (ENMPC on the low-pass estimate does not follow the reference from
+  // standstill, docs/HARDENING.md: it runs the mover backwards).
+  EXPECT_GT(std::abs(sink.speed), 0.1) << s.label << ": the loop did not run the motor";
 }
 
 TEST(NoHeap, SimulatorStepEveryController) {
-  for (sim::ControllerKind kind :
-       {sim::ControllerKind::kEnmpc, sim::ControllerKind::kDtc, sim::ControllerKind::kFoc}) {
-    for (sim::FluxEstimatorKind estimator :
-         {sim::FluxEstimatorKind::kVoltageModel, sim::FluxEstimatorKind::kLowPass,
-          sim::FluxEstimatorKind::kCurrentModelBlend}) {
+  for (const char* controller : {"enmpc", "dtc", "foc"}) {
+    for (const char* estimator : {"voltage-model", "low-pass", "current-model-blend"}) {
       sim::Scenario s;
-      s.controller_kind = kind;
-      s.flux_estimator = estimator;
+      s.controller = {controller, {}};
+      s.controller.set("flux_estimator", estimator);
       // The trade-off formulation does not start from rest on the low-pass estimate
       // (studies/tradeoff/README.md); this test is about allocations, so it runs objective (13)
       // there.
-      if (estimator == sim::FluxEstimatorKind::kLowPass) {
-        s.controller.formulation = CostFormulation::kPaper;
-        set_default_schedule(s.controller);
-      }
-      s.label =
-          std::string(sim::controller_kind_name(kind)) + " " + sim::flux_estimator_name(estimator);
-      expect_loop_step_allocates_nothing(s);
+      if (s.controller.type == "enmpc") s.controller.set("formulation", "paper");
+      s.label = std::string(controller) + " " + estimator;
+      expect_loop_steps_allocate_nothing(s);
     }
   }
 }
