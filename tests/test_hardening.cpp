@@ -330,22 +330,25 @@ TEST(Nonsense, RegressionTomlErrorWithALineBreakStaysOneLine) {
 // ---- The simulator -----------------------------------------------------------------------
 
 TEST(NumericalFaults, ImpossiblePlantsAreRefusedNamingTheCause) {
+  // A [plant] key outside its range is refused by the key's own check, naming the key and the
+  // range; a plant whose keys are each in range but together not physical by the machine's.
+  const LimParameters<double> table2;
   struct Case {
-    void (*spoil)(LimParameters<double>&);
+    const char* key;
+    double value;
     const char* cause;
   };
   const Case cases[] = {
-      {[](LimParameters<double>& p) { p.Ls = 0; }, "Ls, Lr and Lm must be > 0"},
-      {[](LimParameters<double>& p) { p.Lm = std::sqrt(p.Ls * p.Lr); }, "Lm must be < sqrt"},
-      {[](LimParameters<double>& p) { p.Lm = 1.01 * std::sqrt(p.Ls * p.Lr); }, "Lm must be < sqrt"},
-      {[](LimParameters<double>& p) { p.M = -2.78; }, "mover mass M must be > 0"},
-      {[](LimParameters<double>& p) { p.Rr = kNan; }, "finite"},
+      {"Ls", 0, "plant.Ls must be a finite number in (0, 10] H (got 0)"},
+      {"Lm", std::sqrt(table2.Ls * table2.Lr), "plant parameters: Lm must be < sqrt"},
+      {"Lm", 1.01 * std::sqrt(table2.Ls * table2.Lr), "plant parameters: Lm must be < sqrt"},
+      {"M", -2.78, "plant.M must be a finite number in (0, 1000000] kg (got -2.78)"},
+      {"Rr", kNan, "plant.Rr must be a finite number"},
   };
   for (const Case& c : cases) {
     sim::Scenario s;
-    c.spoil(s.plant);
+    s.plant.set(c.key, c.value);
     const std::string e = sim::validate(s);
-    EXPECT_NE(e.find("plant parameters"), std::string::npos) << e;
     EXPECT_NE(e.find(c.cause), std::string::npos) << e;
   }
 }
@@ -353,7 +356,7 @@ TEST(NumericalFaults, ImpossiblePlantsAreRefusedNamingTheCause) {
 // A stiff plant (pole pitch 0.1 mm) integrated with one RK4 step per period diverges.
 sim::Scenario diverging() {
   sim::Scenario s;
-  s.plant.h = 1e-4;
+  s.plant.set("h", 1e-4);
   s.plant_substeps = 1;
   s.duration = 0.05;
   return s;

@@ -5,8 +5,10 @@
 
 #include <filesystem>
 
+#include "sim/enmpc_loop.hpp"
 #include "sim/metrics.hpp"
 #include "sim/scenario_file.hpp"
+#include "sim/settings.hpp"
 #include "sim/simulation.hpp"
 
 namespace enmpc::sim {
@@ -79,16 +81,19 @@ flux_source = "true"
   EXPECT_DOUBLE_EQ(s.reference(0.35), 0.75);
   EXPECT_EQ(s.load(0.25), 200);
   EXPECT_EQ(s.load(0.35), 50);
-  EXPECT_NEAR(s.plant.Rs, 1.5 * 5.3685, 1e-12);
-  EXPECT_NEAR(s.controller.model.Rs, 5.3685, 1e-12);
+  // The settings the run resolves: the plant's, and the controller's as its loop gets them.
+  EXPECT_NEAR(find_number("plant.Rs", s)->get(s), 1.5 * 5.3685, 1e-12);
+  const EnmpcSettings c = enmpc_settings(s);
+  EXPECT_NEAR(c.params.model.Rs, 5.3685, 1e-12);
   EXPECT_EQ(s.plant_substeps, 20);
-  EXPECT_EQ(s.controller.current_max, 40);
-  EXPECT_EQ(s.controller.control_horizon, 3);
-  EXPECT_EQ(s.controller.P[1], 2);
-  EXPECT_EQ(s.controller.prediction_steps, 6);
-  EXPECT_EQ(s.controller.load_knowledge, LoadKnowledge::kMeasured);
-  EXPECT_FALSE(s.controller.reference_preview);
-  EXPECT_EQ(s.flux_source, FluxSource::kTrue);
+  EXPECT_EQ(effective_limits(s).current_max, 40);
+  EXPECT_EQ(c.params.current_max, 40);
+  EXPECT_EQ(c.params.control_horizon, 3);
+  EXPECT_EQ(c.params.P[1], 2);
+  EXPECT_EQ(c.params.prediction_steps, 6);
+  EXPECT_EQ(c.params.load_knowledge, LoadKnowledge::kMeasured);
+  EXPECT_FALSE(c.params.reference_preview);
+  EXPECT_EQ(c.flux_source, FluxSource::kTrue);
 }
 
 TEST(ScenarioFile, EchoedStringsKeepTheMessageOnOneLine) {
@@ -125,8 +130,10 @@ TEST(ScenarioFile, ErrorsNameFileLineAndKey) {
             "coefficient sigma > 0)");
   const std::string syntax = error_of("duration = = 1\n");
   EXPECT_EQ(syntax.rfind("bad.toml:1: TOML syntax:", 0), 0u) << syntax;
+  // Checked against Nu once the controller's keys are all read: at the [[controller]] table.
   EXPECT_EQ(error_of("[[controller]]\ntype = \"enmpc\"\nnu = 3\nschedule = [1, 4]\n"),
-            "bad.toml:4: controller[0].schedule: must list 3..16 step lengths of 1..100 Ts");
+            "bad.toml:1: controller[0]: controller.schedule must list 3..16 step lengths of 1..100 "
+            "Ts");
 }
 
 }  // namespace
