@@ -2,7 +2,9 @@
 // and converter became plug-ins. None of it may change a result. tests/data/default_run_golden.json
 // holds what main printed at 5029672, before the refactor:
 //  - `enmpc run --quiet`: summary.json without its one wall-time field (controller_ns), and the
-//    size, FNV-1a and SHA-256 (for sha256sum) of trace.csv and switching.csv;
+//    size, FNV-1a and SHA-256 (for sha256sum) of trace.csv and switching.csv; the summary less
+//    the ENMPC keys that left with the plug-ins (the rejected experiments' and the trade-off
+//    objective's, which a paper run does not read) and with max_neutral_point_voltage (null);
 //  - `enmpc bench --json --no-lmpc --max-nu 3 --repeats 1`: the nodes per decision (the recorded
 //    states replayed; timings left out);
 //  - `enmpc bench --anytime --json --anytime-nu 2`: every row without its timings.

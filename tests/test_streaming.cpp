@@ -2,7 +2,8 @@
 // metrics online. Its outputs must be those of the former store-everything code to the byte:
 // tests/data/streaming_baseline.json holds summary.json (less the wall-time field
 // controller_ns) and the FNV-1a hash of trace.csv and switching.csv of the default run and of
-// every paper scenario, captured with main at dfa8df1 before the change.
+// every paper scenario, captured with main at dfa8df1 before the change (less the ENMPC key
+// integral_prediction, which left with the plug-ins).
 
 #include <gtest/gtest.h>
 
@@ -54,8 +55,11 @@ void expect_as_before(const nlohmann::json& expected, const Scenario& run) {
     ASSERT_TRUE(summary.contains(key)) << run.label << ": " << key;
     if (key == "controller") {
       // Settings added since (the trade-off formulation's) are extra keys: compare the old ones.
-      for (const auto& [name, setting] : value.items())
-        EXPECT_EQ(summary[key][name].dump(), setting.dump()) << run.label << ": " << name;
+      for (const auto& [name, setting] : value.items()) {
+        EXPECT_TRUE(summary[key].contains(name)) << run.label << ": " << name;
+        if (summary[key].contains(name))
+          EXPECT_EQ(summary[key][name].dump(), setting.dump()) << run.label << ": " << name;
+      }
       continue;
     }
     EXPECT_EQ(summary[key].dump(), value.dump()) << run.label << ": " << key;
@@ -71,8 +75,7 @@ TEST(Streaming, DefaultRunGivesTheSameSummaryAndTraceAsBefore) {
   Scenario s;
   s.name = "run";  // as `enmpc run` names the default experiment
   // The baseline was recorded with objective (13), the default before the trade-off one.
-  s.controller.formulation = CostFormulation::kPaper;
-  set_default_schedule(s.controller);
+  s.controller.set("formulation", "paper");
   expect_as_before(baseline().at("default"), s);
 }
 
@@ -85,7 +88,7 @@ TEST(Streaming, EveryPaperScenarioGivesTheSameSummariesAndTracesAsBefore) {
     std::string error;
     ASSERT_TRUE(load_scenario_file(entry.path(), file, error)) << error;
     for (const Scenario& run : file.runs) {
-      if (run.controller_kind == ControllerKind::kLmpc) continue;  // added after the baseline
+      if (run.controller.type == "lmpc") continue;  // added after the baseline
       const std::string key = entry.path().stem().string() + "/" + folder_name(run.label);
       ASSERT_TRUE(expected.contains(key)) << key;
       expect_as_before(expected[key], run);
