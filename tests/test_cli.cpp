@@ -72,11 +72,28 @@ TEST(Cli, RejectsOutOfRangeAndMalformedFlags) {
   expect_rejected("--rs-scale 0", "--rs-scale");
   expect_rejected("--delay 2", "--delay");
   expect_rejected("--schedule 1,0,4", "--schedule");
-  expect_rejected("--nu 3 --schedule 1,4", "--schedule");
+  // Checked against Nu once every key is read: named by its key.
+  expect_rejected("--nu 3 --schedule 1,4", "controller.schedule must list 3..16 step lengths");
   expect_rejected("--load-knowledge psychic", "--load-knowledge");
   expect_rejected("--no-such-flag", "--no-such-flag");
   // A value with a real line break (printf in /bin/sh) is echoed on one line.
   expect_rejected("--load-knowledge \"$(printf 'two\\nlines')\"", "--load-knowledge");
+}
+
+// A flag several controllers share (--nu of ENMPC 1..6 and LMPC 1..5, --carrier of FOC
+// 10 Hz..1 MHz and LMPC 100 Hz..100 kHz) takes the range of the run's controller.
+TEST(Cli, ASharedFlagHasTheRangeOfTheRunsController) {
+  for (const std::string& args : {std::string("--nu 6 --duration 0.0002"),
+                                  std::string("--controller foc --carrier 50 --duration 0.1")}) {
+    const fs::path out = fresh_out("shared");
+    const Outcome o = run("run --quiet --no-trace " + args + " --out " + out.string());
+    EXPECT_EQ(o.exit_code, 0) << args << " -> " << o.err;
+    fs::remove_all(out);
+  }
+  expect_rejected("--controller lmpc --nu 6", "--nu must be an integer in 1..5 moves (got 6)");
+  expect_rejected("--controller lmpc --carrier 50",
+                  "--carrier must be a finite number in [100, 100000] Hz (got 50)");
+  expect_rejected("--nu 7", "--nu must be an integer in 1..6 (got 7)");
 }
 
 TEST(Cli, HelpExplainsFlagsWithUnitsAndDefaults) {
@@ -161,7 +178,9 @@ TEST(CliScenario, BadFileIsRefusedWithFileLineAndKeyAndNothingWritten) {
   const fs::path out = dir / "out";
   const Outcome o = run("run " + (dir / "bad.toml").string() + " --out " + out.string());
   EXPECT_EQ(o.exit_code, 2);
-  EXPECT_NE(o.err.find("bad.toml:4: controller[0].wobble: unknown key"), std::string::npos)
+  EXPECT_NE(o.err.find("bad.toml:4: controller[0].wobble: is not a parameter of controller "
+                       "enmpc (its parameters: formulation, nu, Ts, "),
+            std::string::npos)
       << o.err;
   EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
   EXPECT_FALSE(fs::exists(out));
@@ -184,8 +203,9 @@ TEST(CliBenchRt, BadFlagsAreRefusedWithOneLine) {
            {"rt --duration -1", "--duration"},
            {"rt --nu 0", "--nu"},
            {"rt --speed nan", "--speed"},
-           {"run --node-budget -5", "--node-budget"},
-           {"run --node-budget 2.5", "--node-budget"}}) {
+           {"rt --node-budget -5", "--node-budget"},
+           {"run --set controller.node_budget=-5", "--set controller.node_budget must be"},
+           {"run --set controller.node_budget=2.5", "--set controller.node_budget must be"}}) {
     const Outcome o = run(args);
     EXPECT_EQ(o.exit_code, 2) << args;
     EXPECT_NE(o.err.find(flag), std::string::npos) << args << " -> " << o.err;
@@ -195,7 +215,8 @@ TEST(CliBenchRt, BadFlagsAreRefusedWithOneLine) {
 
 TEST(CliBenchRt, NodeBudgetReachesTheSummary) {
   const fs::path out = fresh_out("budget");
-  const Outcome o = run("run --duration 0.05 --nu 4 --node-budget 300 --out " + out.string());
+  const Outcome o =
+      run("run --duration 0.05 --nu 4 --set controller.node_budget=300 --out " + out.string());
   ASSERT_EQ(o.exit_code, 0) << o.err;
   const auto s = nlohmann::json::parse(slurp(out / "summary.json"));
   EXPECT_EQ(s["controller"]["node_budget"], 300.0);

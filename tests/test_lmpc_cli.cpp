@@ -57,13 +57,18 @@ fs::path scenario(const std::string& name, const std::string& controller_lines) 
 }
 
 TEST(LmpcCli, BadSettingsAreRefusedWithOneLine) {
-  expect_refused("--controller lmpc --lmpc-n 0", "--lmpc-n must be an integer in 1..20");
-  expect_refused("--controller lmpc --lmpc-n 1 --lmpc-nu 2", "prediction horizon N must be in Nu");
-  expect_refused("--controller lmpc --lmpc-nu 6", "--lmpc-nu must be an integer in 1..5");
-  expect_refused("--controller lmpc --lmpc-solver cplex",
-                 "--lmpc-solver must be ipopt or active-set");
-  expect_refused("--controller lmpc --lmpc-carrier nan", "--lmpc-carrier");
-  expect_refused("--controller mpc", "--controller must be enmpc, dtc, foc or lmpc (got mpc)");
+  // LMPC's keys without a flag of their own go through --set; --nu and --carrier are the run's
+  // controller's.
+  expect_refused("--controller lmpc --set controller.n=0",
+                 "--set controller.n must be an integer in 1..20");
+  expect_refused("--controller lmpc --set controller.n=1 --nu 2",
+                 "prediction horizon N must be in Nu");
+  expect_refused("--controller lmpc --nu 6", "--nu must be an integer in 1..5");
+  expect_refused("--controller lmpc --set controller.solver=cplex",
+                 "--set controller.solver must be ipopt or active-set");
+  expect_refused("--controller lmpc --carrier nan", "--carrier");
+  expect_refused("--controller mpc", "--controller must be enmpc, dtc, foc");
+  expect_refused("--controller mpc", "lmpc (got mpc)");
   expect_refused(scenario("negative", "Q = -1.0\n").string(), "controller[0].Q: must be");
   expect_refused(scenario("nan", "flux_weight = nan\n").string(), "controller[0].flux_weight");
   expect_refused(scenario("zero_r", "R = 0.0\n").string(), "controller[0].R: must be");
@@ -89,8 +94,8 @@ TEST(LmpcCli, ControllerLmpcRunsTheDefaultExperimentAndCountsSolverFailures) {
   // Ipopt stopped after one iteration: every step falls back, and summary.json says so.
   fs::remove_all(out);
   const Outcome f =
-      run("run --controller lmpc --lmpc-solver ipopt --lmpc-max-iterations 1 --duration 0.002 "
-          "--quiet --out " +
+      run("run --controller lmpc --set controller.solver=ipopt --set controller.max_iterations=1 "
+          "--duration 0.002 --quiet --out " +
           out.string());
   ASSERT_EQ(f.exit_code, 0) << f.err;
   const nlohmann::json failed = nlohmann::json::parse(slurp(out / "summary.json"));

@@ -142,8 +142,9 @@ TEST(FlagRanges, RtRefusesAZeroPeriodRunAndSharedFlagsHaveOneRange) {
     EXPECT_EQ(f.exit_code, 2) << args[0];
     EXPECT_NE(f.err.find("must be an integer in 1..6 (got 7)"), std::string::npos) << f.err;
   }
-  for (const auto& args : std::vector<std::vector<std::string>>{{"run", "--node-budget", "-1"},
-                                                                {"rt", "--node-budget", "-1"}}) {
+  // run takes the key by --set (it has no flag there), rt by its own flag.
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"run", "--set", "controller.node_budget=-1"}, {"rt", "--node-budget", "-1"}}) {
     const Finished f = run_enmpc(args, dir / "budget");
     EXPECT_EQ(f.exit_code, 2);
     EXPECT_NE(f.err.find("must be an integer in 0..1000000000 nodes (got -1)"), std::string::npos)
