@@ -14,11 +14,14 @@
 #include <nlohmann/json.hpp>
 
 #include "child_process.hpp"
+#include "sim/controller_table.hpp"
 #include "sim/plugin_registry.hpp"
 #include "sim/scenario.hpp"
 #include "sim/scenario_file.hpp"
+#include "sim/settings.hpp"
 #include "sim/simulation.hpp"
 #include "sim/trace_sink.hpp"
+#include "sim/writers.hpp"
 
 namespace enmpc::sim {
 namespace {
@@ -35,10 +38,9 @@ TEST(Plugins, TheDefaultIsTheLimOnTheTwoLevelInverterWithEveryController) {
   EXPECT_EQ(s.converter.type, "2l");
   EXPECT_EQ(machine_types().front(), "lim");
   EXPECT_EQ(converter_types().front(), "2l");
-  for (ControllerKind k : {ControllerKind::kEnmpc, ControllerKind::kDtc, ControllerKind::kFoc,
-                           ControllerKind::kLmpc}) {
-    s.controller_kind = k;
-    EXPECT_EQ(check_plugins(s), "") << controller_kind_name(k);
+  for (const std::string& type : controller_types()) {
+    s.controller = {type, {}};
+    EXPECT_EQ(check_plugins(s), "") << type;
   }
   const nlohmann::json m = machine_json(s), c = converter_json(s);
   EXPECT_EQ(m["type"], "lim");
@@ -54,13 +56,10 @@ TEST(Plugins, UnknownTypesAndKeysAreNamedWithWhatIsAllowed) {
   s.converter.type = "matrix";
   EXPECT_EQ(validate(s).rfind("converter.type must be 2l", 0), 0u) << validate(s);
   s = Scenario{};
-  s.machine.numbers["J"] = 0.1;
+  s.machine.set("J", 0.1);
   EXPECT_EQ(validate(s),
-            "machine.J is not a parameter of machine lim (its parameters are the [plant] table)");
-  for (const PairEntry* p : pair_entries()) {
-    EXPECT_NE(find_machine(p->machine), nullptr) << p->machine;
-    EXPECT_NE(find_converter(p->converter), nullptr) << p->converter;
-  }
+            "machine.J is not a parameter of machine lim (its parameters: Rs, Rr, Ls, Lr, Lm, h, "
+            "M, D, np)");
 }
 
 TEST(Plugins, AScenarioFileChoosesThemInTheirTables) {
@@ -71,14 +70,17 @@ TEST(Plugins, AScenarioFileChoosesThemInTheirTables) {
   std::string error;
   ASSERT_TRUE(load_scenario_file(file, loaded, error)) << error;
   ASSERT_EQ(loaded.runs.size(), 1u);
-  EXPECT_EQ(loaded.runs[0].machine.type, "lim");
-  EXPECT_EQ(loaded.runs[0].plant.Rs, 4.0);  // the LIM's parameters stay the [plant] table
+  const Scenario& run = loaded.runs[0];
+  EXPECT_EQ(run.machine.type, "lim");
+  // [plant] holds the simulated plant's deviations; the nominal machine stays Table 2.
+  EXPECT_EQ(find_number("plant.Rs", run)->get(run), 4.0);
+  EXPECT_EQ(find_number("machine.Rs", run)->get(run), 5.3685);
   fs::remove(file);
 }
 
 TEST(Plugins, BadSelectionsAreRefusedInOneLineWithExitCode2) {
   const fs::path bad = temp("bad.toml");
-  std::ofstream(bad) << "[machine]\ntype = \"lim\"\nRs = 3\n[[controller]]\ntype = \"enmpc\"\n";
+  std::ofstream(bad) << "[machine]\ntype = \"lim\"\nJ = 3\n[[controller]]\ntype = \"enmpc\"\n";
   const fs::path out = temp("out");
   for (const auto& [args, expected] :
        {std::pair{std::vector<std::string>{"run", "--machine", "stepper", "--out", out.string()},
@@ -86,7 +88,7 @@ TEST(Plugins, BadSelectionsAreRefusedInOneLineWithExitCode2) {
         std::pair{std::vector<std::string>{"run", "--converter", "npc9", "--out", out.string()},
                   std::string("--converter must be 2l or npc3")},
         std::pair{std::vector<std::string>{"run", bad.string(), "--out", out.string()},
-                  std::string(":3: machine.Rs: is not a parameter of machine lim")}}) {
+                  std::string(":3: machine.J: is not a parameter of machine lim")}}) {
     const test::Finished r = test::run_enmpc(args, temp("log"));
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_EQ(r.lines(), 1) << r.err;
@@ -98,18 +100,18 @@ TEST(Plugins, BadSelectionsAreRefusedInOneLineWithExitCode2) {
 
 TEST(Plugins, TheLimWithEndEffectsRunsTheLimControllersButNotLmpc) {
   Scenario s;
-  s.machine.type = "lim-end-effects";
+  select_machine(s, "lim-end-effects");
   s.duration = 0.3;
-  for (ControllerKind k : {ControllerKind::kEnmpc, ControllerKind::kDtc, ControllerKind::kFoc}) {
-    s.controller_kind = k;
-    ASSERT_EQ(validate(s), "") << controller_kind_name(k);
+  for (const char* type : {"enmpc", "dtc", "foc"}) {
+    s.controller = {type, {}};
+    ASSERT_EQ(validate(s), "") << type;
   }
-  s.controller_kind = ControllerKind::kLmpc;
+  s.controller = {"lmpc", {}};
   EXPECT_EQ(validate(s),
-            "controller lmpc is not defined for machine lim-end-effects on converter 2l "
-            "(defined: enmpc, dtc, foc)");
-  s.controller_kind = ControllerKind::kEnmpc;
-  s.machine.numbers["primary_length"] = -1;
+            "controller lmpc does not run on machine lim-end-effects with converter 2l (it runs "
+            "on: lim on 2l)");
+  s.controller = {"enmpc", {}};
+  s.machine.set("primary_length", -1.0);
   EXPECT_EQ(validate(s).rfind("machine.primary_length must be", 0), 0u) << validate(s);
 }
 
@@ -120,8 +122,8 @@ TEST(Plugins, EndEffectsCostThrustAndVanishForALongPrimary) {
   const auto run = [](const std::string& machine, double length) {
     Scenario s;
     s.duration = 0.4;
-    s.machine.type = machine;
-    if (length > 0) s.machine.numbers["primary_length"] = length;
+    select_machine(s, machine);
+    if (length > 0) s.machine.set("primary_length", length);
     TraceRecorder rows;
     const SimulationResult r = simulate(s, &rows);
     EXPECT_FALSE(r.failed) << r.failure;
@@ -181,18 +183,22 @@ TEST(Plugins, TheLimOnTheNpcInverterTracksUnderEnmpcOnly) {
   const nlohmann::json c = converter_json(s);
   EXPECT_EQ(c["type"], "npc3");
   EXPECT_EQ(c["parameters"]["capacitance"], 1e-3);
-  EXPECT_EQ(c["parameters"]["neutral_point_weight"], 100.0);
-  s.controller_kind = ControllerKind::kDtc;
+  // The balancing weight is the controller's (ENMPC's neutral-point term), not the converter's.
+  EXPECT_FALSE(c["parameters"].contains("neutral_point_weight"));
+  EXPECT_EQ(scenario_json(s)["controller"]["neutral_point_weight"], 100.0);
+  s.controller = {"dtc", {}};
   EXPECT_EQ(validate(s),
-            "controller dtc is not defined for machine lim on converter npc3 (defined: enmpc)");
-  s.controller_kind = ControllerKind::kEnmpc;
-  s.controller.formulation = CostFormulation::kTradeoff;
+            "controller dtc does not run on machine lim with converter npc3 (it runs on: lim on "
+            "2l, lim-end-effects on 2l, induction on 2l)");
+  s.controller = {"enmpc", {}};
+  s.controller.set("formulation", "tradeoff");
   EXPECT_EQ(validate(s).rfind("converter npc3: ENMPC's generic search has objective (13) only", 0),
             0u);
-  s.controller.formulation = CostFormulation::kPaper;
-  s.machine.type = "lim-end-effects";
-  EXPECT_EQ(validate(s).rfind("machine lim-end-effects on converter npc3 is not supported", 0), 0u)
-      << validate(s);
+  s.controller.set("formulation", "paper");
+  // ENMPC's generic search runs on every machine x converter, the LIM with end effects on the
+  // NPC inverter included.
+  select_machine(s, "lim-end-effects");
+  EXPECT_EQ(validate(s), "");
 }
 
 TEST(Plugins, TheNpcScenarioFileRuns) {
@@ -204,7 +210,7 @@ TEST(Plugins, TheNpcScenarioFileRuns) {
   ASSERT_EQ(file.runs.size(), 1u);
   Scenario run = file.runs[0];
   EXPECT_EQ(run.converter.type, "npc3");
-  EXPECT_EQ(run.converter.number("capacitance", 0), 1e-3);
+  EXPECT_EQ(run.converter.number_or("capacitance", 0), 1e-3);
   run.duration = 0.4;
   ASSERT_EQ(validate(run), "");
   EXPECT_LT(mean_error(run, 0.3, 0.4), 0.02);
@@ -246,13 +252,13 @@ TEST(Plugins, TheEndEffectsScenarioRunsEveryController) {
     ASSERT_EQ(validate(run), "") << run.label;
     EXPECT_LT(mean_error(run, 0.4, 0.5), 0.02) << run.label;
     const double at_2 = mean_error(run, 1.1, 1.2);
-    if (run.controller_kind == ControllerKind::kEnmpc) {
+    if (run.controller.type == "enmpc") {
       EXPECT_LT(at_2, 0.02) << run.label;
     }
-    if (run.controller_kind == ControllerKind::kFoc) {
+    if (run.controller.type == "foc") {
       // Under 350 N the nominal-kf FOC tracks (docs/machines.md; it ran out under 500 N).
       EXPECT_LT(at_2, 0.02) << run.label;
-      run.machine = {"lim", {}, {}};
+      select_machine(run, "lim");
       EXPECT_LT(mean_error(run, 1.1, 1.2), 0.02) << "FOC on the plain LIM";
     }
   }

@@ -1,7 +1,8 @@
-// The rotary machines wired as plug-ins (issue 12, src/sim/plugins/induction.cpp and pmsm.cpp):
-// each machine x controller runs from the CLI flags and from its scenario file and tracks its
-// own experiment (0 -> 100 rad/s, docs/machines.md); the undefined pairs are refused in one line;
-// speeds and loads are range-checked in the machine's units; summary.json records the machine.
+// The rotary machines as plug-ins (src/sim/plugins/induction.hpp and pmsm.hpp): each machine x
+// controller runs from the CLI flags and from its scenario file and tracks its own experiment
+// (0 -> 100 rad/s, docs/machines.md); the pairs a controller does not run on are refused in one
+// line; speeds and loads are range-checked in the machine's units; summary.json records the
+// machine.
 // The rms bounds are about 3x the figures measured at the wiring (docs/machines.md).
 
 #include <gtest/gtest.h>
@@ -65,7 +66,7 @@ TEST(RotaryPlugins, EachMachineAndControllerTracksFromTheFlags) {
 }
 
 // The PMSM on the three-level NPC inverter under ENMPC (generic search, Q_np = 100 /V^2):
-// measured 0.069 rad/s with all three levels used; FOC is not defined there.
+// measured 0.069 rad/s with all three levels used; FOC does not run there.
 TEST(RotaryPlugins, ThePmsmOnTheNpcInverterTracksUnderEnmpc) {
   const fs::path out = temp("pmsm_npc3");
   const test::Finished r = test::run_enmpc(
@@ -82,7 +83,8 @@ TEST(RotaryPlugins, ThePmsmOnTheNpcInverterTracksUnderEnmpc) {
                                              temp("log"));
   EXPECT_EQ(foc.exit_code, 2);
   EXPECT_EQ(foc.lines(), 1) << foc.err;
-  EXPECT_NE(foc.err.find("controller foc is not defined for machine pmsm on converter npc3"),
+  EXPECT_NE(foc.err.find("controller foc does not run on machine pmsm with converter npc3 (it "
+                         "runs on: lim on 2l, lim-end-effects on 2l, induction on 2l, pmsm on 2l)"),
             std::string::npos)
       << foc.err;
   EXPECT_FALSE(fs::exists(out));
@@ -135,12 +137,16 @@ TEST(RotaryPlugins, UndefinedPairsAreRefusedInOneLineWithExitCode2) {
   const fs::path out = temp("refused");
   const std::pair<std::vector<std::string>, std::string> cases[] = {
       {{"run", "--machine", "induction", "--controller", "lmpc", "--out", out.string()},
-       "controller lmpc is not defined for machine induction on converter 2l (defined: enmpc, "
-       "dtc, foc)"},
+       "controller lmpc does not run on machine induction with converter 2l (it runs on: lim on "
+       "2l)"},
       {{"run", "--machine", "pmsm", "--controller", "dtc", "--out", out.string()},
-       "controller dtc is not defined for machine pmsm on converter 2l (defined: enmpc, foc)"},
-      {{"run", "--machine", "induction", "--converter", "npc3", "--out", out.string()},
-       "machine induction on converter npc3 is not supported"},
+       "controller dtc does not run on machine pmsm with converter 2l (it runs on: lim on 2l, "
+       "lim-end-effects on 2l, induction on 2l)"},
+      // ENMPC runs on the induction machine with the NPC inverter (its generic search runs on
+      // every pair); FOC does not.
+      {{"run", "--machine", "induction", "--converter", "npc3", "--controller", "foc", "--out",
+        out.string()},
+       "controller foc does not run on machine induction with converter npc3"},
       // The LIM keeps its range and message; a rotary machine has its own, in rad/s and N m.
       {{"run", "--speed", "20", "--out", out.string()},
        "--speed must be a finite number in [-10, 10] m/s (got 20)"},
