@@ -127,3 +127,6 @@ target_compile_definitions(test_rotary_plugins PRIVATE ENMPC_EXECUTABLE="$<TARGE
 add_dependencies(test_rotary_plugins enmpc)
 # The speed error between the control instants (issue 10, docs/metrics.md).
 enmpc_add_test(test_continuous_error test_continuous_error.cpp)
+# The plug-in tables enumerated: every allowed machine x converter x controller runs, every other
+# is refused; every key is read by the file reader and --set.
+enmpc_add_test(test_plugin_tables test_plugin_tables.cpp)
