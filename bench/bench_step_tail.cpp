@@ -32,11 +32,11 @@ sim::Scenario tail_scenario(const benchmark::State& state, double speed) {
   const double pj = static_cast<double>(state.range(1));
   sim::Scenario s = bench::experiment(speed, nu, CostFormulation::kTradeoff, pj);
   if (state.range(2) < 0) return s;
-  s.controller.Ts = static_cast<double>(state.range(2)) * 1e-6;
-  set_default_schedule(s.controller);  // the coarse steps follow Ts (enmpc_params.hpp)
-  s.current_weight = static_cast<double>(state.range(3));
-  if (state.range(4) == 0) s.controller.flux_weight = 0;
-  s.controller.offset_time = static_cast<double>(state.range(5)) * 1e-3;
+  // The default schedule's coarse steps follow Ts (enmpc_params.hpp).
+  s.controller.set("Ts", static_cast<double>(state.range(2)) * 1e-6);
+  s.controller.set("current_weight", static_cast<double>(state.range(3)));
+  if (state.range(4) == 0) s.controller.set("flux_weight", 0.0);
+  s.controller.set("offset_time", static_cast<double>(state.range(5)) * 1e-3);
   return s;
 }
 
