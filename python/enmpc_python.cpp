@@ -444,6 +444,15 @@ class PlantLoop {
 }  // namespace
 
 PYBIND11_MODULE(enmpc, m) {
+  // pybind11 looks NumPy's C API up once, in a function-local static whose initializer imports
+  // numpy.core.multiarray (npy_api::get, pybind11/numpy.h). Reached first by two threads of
+  // run(), the import gives up the GIL inside the static's guard while the other thread, holding
+  // the GIL, waits on the guard: a deadlock. Module import is single-threaded: look it up here.
+  // (Without NumPy the module still imports; run() raises then.)
+  try {
+    py::detail::npy_api::get();
+  } catch (const py::error_already_set&) {
+  }
   m.doc() =
       "Speed control of linear induction motors by enumerative nonlinear MPC (Thomas & Hansson).\n"
       "run() simulates a scenario; Controller and Plant build closed loops in Python.";
