@@ -21,7 +21,11 @@ class Decision(TypedDict):
     budget_exhausted: bool
     fault: bool
 
-def run(scenario: Scenario = None, **overrides: Union[float, int, str]) -> Union[RunResult, List[RunResult]]:
+# A keyword of run() and Plant(): an `enmpc run` flag without the dashes ('-' written '_'), or
+# settings={KEY: VALUE} for any key of a scenario file ({"controller.node_budget": 4000}).
+Override = Union[float, int, str, bool, Sequence[float], Mapping[str, Union[float, int, str, bool, Sequence[float]]]]
+
+def run(scenario: Scenario = None, **overrides: Override) -> Union[RunResult, List[RunResult]]:
     """Simulate a scenario as `enmpc run` does, without writing files (ValueError on bad input)."""
 
 class Controller:
@@ -39,13 +43,19 @@ class Controller:
     def control_horizon(self) -> int: ...
 
 class Plant:
-    """A scenario's simulated LIM, reference and load (same arguments as run())."""
-    def __init__(self, scenario: Scenario = None, **overrides: Union[float, int, str]) -> None: ...
+    """A scenario's own closed loop (its machine, converter, sub-steps, reference, load and
+    limits) for a controller written in Python; the same arguments as run(), one controller."""
+    def __init__(self, scenario: Scenario = None, **overrides: Override) -> None: ...
     @property
-    def state(self) -> Dict[str, float]: ...
-    def advance(self, switch_state: int, load_force: float) -> bool: ...
+    def state(self) -> Dict[str, float]:
+        """By name in the machine's units: LIM i_alpha, i_beta, lambda_alpha, lambda_beta, v;
+        PMSM i_d, i_q, omega_m, theta_e; induction i_alpha, ..., omega_m; NPC adds v_np."""
+    def advance(self, switch_state: int) -> bool:
+        """Hold a switch state of the converter over one period under the scenario's load."""
     def reference(self, t: float) -> float: ...
     def load(self, t: float) -> float: ...
+    @property
+    def time(self) -> float: ...
     @property
     def Ts(self) -> float: ...
     @property

@@ -3,7 +3,9 @@ import csv
 import json
 import os
 import subprocess
+import sys
 import tempfile
+import textwrap
 
 import numpy as np
 import pytest
@@ -109,7 +111,7 @@ def python_closed_loop(plant, controller):
         d = controller.step(x["i_alpha"], x["i_beta"], x["v"], w)
         assert not d["fault"]
         legs.append(tuple(d["legs"]))
-        assert plant.advance(d["switch_state"], plant.load(t))
+        assert plant.advance(d["switch_state"])  # under the scenario's load
     return speeds, legs
 
 
@@ -135,10 +137,11 @@ def test_python_closed_loop_matches_enmpc_run_step_for_step(nu):
 
 
 # studies/tradeoff/README.md 9.6's "fewest transitions" setting, with the copper-loss term on, as
-# run() takes it and as the C interface's params name it.
+# run() takes it (flags, and scenario keys that have none) and as the C interface's params name it.
+TRADEOFF_KEYS = {"controller.flux_weight": 1e7, "controller.flux_reference": 0.04,
+                 "controller.load_observer_time": 1e-3, "controller.offset_time": 0.01}
 TRADEOFF_RUN = {"formulation": "tradeoff", "ts": 25e-6, "nu": 2, "pj": 3000.0,
-                "flux_weight": 1e7, "flux_reference": 0.04, "load_observer_time": 1e-3,
-                "offset_time": 0.01, "current_weight": 30.0}
+                "settings": {**TRADEOFF_KEYS, "controller.current_weight": 30.0}}
 TRADEOFF_PARAMS = {"formulation": "tradeoff", "Ts": 25e-6, "control_horizon": 2, "P": 3000.0,
                    "flux_weight": 1e7, "flux_reference": 0.04, "load_observer_time": 1e-3,
                    "offset_time": 0.01, "current_weight": 30.0}
@@ -156,8 +159,10 @@ def test_python_closed_loop_matches_enmpc_run_for_the_tradeoff_formulation():
     first_difference = next((k for k, (a, b) in enumerate(zip(legs, run_legs)) if a != b), None)
     assert first_difference is None, f"step {first_difference}: {legs[first_difference]} vs run()"
     np.testing.assert_array_equal(np.array(speeds), same["trace"]["v"])
-    # and it is not objective (13) under another name
-    paper = enmpc.run(None, duration=duration, **{**TRADEOFF_RUN, "formulation": "paper"})
+    # and it is not objective (13) under another name (whose run takes none of the trade-off
+    # objective's keys)
+    paper = enmpc.run(None, duration=duration, formulation="paper", ts=25e-6, nu=2, pj=3000.0,
+                      settings={"controller.current_weight": 30.0})
     assert not np.array_equal(paper["trace"]["v"], same["trace"]["v"])
 
 
@@ -170,3 +175,122 @@ def test_controller_refuses_bad_tradeoff_params_naming_the_field():
         enmpc.Controller({"current_weight": float("nan")})
     with pytest.raises(ValueError, match="params.prediction_steps"):
         enmpc.Controller({"prediction_steps": 3})
+
+
+def test_settings_set_any_key_and_are_checked_as_the_cli_checks_set():
+    default = enmpc.run(None, duration=0.02)["summary"]["controller"]
+    budget = enmpc.run(None, duration=0.02, settings={"controller.node_budget": 4000})
+    assert default["node_budget"] == 0
+    assert budget["summary"]["controller"]["node_budget"] == 4000
+    result, _ = cli_run("--set", "controller.speed_kp=300")
+    assert result.returncode == 2
+    with pytest.raises(ValueError) as error:
+        enmpc.run(None, settings={"controller.speed_kp": 300})
+    # The same line, naming the key as given: settings.KEY here, --set KEY there.
+    cli = result.stderr.strip().removeprefix("enmpc: error: ")
+    assert str(error.value) == cli.replace("--set controller.", "settings.controller.", 1)
+    # A flag this run's controller does not have is refused, as by the CLI.
+    result, _ = cli_run("--speed-kp", "300")
+    assert result.returncode == 2
+    with pytest.raises(ValueError) as error:
+        enmpc.run(None, speed_kp=300)
+    assert str(error.value) == result.stderr.strip().removeprefix("enmpc: error: ")
+
+
+# The switch states of the two-level inverter in the order of U (eq 10): index -> legs.
+TWO_LEVEL_STATES = [(1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 0), (0, 1, 1), (1, 0, 1), (0, 0, 0),
+                    (1, 1, 1)]
+
+
+def test_plant_steps_the_runs_own_machine_pmsm():
+    """Plant on the PMSM is the PMSM (not the LIM under its reference): driven with the switch
+    states the run applied, its speed is the run's trace step for step, bit for bit."""
+    duration = 0.02
+    run = enmpc.run(None, machine="pmsm", duration=duration)
+    assert run["summary"]["machine"]["type"] == "pmsm"
+    plant = enmpc.Plant(None, machine="pmsm", duration=duration)
+    assert set(plant.state) == {"i_d", "i_q", "omega_m", "theta_e"}
+    assert plant.Ts == run["summary"]["controller"]["Ts"]
+    assert plant.steps == len(run["trace"]["t"]) == 200
+    legs = zip(*(run["trace"][u].astype(int) for u in ("u1", "u2", "u3")))
+    speeds = []
+    for k, leg in enumerate(legs):
+        assert plant.time == pytest.approx(k * plant.Ts, abs=1e-15)
+        speeds.append(plant.state["omega_m"])
+        assert plant.advance(TWO_LEVEL_STATES.index(tuple(leg)))
+    np.testing.assert_array_equal(np.array(speeds), run["trace"]["v"])
+    assert plant.load(0.0) == 100.0  # the PMSM's own experiment: 100 N m, then 200 N m
+    assert max(abs(v) for v in speeds) > 1.0  # it moved: rad/s
+
+
+def test_plant_names_the_state_of_every_machine_and_converter():
+    lim = {"i_alpha", "i_beta", "lambda_alpha", "lambda_beta", "v"}
+    cases = [({}, lim, 8), ({"machine": "pmsm"}, {"i_d", "i_q", "omega_m", "theta_e"}, 8),
+             ({"machine": "induction"}, lim - {"v"} | {"omega_m"}, 8),
+             ({"converter": "npc3"}, lim | {"v_np"}, 27)]
+    for flags, names, states in cases:
+        plant = enmpc.Plant(None, duration=0.01, **flags)
+        assert set(plant.state) == names, flags
+        assert all(value == 0.0 for value in plant.state.values()), flags
+        assert plant.advance(states - 1), flags
+        assert plant.time == pytest.approx(plant.Ts)
+        with pytest.raises(ValueError, match=f"an index 0..{states - 1}"):
+            plant.advance(states)
+    with pytest.raises(ValueError, match="one controller"):
+        enmpc.Plant(os.path.join(SOURCE, "scenarios", "machines", "pmsm.toml"))
+
+
+def run_isolated(code, timeout):
+    """`code` in a fresh interpreter: a deadlock or a crash fails the test instead of hanging or
+    killing the test run."""
+    return subprocess.run([sys.executable, "-c", textwrap.dedent(code)], capture_output=True,
+                          text=True, timeout=timeout)
+
+
+def test_run_from_two_threads_at_first_use_does_not_deadlock():
+    # The first calls of a fresh module, at once from two threads (the settings tables and the
+    # plug-in registry are built on first use). One short run takes ~0.1 s.
+    code = """
+        import os, sys, threading, time
+        import enmpc
+        results, errors = [], []
+        def one():
+            try:
+                results.append(enmpc.run(None, duration=0.01)["summary"]["status"])
+            except Exception as e:
+                errors.append(repr(e))
+        threads = [threading.Thread(target=one, daemon=True) for _ in range(2)]
+        for t in threads: t.start()
+        deadline = time.monotonic() + 60
+        for t in threads: t.join(max(0.0, deadline - time.monotonic()))
+        if any(t.is_alive() for t in threads):
+            print("deadlock: a thread is still running after 60 s", file=sys.stderr, flush=True)
+            os._exit(3)
+        assert results == ["ok", "ok"], (results, errors)
+        """
+    try:
+        result = run_isolated(code, timeout=120)
+    except subprocess.TimeoutExpired:
+        pytest.fail("enmpc.run from two threads at first use: the interpreter hung")
+    assert result.returncode == 0, result.stderr[-2000:]
+
+
+@pytest.mark.parametrize("build", [
+    "d = {}; d['reference'] = d",
+    "d = {'controller': []}; d['controller'].append(d['controller'])",
+    "import functools; d = functools.reduce(lambda inner, _: {'x': inner}, range(30000), {})",
+])
+def test_a_cyclic_or_absurdly_deep_dict_raises_value_error(build):
+    code = f"""
+        import enmpc
+        {build}
+        try:
+            enmpc.run(d)
+        except ValueError as e:
+            assert "nested more than 16 levels deep" in str(e), str(e)
+            assert "\\n" not in str(e)
+        else:
+            raise SystemExit("no ValueError")
+        """
+    result = run_isolated(code, timeout=120)
+    assert result.returncode == 0, (result.returncode, result.stderr[-2000:])
