@@ -21,6 +21,7 @@
 #include "sim/metrics.hpp"
 #include "sim/plot_script.hpp"
 #include "sim/scenario_file.hpp"
+#include "sim/settings.hpp"
 #include "sim/simulation.hpp"
 #include "sim/writers.hpp"
 
@@ -65,11 +66,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   for (enmpc::sim::Scenario run : file.runs) {
     require(enmpc::sim::validate(run).empty());  // the reader hands out only valid runs
-    // Short runs keep the fuzzer fast; Nu > 2 costs 8^Nu sequences a step.
+    // Short runs keep the fuzzer fast; ENMPC's Nu > 2 costs 8^Nu (27^Nu on three levels)
+    // sequences a step. A schedule given for the larger Nu still has enough steps.
     run.duration = std::min(run.duration, 20 * enmpc::sim::control_period(run));
-    run.controller.control_horizon = std::min(run.controller.control_horizon, 2);
-    run.controller.prediction_steps =
-        std::max(run.controller.prediction_steps, run.controller.control_horizon);
+    if (run.controller.type == "enmpc") {
+      const enmpc::sim::NumberSetting* nu = enmpc::sim::find_number("controller.nu", run);
+      if (nu && nu->get(run) > 2) run.controller.set("nu", 2.0);
+    }
     run.plant_substeps = std::min(run.plant_substeps, 20);
     if (!enmpc::sim::validate(run).empty()) continue;
     enmpc::sim::TraceRecorder rows;
