@@ -83,16 +83,17 @@ TEST(Cli, RejectsOutOfRangeAndMalformedFlags) {
 // A flag several controllers share (--nu of ENMPC 1..6 and LMPC 1..5, --carrier of FOC
 // 10 Hz..1 MHz and LMPC 100 Hz..100 kHz) takes the range of the run's controller.
 TEST(Cli, ASharedFlagHasTheRangeOfTheRunsController) {
-  for (const std::string& args : {std::string("--nu 6 --duration 0.0002"),
-                                  std::string("--controller foc --carrier 50 --duration 0.1")}) {
+  for (const std::string& args :
+       {std::string("--nu 6 --duration 0.0002"),
+        std::string("--controller foc --carrier 200000 --duration 0.0002")}) {
     const fs::path out = fresh_out("shared");
     const Outcome o = run("run --quiet --no-trace " + args + " --out " + out.string());
     EXPECT_EQ(o.exit_code, 0) << args << " -> " << o.err;
     fs::remove_all(out);
   }
   expect_rejected("--controller lmpc --nu 6", "--nu must be an integer in 1..5 moves (got 6)");
-  expect_rejected("--controller lmpc --carrier 50",
-                  "--carrier must be a finite number in [100, 100000] Hz (got 50)");
+  expect_rejected("--controller lmpc --carrier 200000",
+                  "--carrier must be a finite number in [100, 100000] Hz (got 200000)");
   expect_rejected("--nu 7", "--nu must be an integer in 1..6 (got 7)");
 }
 
