@@ -210,12 +210,18 @@ std::vector<Scenario> contexts_of(const Key& key) {
   return runs;
 }
 
-// Values to try for a key in a run: the value the run resolves for it, 10 % either side of it
-// (one either side for an integer), then points of its range; a choice's alternatives.
+// Values to try for a key in a run: 10 % either side of the value the run resolves for it (one
+// either side for an integer), points of its range, then the value itself; a choice's
+// alternatives, the run's own last. Values other than the run's come first, so that a reader
+// that dropped the key would give another run than --set does.
 std::vector<SettingValue> candidates(const Key& key, const Scenario& run) {
   std::vector<SettingValue> values;
   if (key.row->kind == SettingKind::kChoice) {
-    for (const char* a : key.row->allowed) values.emplace_back(std::string(a));
+    const ChoiceSetting* own = find_choice(key.full(), run);
+    const std::string resolved = own ? own->get(run) : std::string();
+    for (const char* a : key.row->allowed)
+      if (resolved != a) values.emplace_back(std::string(a));
+    values.emplace_back(resolved);
     return values;
   }
   SettingValue resolved = 0.0;
@@ -224,7 +230,6 @@ std::vector<SettingValue> candidates(const Key& key, const Scenario& run) {
   } else if (const NumberSetting* s = find_number(key.full(), run)) {
     resolved = s->get(run);
   }
-  values.push_back(resolved);
   const double low = key.row->low, high = key.row->high;
   std::vector<double> near;
   if (const double* x = std::get_if<double>(&resolved)) {
@@ -239,6 +244,7 @@ std::vector<SettingValue> candidates(const Key& key, const Scenario& run) {
     const bool inside = (key.row->low_open ? x > low : x >= low) && x <= high;
     if (inside) values.emplace_back(x);
   }
+  values.push_back(resolved);
   return values;
 }
 
