@@ -52,14 +52,41 @@ Scenario run_of(const Triple& t) {
   return s;
 }
 
-TEST(PluginTables, TheTablesListEveryPlugInOnceWithTheDefaultsFirst) {
-  EXPECT_EQ(machine_types(),
-            (std::vector<std::string>{"lim", "lim-end-effects", "induction", "pmsm"}));
-  EXPECT_EQ(converter_types(), (std::vector<std::string>{"2l", "npc3"}));
-  EXPECT_EQ(controller_types(), (std::vector<std::string>{"enmpc", "dtc", "foc", "lmpc"}));
-  for (const ControllerEntry* k : controller_entries()) EXPECT_EQ(find_controller(k->type), k);
-  // The paper's pair runs every controller.
-  for (const ControllerEntry* k : controller_entries()) EXPECT_TRUE(k->runs_on("lim", "2l"));
+// Names a plug-in added later does not change: the defaults first, each type once, and where
+// today's controllers run (from the concepts their core controllers require).
+TEST(PluginTables, TheDefaultsComeFirstEachTypeOnceAndTheControllersRunWhereTheirConceptsAllow) {
+  EXPECT_EQ(machine_types().front(), "lim");
+  EXPECT_EQ(converter_types().front(), "2l");
+  EXPECT_EQ(controller_types().front(), "enmpc");
+  for (const std::vector<std::string>& types :
+       {machine_types(), converter_types(), controller_types()})
+    for (std::size_t i = 0; i < types.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j) EXPECT_NE(types[i], types[j]);
+  for (const ControllerEntry* k : controller_entries()) {
+    EXPECT_EQ(find_controller(k->type), k);
+    EXPECT_TRUE(k->runs_on("lim", "2l")) << k->type;  // the paper's pair runs every controller
+  }
+  const auto runs_on = [](const char* controller, const char* machine, const char* converter) {
+    return find_controller(controller)->runs_on(machine, converter);
+  };
+  // ENMPC's generic search runs on every pair.
+  for (const MachineEntry& m : machine_entries())
+    for (const ConverterEntry& c : converter_entries())
+      EXPECT_TRUE(runs_on("enmpc", m.type, c.type)) << m.type << " " << c.type;
+  // DTC and FOC need the two-level inverter; DTC the LIM's state, FOC that or the PMSM's.
+  for (const char* machine : {"lim", "lim-end-effects", "induction"}) {
+    EXPECT_TRUE(runs_on("dtc", machine, "2l")) << machine;
+    EXPECT_TRUE(runs_on("foc", machine, "2l")) << machine;
+  }
+  EXPECT_FALSE(runs_on("dtc", "pmsm", "2l"));
+  EXPECT_TRUE(runs_on("foc", "pmsm", "2l"));
+  for (const MachineEntry& m : machine_entries()) {
+    EXPECT_FALSE(runs_on("dtc", m.type, "npc3")) << m.type;
+    EXPECT_FALSE(runs_on("foc", m.type, "npc3")) << m.type;
+    // LMPC: the LIM itself on two levels only.
+    EXPECT_EQ(runs_on("lmpc", m.type, "2l"), std::string(m.type) == "lim") << m.type;
+    EXPECT_FALSE(runs_on("lmpc", m.type, "npc3")) << m.type;
+  }
 }
 
 // The allowed triples' short runs (0.02 s), each with what it is.
@@ -99,9 +126,7 @@ std::vector<ShortRun> short_runs() {
 
 TEST(PluginTables, EveryAllowedTripleRunsAShortFiniteClosedLoop) {
   const std::vector<ShortRun> runs = short_runs();
-  // ENMPC on the 4 x 2 pairs, DTC on the LIM family and induction with 2l, FOC there and on
-  // the PMSM, LMPC on the LIM with 2l.
-  EXPECT_EQ(runs.size(), 8u + 3 + 4 + 1);
+  EXPECT_GE(runs.size(), controller_entries().size());
   for (const ShortRun& run : runs) {
     const std::string& what = run.what;
     const Scenario& s = run.scenario;
@@ -137,7 +162,7 @@ TEST(PluginTables, EveryAllowedTripleSwitchesItsConverterFromRest) {
 }
 
 TEST(PluginTables, EveryOtherTripleIsRefusedInOneLineNamingWhereTheControllerRuns) {
-  int refused = 0;
+  std::size_t refused = 0;
   for (const Triple& t : every_triple()) {
     const ControllerEntry* k = find_controller(t.controller);
     if (k->runs_on(t.machine, t.converter)) continue;
@@ -158,7 +183,7 @@ TEST(PluginTables, EveryOtherTripleIsRefusedInOneLineNamingWhereTheControllerRun
     EXPECT_TRUE(r.failed) << e;
     EXPECT_EQ(r.failure, e);
   }
-  EXPECT_EQ(refused, 4 * 2 * 4 - (8 + 3 + 4 + 1));
+  EXPECT_GT(refused, 0u);
 }
 
 // ---- Keys
