@@ -136,10 +136,10 @@ void fuzz_dtc(Bytes& in) {
   const bool valid = controller.configure(p) == enmpc::Error::kNone;
   require(valid == (p.validate() == enmpc::Error::kNone));
   for (int k = 0; k < 64 && !in.empty(); ++k) {
-    const enmpc::DtcInput<double> input{{in.number(20), in.number(20)}, in.number(2), in.number(2)};
-    const bool input_finite = std::isfinite(input.current.alpha) &&
-                              std::isfinite(input.current.beta) && std::isfinite(input.speed) &&
-                              std::isfinite(input.speed_reference);
+    const double ia = in.number(20), ib = in.number(20), v = in.number(2), w = in.number(2);
+    const auto input = enmpc::measured_current_and_speed<double>({ia, ib}, v, w);
+    const bool input_finite =
+        std::isfinite(ia) && std::isfinite(ib) && std::isfinite(v) && std::isfinite(w);
     const enmpc::DtcDecision<double> d = controller.step(input);
     require(d.switch_state < enmpc::kSwitchStateCount);
     require(d.sector >= 0 && d.sector < 6);
@@ -164,10 +164,10 @@ void fuzz_foc(Bytes& in) {
   const bool valid = controller.configure(p) == enmpc::Error::kNone;
   require(valid == (p.validate() == enmpc::Error::kNone));
   for (int k = 0; k < 64 && !in.empty(); ++k) {
-    const enmpc::FocInput<double> input{{in.number(20), in.number(20)}, in.number(2), in.number(2)};
-    const bool input_finite = std::isfinite(input.current.alpha) &&
-                              std::isfinite(input.current.beta) && std::isfinite(input.speed) &&
-                              std::isfinite(input.speed_reference);
+    const double ia = in.number(20), ib = in.number(20), v = in.number(2), w = in.number(2);
+    const auto input = enmpc::measured_current_and_speed<double>({ia, ib}, v, w);
+    const bool input_finite =
+        std::isfinite(ia) && std::isfinite(ib) && std::isfinite(v) && std::isfinite(w);
     const enmpc::FocDecision<double> d = controller.step(input);
     require(d.pattern.count >= 1 && d.pattern.count <= enmpc::kMaxSwitchSegments);
     double total = 0;

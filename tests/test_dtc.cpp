@@ -93,20 +93,20 @@ TEST(Dtc, ForceAndFluxComparatorsPickTheTableVector) {
   Dtc<double> dtc(p);
   ASSERT_EQ(dtc.error(), Error::kNone);
   // Flux zero (below the reference), speed far below its reference: flux up, force up, sector 0.
-  const DtcDecision<double> d = dtc.step({{0, 0}, 0, 1});
+  const DtcDecision<double> d = dtc.step(measured_current_and_speed<double>({0, 0}, 0, 1));
   EXPECT_FALSE(d.fault);
   EXPECT_EQ(d.flux_demand, FluxDemand::kIncrease);
   EXPECT_EQ(d.force_demand, ForceDemand::kIncrease);
   EXPECT_EQ(d.switch_state, 5);  // V2 = (1,0,1) at 60 deg
   // Reference below the speed: force down, flux still up -> V6 = (1,1,0) at 300 deg.
   dtc.reset();
-  EXPECT_EQ(dtc.step({{0, 0}, 1, 0}).switch_state, 3);
+  EXPECT_EQ(dtc.step(measured_current_and_speed<double>({0, 0}, 1, 0)).switch_state, 3);
 }
 
 TEST(Dtc, NonFiniteInputGivesAZeroStateAndAFault) {
   Dtc<double> dtc(DtcParams<double>{});
   dtc.reset(3);  // (1,1,0) applied: (1,1,1) is one transition away
-  const DtcDecision<double> d = dtc.step({{NAN, 0}, 0, 1});
+  const DtcDecision<double> d = dtc.step(measured_current_and_speed<double>({NAN, 0}, 0, 1));
   EXPECT_TRUE(d.fault);
   EXPECT_EQ(d.switch_state, kZeroHigh);
   EXPECT_EQ(dtc.fault_steps(), 1u);
@@ -114,13 +114,13 @@ TEST(Dtc, NonFiniteInputGivesAZeroStateAndAFault) {
   bad.Ts = -1;
   Dtc<double> broken(bad);
   EXPECT_EQ(broken.error(), Error::kDtcNonPositiveTs);
-  EXPECT_TRUE(broken.step({{0, 0}, 0, 1}).fault);
+  EXPECT_TRUE(broken.step(measured_current_and_speed<double>({0, 0}, 0, 1)).fault);
   EXPECT_STRNE(describe(Error::kDtcNegativeBand), "unknown");
 }
 
 TEST(Dtc, FloatCompiles) {
   Dtc<float> dtc(DtcParams<float>{});
-  EXPECT_FALSE(dtc.step({{1.0f, 0.0f}, 0.0f, 1.0f}).fault);
+  EXPECT_FALSE(dtc.step(measured_current_and_speed<float>({1.0f, 0.0f}, 0.0f, 1.0f)).fault);
 }
 
 // The paper's experiment (Section V: ramp to `speed` in 0.2 s, 350 N stepping to 500 N at

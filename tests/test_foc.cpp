@@ -58,7 +58,7 @@ class RecordingFoc final
       : foc_(p), reference_(&reference) {}
   double period() const override { return foc_.carrier_period(); }
   SwitchingPattern<double> step(double t, const LimState<double>& x, double) override {
-    const FocDecision<double> d = foc_.step({{x.i_alpha, x.i_beta}, x.v, (*reference_)(t)});
+    const FocDecision<double> d = foc_.step(measured_current_and_speed<double>({x.i_alpha, x.i_beta}, x.v, (*reference_)(t)));
     overmodulated += d.overmodulated;
     if (t > 0.3) {
       const double true_angle = std::atan2(x.lambda_beta, x.lambda_alpha);
@@ -185,7 +185,7 @@ TEST(FocClosedLoop, WithoutOrientationTheFluxIsLost) {
 
 TEST(Foc, FaultsAndValidation) {
   Foc<double> foc(FocParams<double>{});
-  const FocDecision<double> d = foc.step({{NAN, 0}, 0, 1});
+  const FocDecision<double> d = foc.step(measured_current_and_speed<double>({NAN, 0}, 0, 1));
   EXPECT_TRUE(d.fault);
   ASSERT_EQ(d.pattern.count, 1);
   EXPECT_EQ(d.pattern.segments[0].state, kZeroLow);
@@ -193,12 +193,12 @@ TEST(Foc, FaultsAndValidation) {
   FocParams<double> bad;
   bad.rotor_flux_reference = 2.0;  // id* = 83 A > 50 A
   EXPECT_EQ(bad.validate(), Error::kFocFluxNeedsTooMuchCurrent);
-  EXPECT_TRUE(Foc<double>(bad).step({{0, 0}, 0, 1}).fault);
+  EXPECT_TRUE(Foc<double>(bad).step(measured_current_and_speed<double>({0, 0}, 0, 1)).fault);
 }
 
 TEST(Foc, FloatCompiles) {
   Foc<float> foc(FocParams<float>{});
-  const FocDecision<float> d = foc.step({{1.0f, 0.0f}, 0.5f, 1.0f});
+  const FocDecision<float> d = foc.step(measured_current_and_speed<float>({1.0f, 0.0f}, 0.5f, 1.0f));
   EXPECT_FALSE(d.fault);
   EXPECT_NEAR(d.pattern.period(), 2e-4f, 1e-8f);
 }

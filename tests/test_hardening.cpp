@@ -135,39 +135,39 @@ TEST(Nonsense, EnmpcInvalidSettingsAreRefusedAndEveryStepFaults) {
 
 // ---- DTC and FOC -------------------------------------------------------------------------
 
-void set_drive_field(AlphaBeta<double>& i, double& speed, double& reference, int field,
-                     double value) {
-  double* fields[] = {&i.alpha, &i.beta, &speed, &reference};
+// Field 0..3 of what DTC and FOC read: i_alpha, i_beta, v, w(k).
+void set_drive_field(LimMeasurement<double>& in, int field, double value) {
+  double* fields[] = {&in.measured.i_alpha, &in.measured.i_beta, &in.measured.v, &in.w[0]};
   *fields[field] = value;
 }
 
 TEST(Nonsense, DtcNonFiniteAbsurdAndNegativeInput) {
   Dtc<double> c{DtcParams<double>{}};
-  for (int k = 0; k < 10; ++k) ASSERT_FALSE(c.step({{8, -3}, 1.95, 2.0}).fault);
+  for (int k = 0; k < 10; ++k) ASSERT_FALSE(c.step(measured_current_and_speed<double>({8, -3}, 1.95, 2.0)).fault);
   for (int field = 0; field < 4; ++field) {
     for (double bad : kNonFinite) {
-      DtcInput<double> in{{8, -3}, 1.95, 2.0};
-      set_drive_field(in.current, in.speed, in.speed_reference, field, bad);
+      Dtc<double>::Input in = measured_current_and_speed<double>({8, -3}, 1.95, 2.0);
+      set_drive_field(in, field, bad);
       const DtcDecision<double> d = c.step(in);
       EXPECT_TRUE(d.fault) << field << " " << bad;
       EXPECT_TRUE(d.switch_state == kZeroLow || d.switch_state == kZeroHigh);
     }
     for (double bad : kAbsurd) {
-      DtcInput<double> in{{8, -3}, 1.95, 2.0};
-      set_drive_field(in.current, in.speed, in.speed_reference, field, bad);
+      Dtc<double>::Input in = measured_current_and_speed<double>({8, -3}, 1.95, 2.0);
+      set_drive_field(in, field, bad);
       const DtcDecision<double> d = c.step(in);
       EXPECT_LT(d.switch_state, kSwitchStateCount);
       EXPECT_GE(d.sector, 0);
       EXPECT_LT(d.sector, 6);
     }
   }
-  for (int k = 0; k < 5; ++k) EXPECT_LT(c.step({{-8, 3}, -1.95, -2.0}).switch_state, 8);
-  EXPECT_FALSE(c.step({{8, -3}, 1.95, 2.0}).fault);
+  for (int k = 0; k < 5; ++k) EXPECT_LT(c.step(measured_current_and_speed<double>({-8, 3}, -1.95, -2.0)).switch_state, 8);
+  EXPECT_FALSE(c.step(measured_current_and_speed<double>({8, -3}, 1.95, 2.0)).fault);
   DtcParams<double> zero_inductance;
   zero_inductance.model.Lr = 0;
   Dtc<double> refused;
   EXPECT_NE(refused.configure(zero_inductance), Error::kNone);
-  EXPECT_TRUE(refused.step({{8, -3}, 1.95, 2.0}).fault);
+  EXPECT_TRUE(refused.step(measured_current_and_speed<double>({8, -3}, 1.95, 2.0)).fault);
 }
 
 void expect_valid_pattern(const Foc<double>& c, const FocDecision<double>& d) {
@@ -185,23 +185,23 @@ void expect_valid_pattern(const Foc<double>& c, const FocDecision<double>& d) {
 
 TEST(Nonsense, FocNonFiniteAbsurdAndNegativeInput) {
   Foc<double> c{FocParams<double>{}};
-  for (int k = 0; k < 10; ++k) ASSERT_FALSE(c.step({{8, -3}, 1.95, 2.0}).fault);
+  for (int k = 0; k < 10; ++k) ASSERT_FALSE(c.step(measured_current_and_speed<double>({8, -3}, 1.95, 2.0)).fault);
   for (int field = 0; field < 4; ++field) {
     for (double bad : kNonFinite) {
-      FocInput<double> in{{8, -3}, 1.95, 2.0};
-      set_drive_field(in.current, in.speed, in.speed_reference, field, bad);
+      Foc<double>::Input in = measured_current_and_speed<double>({8, -3}, 1.95, 2.0);
+      set_drive_field(in, field, bad);
       const FocDecision<double> d = c.step(in);
       EXPECT_TRUE(d.fault) << field << " " << bad;
       expect_valid_pattern(c, d);
     }
     for (double bad : kAbsurd) {
-      FocInput<double> in{{8, -3}, 1.95, 2.0};
-      set_drive_field(in.current, in.speed, in.speed_reference, field, bad);
+      Foc<double>::Input in = measured_current_and_speed<double>({8, -3}, 1.95, 2.0);
+      set_drive_field(in, field, bad);
       expect_valid_pattern(c, c.step(in));
     }
   }
-  for (int k = 0; k < 5; ++k) expect_valid_pattern(c, c.step({{-8, 3}, -1.95, -2.0}));
-  const FocDecision<double> d = c.step({{8, -3}, 1.95, 2.0});
+  for (int k = 0; k < 5; ++k) expect_valid_pattern(c, c.step(measured_current_and_speed<double>({-8, 3}, -1.95, -2.0)));
+  const FocDecision<double> d = c.step(measured_current_and_speed<double>({8, -3}, 1.95, 2.0));
   EXPECT_FALSE(d.fault) << "does not recover";
   expect_valid_pattern(c, d);
 }
@@ -216,15 +216,15 @@ TEST(Nonsense, RegressionFocAngleOverflowFaultsAndKeepsTheAngle) {
   p.force_max = 8.66497e-275;
   Foc<double> c;
   ASSERT_EQ(c.configure(p), Error::kNone);
-  (void)c.step({{-3.99902, 2.0828e-273}, 0, 0.0400391});
-  const FocDecision<double> d = c.step({{-1e300, -1e300}, -1e300, -1e300});
+  (void)c.step(measured_current_and_speed<double>({-3.99902, 2.0828e-273}, 0, 0.0400391));
+  const FocDecision<double> d = c.step(measured_current_and_speed<double>({-1e300, -1e300}, -1e300, -1e300));
   EXPECT_TRUE(d.fault);
   expect_valid_pattern(c, d);
-  expect_valid_pattern(c, c.step({{20, 0}, 0, 0}));
+  expect_valid_pattern(c, c.step(measured_current_and_speed<double>({20, 0}, 0, 0)));
 
   Foc<double> fast{FocParams<double>{}};  // the same with the default carrier
-  EXPECT_TRUE(fast.step({{8, -3}, 1e307, 2.0}).fault);
-  expect_valid_pattern(fast, fast.step({{8, -3}, 1.95, 2.0}));
+  EXPECT_TRUE(fast.step(measured_current_and_speed<double>({8, -3}, 1e307, 2.0)).fault);
+  expect_valid_pattern(fast, fast.step(measured_current_and_speed<double>({8, -3}, 1.95, 2.0)));
 }
 
 // Found by fuzz_controllers (regression_foc_subnormal_carrier): a subnormal carrier frequency
@@ -235,9 +235,9 @@ TEST(Nonsense, RegressionFocSubnormalCarrierIsRefused) {
   p.carrier_frequency = 5.12279e-314;
   Foc<double> c;
   EXPECT_EQ(c.configure(p), Error::kFocNonPositiveCarrier);
-  const FocDecision<double> d = c.step({{78.7, 0}, 1e300, kInf});
+  const FocDecision<double> d = c.step(measured_current_and_speed<double>({78.7, 0}, 1e300, kInf));
   EXPECT_TRUE(d.fault);
-  EXPECT_TRUE(c.step({{5.8e-275, 0}, 0, 0}).fault);
+  EXPECT_TRUE(c.step(measured_current_and_speed<double>({5.8e-275, 0}, 0, 0)).fault);
   EXPECT_TRUE(std::isfinite(c.angle()));
 }
 
@@ -246,16 +246,16 @@ TEST(Nonsense, RegressionFocSubnormalCarrierIsRefused) {
 // UBSan) on that and every later step. Now the step faults and the integral restarts.
 TEST(Nonsense, RegressionDtcFluxOverflowFaultsAndRecovers) {
   Dtc<double> c{DtcParams<double>{}};
-  (void)c.step({{-63.7, 1.4e87}, 9.7e-309, 9.8e-309});
+  (void)c.step(measured_current_and_speed<double>({-63.7, 1.4e87}, 9.7e-309, 9.8e-309));
   DtcDecision<double> d{};
   int faults = 0;
   for (int k = 0; k < 4; ++k) {
-    d = c.step({{1e308, -1e308}, 0, 0});
+    d = c.step(measured_current_and_speed<double>({1e308, -1e308}, 0, 0));
     faults += d.fault;
     EXPECT_LT(d.switch_state, kSwitchStateCount);
   }
   EXPECT_GE(faults, 1);
-  for (int k = 0; k < 3; ++k) d = c.step({{8, -3}, 1.95, 2.0});
+  for (int k = 0; k < 3; ++k) d = c.step(measured_current_and_speed<double>({8, -3}, 1.95, 2.0));
   EXPECT_FALSE(d.fault);
   EXPECT_TRUE(std::isfinite(c.primary_flux().alpha));
   EXPECT_EQ(sector_of(AlphaBeta<double>{kNan, 0}), 0);

@@ -384,7 +384,7 @@ LoopFigures foc_lim_loop(const M& plant, const FocParams<double>& params, Refere
   int count = 0;
   for (int k = 0; k < int(std::lround(duration / tc)); ++k) {
     const double t = k * tc;
-    const FocDecision<double> d = foc.step({{x.i_alpha, x.i_beta}, x.v, w(t)});
+    const FocDecision<double> d = foc.step(measured_current_and_speed<double>({x.i_alpha, x.i_beta}, x.v, w(t)));
     for (int s = 0; s < d.pattern.count; ++s) {
       const auto& seg = d.pattern.segments[s];
       const AlphaBeta<double> v = primary_voltage(kSwitchStates[seg.state], params.vdc);
@@ -415,7 +415,7 @@ LoopFigures dtc_lim_loop(const M& plant, const DtcParams<double>& params, Refere
   SwitchIndex previous = kZeroLow;
   for (int k = 0; k < int(std::lround(duration / params.Ts)); ++k) {
     const double t = k * params.Ts;
-    const DtcDecision<double> d = dtc.step({{x.i_alpha, x.i_beta}, x.v, w(t)});
+    const DtcDecision<double> d = dtc.step(measured_current_and_speed<double>({x.i_alpha, x.i_beta}, x.v, w(t)));
     transitions_total += transitions(previous, d.switch_state);
     previous = d.switch_state;
     const AlphaBeta<double> v = primary_voltage(kSwitchStates[d.switch_state], params.vdc);
@@ -598,7 +598,9 @@ FocFigures foc_loop(const PmsmMachine<double>& plant, const PmsmFocParams<double
   int count = 0;
   for (int k = 0; k < periods; ++k) {
     const double t = k * tc;
-    PmsmFocInput<double> input{plant.primary_current(x), x.omega_m, x.theta_e, w(t)};
+    PmsmFoc<double>::Input input;
+    input.measured = x;  // the encoder's angle and the phase currents: the state itself
+    input.w[0] = w(t);
     const PmsmFocDecision<double> d = foc.step(input);
     for (int s = 0; s < d.pattern.count; ++s) {
       const auto& seg = d.pattern.segments[s];
@@ -713,8 +715,8 @@ TEST(Pmsm, MtpaIsTheMinimumCurrentForTheTorque) {
   params.speed_bandwidth = 1;  // tiny integral: T* ~ Kp e
   PmsmFoc<double> foc(params);
   const auto& m = params.model;
-  PmsmFocInput<double> input{{0, 0}, 0.0, 0.0, 0.0};
-  input.speed_reference = 40.0 / (2 * m.J * 1.0);  // T* = Kp e = 40 N m
+  PmsmFoc<double>::Input input;
+  input.w[0] = 40.0 / (2 * m.J * 1.0);  // T* = Kp e = 40 N m
   const PmsmFocDecision<double> d = foc.step(input);
   const double torque = d.torque_reference;
   ASSERT_NEAR(torque, 40.0, 0.5);
@@ -748,7 +750,10 @@ TEST(Pmsm, FeedForwardHoldsZeroCurrentForOnePeriod) {
     const PmsmMachine<double> plant(held);
     const double omega_m = model.surface() ? 150.0 : 300.0;
     PmsmState<double> x{0, 0, omega_m, 0.7};
-    const PmsmFocDecision<double> d = foc.step({plant.primary_current(x), omega_m, 0.7, omega_m});
+    PmsmFoc<double>::Input input;
+    input.measured = x;
+    input.w[0] = omega_m;
+    const PmsmFocDecision<double> d = foc.step(input);
     ASSERT_FALSE(d.fault);
     for (int s = 0; s < d.pattern.count; ++s) {
       const auto& seg = d.pattern.segments[s];
@@ -765,7 +770,10 @@ TEST(Pmsm, FeedForwardHoldsZeroCurrentForOnePeriod) {
 
 TEST(Pmsm, FocGivenNonsenseReturnsAZeroVectorAndAFault) {
   PmsmFoc<double> foc(PmsmFocParams<double>{});
-  const PmsmFocDecision<double> d = foc.step({{std::nan(""), 0}, 0, 0, 10});
+  PmsmFoc<double>::Input nonsense;
+  nonsense.measured.i_d = std::nan("");
+  nonsense.w[0] = 10;
+  const PmsmFocDecision<double> d = foc.step(nonsense);
   EXPECT_TRUE(d.fault);
   EXPECT_EQ(d.pattern.count, 1);
   EXPECT_EQ(d.pattern.segments[0].state, kZeroLow);
@@ -814,7 +822,10 @@ TEST(NoHeap, MachinesAndPmsmFocStep) {
     input.w.fill(60.0);
     const EnmpcDecision<double> d = enmpc.step(input);
     b = rk4_step(induction, b, primary_voltage(kSwitchStates[d.switch_state], 400.0), 5.0, 1e-4);
-    const PmsmFocDecision<double> f = foc.step({pmsm.primary_current(c), c.omega_m, c.theta_e, 60});
+    PmsmFoc<double>::Input measured;
+    measured.measured = c;
+    measured.w[0] = 60;
+    const PmsmFocDecision<double> f = foc.step(measured);
     c = rk4_step(pmsm, c, f.voltage_applied, 10.0, 2e-4);
   }
   EXPECT_EQ(count.allocations(), 0u);

@@ -89,8 +89,8 @@ TEST(NoHeap, DtcAndFocStep) {
   for (int k = 0; k < 500; ++k) {
     const LimState<double> x = measured(k);
     const double speed = k % 100 == 99 ? std::numeric_limits<double>::infinity() : x.v;
-    (void)dtc.step({{x.i_alpha, x.i_beta}, speed, 2.0});
-    (void)foc.step({{x.i_alpha, x.i_beta}, speed, 2.0});
+    (void)dtc.step(measured_current_and_speed<double>({x.i_alpha, x.i_beta}, speed, 2.0));
+    (void)foc.step(measured_current_and_speed<double>({x.i_alpha, x.i_beta}, speed, 2.0));
   }
   EXPECT_EQ(count.allocations(), 0u);
 }

@@ -69,10 +69,15 @@ TEST(PluginTables, TheDefaultsComeFirstEachTypeOnceAndTheControllersRunWhereThei
   const auto runs_on = [](const char* controller, const char* machine, const char* converter) {
     return find_controller(controller)->runs_on(machine, converter);
   };
-  // ENMPC's generic search runs on every pair.
+  // ENMPC: its fast search on every LIM-structured machine on two levels, its generic search on
+  // the LIM and the PMSM on every converter; not the end effects or the induction machine on the
+  // NPC (there it would not start the machine).
   for (const MachineEntry& m : machine_entries())
-    for (const ConverterEntry& c : converter_entries())
-      EXPECT_TRUE(runs_on("enmpc", m.type, c.type)) << m.type << " " << c.type;
+    for (const ConverterEntry& c : converter_entries()) {
+      const std::string machine = m.type, converter = c.type;
+      const bool expected = converter == "2l" || machine == "lim" || machine == "pmsm";
+      EXPECT_EQ(runs_on("enmpc", m.type, c.type), expected) << m.type << " " << c.type;
+    }
   // DTC and FOC need the two-level inverter; DTC the LIM's state, FOC that or the PMSM's.
   for (const char* machine : {"lim", "lim-end-effects", "induction"}) {
     EXPECT_TRUE(runs_on("dtc", machine, "2l")) << machine;
@@ -200,7 +205,9 @@ std::vector<Key> every_key() {
   std::vector<Key> keys;
   for (const MachineEntry& m : machine_entries()) {
     for (const Setting& row : m.settings) keys.push_back({"machine", &row, m.type});
-    for (const Setting& row : m.settings) keys.push_back({"plant", &row, m.type});
+    // [plant] takes the machine's numbers (a choice, the PMSM's variant, picks the machine).
+    for (const Setting& row : m.settings)
+      if (row.kind != SettingKind::kChoice) keys.push_back({"plant", &row, m.type});
     if (m.has_rs_scale) {
       Scenario probe;
       select_machine(probe, m.type);

@@ -195,10 +195,13 @@ TEST(Plugins, TheLimOnTheNpcInverterTracksUnderEnmpcOnly) {
   EXPECT_EQ(validate(s).rfind("converter npc3: ENMPC's generic search has objective (13) only", 0),
             0u);
   s.controller.set("formulation", "paper");
-  // ENMPC's generic search runs on every machine x converter, the LIM with end effects on the
-  // NPC inverter included.
+  // Not the LIM with end effects on the NPC inverter (its plain-LIM model under the two-level
+  // tuning does not start it).
   select_machine(s, "lim-end-effects");
-  EXPECT_EQ(validate(s), "");
+  EXPECT_EQ(validate(s).rfind("controller enmpc does not run on machine lim-end-effects with "
+                              "converter npc3",
+                              0),
+            0u);
 }
 
 TEST(Plugins, TheNpcScenarioFileRuns) {

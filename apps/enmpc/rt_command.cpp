@@ -81,9 +81,15 @@ std::string check_rt_options(const RtOptions& o) {
   for (const auto& [flag, value] :
        {std::pair{"--duration", o.duration}, std::pair{"--nu", static_cast<double>(o.nu)},
         std::pair{"--speed", o.speed},
-        std::pair{"--node-budget", static_cast<double>(o.node_budget)}})
-    if (std::string e = sim::check_number(sim::number_setting_of_flag(flag), value); !e.empty())
+        std::pair{"--node-budget", static_cast<double>(o.node_budget)}}) {
+    // --node-budget is ENMPC's controller.node_budget (a file key, no flag of `run`).
+    const sim::NumberSetting& s =
+        std::string(flag) == "--node-budget"
+            ? sim::number_setting_of_key("controller.node_budget", "enmpc")
+            : sim::number_setting_of_flag(flag);
+    if (std::string e = sim::check_number(s, value); !e.empty())
       return fmt::format("{} {}", flag, e);
+  }
   const double Ts = sim::controller_params(sim::experiment(o.speed, o.nu)).Ts;
   if (o.duration < Ts * (1 - 1e-9) || std::llround(o.duration / Ts) < 1)
     return fmt::format("--duration must cover at least one period Ts: in [{}, 3600] s (got {} s)",

@@ -1,6 +1,8 @@
 #include "run_options.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <set>
 #include <sstream>
 
@@ -69,6 +71,21 @@ std::string owners_text(const std::vector<std::pair<std::string, std::string>>& 
   return fmt::format("{}", fmt::join(parts, ", "));
 }
 
+// Whether all of `text` is a number (strtod reads it to the end).
+bool is_number(const std::string& text) {
+  char* end = nullptr;
+  std::strtod(text.c_str(), &end);
+  return !text.empty() && end == text.c_str() + text.size();
+}
+
+// "enmpc, dtc, foc or lmpc".
+std::string controller_alternatives() {
+  const std::vector<std::string> types = sim::controller_types();
+  std::vector<const char*> names;
+  for (const std::string& t : types) names.push_back(t.c_str());
+  return sim::alternatives(names);
+}
+
 }  // namespace
 
 void add_run_options(CLI::App& cmd, RunOptions& o) {
@@ -105,7 +122,7 @@ void add_run_options(CLI::App& cmd, RunOptions& o) {
   o.options["--controller"] =
       cmd.add_option("--controller", o.controller,
                      fmt::format("Controller of the default experiment (no scenario file): {}",
-                                 fmt::join(sim::controller_types(), ", ")))
+                                 controller_alternatives()))
           ->capture_default_str()
           ->group("Experiment");
 
@@ -178,13 +195,18 @@ std::string runs_from(const RunOptions& o, sim::ScenarioFile& file) {
   // flag. Speeds and loads in the units of the machine (--machine, else the LIM's); with a
   // scenario file that names its own machine they are checked once it is read (below).
   const std::string flag_machine = given(o, "--machine") ? o.values.at("--machine") : "lim";
+  // A flag several plug-ins share (--nu of ENMPC and LMPC) has each owner's range: here only
+  // that its text is a number; the range of the run's own is checked where it is applied.
   for (const sim::NumberSetting& s : sim::number_settings())
     if (s.flag && given(o, s.flag) && !s.is_list()) {
       if (!o.scenario_file.empty() && !given(o, "--machine") && sim::has_machine_range(s)) continue;
       double value = 0;
       const sim::NumberSetting range = sim::range_for_machine(s, flag_machine);
-      if (std::string e = sim::check_number_text(range, o.values.at(s.flag), value); !e.empty())
-        return fmt::format("{} {}", s.flag, e);
+      const std::string& text = o.values.at(s.flag);
+      std::string e = sim::check_number_text(range, text, value);
+      if (sim::numbers_with_flag(s.flag).size() > 1 && std::isfinite(value) && is_number(text))
+        e.clear();  // a number: its range is the run's controller's, checked when applied
+      if (!e.empty()) return fmt::format("{} {}", s.flag, e);
     }
   for (const sim::ChoiceSetting& s : sim::choice_settings())
     if (s.flag && given(o, s.flag))
@@ -194,8 +216,8 @@ std::string runs_from(const RunOptions& o, sim::ScenarioFile& file) {
   const bool controller_given = given(o, "--controller");
   const sim::ControllerEntry* controller = sim::find_controller(o.controller);
   if (controller_given && !controller)
-    return fmt::format("--controller must be {} (got {})",
-                       fmt::join(sim::controller_types(), ", "), sim::one_line(o.controller));
+    return fmt::format("--controller must be {} (got {})", controller_alternatives(),
+                       sim::one_line(o.controller));
   if (controller_given && !o.scenario_file.empty())
     return "--controller selects the default experiment's controller; a scenario file names its "
            "own in [[controller]] tables";

@@ -28,6 +28,7 @@
 #include "enmpc/estimation/stator_flux_estimator.hpp"
 #include "enmpc/estimation/voltage_model_flux_estimator.hpp"
 
+#include "enmpc/control/controller.hpp"
 #include "enmpc/control/dtc.hpp"
 #include "enmpc/control/enmpc.hpp"
 #include "enmpc/control/enmpc_params.hpp"
@@ -40,6 +41,7 @@
 #include "enmpc/control/lmpc_active_set.hpp"
 #include "enmpc/control/lmpc_model.hpp"
 #include "enmpc/control/lmpc_params.hpp"
+#include "enmpc/control/lim_measurement.hpp"
 #include "enmpc/control/lmpc_qp.hpp"
 #include "enmpc/control/pi_controller.hpp"
 #include "enmpc/control/pmsm_foc.hpp"

@@ -72,6 +72,7 @@ std::string check_table(const char* table, const char* type, std::span<const Set
                         const PluginSettings& given, bool with_rs_scale) {
   for (const auto& [key, value] : given.values) {
     const Setting* s = find_setting(settings, key);
+    if (s && with_rs_scale && s->kind == SettingKind::kChoice) s = nullptr;  // [plant]: numbers
     if (!s && with_rs_scale && key == kRsScale.key) s = &kRsScale;
     if (!s) {
       const std::string keys = key_list(settings, with_rs_scale);
@@ -134,7 +135,10 @@ const Setting* find_plugin_setting(const Scenario& run, const std::string& table
     const MachineEntry* e = find_machine(run.machine.type);
     if (!e) return nullptr;
     if (table == "plant" && key == kRsScale.key) return &kRsScale;
-    return find_setting(e->settings, key);
+    const Setting* s = find_setting(e->settings, key);
+    // The plant deviates in numbers; a choice (the PMSM's variant) picks the machine itself.
+    if (s && table == "plant" && s->kind == SettingKind::kChoice) return nullptr;
+    return s;
   }
   if (table == "converter") {
     const ConverterEntry* e = find_converter(run.converter.type);

@@ -166,7 +166,9 @@ const Views& views() {
                          [](const S& s) { return s.converter.type; }});
     for (const MachineEntry& m : machine_entries()) {
       for (const Setting& row : m.settings) v.add(row, SettingTable::kMachine, m.type);
-      for (const Setting& row : m.settings) v.add(row, SettingTable::kPlant, m.type);
+      // The plant deviates in numbers; a choice (the PMSM's variant) picks the machine itself.
+      for (const Setting& row : m.settings)
+        if (row.kind != SettingKind::kChoice) v.add(row, SettingTable::kPlant, m.type);
       if (m.has_rs_scale) {
         v.add(kRsScale, SettingTable::kPlant, m.type);
         v.numbers.back().flag = "--rs-scale";

@@ -311,8 +311,13 @@ struct EnmpcPlugin {
   }
   static double period(const S& s) { return s.params.Ts; }
 
+  // The fast search on the LIM family on two levels; the generic search on the machines it is
+  // tuned for (the LIM and the PMSM) on any converter. (On the end effects or the induction
+  // machine with the NPC it would predict with their plain-LIM model under settings tuned for
+  // the two-level inverter, and does not start the machine: refused rather than misleading.)
   template <class MP, class CP>
-  static constexpr bool kRunsOn = true;  // the generic search runs on every pair
+  static constexpr bool kRunsOn = (LimStructuredPlugin<MP> && std::is_same_v<CP, TwoLevelPlugin>) ||
+                                  std::is_same_v<MP, LimPlugin> || std::is_same_v<MP, PmsmPlugin>;
 
   template <class MP, class CP>
   static auto make(const Scenario& scenario, const S& s,
