@@ -60,7 +60,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     require(csv.size() == rows.size() + 1);
     for (std::size_t i = 0; i < rows.size(); ++i) {
       require(csv[i + 1].size() == csv[0].size());
-      require(csv[i + 1][0] == rows[i].label);
+      // A label a spreadsheet would run reads back as text: with a leading ' (csv_text).
+      const bool formula = !rows[i].label.empty() &&
+                           std::string("=+-@\t\r").find(rows[i].label[0]) != std::string::npos;
+      require(csv[i + 1][0] == (formula ? "'" : "") + rows[i].label);
     }
   }
   for (enmpc::sim::Scenario run : file.runs) {

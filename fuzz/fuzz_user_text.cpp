@@ -52,6 +52,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   const auto rows = enmpc::test::read_csv(csv_field(a) + "," + csv_field(b) + ",x\n");
   require(rows.size() == 1 && rows[0].size() == 3 && rows[0][0] == a && rows[0][1] == b);
+  // As text: the same field, but what a spreadsheet would run as a formula starts with '.
+  const auto text = enmpc::test::read_csv(csv_text(a) + ",x\n");
+  const bool formula = !a.empty() && std::string("=+-@\t\r").find(a[0]) != std::string::npos;
+  require(text.size() == 1 && text[0].size() == 2 && text[0][0] == (formula ? "'" : "") + a);
 
   const std::string cell = markdown_cell(a);
   require(cell.find_first_of("\n\r") == std::string::npos);
@@ -66,5 +70,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   require(!folder.empty() &&
           folder.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-") == std::string::npos);
   require(one_line(a).find_first_of("\n\r") == std::string::npos);
+  // Nothing that moves a terminal's cursor: no C0, DEL or (UTF-8) C1 control.
+  const std::string line = one_line(a);
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const auto c = static_cast<unsigned char>(line[i]);
+    require(c >= 0x20 && c != 0x7f && !is_c1_control(line, i));
+  }
   return 0;
 }

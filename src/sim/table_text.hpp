@@ -11,9 +11,14 @@ namespace enmpc::sim {
 // " doubled. (Line breaks stay inside the quotes, as the RFC allows.)
 std::string csv_field(std::string_view text);
 
+// A field of user text (a label, a failure message): csv_field, but a text a spreadsheet
+// would run as a formula (one beginning with = + - @, a tab or a carriage return) gets a
+// leading ' so that it stays text (OWASP, "CSV Injection"). Numbers go through csv_field.
+std::string csv_text(std::string_view text);
+
 // A GitHub-flavoured Markdown table cell: | and \ and the inline markup characters
 // ` * _ [ ] < > # escaped with a backslash, line breaks as <br>, other control characters
-// as spaces.
+// (C0, DEL, C1) as spaces.
 std::string markdown_cell(std::string_view text);
 
 }  // namespace enmpc::sim
