@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "sim/metrics.hpp"
 #include "sim/profiles.hpp"
+#include "sim/writers.hpp"
 
 namespace enmpc::sim {
 namespace {
@@ -74,12 +77,16 @@ TEST(Metrics, SettlingTimesFromStartAndAfterTheLoadStep) {
   EXPECT_LT(m.settling_time_load, 0.035 + 1e-9);
 }
 
-TEST(Metrics, NeverSettledIsMinusOne) {
+// "Never" is no number (kNever, NaN): null in summary.json, never -1 (docs/metrics.md).
+TEST(Metrics, NeverSettledIsNoNumber) {
   Scenario s;
   const auto r = synthetic(s, [](double) { return 0.1; });
   const Metrics m = compute_metrics(s, r);
-  EXPECT_EQ(m.settling_time_start, -1);
-  EXPECT_EQ(m.settling_time_load, -1);
+  EXPECT_TRUE(std::isnan(m.settling_time_start));
+  EXPECT_TRUE(std::isnan(m.settling_time_load));
+  const nlohmann::json summary = summary_json(s, r, m);
+  EXPECT_EQ(summary["settling_time_start"].dump(), "null");  // as summary.json writes it
+  EXPECT_EQ(summary["settling_time_load"].dump(), "null");
 }
 
 }  // namespace

@@ -36,6 +36,11 @@ def trace_figures(path, model):
     return math.sqrt(i2 / n), lr / n, ls / n
 
 
+def recovery_ms(summary):
+    t = summary["load_recovery_time"]
+    return "–" if t is None else f"{t * 1e3:.1f}"  # null: never recovered (docs/metrics.md)
+
+
 def main(dirs):
     print("| speed [m/s] | baseline | transitions/s | rms [m/s] | ripple_rms [m/s] | load_dip [m/s] "
           "| load_recovery [ms] | rms current [A] | mean \\|λr\\| [Wb] | mean \\|λs\\| [Wb] |")
@@ -57,7 +62,7 @@ def main(dirs):
             speed = s["reference_breakpoints"][-1][1]
             print(f"| {speed:g} | {s['label']} | {s['transitions_per_s']:.0f} "
                   f"| {s['rms_speed_error']:.4f} | {s['ripple_rms']:.4f} | {s['load_dip']:.4f} "
-                  f"| {s['load_recovery_time'] * 1e3:.1f} | {irms:.2f} | {lr:.3f} | {ls:.3f} |")
+                  f"| {recovery_ms(s)} | {irms:.2f} | {lr:.3f} | {ls:.3f} |")
 
 
 if __name__ == "__main__":

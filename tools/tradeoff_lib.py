@@ -88,5 +88,5 @@ def run(exp, controller, extra_args=()):
     m.update(metrics_from_trace(trace, exp))
     for k in ("ripple_rms", "load_dip", "load_recovery_time"):
         if k in s:
-            m[k] = s[k]
+            m[k] = s[k] if s[k] is not None else float("nan")  # null: never recovered
     return m

@@ -127,7 +127,7 @@ def store_rows(directory, metrics="sampled"):
                 continue
             keys = ("transitions_per_s", "rms_speed_error", "ripple_rms", "load_dip",
                     "load_recovery_time")
-            m = {k: float(r[k]) for k in keys}
+            m = {k: float(r[k]) if r[k] else float("nan") for k in keys}  # "": never
             if metrics == "continuous":
                 for k in ("rms_speed_error", "ripple_rms", "load_dip"):
                     m[k] = float(r[CONTINUOUS[k]])

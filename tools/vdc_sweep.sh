@@ -13,8 +13,9 @@ for vdc in 200 250 300 350 400 450 500 550; do
     python3 - "$tmp/summary.json" "$vdc" "$speed" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
+t = lambda x: "–" if x is None else f"{x:.4f}"  # null: never settled (docs/metrics.md)
 print(f"| {sys.argv[2]} | {sys.argv[3]} | {s['transitions_per_s']:.0f} | {s['rms_speed_error']:.4f} | "
-      f"{s['max_speed_error']:.4f} | {s['settling_time_start']:.4f} | {s['settling_time_load']:.4f} | "
+      f"{s['max_speed_error']:.4f} | {t(s['settling_time_start'])} | {t(s['settling_time_load'])} | "
       f"{s['max_flux']:.3f} | {s['max_current']:.1f} |")
 PY
   done

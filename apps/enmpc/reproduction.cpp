@@ -21,7 +21,7 @@ const sim::Metrics& metrics_of(const Reproduction& r, const std::string& scenari
 }
 
 std::string seconds(double t) {
-  return t < 0 ? "never" : fmt::format("{:.3f} s", t);
+  return !(t >= 0) ? "never" : fmt::format("{:.3f} s", t);  // never: NaN (sim::kNever)
 }
 std::string percent_less(double ours, double theirs) {
   if (!(theirs > 0)) return "n/a";

@@ -10,8 +10,8 @@
 namespace enmpc::sim {
 namespace {
 
-// A continuous-time figure: NaN when its window held no period (docs/metrics.md), shown as
-// "–" in Markdown and as an empty CSV field.
+// A continuous-time figure (NaN when its window held no period) or a time that never came
+// (kNever, NaN too): "–" in Markdown and an empty CSV field (docs/metrics.md).
 std::string markdown_figure(double x, int decimals = 5) {
   return std::isfinite(x) ? fmt::format("{:.{}f}", x, decimals) : "–";
 }
@@ -39,12 +39,13 @@ std::string comparison_markdown(const ScenarioFile& file, const std::vector<Comp
       continue;
     }
     text += fmt::format(
-        "| {} | {:.0f} | {:.0f} | {:.5f} | {:.5f} | {:.4f} | {:.4f} | {:.3f} | {:.1f} | {} | {} "
-        "| {:.5f} | {:.5f} | {:.4f} | {} | {} | {} | {} |\n",
+        "| {} | {:.0f} | {:.0f} | {:.5f} | {:.5f} | {} | {} | {:.3f} | {:.1f} | {} | {} "
+        "| {:.5f} | {:.5f} | {} | {} | {} | {} | {} |\n",
         markdown_cell(r.label) + (m.tracking ? "" : " (did not track)"), m.transitions_per_s,
-        m.device_switching_hz, m.rms_speed_error, m.max_speed_error, m.settling_time_start,
-        m.settling_time_load, m.max_flux, m.max_current, m.constraint_violations,
-        m.infeasible_steps, m.ripple_rms, m.load_dip, m.load_recovery_time,
+        m.device_switching_hz, m.rms_speed_error, m.max_speed_error,
+        markdown_figure(m.settling_time_start, 4), markdown_figure(m.settling_time_load, 4),
+        m.max_flux, m.max_current, m.constraint_violations, m.infeasible_steps, m.ripple_rms,
+        m.load_dip, markdown_figure(m.load_recovery_time, 4),
         markdown_figure(m.rms_speed_error_continuous), markdown_figure(m.ripple_rms_continuous),
         markdown_figure(m.load_dip_continuous), markdown_figure(m.rms_current, 2));
   }
@@ -60,14 +61,15 @@ std::string comparison_csv(const std::vector<ComparisonRow>& rows) {
   for (const ComparisonRow& r : rows) {
     const Metrics& m = r.metrics;
     text += fmt::format(
-        "{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{},{:.9g},{:.9g},{:."
-        "9g},{},{},{},{}\n",
-        csv_field(r.label), r.failed ? "failed" : "ok", m.transitions_per_s, m.device_switching_hz,
-        m.rms_speed_error, m.max_speed_error, m.settling_time_start, m.settling_time_load,
-        m.max_flux, m.max_current, m.constraint_violations, m.infeasible_steps, m.tracking,
-        m.ripple_rms, m.load_dip, m.load_recovery_time, csv_figure(m.rms_speed_error_continuous),
-        csv_figure(m.ripple_rms_continuous), csv_figure(m.load_dip_continuous),
-        csv_figure(m.rms_current));
+        "{},{},{:.9g},{:.9g},{:.9g},{:.9g},{},{},{:.9g},{:.9g},{},{},{},{:.9g},{:.9g},{},{},{},{},{"
+        "}"
+        "\n",
+        csv_text(r.label), r.failed ? "failed" : "ok", m.transitions_per_s, m.device_switching_hz,
+        m.rms_speed_error, m.max_speed_error, csv_figure(m.settling_time_start),
+        csv_figure(m.settling_time_load), m.max_flux, m.max_current, m.constraint_violations,
+        m.infeasible_steps, m.tracking, m.ripple_rms, m.load_dip, csv_figure(m.load_recovery_time),
+        csv_figure(m.rms_speed_error_continuous), csv_figure(m.ripple_rms_continuous),
+        csv_figure(m.load_dip_continuous), csv_figure(m.rms_current));
   }
   return text;
 }

@@ -60,7 +60,7 @@ DisturbanceFigures DisturbanceAccumulator::finish() const {
   if (last_outside < 0) {
     f.load_recovery_time = 0;
   } else if (static_cast<std::size_t>(last_outside) + 1 >= mean_.size()) {
-    f.load_recovery_time = -1;
+    f.load_recovery_time = kNever;
   } else {
     f.load_recovery_time = t_[static_cast<std::size_t>(last_outside) + 1] - load_time_;
   }

@@ -12,10 +12,15 @@
 
 namespace enmpc::sim {
 
+// A time that never came (never settled, never recovered): NaN, so that it can enter no mean,
+// front or percentile as a number. summary.json writes null, comparison.md "–", CSV an empty
+// cell; a sweep stores NULL (docs/metrics.md).
+inline constexpr double kNever = std::numeric_limits<double>::quiet_NaN();
+
 struct DisturbanceFigures {
   double ripple_rms = 0;          // [m/s]; 0 if no row is left outside the exclusions
   double load_dip = 0;            // [m/s]; 0 without a load step
-  double load_recovery_time = 0;  // [s]; 0 without a load step, -1 if not recovered in time
+  double load_recovery_time = 0;  // [s]; 0 without a load step, kNever if not recovered in time
   // Continuous time: NaN (summary.json null) when no period falls in the window, the load
   // step's included (none without a step).
   double ripple_rms_continuous = std::numeric_limits<double>::quiet_NaN();  // [m/s]

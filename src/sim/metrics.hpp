@@ -18,8 +18,8 @@ struct Metrics {
   double max_speed_error = 0;          // after the reference stops changing [m/s]
   double evaluation_start = 0;         // where the two errors above start [s]
   double settle_band = 0;              // half-width of the settling band [m/s]
-  double settling_time_start = 0;      // [s] from t = 0; -1 if never settled
-  double settling_time_load = 0;       // [s] after the first load step; -1 if never; 0 if no step
+  double settling_time_start = 0;      // [s] from t = 0; NaN (kNever) if never settled
+  double settling_time_load = 0;       // [s] after the first load step; NaN if never; 0 if no step
   double max_flux = 0;                 // [Wb]
   double max_current = 0;              // [A]
   double max_flux_estimate_error = 0;  // largest |lambda_r estimate - true lambda_r| [Wb]
@@ -31,7 +31,7 @@ struct Metrics {
   double nodes_per_step = 0;
   double ripple_rms = 0;          // [m/s] (docs/metrics.md)
   double load_dip = 0;            // [m/s]
-  double load_recovery_time = 0;  // [s]; -1 if not recovered within 0.25 s
+  double load_recovery_time = 0;  // [s]; NaN (kNever) if not recovered within 0.25 s
   // The same over the whole trajectory, between the control instants too (docs/metrics.md);
   // NaN (null in summary.json) when their window holds no control period.
   double rms_speed_error_continuous = std::numeric_limits<double>::quiet_NaN();  // [m/s]

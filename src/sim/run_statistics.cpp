@@ -63,12 +63,12 @@ void StatisticsAccumulator::Settling::add(double t, double windowed_error, doubl
   }
 }
 
-// 0 if the error never leaves the band, -1 if no row falls in the interval or the error is
-// still outside at its last row.
+// 0 if the error never leaves the band, kNever (NaN) if no row falls in the interval or the
+// error is still outside at its last row.
 double StatisticsAccumulator::Settling::result() const {
-  if (!any) return -1;
+  if (!any) return kNever;
   if (!outside) return 0;
-  if (!next_known) return -1;
+  if (!next_known) return kNever;
   return next_t - from;
 }
 

@@ -24,12 +24,12 @@ struct RunStatistics {
   long error_samples = 0;   // rows summed into sum_sq_error
   // Integral of (v - w)^2 over the periods of those rows, between the instants too [(m/s)^2 s].
   double sum_sq_error_continuous = 0;
-  double sum_sq_current = 0;           // integral of |i_s|^2 over the same periods [A^2 s]
-  double max_speed_error = 0;          // max |v - w| from the evaluation start [m/s]
-  double max_any_error = 0;            // max |v - w| over the whole run [m/s]
-  double settling_time_start = -1;     // [s], see docs/metrics.md
-  double settling_time_load = 0;       // [s]
-  double max_flux_estimate_error = 0;  // [Wb]
+  double sum_sq_current = 0;            // integral of |i_s|^2 over the same periods [A^2 s]
+  double max_speed_error = 0;           // max |v - w| from the evaluation start [m/s]
+  double max_any_error = 0;             // max |v - w| over the whole run [m/s]
+  double settling_time_start = kNever;  // [s], see docs/metrics.md
+  double settling_time_load = 0;        // [s]
+  double max_flux_estimate_error = 0;   // [Wb]
   TimingStats controller_ns;
   DisturbanceFigures disturbance;  // ripple_rms, load_dip, load_recovery_time
 };
