@@ -29,8 +29,13 @@ void BM_StoreInsertPerPoint(benchmark::State& state) {
       std::filesystem::temp_directory_path() /
       ("enmpc_bench_store_" + std::to_string(::getpid()) + ".sqlite");
   for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path.string() + suffix);
-  auto store =
-      SweepStore::open(path, columns, sweep_hash(spec, columns), "", spec.points, false, error);
+  const std::string hash = sweep_hash(spec, columns);
+  error = SweepStore::create(path, columns, hash, "", spec.points);
+  auto store = SweepStore::open_resume(path, columns, hash, spec.points, error);
+  if (!store) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
   long id = 0;
   for (auto _ : state) {
     row.id = id;

@@ -95,6 +95,13 @@ foreach(name test_reliability_cli test_user_input_cli)
     ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${name} enmpc)
 endforeach()
+# Reliability round 3: sweep folders, stores, pareto under hostile use (docs/HARDENING.md).
+find_package(SQLite3 REQUIRED)
+enmpc_add_test(test_sweep_reliability_cli test_sweep_reliability_cli.cpp)
+target_compile_definitions(test_sweep_reliability_cli PRIVATE
+  ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>")
+target_link_libraries(test_sweep_reliability_cli PRIVATE SQLite::SQLite3)
+add_dependencies(test_sweep_reliability_cli enmpc)
 enmpc_add_test(test_user_text test_user_text.cpp)
 add_subdirectory(headers)  # core headers stand alone; the umbrella <enmpc/enmpc.hpp> (issue 12)
 # Converters and the generic ENMPC search (issue 12, i12-npc3).

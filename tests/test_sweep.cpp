@@ -3,15 +3,22 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <set>
 
+#include "sim/one_line.hpp"
 #include "sim/sweep_pareto.hpp"
 #include "sim/sweep_random.hpp"
 #include "sim/sweep_record.hpp"
 #include "sim/sweep_spec.hpp"
 #include "sim/sweep_store.hpp"
+#include "sim/table_text.hpp"
 
 namespace {
 
@@ -235,7 +242,7 @@ TEST(SweepSpec, BadSpecsAreRefusedInOneLineNamingTheKey) {
       parse_sweep_spec("[[axis]]\nkey = \"vdc\"\nlinspace = [100, 500, 1000000]\n"
                        "[[axis]]\nkey = \"controller.pj\"\nlinspace = [0, 1, 3]\n" +
                            base,
-                       "spec.toml", big, error))
+                       "spec.toml", big, error, kMaxSweep))
       << error;
   EXPECT_GT(big.points, kLargeSweep);
 }
@@ -297,6 +304,116 @@ TEST(SweepStore, CsvIsRfc4180) {
   // Doubles in their shortest exact form.
   EXPECT_EQ(cell_text(0.1), "0.1");
   EXPECT_EQ(std::stod(cell_text(1.0 / 3.0)), 1.0 / 3.0);
+}
+
+// OWASP's list of what a spreadsheet evaluates at the start of a cell; numbers stay numbers.
+TEST(SweepStore, TextCellsASpreadsheetWouldRunStayText) {
+  for (const std::string text : {"=1+1", "+1", "-2", "@SUM(A1)", "\tx"})
+    EXPECT_EQ(csv_text(text), "'" + text) << text;
+  EXPECT_EQ(csv_text("\rx"), "\"'\rx\"");
+  EXPECT_EQ(csv_text("=a,b"), "\"'=a,b\"");
+  EXPECT_EQ(csv_text("a=b"), "a=b");
+  EXPECT_EQ(csv_text(""), "");
+  EXPECT_EQ(cell_field(Cell{-1.5}), "-1.5");
+  EXPECT_EQ(cell_field(Cell{std::int64_t{-3}}), "-3");
+  EXPECT_EQ(cell_field(Cell{std::string("-1.5")}), "'-1.5");
+  EXPECT_EQ(results_csv({"label"}, {{std::string("=cmd|' /C calc'!A0")}}),
+            "label\r\n'=cmd|' /C calc'!A0\r\n");
+}
+
+TEST(SweepStore, NoControlCharacterSurvivesOneLineOrAMarkdownCell) {
+  // ESC, BEL, DEL and the C1 control CSI (U+009B, C2 9B in UTF-8); the micro sign stays.
+  const std::string hostile =
+      "a\x1b[31mb\x07c\x7f\xc2\x9b"
+      "d\xc2\xb5";
+  for (const std::string& text : {one_line(hostile), markdown_cell(hostile)}) {
+    EXPECT_EQ(text.find_first_of("\x1b\x07\x7f"), std::string::npos) << text;
+    EXPECT_EQ(text.find("\xc2\x9b"), std::string::npos) << text;
+    EXPECT_NE(text.find("\xc2\xb5"), std::string::npos) << text;
+  }
+}
+
+// The checks of every open, on a store made by create(): what a sweep writes is read back;
+// every departure from it is refused in one line.
+TEST(SweepStore, IsTrustedOnlyAfterItsChecks) {
+  const SweepSpec spec = parsed("[[axis]]\nkey = \"vdc\"\nvalues = [380, 400]\n");
+  const SweepColumns columns = sweep_columns(spec);
+  const std::string hash = sweep_hash(spec, columns);
+  const std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                     ("enmpc_store_unit_" + std::to_string(::getpid()) + ".sqlite");
+  std::filesystem::remove(path);
+  ASSERT_EQ(SweepStore::create(path, columns, hash, spec.text, spec.points), "");
+  EXPECT_NE(SweepStore::create(path, columns, hash, spec.text, spec.points), "");  // O_EXCL
+  std::string error;
+  {
+    auto store = SweepStore::open_resume(path, columns, hash, spec.points, error);
+    ASSERT_TRUE(store) << error;
+    PointRecord row = run_point(spec, columns, 1, "", error);
+    ASSERT_TRUE(store->insert(row, error)) << error;
+    std::vector<long> final_ids, rerun;
+    ASSERT_TRUE(store->stored_ids(final_ids, rerun, error));
+    EXPECT_EQ(final_ids, std::vector<long>{1});
+    EXPECT_TRUE(rerun.empty());
+    EXPECT_FALSE(store->insert(row, error));  // a point stored twice is an error
+    EXPECT_EQ(error.find('\n'), std::string::npos);
+    store->finish();
+  }
+  // Another spec, another point count.
+  EXPECT_FALSE(SweepStore::open_resume(path, columns, "0000000000000000", spec.points, error));
+  EXPECT_NE(error.find("different spec"), std::string::npos) << error;
+  EXPECT_FALSE(SweepStore::open_resume(path, columns, hash, spec.points + 1, error));
+  // Read from the file and from its bytes alike.
+  auto read = SweepStore::open_read(path, error);
+  ASSERT_TRUE(read) << error;
+  EXPECT_EQ(read->points(), spec.points);
+  std::vector<std::vector<Cell>> rows;
+  ASSERT_TRUE(read->rows(rows, error)) << error;
+  ASSERT_EQ(rows.size(), 1u);
+  read.reset();
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  auto copy = SweepStore::open_bytes(bytes, "copy", error);
+  ASSERT_TRUE(copy) << error;
+  std::vector<std::vector<Cell>> copied;
+  ASSERT_TRUE(copy->rows(copied, error)) << error;
+  EXPECT_EQ(copied, rows);
+  // Not a database: refused before SQLite sees it.
+  EXPECT_FALSE(SweepStore::open_bytes(std::string(4096, '\0'), "zeros", error));
+  EXPECT_NE(error.find("not an SQLite file"), std::string::npos) << error;
+  std::filesystem::remove(path);
+}
+
+TEST(SweepSpec, TheSizeIsCheckedBeforeAnySampleIsDrawn) {
+  const std::string lhs =
+      "mode = \"lhs\"\nsamples = 900000000\n[[axis]]\nkey = \"vdc\"\nrange = [300, 500]\n";
+  // 2.7e9 points over three families: refused at once (drawn, they would take 21 GB).
+  const std::string e = refused_with(lhs);
+  EXPECT_NE(e.find("at most 1000000000"), std::string::npos) << e;
+  SweepSpec spec;
+  std::string error;
+  EXPECT_FALSE(
+      parse_sweep_spec("mode = \"lhs\"\nsamples = 2000000\n[[axis]]\nkey = "
+                       "\"controller.pj\"\nrange = [1, 10]\n" +
+                           std::string(kBase),
+                       "spec.toml", spec, error));
+  EXPECT_NE(error.find("pass --yes"), std::string::npos) << error;
+}
+
+TEST(SweepSpec, CheckPointsReportsItsProgress) {
+  const SweepSpec spec =
+      parsed("[[axis]]\nkey = \"vdc\"\nlinspace = [300, 500, 5000]\n[montecarlo]\nsamples = 3\n");
+  long calls = 0, last_checked = -1, last_total = -1;
+  EXPECT_EQ(check_points(spec,
+                         [&](long checked, long total) {
+                           ++calls;
+                           last_checked = checked;
+                           last_total = total;
+                         }),
+            "");
+  // Each design's first Monte-Carlo sample only: 3 families x 5000 designs.
+  EXPECT_EQ(last_total, 15000);
+  EXPECT_EQ(last_checked, 15000);
+  EXPECT_GE(calls, 4);
 }
 
 TEST(SweepRecord, CborRoundTripIsExact) {

@@ -9,6 +9,17 @@
 
 namespace enmpc::app {
 
+std::string GnuplotRun::error_line() const {
+  std::istringstream in(log);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (line.find("\" line ") != std::string::npos && line.find(':') != std::string::npos)
+      return line;
+    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
+  }
+  return last;
+}
+
 GnuplotRun run_gnuplot(const std::filesystem::path& folder, const std::string& script_name) {
   GnuplotRun outcome;
   const std::string log = (folder / "gnuplot.log").string();
@@ -16,7 +27,8 @@ GnuplotRun run_gnuplot(const std::filesystem::path& folder, const std::string& s
   const pid_t child = fork();
   if (child < 0) return outcome;
   if (child == 0) {
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    unlink(log.c_str());
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW, 0644);
     if (fd >= 0) {
       dup2(fd, STDOUT_FILENO);
       dup2(fd, STDERR_FILENO);

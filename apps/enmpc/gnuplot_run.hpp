@@ -12,8 +12,12 @@ struct GnuplotRun {
   bool found = false;  // gnuplot is installed
   bool ok = false;     // and exited 0
   std::string log;     // its messages
+  // The line of the log that says why it failed ("pareto.gp" line 9: ...), else its last line.
+  std::string error_line() const;
 };
 
+// The log is folder/gnuplot.log, created afresh (never through a link); it is removed when
+// gnuplot succeeds.
 GnuplotRun run_gnuplot(const std::filesystem::path& folder, const std::string& script_name);
 
 }  // namespace enmpc::app

@@ -1,17 +1,23 @@
 #include "pareto_command.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <regex>
+#include <set>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "gnuplot_run.hpp"
 #include "sim/one_line.hpp"
+#include "sim/result_folder.hpp"
+#include "sim/sweep_folder.hpp"
 #include "sim/sweep_pareto.hpp"
 #include "sim/sweep_store.hpp"
+#include "sim/table_text.hpp"
 #include "sim/writers.hpp"
 
 namespace enmpc::app {
@@ -123,20 +129,105 @@ bool is_operating_point(const Table& t, const std::vector<Cell>& row) {
   return matches(t, row, defaults, "controller");
 }
 
-std::string write_or(const fs::path& path, const std::string& text, std::string& error) {
-  if (error.empty()) error = sim::write_file_atomically(path, text);
-  return error;
+// Everything pareto writes goes into a fresh folder inside DIR, made by this process (nothing
+// planted there can be followed); gnuplot runs in it; each finished file is then renamed into
+// DIR (a rename replaces a link, never follows it). The staging folder goes whatever happens,
+// so no *.partial figure is ever left.
+class Outputs {
+ public:
+  Outputs(const Outputs&) = delete;
+  Outputs& operator=(const Outputs&) = delete;
+  explicit Outputs(fs::path dir) : dir_(std::move(dir)) {}
+  ~Outputs() {
+    std::error_code ignored;
+    if (!staging_.empty()) fs::remove_all(staging_, ignored);
+  }
+  std::string open() { return sim::make_fresh_folder(dir_, ".pareto-staging", staging_); }
+  const fs::path& staging() const { return staging_; }
+  const fs::path& dir() const { return dir_; }
+
+  void write(const std::string& name, const std::string& text) {
+    if (error_.empty()) error_ = sim::write_file_atomically(staging_ / name, text);
+    written_.insert(name);
+  }
+  const std::string& error() const { return error_; }
+
+  // Renames the figures drawn as NAME.partial to NAME, then every written file and figure into
+  // DIR; files of this kind (`stale_prefix`*.dat) that an earlier pareto wrote and this one did
+  // not are removed, as is an earlier gnuplot.log. "" or why not.
+  std::string publish(const std::vector<std::string>& figures, const std::string& stale_prefix) {
+    std::set<std::string> names = written_;
+    for (const std::string& f : figures) {
+      if (::rename((staging_ / (f + ".partial")).c_str(), (staging_ / f).c_str()) != 0)
+        return fmt::format("gnuplot did not draw {}", (dir_ / f).string());
+      names.insert(f);
+    }
+    for (const std::string& n : names)
+      if (::rename((staging_ / n).c_str(), (dir_ / n).c_str()) != 0)
+        return fmt::format("cannot rename {} to {}: {}", (staging_ / n).string(),
+                           (dir_ / n).string(), sim::os_reason(errno));
+    std::error_code error;
+    for (auto it = fs::directory_iterator(dir_, error); !error && it != fs::directory_iterator();
+         it.increment(error)) {
+      const std::string n = it->path().filename().string();
+      if (n.starts_with(stale_prefix) && n.ends_with(".dat") && !names.count(n))
+        ::unlink(it->path().c_str());
+    }
+    ::unlink((dir_ / "gnuplot.log").c_str());
+    return {};
+  }
+  // After a gnuplot failure: its log into DIR.
+  void keep_log() { ::rename((staging_ / "gnuplot.log").c_str(), (dir_ / "gnuplot.log").c_str()); }
+
+ private:
+  fs::path dir_, staging_;
+  std::string error_;
+  std::set<std::string> written_;
+};
+
+// Runs gnuplot on `script` in the staging folder and publishes the outputs (the data files
+// also when gnuplot is missing or fails). The exit code.
+int draw(const ParetoOptions& o, Outputs& out, const std::string& script,
+         const std::vector<std::string>& figures, const std::string& stale_prefix) {
+  if (!out.error().empty()) {
+    fmt::print(stderr, "enmpc pareto: error: {}\n", sim::one_line(out.error()));
+    return 1;
+  }
+  const GnuplotRun g = run_gnuplot(out.staging(), script);
+  const bool drawn = g.found && g.ok;
+  if (std::string e = out.publish(drawn ? figures : std::vector<std::string>{}, stale_prefix);
+      !e.empty()) {
+    fmt::print(stderr, "enmpc pareto: error: {}\n", sim::one_line(e));
+    return 1;
+  }
+  // No figure of an earlier pareto stays beside these data.
+  if (!drawn)
+    for (const std::string& f : figures) ::unlink((out.dir() / f).c_str());
+  if (!g.found) {
+    fmt::print(stderr, "enmpc pareto: gnuplot is not installed: figures skipped\n");
+    return 0;
+  }
+  if (!g.ok) {
+    out.keep_log();
+    fmt::print(stderr, "enmpc pareto: error: gnuplot failed: {} (see {})\n",
+               sim::one_line(g.error_line()), (out.dir() / "gnuplot.log").string());
+    return 1;
+  }
+  if (!o.quiet) {
+    std::string list;
+    for (const std::string& f : figures)
+      list += (list.empty() ? "" : ", ") + (out.dir() / f).string();
+    fmt::print("{}\n", list);
+  }
+  return 0;
 }
 
-// Figure files are drawn as *.partial and renamed once gnuplot succeeded.
-std::string publish(const fs::path& dir, const std::vector<std::string>& names) {
-  for (const std::string& n : names) {
-    std::error_code e;
-    fs::rename(dir / (n + ".partial"), dir / n, e);
-    if (e)
-      return fmt::format("cannot rename {}: {}", (dir / (n + ".partial")).string(), e.message());
-  }
-  return {};
+// A metric name reaches the gnuplot script as an axis label: letters, digits, _ and . only
+// (checked by a loop: no regular expression, whose recursion grows with the text).
+bool is_metric_name(const std::string& name) {
+  return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.';
+  });
 }
 
 std::string terminal_lines(const std::string& stem, const std::string& plots) {
@@ -150,7 +241,7 @@ struct MetricPointRow {
   double x, y;
 };
 
-int pareto_fronts(const ParetoOptions& o, const Table& t, const fs::path& dir) {
+int pareto_fronts(const ParetoOptions& o, const Table& t, Outputs& out) {
   const int xi = t.col(o.x), yi = t.col(o.y), label = t.col("label"), status = t.col("status");
   struct Family {
     std::string label;
@@ -176,9 +267,12 @@ int pareto_fronts(const ParetoOptions& o, const Table& t, const fs::path& dir) {
     ++plotted;
     if (is_operating_point(t, row)) operating.push_back({*x, *y});
   }
-  // Log axes when nothing is negative; points at zero (a run that never switched) stay in
-  // pareto.csv but cannot be drawn there.
-  const bool log = nonnegative;
+  // Log axes when nothing is negative and something can be drawn on them; points at zero (a run
+  // that never switched) stay in pareto.csv but cannot be drawn there.
+  bool positive = false;
+  for (const Family& f : families)
+    for (const sim::MetricPoint& p : f.points) positive = positive || (p.x > 0 && p.y > 0);
+  const bool log = nonnegative && positive;
   long hidden = 0;
   const auto drawable = [&](double x, double y) { return !log || (x > 0 && y > 0); };
   std::string all = "x\ty\n", op = "x\ty\n";
@@ -194,19 +288,19 @@ int pareto_fronts(const ParetoOptions& o, const Table& t, const fs::path& dir) {
     if (drawable(p.x, p.y)) op += fmt::format("{}\t{}\n", p.x, p.y);
   const long ops = static_cast<long>(operating.size());
   if (plotted == 0)
-    return refuse(fmt::format("{}: no point ran ok with finite {} and {}", dir.string(), o.x, o.y));
+    return refuse(
+        fmt::format("{}: no point ran ok with finite {} and {}", out.dir().string(), o.x, o.y));
 
   std::vector<std::string> setting_columns = {"controller.type"};
   for (const std::string& n : t.names)
     if (n.starts_with("axis.")) setting_columns.push_back(n);
   std::string csv = "family,id,";
-  csv += sim::csv_field(o.x) + "," + sim::csv_field(o.y);
+  csv += sim::csv_text(o.x) + "," + sim::csv_text(o.y);
   for (const std::string& n : setting_columns) {
     csv += ',';
-    csv += sim::csv_field(n);
+    csv += sim::csv_text(n);
   }
   csv += "\r\n";
-  std::string error;
   std::string plots = fmt::format(
       "set datafile separator '\\t'\nset key outside bottom center horizontal\nset grid\n"
       "set xlabel '{}'\nset ylabel '{}'\n{}",
@@ -221,15 +315,16 @@ int pareto_fronts(const ParetoOptions& o, const Table& t, const fs::path& dir) {
       const auto& row = t.rows[families[f].rows[k]];
       if (drawable(families[f].points[k].x, families[f].points[k].y))
         data += fmt::format("{}\t{}\n", families[f].points[k].x, families[f].points[k].y);
-      csv += sim::csv_field(families[f].label) + "," + sim::cell_text(row[0]) + "," +
+      csv += sim::csv_text(families[f].label) + "," + sim::cell_text(row[0]) + "," +
              fmt::format("{},{}", families[f].points[k].x, families[f].points[k].y);
       for (const std::string& n : setting_columns) {
         csv += ',';
-        csv += sim::csv_field(t.text(row, n));
+        const int c = t.col(n);
+        if (c >= 0) csv += sim::cell_field(row[c]);
       }
       csv += "\r\n";
     }
-    write_or(dir / fmt::format("pareto_front_{}.dat", f), data, error);
+    out.write(fmt::format("pareto_front_{}.dat", f), data);
     // The family's name is the column header of its data file: data, never script text.
     plot_cmd += fmt::format(
         ", 'pareto_front_{}.dat' using 1:2 with linespoints lw 2 pt 7 ps 0.8 "
@@ -240,48 +335,34 @@ int pareto_fronts(const ParetoOptions& o, const Table& t, const fs::path& dir) {
     plot_cmd +=
         ", 'pareto_op.dat' using 1:2 with points pt 3 ps 3 lw 2 lc rgb 'black' "
         "title \"paper's operating point (ENMPC defaults)\"";
-  write_or(dir / "pareto.csv", csv, error);
-  write_or(dir / "pareto_all.dat", all, error);
-  write_or(dir / "pareto_op.dat", op, error);
-  write_or(dir / "pareto.gp", terminal_lines("pareto", plots + plot_cmd + "\n"), error);
-  if (!error.empty()) {
-    fmt::print(stderr, "enmpc pareto: error: {}\n", sim::one_line(error));
-    return 1;
-  }
+  out.write("pareto.csv", csv);
+  out.write("pareto_all.dat", all);
+  out.write("pareto_op.dat", op);
+  out.write("pareto.gp", terminal_lines("pareto", plots + plot_cmd + "\n"));
   if (!o.quiet) {
+    // Labels come from the store: no control character of theirs reaches the terminal.
     for (const Family& f : families)
-      fmt::print("{}: {} points, {} on the front\n", f.label, f.points.size(),
+      fmt::print("{}: {} points, {} on the front\n", sim::one_line(f.label), f.points.size(),
                  sim::pareto_front(f.points).size());
     if (hidden > 0)
       fmt::print("{} points with a zero {} or {} are in pareto.csv but not on the log axes\n",
                  hidden, o.x, o.y);
+    if (nonnegative && !log) fmt::print("every point has a zero {} or {}: linear axes\n", o.x, o.y);
     if (ops == 0) fmt::print("the paper's operating point (ENMPC defaults) is not in this sweep\n");
-    fmt::print("{}\n", (dir / "pareto.csv").string());
+    fmt::print("{}\n", (out.dir() / "pareto.csv").string());
   }
-  const GnuplotRun g = run_gnuplot(dir, "pareto.gp");
-  if (!g.found) {
-    fmt::print(stderr, "enmpc pareto: gnuplot is not installed: figures skipped\n");
-    return 0;
-  }
-  if (!g.ok) {
-    fmt::print(stderr, "enmpc pareto: error: gnuplot failed (see {})\n",
-               (dir / "gnuplot.log").string());
-    return 1;
-  }
-  if (std::string e = publish(dir, {"pareto.png", "pareto.svg"}); !e.empty()) return refuse(e);
-  if (!o.quiet)
-    fmt::print("{}, {}\n", (dir / "pareto.png").string(), (dir / "pareto.svg").string());
-  return 0;
+  return draw(o, out, "pareto.gp", {"pareto.png", "pareto.svg"}, "pareto_front_");
 }
 
 // Monte-Carlo sweeps: distributions over the perturbed plants.
-int montecarlo(const ParetoOptions& o, const Table& t, const fs::path& dir) {
+int montecarlo(const ParetoOptions& o, const Table& t, Outputs& out) {
   const std::vector<std::string> wanted = {
       "rms_speed_error",       "max_speed_error",   "max_current",       "max_flux",
       "constraint_violations", "transitions_per_s", "settling_time_load"};
   const int status = t.col("status"), label = t.col("label");
   std::map<std::string, long> states;
   for (const auto& row : t.rows) states[sim::cell_text(row[status])]++;
+  if (states["ok"] == 0) return refuse(fmt::format("{}: no point ran ok", out.dir().string()));
   std::vector<std::string> labels;
   for (const auto& row : t.rows)
     if (std::find(labels.begin(), labels.end(), sim::cell_text(row[label])) == labels.end())
@@ -289,7 +370,6 @@ int montecarlo(const ParetoOptions& o, const Table& t, const fs::path& dir) {
   std::string csv = "family,metric,n,p5,p50,p95,max\r\n";
   std::string md = fmt::format(
       "| controller | metric | n | p5 | p50 | p95 | max |\n|---|---|---|---|---|---|---|\n");
-  std::string error;
   std::string plots =
       "set datafile separator '\\t'\nset style fill transparent solid 0.45\n"
       "set multiplot layout 2,2\n";
@@ -302,14 +382,14 @@ int montecarlo(const ParetoOptions& o, const Table& t, const fs::path& dir) {
       for (const auto& row : t.rows)
         if (sim::cell_text(row[status]) == "ok" && sim::cell_text(row[label]) == labels[l])
           if (auto x = number(row[m]); x && std::isfinite(*x)) v.push_back(*x);
-      const auto p = [&](double q) { return fmt::format("{:.6g}", sim::percentile(v, q)); };
-      csv += fmt::format("{},{},{},{},{},{},{}\r\n", sim::csv_field(labels[l]), metric, v.size(),
-                         p(0.05), p(0.5), p(0.95), p(1.0));
-      std::string safe = labels[l];
-      for (char& c : safe)
-        if (c == '|' || c == '\n' || c == '\r') c = ' ';
-      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", safe, metric, v.size(), p(0.05),
-                        p(0.5), p(0.95), p(1.0));
+      // Only the values there are: a time that never came (null) is no percentile's input.
+      const auto p = [&](double q, const char* none) {
+        return v.empty() ? std::string(none) : fmt::format("{:.6g}", sim::percentile(v, q));
+      };
+      csv += fmt::format("{},{},{},{},{},{},{}\r\n", sim::csv_text(labels[l]), metric, v.size(),
+                         p(0.05, ""), p(0.5, ""), p(0.95, ""), p(1.0, ""));
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", sim::markdown_cell(labels[l]),
+                        metric, v.size(), p(0.05, "–"), p(0.5, "–"), p(0.95, "–"), p(1.0, "–"));
       if (panel < 4 && (metric == "rms_speed_error" || metric == "max_current" ||
                         metric == "max_flux" || metric == "constraint_violations")) {
         const sim::Histogram h = sim::histogram(v, 30);
@@ -317,7 +397,7 @@ int montecarlo(const ParetoOptions& o, const Table& t, const fs::path& dir) {
         for (std::size_t b = 0; b < h.counts.size(); ++b)
           data += fmt::format("{}\t{}\n", h.low + (static_cast<double>(b) + 0.5) * h.width,
                               h.counts[b]);
-        write_or(dir / fmt::format("mc_{}_{}.dat", metric, l), data, error);
+        out.write(fmt::format("mc_{}_{}.dat", metric, l), data);
       }
     }
     if (panel < 4 && (metric == "rms_speed_error" || metric == "max_current" ||
@@ -336,29 +416,11 @@ int montecarlo(const ParetoOptions& o, const Table& t, const fs::path& dir) {
   for (const auto& [s, n] : states)
     counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", n, s);
   md = fmt::format("Points: {} ({}).\n\n", t.rows.size(), counts) + md;
-  write_or(dir / "montecarlo.csv", csv, error);
-  write_or(dir / "montecarlo.md", md, error);
-  write_or(dir / "montecarlo.gp", terminal_lines("montecarlo", plots), error);
-  if (!error.empty()) {
-    fmt::print(stderr, "enmpc pareto: error: {}\n", sim::one_line(error));
-    return 1;
-  }
-  if (!o.quiet) fmt::print("{}{}\n", md, (dir / "montecarlo.md").string());
-  const GnuplotRun g = run_gnuplot(dir, "montecarlo.gp");
-  if (!g.found) {
-    fmt::print(stderr, "enmpc pareto: gnuplot is not installed: figures skipped\n");
-    return 0;
-  }
-  if (!g.ok) {
-    fmt::print(stderr, "enmpc pareto: error: gnuplot failed (see {})\n",
-               (dir / "gnuplot.log").string());
-    return 1;
-  }
-  if (std::string e = publish(dir, {"montecarlo.png", "montecarlo.svg"}); !e.empty())
-    return refuse(e);
-  if (!o.quiet)
-    fmt::print("{}, {}\n", (dir / "montecarlo.png").string(), (dir / "montecarlo.svg").string());
-  return 0;
+  out.write("montecarlo.csv", csv);
+  out.write("montecarlo.md", md);
+  out.write("montecarlo.gp", terminal_lines("montecarlo", plots));
+  if (!o.quiet) fmt::print("{}{}\n", md, (out.dir() / "montecarlo.md").string());
+  return draw(o, out, "montecarlo.gp", {"montecarlo.png", "montecarlo.svg"}, "mc_");
 }
 
 }  // namespace
@@ -371,19 +433,22 @@ void add_pareto_options(CLI::App& command, ParetoOptions& o) {
 }
 
 int pareto_command(const ParetoOptions& o) {
-  const fs::path dir = o.dir;
-  std::string error;
-  std::unique_ptr<sim::SweepStore> store =
-      sim::SweepStore::open_read(dir / "results.sqlite", error);
-  if (!store) return refuse(error);
-  Table t{store->column_names(), store->rows()};
-  store.reset();
-  const std::vector<std::string> metrics = metric_names(t);
-  // Metric names reach the gnuplot script as axis labels: identifiers only.
   for (const std::string* m : {&o.x, &o.y})
-    if (!std::regex_match(*m, std::regex("[A-Za-z0-9_.]+")))
+    if (!is_metric_name(*m))
       return refuse(fmt::format("--{}: a metric name is letters, digits, _ and . only",
                                 m == &o.x ? "x" : "y"));
+  // The folder is held like a sweep holds it: not beside a running sweep.
+  sim::SweepFolder folder;
+  if (std::string e = folder.open(o.dir, o.dir, sim::SweepFolder::Use::kRead); !e.empty())
+    return refuse(e);
+  folder.remove_leftovers();
+  std::string error;
+  std::unique_ptr<sim::SweepStore> store = sim::SweepStore::open_read(folder.store(), error);
+  if (!store) return refuse(error);
+  Table t{store->column_names(), {}};
+  if (!store->rows(t.rows, error)) return refuse(error);
+  store.reset();
+  const std::vector<std::string> metrics = metric_names(t);
   for (const std::string* m : {&o.x, &o.y})
     if (std::find(metrics.begin(), metrics.end(), *m) == metrics.end()) {
       std::string list;
@@ -391,11 +456,14 @@ int pareto_command(const ParetoOptions& o) {
       return refuse(fmt::format("--{} {}: not a metric of this sweep (allowed: {})",
                                 m == &o.x ? "x" : "y", *m, list));
     }
-  if (t.col("label") < 0 || t.col("status") < 0) return refuse("not a sweep's results store");
+  // Written nowhere but in a fresh folder of ours inside the sweep's (refused here, before
+  // anything, if the folder cannot be written).
+  Outputs out(folder.path());
+  if (std::string e = out.open(); !e.empty()) return refuse(fmt::format("{}: {}", o.dir, e));
   bool mc = false;
   for (const std::string& n : t.names) mc = mc || n.starts_with("mc.");
-  if (mc) return montecarlo(o, t, dir);
-  return pareto_fronts(o, t, dir);
+  if (mc) return montecarlo(o, t, out);
+  return pareto_fronts(o, t, out);
 }
 
 }  // namespace enmpc::app

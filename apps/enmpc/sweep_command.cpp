@@ -1,14 +1,16 @@
 #include "sweep_command.hpp"
 
+#include <algorithm>
+#include <cctype>
+#include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <optional>
-#include <sstream>
 #include <thread>
 
 #include <fmt/format.h>
 
 #include "sim/one_line.hpp"
+#include "sim/sweep_folder.hpp"
 #include "sim/sweep_mpi.hpp"
 #include "sim/sweep_runner.hpp"
 #include "sim/sweep_spec.hpp"
@@ -26,26 +28,52 @@ int refuse(const std::string& what) {
   return 2;
 }
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// Parses, expands and checks the spec; "" if it can run.
-std::string prepare(const SweepOptions& options, sim::SweepSpec& spec, sim::SweepColumns& columns,
-                    std::string& hash) {
+// Parses, expands and checks the spec; "" if it can run. A long check shows its progress.
+std::string prepare(const SweepOptions& options, bool quiet, sim::SweepSpec& spec,
+                    sim::SweepColumns& columns, std::string& hash) {
   std::string error;
-  if (!sim::load_sweep_spec(options.spec, spec, error)) return error;
-  if (spec.points > sim::kLargeSweep && !options.yes)
-    return fmt::format("{}: the sweep has {}{} points, more than {}: pass --yes to run it",
-                       options.spec, spec.points > sim::kLargeSweep * 1000 ? "over " : "",
-                       spec.points, sim::kLargeSweep);
-  if (std::string e = sim::check_points(spec); !e.empty()) return e;
+  // The size is checked before any random or Latin-hypercube sample is drawn.
+  if (!sim::load_sweep_spec(options.spec, spec, error,
+                            options.yes ? sim::kMaxSweep : sim::kLargeSweep))
+    return error;
+  ProgressLine line("checking", quiet, std::chrono::seconds(1));
+  const auto started = std::chrono::steady_clock::now();
+  bool shown = false;
+  const std::string e = sim::check_points(spec, [&](long checked, long to_check) {
+    const bool final = checked == to_check;
+    // Quick checks print nothing; from a second on, a progress line.
+    if (!shown && (final || std::chrono::steady_clock::now() - started < std::chrono::seconds(1)))
+      return;
+    shown = true;
+    line.update(static_cast<double>(checked), static_cast<double>(to_check),
+                static_cast<double>(checked), "points", "", final);
+  });
+  if (!e.empty()) return e;
   columns = sim::sweep_columns(spec);
   hash = sim::sweep_hash(spec, columns);
   return {};
+}
+
+// The default --out: out/<name>, but never the sets of `enmpc run` (out/run) or `reproduce`.
+fs::path default_out(const std::string& name) {
+  const bool named = std::any_of(
+      name.begin(), name.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)); });
+  std::string folder = named ? sim::folder_name(name) : "sweep";
+  if (folder == "run" || folder == "reproduce") folder = "sweep-" + folder;
+  return fs::path("out") / folder;
+}
+
+int export_only(const SweepOptions& options) {
+  if (!options.spec.empty()) return refuse("--export DIR takes no spec");
+  sim::SweepFolder folder;
+  if (std::string e = folder.open(options.export_dir, "--export " + options.export_dir,
+                                  sim::SweepFolder::Use::kRead);
+      !e.empty())
+    return refuse(e);
+  folder.remove_leftovers();
+  if (std::string e = sim::export_results(folder.path()); !e.empty()) return refuse(e);
+  if (!options.quiet) fmt::print("{}\n", (fs::path(options.export_dir) / "results.csv").string());
+  return 0;
 }
 
 }  // namespace
@@ -73,12 +101,7 @@ void add_sweep_options(CLI::App& command, SweepOptions& o) {
 }
 
 int sweep_command(const SweepOptions& options) {
-  if (!options.export_dir.empty()) {
-    if (!options.spec.empty()) return refuse("--export DIR takes no spec");
-    if (std::string e = sim::export_results(options.export_dir); !e.empty()) return refuse(e);
-    if (!options.quiet) fmt::print("{}\n", (fs::path(options.export_dir) / "results.csv").string());
-    return 0;
-  }
+  if (!options.export_dir.empty()) return export_only(options);
   if (options.spec.empty()) return refuse("a sweep spec is required (enmpc sweep SPEC.toml)");
 
   if (!sim::mpi_available() && sim::launcher_ranks() > 1)
@@ -93,7 +116,7 @@ int sweep_command(const SweepOptions& options) {
   sim::SweepSpec spec;
   sim::SweepColumns columns;
   std::string hash;
-  const std::string error = prepare(options, spec, columns, hash);
+  const std::string error = prepare(options, options.quiet || !root, spec, columns, hash);
   if (mpi) {
     // Every rank expands the spec itself; they must agree on it.
     const std::string root_hash = mpi->broadcast(hash);
@@ -109,8 +132,7 @@ int sweep_command(const SweepOptions& options) {
   }
 
   sim::SweepRunOptions run;
-  run.out =
-      options.out.empty() ? fs::path("out") / sim::folder_name(spec.name) : fs::path(options.out);
+  run.out = options.out.empty() ? default_out(spec.name) : fs::path(options.out);
   run.trace_every = options.no_trace ? 0 : options.trace_every;
   run.threads = options.threads > 0 ? options.threads
                 : mpi               ? 1
@@ -118,28 +140,26 @@ int sweep_command(const SweepOptions& options) {
                     ? static_cast<int>(std::thread::hardware_concurrency())
                     : 1;
 
+  // The folder is held (locked) until the sweep has ended; everything is checked before a
+  // point runs (sim/sweep_folder.hpp, sim/sweep_store.hpp).
+  sim::SweepFolder folder;
   std::unique_ptr<sim::SweepStore> store;
   std::vector<long> todo;
   std::string open_error;
   if (root) {
-    const fs::path file = run.out / "results.sqlite";
-    if (fs::exists(file) && !options.resume) {
-      open_error = fmt::format(
-          "{} exists: pass --resume to finish that sweep, or choose another "
-          "--out",
-          file.string());
-    } else {
-      std::error_code made;
-      fs::create_directories(run.out, made);
-      if (made) {
-        open_error =
-            fmt::format("--out {}: cannot create folder: {}", run.out.string(), made.message());
-      } else {
-        store = sim::SweepStore::open(file, columns, hash, read_text(options.spec), spec.points,
-                                      options.resume, open_error);
-        if (store) todo = sim::missing_ids(spec.points, store->stored_ids());
-      }
-    }
+    open_error =
+        folder.open(run.out, "--out " + run.out.string(),
+                    options.resume ? sim::SweepFolder::Use::kResume : sim::SweepFolder::Use::kNew);
+    if (open_error.empty() && !folder.has_store())
+      open_error = folder.create(columns, hash, spec.text, spec.points);
+    if (open_error.empty())
+      store = sim::SweepStore::open_resume(folder.store(), columns, hash, spec.points, open_error);
+    std::vector<long> final_ids, rerun;
+    if (store && store->stored_ids(final_ids, rerun, open_error))
+      todo = sim::missing_ids(spec.points, final_ids);
+    const bool traces = std::any_of(todo.begin(), todo.end(),
+                                    [&](long id) { return !sim::trace_dir_of(run, id).empty(); });
+    if (open_error.empty() && traces) open_error = folder.make_points_folder();
   }
   if (mpi && !mpi->all(open_error.empty())) {
     if (!root) return 2;
@@ -164,17 +184,20 @@ int sweep_command(const SweepOptions& options) {
                                    static_cast<double>(c.done - before), "points",
                                    fmt::format("{} failed", c.failed), final);
                      });
+  store->finish();
   store.reset();
-  if (!run_error.empty()) {
-    fmt::print(stderr, "enmpc sweep: error: {}\n", sim::one_line(run_error));
-    return 1;
-  }
-  if (std::string e = sim::export_results(run.out); !e.empty()) {
+  // results.csv is written even when points failed to write their files: their rows are there.
+  long rows = 0;
+  std::string export_error = sim::export_results(folder.path(), &rows);
+  if (run_error.empty() && export_error.empty() && rows != spec.points)
+    export_error = fmt::format("{} holds {} rows for the sweep's {} points",
+                               folder.store().string(), rows, spec.points);
+  if (const std::string& e = run_error.empty() ? export_error : run_error; !e.empty()) {
     fmt::print(stderr, "enmpc sweep: error: {}\n", sim::one_line(e));
     return 1;
   }
   if (!options.quiet)
-    fmt::print("{} points ({} run now, {} of them failed or invalid) in {} and {}\n", counts.done,
+    fmt::print("{} points ({} run now, {} of them failed or invalid) in {} and {}\n", rows,
                counts.ran, counts.failed, (run.out / "results.sqlite").string(),
                (run.out / "results.csv").string());
   return 0;

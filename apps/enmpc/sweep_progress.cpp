@@ -18,19 +18,21 @@ std::string clock_text(double seconds) {
 
 }  // namespace
 
-ProgressLine::ProgressLine(std::string what, bool quiet)
+ProgressLine::ProgressLine(std::string what, bool quiet, std::chrono::milliseconds first_line_after)
     : what_(std::move(what)),
       quiet_(quiet),
       tty_(isatty(STDERR_FILENO) == 1),
       start_(std::chrono::steady_clock::now()),
-      last_(start_) {}
+      last_(start_),
+      first_line_after_(first_line_after) {}
 
 void ProgressLine::update(double done, double total, double rate_done, const std::string& unit,
                           const std::string& extra, bool final) {
   if (quiet_) return;
   const auto now = std::chrono::steady_clock::now();
-  // Not a terminal: a line every 5 s, and the last one.
-  if (!tty_ && !final && now - last_ < std::chrono::seconds(5)) return;
+  // Not a terminal: a line every 5 s (the first after first_line_after_), and the last one.
+  const std::chrono::milliseconds wait = shown_ ? std::chrono::seconds(5) : first_line_after_;
+  if (!tty_ && !final && now - last_ < wait) return;
   last_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double rate = elapsed > 0 ? rate_done / elapsed : 0;

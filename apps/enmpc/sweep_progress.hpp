@@ -9,7 +9,9 @@ namespace enmpc::app {
 
 class ProgressLine {
  public:
-  ProgressLine(std::string what, bool quiet);
+  // Not on a terminal, the first line comes `first_line_after` after the start.
+  ProgressLine(std::string what, bool quiet,
+               std::chrono::milliseconds first_line_after = std::chrono::seconds(5));
   // `done` of `total` units (`unit`), `extra` appended (e.g. "2 failed"); `rate_done` units
   // done by this process, for the rate and ETA.
   void update(double done, double total, double rate_done, const std::string& unit,
@@ -19,6 +21,7 @@ class ProgressLine {
   std::string what_;
   bool quiet_, tty_;
   std::chrono::steady_clock::time_point start_, last_;
+  std::chrono::milliseconds first_line_after_;
   bool shown_ = false;
 };
 

@@ -14,6 +14,9 @@ add_library(enmpc_sim STATIC
   metrics.cpp
   writers.cpp
   output_set.cpp
+  result_folder.cpp
+  bounded_file.cpp
+  program_version.cpp
   table_text.cpp
   plot_script.cpp
   duration_histogram.cpp
@@ -35,6 +38,9 @@ add_library(enmpc_sim STATIC
   plugins/induction.cpp
   plugins/pmsm.cpp)
 add_library(enmpc::sim ALIAS enmpc_sim)
+# The version a sweep store records (program_version.hpp); empty in the fuzz project.
+set_source_files_properties(program_version.cpp PROPERTIES
+  COMPILE_DEFINITIONS "ENMPC_VERSION=\"${enmpc_VERSION}\"")
 # Installed, its headers are <enmpc/sim/*.hpp> (cmake/package.cmake).
 target_include_directories(enmpc_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>
   $<INSTALL_INTERFACE:include>)
@@ -51,7 +57,7 @@ target_link_libraries(enmpc_sim PRIVATE PkgConfig::MATIO)
 # Sweeps (issue 9): spec, records, SQLite store, runner, MPI, Pareto fronts.
 find_package(SQLite3 REQUIRED)
 target_sources(enmpc_sim PRIVATE sweep_spec.cpp sweep_record.cpp sweep_store.cpp sweep_runner.cpp
-  sweep_mpi.cpp sweep_pareto.cpp)
+  sweep_mpi.cpp sweep_pareto.cpp sweep_folder.cpp)
 target_link_libraries(enmpc_sim PRIVATE SQLite::SQLite3)
 if(ENMPC_WITH_MPI)
   target_compile_definitions(enmpc_sim PRIVATE ENMPC_WITH_MPI=1)

@@ -19,8 +19,9 @@ struct OutputError : std::runtime_error {
 
 class CsvStream {
  public:
-  CsvStream() = default;                                  // into memory: text()
-  explicit CsvStream(const std::filesystem::path& path);  // creates or truncates `path`
+  CsvStream() = default;  // into memory: text()
+  // Creates `path`, which must not exist (O_EXCL | O_NOFOLLOW: never a link someone planted).
+  explicit CsvStream(const std::filesystem::path& path);
   CsvStream(const CsvStream&) = delete;
   CsvStream& operator=(const CsvStream&) = delete;
   ~CsvStream();

@@ -27,27 +27,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string os_reason(int error) {
-  return std::strerror(error);
-}
-
-bool all_digits(std::string_view text) {
-  if (text.empty()) return false;
-  for (char c : text)
-    if (c < '0' || c > '9') return false;
-  return true;
-}
-
-// ".name.enmpc-staging-P-N" or ".name.enmpc-old-P-N" of the set `name`.
-bool is_leftover(const std::string& entry, const std::string& name, const char* kind) {
-  const std::string prefix = "." + name + ".enmpc-" + kind + "-";
-  if (entry.compare(0, prefix.size(), prefix) != 0) return false;
-  const std::string rest = entry.substr(prefix.size());
-  const auto dash = rest.find('-');
-  return dash != std::string::npos && all_digits(rest.substr(0, dash)) &&
-         all_digits(rest.substr(dash + 1));
-}
-
 std::string sibling_name(const std::string& name, const char* kind) {
   static std::atomic<unsigned> counter{0};
   return fmt::format(".{}.enmpc-{}-{}-{}", name, kind, ::getpid(), counter++);
@@ -108,6 +87,10 @@ std::string foreign_entry(const fs::path& dir, int depth) {
 }  // namespace
 
 std::string check_replaceable(const fs::path& folder, const std::string& what) {
+  if (set_kind(folder) == "sweep")
+    return one_line(fmt::format(
+        "{}: {} is the folder of an enmpc sweep (results.sqlite): choose another folder", what,
+        folder.string()));
   std::error_code error;
   std::vector<std::string> entries;
   for (const fs::directory_entry& entry : fs::directory_iterator(folder, error))
@@ -121,7 +104,7 @@ std::string check_replaceable(const fs::path& folder, const std::string& what) {
         "choose another folder (a new set replaces the folder whole)",
         what, folder.string(), entry));
   };
-  if (fs::is_regular_file(folder / kManifestName)) {
+  if (fs::is_regular_file(folder / kManifestName, error)) {
     std::set<std::string> listed = {kManifestName};
     try {
       std::ifstream in(folder / kManifestName);
@@ -136,8 +119,9 @@ std::string check_replaceable(const fs::path& folder, const std::string& what) {
     return {};
   }
   // A set from before manifests: its result files and figures, nothing else.
-  const bool results = fs::exists(folder / "summary.json") ||
-                       fs::exists(folder / "comparison.md") || fs::exists(folder / "speed.png");
+  const bool results = fs::exists(folder / "summary.json", error) ||
+                       fs::exists(folder / "comparison.md", error) ||
+                       fs::exists(folder / "speed.png", error);
   if (!results) return refuse(entries.front());
   if (std::string entry = foreign_entry(folder, 2); !entry.empty())
     return refuse(fs::path(entry).lexically_relative(folder).string());
@@ -162,9 +146,8 @@ OutputSet& OutputSet::operator=(OutputSet&& other) noexcept {
     what_ = std::move(other.what_);
     run_id_ = std::move(other.run_id_);
     digests_ = std::move(other.digests_);
-    lock_fd_ = other.lock_fd_;
+    lock_ = std::move(other.lock_);
     other.staging_.clear();
-    other.lock_fd_ = -1;
   }
   return *this;
 }
@@ -179,76 +162,48 @@ void OutputSet::release() {
     fs::remove_all(staging_, ignored);
     staging_.clear();
   }
-  if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the flock
-  lock_fd_ = -1;
+  lock_.release();
 }
 
 std::string OutputSet::open(const fs::path& folder, const std::string& what) {
   release();
   what_ = what;
-  if (folder.empty()) return fmt::format("{} must name a folder", what);
-  fs::path path = fs::absolute(folder).lexically_normal();
-  if (!path.has_filename()) path = path.parent_path();  // "out/" -> "out"
+  fs::path path;
+  if (std::string e = resolve_set_folder(folder, what, path); !e.empty()) return e;
   const std::string name = path.filename().string();
-  if (name.empty() || name == "." || name == ".." || path == path.root_path())
-    return one_line(fmt::format("{} must name a folder below /, not {}", what, folder.string()));
-  std::error_code error;
-  if (fs::is_symlink(path, error)) {
-    path = fs::canonical(path, error);  // swap the folder the link points to, not the link
-    if (error)
-      return one_line(fmt::format("{}: {} is a link that cannot be followed: {}", what,
-                                  folder.string(), error.message()));
-  }
   const fs::path parent = path.parent_path();
-  fs::create_directories(parent, error);
-  if (error)
-    return one_line(
-        fmt::format("{}: cannot create the folder {}: {}", what, parent.string(), error.message()));
-
-  const fs::path lock = parent / ("." + name + ".enmpc-lock");
-  lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock_fd_ < 0)
-    return one_line(
-        fmt::format("{}: cannot write in {}: {}", what, parent.string(), os_reason(errno)));
-  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
-    const int e = errno;
-    ::close(lock_fd_);
-    lock_fd_ = -1;
-    if (e == EWOULDBLOCK)
-      return one_line(fmt::format(
-          "{}: {} is being written by another enmpc run (it holds {}): wait for it to finish "
-          "or choose another folder",
-          what, path.string(), lock.string()));
-    return one_line(fmt::format("{}: cannot lock {}: {}", what, lock.string(), os_reason(e)));
-  }
+  std::error_code error;
+  if (std::string e = lock_.take(path, what); !e.empty()) return e;
 
   // Leftovers of killed runs. A run killed between the two renames of the fallback swap
   // left the folder missing and the previous set as "old": put it back first.
   std::vector<fs::path> staging_left, old_left;
   for (const fs::directory_entry& entry : fs::directory_iterator(parent, error)) {
     const std::string entry_name = entry.path().filename().string();
-    if (is_leftover(entry_name, name, "staging")) staging_left.push_back(entry.path());
-    if (is_leftover(entry_name, name, "old")) old_left.push_back(entry.path());
+    if (is_fresh_folder_name(entry_name, fmt::format(".{}.enmpc-staging", name)))
+      staging_left.push_back(entry.path());
+    if (is_fresh_folder_name(entry_name, fmt::format(".{}.enmpc-old", name)))
+      old_left.push_back(entry.path());
   }
-  if (!fs::exists(path) && old_left.size() == 1) {
+  if (!fs::exists(path, error) && old_left.size() == 1) {
     fs::rename(old_left.front(), path, error);
     if (!error) old_left.clear();
   }
   for (const fs::path& p : staging_left) fs::remove_all(p, error);
   for (const fs::path& p : old_left) fs::remove_all(p, error);
 
-  if (fs::exists(path)) {
-    if (!fs::is_directory(path))
+  if (fs::exists(path, error)) {
+    if (!fs::is_directory(path, error))
       return one_line(fmt::format("{}: {} exists and is not a folder", what, path.string()));
     if (::access(path.c_str(), W_OK | X_OK) != 0)
       return one_line(
           fmt::format("{}: cannot replace {}: {}", what, path.string(), os_reason(errno)));
     if (std::string e = check_replaceable(path, what); !e.empty()) return e;
   }
-  const fs::path staging = parent / sibling_name(name, "staging");
-  if (::mkdir(staging.c_str(), 0755) != 0)
-    return one_line(
-        fmt::format("{}: cannot write in {}: {}", what, parent.string(), os_reason(errno)));
+  fs::path staging;
+  if (std::string e = make_fresh_folder(parent, fmt::format(".{}.enmpc-staging", name), staging);
+      !e.empty())
+    return one_line(fmt::format("{}: {}", what, e));
   folder_ = path;
   staging_ = staging;
   std::random_device random;
@@ -309,7 +264,7 @@ std::string OutputSet::commit() {
       return one_line(fmt::format("{}: cannot sync {}: {}", what_, it->string(), os_reason(e)));
 
   fs::path previous;  // where the previous set is after the swap
-  if (!fs::exists(folder_)) {
+  if (!fs::exists(folder_, error)) {
     if (::rename(staging_.c_str(), folder_.c_str()) != 0)
       return one_line(fmt::format("{}: cannot rename {} to {}: {}", what_, staging_.string(),
                                   folder_.string(), os_reason(errno)));

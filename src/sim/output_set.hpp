@@ -19,11 +19,9 @@
 #include <string>
 
 #include "file_digest.hpp"
+#include "result_folder.hpp"
 
 namespace enmpc::sim {
-
-// The manifest at the root of every set: its run id and every file with size and hash.
-inline constexpr const char* kManifestName = "enmpc-manifest.json";
 
 class OutputSet {
  public:
@@ -34,11 +32,12 @@ class OutputSet {
   OutputSet& operator=(OutputSet&& other) noexcept;
   ~OutputSet();  // not committed: the staging folder is removed; the lock is released
 
-  // Opens the set at `folder` for writing: creates its parent, takes the lock (refused, not
-  // waited for, when another run holds it), cleans leftovers, checks that an existing folder
-  // holds an earlier set and nothing else (so no file of the user's is ever deleted), and
-  // creates the empty staging folder. `what` names the folder in messages ("--out out/run").
-  // Returns "" or one line with the OS reason.
+  // Opens the set at `folder` for writing: refuses folders no set may be (resolve_set_folder:
+  // /, the current folder, a folder inside another set), creates its parent, takes the lock
+  // (refused, not waited for, when another run holds it), cleans leftovers, checks that an
+  // existing folder holds an earlier set of `enmpc run` and nothing else (so no file of the
+  // user's and no sweep is ever deleted), and creates the empty staging folder. `what` names
+  // the folder in messages ("--out out/run"). Returns "" or one line with the OS reason.
   std::string open(const std::filesystem::path& folder, const std::string& what);
 
   const std::filesystem::path& folder() const { return folder_; }
@@ -59,11 +58,12 @@ class OutputSet {
   std::filesystem::path folder_, staging_;
   std::string what_, run_id_;
   std::map<std::string, FileDigest> digests_;
-  int lock_fd_ = -1;
+  FolderLock lock_;
 };
 
-// Whether `folder` (existing) may be replaced by a set: empty, a set with a manifest, or the
-// files of a run of enmpc from before manifests. "" or one line naming the entry that is not.
+// Whether `folder` (existing) may be replaced by a set: empty, a set of `enmpc run` with a
+// manifest, or the files of a run of enmpc from before manifests (not a sweep's folder). "" or
+// one line naming the entry that is not.
 std::string check_replaceable(const std::filesystem::path& folder, const std::string& what);
 
 // Free bytes for an unprivileged writer on the file system holding `path`; -1 if unknown.

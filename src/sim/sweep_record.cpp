@@ -8,7 +8,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "program_version.hpp"
 #include "run_writer.hpp"
+#include "sweep_folder.hpp"
 #include "writers.hpp"
 
 namespace enmpc::sim {
@@ -141,27 +143,45 @@ PointRecord point_record(const SweepSpec& spec, const SweepColumns& columns,
 }
 
 PointRecord run_point(const SweepSpec& spec, const SweepColumns& columns, long id,
-                      const std::string& trace_dir, std::string& write_error) {
+                      const std::string& points_dir, std::string& write_error) {
   const SweepPoint point = sweep_point(spec, id);
   if (!point.invalid.empty()) return point_record(spec, columns, point, {}, {}, 0.0);
   const auto started = std::chrono::steady_clock::now();
   SimulationResult result;
   Metrics metrics;
-  if (trace_dir.empty()) {
+  if (points_dir.empty()) {
     // No sink: nothing of the trace is kept or written.
     result = simulate(point.scenario);
     metrics = compute_metrics(point.scenario, result);
   } else {
-    // The trace streams into the point's folder through simulate_into's sinks.
-    std::error_code ignored;
-    std::filesystem::create_directories(trace_dir, ignored);
-    RunRecord run = simulate_into(point.scenario, trace_dir);
-    write_error = run.error;
-    result = std::move(run.result);
-    metrics = run.metrics;
+    // The trace streams into a fresh folder of this process's own, renamed into points/.
+    std::filesystem::path staging;
+    write_error = stage_point(points_dir, id, staging);
+    if (write_error.empty()) {
+      RunRecord run = simulate_into(point.scenario, staging);
+      write_error = run.error;
+      result = std::move(run.result);
+      metrics = run.metrics;
+      if (write_error.empty()) {
+        write_error = publish_point(staging, points_dir, id);
+      } else {
+        std::error_code ignored;
+        std::filesystem::remove_all(staging, ignored);
+      }
+    }
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (!write_error.empty()) {
+    // Not a result: the simulation may have stopped at the first row it could not write.
+    SimulationResult failed;
+    failed.failed = true;
+    failed.failure = kOutputsNotWritten + write_error;
+    PointRecord record = point_record(spec, columns, point, failed, {}, wall_s);
+    for (std::size_t i = 0; i < columns.columns.size(); ++i)
+      if (columns.columns[i].role == ColumnRole::kMetric) record.cells[i] = std::monostate{};
+    return record;
+  }
   return point_record(spec, columns, point, result, metrics, wall_s);
 }
 
@@ -187,6 +207,8 @@ std::string sweep_hash(const SweepSpec& spec, const SweepColumns& columns) {
                                {"spread", spec.montecarlo->spread},
                                {"parameters", spec.montecarlo->parameters}};
   for (const SweepColumn& c : columns.columns) canonical["columns"].push_back(c.name);
+  // Rows of two builds are never mixed in one store.
+  canonical["program"] = program_version();
   // FNV-1a, 64 bits: a fingerprint to tell specs apart, not a defence against forgery.
   std::uint64_t h = 0xcbf29ce484222325ULL;
   for (unsigned char ch : canonical.dump()) h = (h ^ ch) * 0x100000001b3ULL;

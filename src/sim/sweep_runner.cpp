@@ -13,7 +13,7 @@ namespace enmpc::sim {
 
 std::string trace_dir_of(const SweepRunOptions& options, long id) {
   if (options.trace_every <= 0 || id % options.trace_every != 0) return {};
-  return (options.out / "points" / std::to_string(id)).string();
+  return (options.out / "points").string();
 }
 
 std::vector<long> missing_ids(long points, const std::vector<long>& stored) {
@@ -35,6 +35,13 @@ bool is_failure(const PointRecord& record, const SweepColumns& columns) {
   return !s || *s != "ok";
 }
 
+// The reason a point's files could not be written, or "".
+std::string unwritten(const PointRecord& record, const SweepColumns& columns) {
+  const auto* f = std::get_if<std::string>(&record.cells[columns.index_of("failure")]);
+  return f && f->starts_with(kOutputsNotWritten) ? f->substr(std::string(kOutputsNotWritten).size())
+                                                 : std::string();
+}
+
 }  // namespace
 
 std::string run_sweep(const SweepSpec& spec, const SweepColumns& columns, SweepStore& store,
@@ -46,7 +53,7 @@ std::string run_sweep(const SweepSpec& spec, const SweepColumns& columns, SweepS
   std::deque<PointRecord> finished;
   std::atomic<std::size_t> next_index{0};
   std::atomic<bool> stopping{false};
-  std::string trace_error;
+  std::string first_unwritten;
 
   // Ids are handed out in ascending order to threads and ranks alike.
   const auto next = [&]() -> std::optional<long> {
@@ -63,7 +70,6 @@ std::string run_sweep(const SweepSpec& spec, const SweepColumns& columns, SweepS
         std::string write_error;
         PointRecord record = run_point(spec, columns, *id, trace_dir_of(options, *id), write_error);
         std::lock_guard lock(mutex);
-        if (!write_error.empty() && trace_error.empty()) trace_error = write_error;
         finished.push_back(std::move(record));
         ready.notify_one();
       }
@@ -79,6 +85,9 @@ std::string run_sweep(const SweepSpec& spec, const SweepColumns& columns, SweepS
     ++counts.done;
     ++counts.ran;
     if (is_failure(record, columns)) ++counts.failed;
+    if (std::string why = unwritten(record, columns); !why.empty()) {
+      if (counts.unwritten++ == 0) first_unwritten = why;
+    }
   };
 
   using Clock = std::chrono::steady_clock;
@@ -105,7 +114,11 @@ std::string run_sweep(const SweepSpec& spec, const SweepColumns& columns, SweepS
   for (PointRecord& record : finished) store_one(std::move(record));
   if (remote) remote->stop();
   progress(counts, true);
-  if (error.empty() && !trace_error.empty()) error = trace_error;
+  if (error.empty() && counts.unwritten > 0)
+    error = fmt::format(
+        "{} point(s) could not write their files (the first: {}): they are stored as failed, "
+        "and --resume runs them again",
+        counts.unwritten, first_unwritten);
   return error;
 }
 

@@ -19,14 +19,15 @@ namespace enmpc::sim {
 struct SweepRunOptions {
   int threads = 1;            // local worker threads
   long trace_every = 0;       // write traces of points with id % trace_every == 0; 0 = none
-  std::filesystem::path out;  // traces go to out/points/<id>/
+  std::filesystem::path out;  // the sweep's folder: traces go to out/points/<id>/
 };
 
 struct SweepCounts {
-  long total = 0;   // points of the spec
-  long done = 0;    // stored, this run and before
-  long failed = 0;  // stored as failed or invalid, this run
-  long ran = 0;     // run by this invocation
+  long total = 0;      // points of the spec
+  long done = 0;       // stored, this run and before
+  long failed = 0;     // stored as failed or invalid, this run
+  long ran = 0;        // run by this invocation
+  long unwritten = 0;  // of the failed: points whose files could not be written
 };
 
 // Other processes that run points (MPI ranks). The runner calls poll() from its own thread
@@ -43,12 +44,13 @@ class RemoteWorkers {
   virtual void stop() = 0;
 };
 
-// The trace folder of point `id`, or "" if it writes none.
+// The folder point `id` writes its traces into (out/points), or "" if it writes none.
 std::string trace_dir_of(const SweepRunOptions& options, long id);
 
 // Runs the points `todo` and stores each as it finishes. `progress` is called from the
 // calling thread a few times a second and once at the end. "" or the first error (a store
-// write failing stops the sweep; a failed point does not).
+// write failing stops the sweep; a failed point does not, but points whose files could not be
+// written make it an error once every point is stored).
 std::string run_sweep(const SweepSpec& spec, const SweepColumns& columns, SweepStore& store,
                       const std::vector<long>& todo, const SweepRunOptions& options,
                       RemoteWorkers* remote, SweepCounts& counts,

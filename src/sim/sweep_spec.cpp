@@ -2,13 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <numeric>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "bounded_file.hpp"
 #include "one_line.hpp"
 #include "scenario_file.hpp"
 #include "scenario_table.hpp"
@@ -177,7 +176,7 @@ MonteCarlo parse_montecarlo(const std::string& source, const toml::table& table)
     const std::string k(name.str());
     const std::string where = "montecarlo." + k;
     if (k == "samples") {
-      mc.samples = count_of(source, node, where, 1, kLargeSweep * 1000);
+      mc.samples = count_of(source, node, where, 1, kMaxSweep);
       has_samples = true;
     } else if (k == "seed") {
       mc.seed = static_cast<std::uint64_t>(count_of(source, node, where, 0, INT64_MAX));
@@ -238,7 +237,7 @@ void check_axis_for(const std::string& source, const toml::table& table, int ind
 }
 
 long checked_product(long a, long b) {
-  constexpr long kCap = kLargeSweep * 1000;
+  constexpr long kCap = kMaxSweep;
   if (a > kCap / std::max(1L, b)) return kCap + 1;
   return a * b;
 }
@@ -265,7 +264,17 @@ void draw_designs(SweepSpec& spec, SweepFamily& family, int family_index) {
   }
 }
 
-void parse(const toml::table& root, const std::string& source, SweepSpec& spec) {
+std::string too_many_points(const std::string& source, long points, long max_points) {
+  const std::string count =
+      points > kMaxSweep ? fmt::format("over {}", kMaxSweep) : fmt::format("{}", points);
+  if (points <= kMaxSweep)
+    return fmt::format("{}: the sweep has {} points, more than {}: pass --yes to run it", source,
+                       count, max_points);
+  return fmt::format("{}: the sweep has {} points; a sweep may have at most {}", source, count,
+                     kMaxSweep);
+}
+
+void parse(const toml::table& root, const std::string& source, SweepSpec& spec, long max_points) {
   spec = {};
   spec.source = source;
   spec.name = std::filesystem::path(source).stem().string();
@@ -300,7 +309,7 @@ void parse(const toml::table& root, const std::string& source, SweepSpec& spec) 
         fail(source, node, k, fmt::format("must be grid, zip, random or lhs (got {})", m));
       }
     } else if (k == "samples") {
-      spec.samples = count_of(source, node, k, 1, kLargeSweep * 1000);
+      spec.samples = count_of(source, node, k, 1, kMaxSweep);
       has_samples = true;
     } else if (k == "seed") {
       spec.seed = static_cast<std::uint64_t>(count_of(source, node, k, 0, INT64_MAX));
@@ -385,7 +394,7 @@ void parse(const toml::table& root, const std::string& source, SweepSpec& spec) 
   for (std::size_t f = 0; f < spec.families.size(); ++f) {
     SweepFamily& family = spec.families[f];
     if (random && !family.axes.empty()) {
-      draw_designs(spec, family, static_cast<int>(f));
+      family.designs = spec.samples;  // drawn below, once the size is known to be allowed
     } else if (spec.mode == SweepMode::kZip && !family.axes.empty()) {
       const auto size = [&](int a) {
         const SweepAxis& x = spec.axes[a];
@@ -407,10 +416,14 @@ void parse(const toml::table& root, const std::string& source, SweepSpec& spec) 
       }
     }
     family.first_id = total;
-    total = std::min(kLargeSweep * 1000 + 1,
-                     total + checked_product(family.designs, spec.samples_per_design()));
+    total =
+        std::min(kMaxSweep + 1, total + checked_product(family.designs, spec.samples_per_design()));
   }
   spec.points = total;
+  if (spec.points > max_points) throw Problem{too_many_points(source, spec.points, max_points)};
+  for (std::size_t f = 0; f < spec.families.size(); ++f)
+    if (random && !spec.families[f].axes.empty())
+      draw_designs(spec, spec.families[f], static_cast<int>(f));
 }
 
 AxisValue axis_value(const SweepSpec& spec, const SweepFamily& family, std::size_t slot,
@@ -446,6 +459,34 @@ AxisValue axis_value(const SweepSpec& spec, const SweepFamily& family, std::size
   return axis.values[index];
 }
 
+// "" or why point `id` cannot run (its scenario fails validate()).
+std::string check_point(const SweepSpec& spec, long id) {
+  SweepPoint point = sweep_point(spec, id);
+  if (spec.montecarlo) {
+    // Only the axes are the user's choice; an impossible draw is recorded, not refused.
+    point.scenario.plant = spec.families[point.family].base.plant;
+    for (std::size_t slot = 0; slot < spec.families[point.family].axes.size(); ++slot) {
+      const int a = spec.families[point.family].axes[slot];
+      if (const double* x = std::get_if<double>(&point.axis_values[a]))
+        if (std::string(spec.axes[a].key).starts_with("plant."))
+          find_number(spec.axes[a].key, point.scenario)->set(point.scenario, *x);
+    }
+  }
+  const std::string e = validate(point.scenario);
+  if (e.empty()) return {};
+  std::string values;
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+    const AxisValue& v = point.axis_values[a];
+    if (std::holds_alternative<std::monostate>(v)) continue;
+    values += fmt::format("{}{} = {}", values.empty() ? "" : ", ", spec.axes[a].key,
+                          std::holds_alternative<double>(v) ? fmt::format("{}", std::get<double>(v))
+                                                            : std::get<std::string>(v));
+  }
+  return one_line(fmt::format("{}: point {} ({}, {}): {}", spec.source, id,
+                              spec.families[point.family].base.label,
+                              values.empty() ? "base" : values, e));
+}
+
 }  // namespace
 
 const std::vector<std::string>& perturbable_parameters() {
@@ -454,27 +495,24 @@ const std::vector<std::string>& perturbable_parameters() {
 }
 
 bool parse_sweep_spec(const std::string& text, const std::string& source, SweepSpec& spec,
-                      std::string& error) {
+                      std::string& error, long max_points) {
   toml::table root;
   if (!parse_toml(text, source, root, error)) return false;
   try {
-    parse(root, source, spec);
+    parse(root, source, spec, max_points);
   } catch (const Problem& p) {
     error = p.message;
     return false;
   }
+  spec.text = text;
   return true;
 }
 
-bool load_sweep_spec(const std::filesystem::path& path, SweepSpec& spec, std::string& error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = fmt::format("{}: cannot read the file", path.string());
-    return false;
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_sweep_spec(text.str(), path.string(), spec, error);
+bool load_sweep_spec(const std::filesystem::path& path, SweepSpec& spec, std::string& error,
+                     long max_points) {
+  std::string text;
+  if (!read_bounded_file(path, "sweep spec", kMaxSweepSpecBytes, text, error)) return false;
+  return parse_sweep_spec(text, path.string(), spec, error, max_points);
 }
 
 SweepPoint sweep_point(const SweepSpec& spec, long id) {
@@ -516,35 +554,23 @@ SweepPoint sweep_point(const SweepSpec& spec, long id) {
   return point;
 }
 
-std::string check_points(const SweepSpec& spec) {
-  for (long id = 0; id < spec.points; ++id) {
-    SweepPoint point = sweep_point(spec, id);
-    if (spec.montecarlo) {
-      // Only the axes are the user's choice; an impossible draw is recorded, not refused.
-      if (point.sample != 0) continue;
-      point.scenario.plant = spec.families[point.family].base.plant;
-      for (std::size_t slot = 0; slot < spec.families[point.family].axes.size(); ++slot) {
-        const int a = spec.families[point.family].axes[slot];
-        if (const double* x = std::get_if<double>(&point.axis_values[a]))
-          if (std::string(spec.axes[a].key).starts_with("plant."))
-            find_number(spec.axes[a].key, point.scenario)->set(point.scenario, *x);
-      }
-    }
-    if (std::string e = validate(point.scenario); !e.empty()) {
-      std::string values;
-      for (std::size_t a = 0; a < spec.axes.size(); ++a) {
-        const AxisValue& v = point.axis_values[a];
-        if (std::holds_alternative<std::monostate>(v)) continue;
-        values +=
-            fmt::format("{}{} = {}", values.empty() ? "" : ", ", spec.axes[a].key,
-                        std::holds_alternative<double>(v) ? fmt::format("{}", std::get<double>(v))
-                                                          : std::get<std::string>(v));
-      }
-      return one_line(fmt::format("{}: point {} ({}, {}): {}", spec.source, id,
-                                  spec.families[point.family].base.label,
-                                  values.empty() ? "base" : values, e));
+std::string check_points(const SweepSpec& spec,
+                         const std::function<void(long checked, long to_check)>& progress) {
+  // With Monte-Carlo only each design's first sample is checked: the draws are not the user's.
+  const long per_design = spec.montecarlo ? spec.samples_per_design() : 1;
+  long to_check = 0;
+  for (const SweepFamily& family : spec.families)
+    to_check += spec.montecarlo ? family.designs : family.designs * spec.samples_per_design();
+  long checked = 0;
+  for (const SweepFamily& family : spec.families) {
+    const long count = spec.montecarlo ? family.designs : family.designs * per_design;
+    for (long k = 0; k < count; ++k, ++checked) {
+      if (progress && checked % 4096 == 0) progress(checked, to_check);
+      const long id = family.first_id + k * per_design;
+      if (std::string e = check_point(spec, id); !e.empty()) return e;
     }
   }
+  if (progress) progress(checked, to_check);
   return {};
 }
 

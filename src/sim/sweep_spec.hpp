@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <variant>
@@ -20,6 +21,10 @@ enum class Distribution { kUniform, kNormal };
 
 // More points than this need --yes.
 inline constexpr long kLargeSweep = 1'000'000;
+// No sweep has more points than this, --yes or not.
+inline constexpr long kMaxSweep = kLargeSweep * 1000;
+// A spec file is at most this long (as a scenario file): its text is kept in the store.
+inline constexpr std::size_t kMaxSweepSpecBytes = 1 << 20;
 
 // One axis: a setting of settings.hpp and the values it takes.
 struct SweepAxis {
@@ -56,6 +61,7 @@ struct SweepFamily {
 
 struct SweepSpec {
   std::string name, title, source;
+  std::string text;  // the spec file as it was read and parsed
   SweepMode mode = SweepMode::kGrid;
   long samples = 0;  // random / lhs: points per controller
   std::uint64_t seed = 1;
@@ -81,18 +87,25 @@ struct SweepPoint {
 };
 
 // Parses and expands a spec. On failure returns false with one line "FILE:LINE: KEY: what".
-// A base scenario path is relative to the spec's folder.
+// A base scenario path is relative to the spec's folder. A spec of more than `max_points`
+// points is refused before any random or Latin-hypercube sample is drawn (the message asks
+// for --yes up to kMaxSweep). load_sweep_spec reads only a regular file of at most
+// kMaxSweepSpecBytes.
 bool parse_sweep_spec(const std::string& text, const std::string& source, SweepSpec& spec,
-                      std::string& error);
-bool load_sweep_spec(const std::filesystem::path& path, SweepSpec& spec, std::string& error);
+                      std::string& error, long max_points = kLargeSweep);
+bool load_sweep_spec(const std::filesystem::path& path, SweepSpec& spec, std::string& error,
+                     long max_points = kLargeSweep);
 
 // Point `id` in [0, spec.points).
 SweepPoint sweep_point(const SweepSpec& spec, long id);
 
 // Checks every point with the rules of `enmpc run` (an axis value that makes a scenario
 // impossible is refused); "" if all can run. Monte-Carlo draws that give an impossible plant
-// are not refused: such a point is recorded with status "invalid".
-std::string check_points(const SweepSpec& spec);
+// are not refused: such a point is recorded with status "invalid" (so only each design's first
+// sample is checked). `progress(checked, to_check)`, if given, is called every few thousand
+// points and once at the end.
+std::string check_points(const SweepSpec& spec,
+                         const std::function<void(long checked, long to_check)>& progress = {});
 
 // Names of the plant parameters a Monte-Carlo sweep may perturb (Table 2).
 const std::vector<std::string>& perturbable_parameters();

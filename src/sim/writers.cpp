@@ -1,10 +1,15 @@
 #include "writers.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <cstring>
 #include <system_error>
 
 #include <fmt/format.h>
@@ -195,24 +200,43 @@ std::string folder_name(const std::string& label) {
 }
 
 std::string write_file_atomically(const std::filesystem::path& path, const std::string& text) {
-  std::filesystem::path temporary = path;
-  temporary += ".partial";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) return fmt::format("cannot write {}", temporary.string());
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(temporary, ignored);
-      return fmt::format("cannot write {}", temporary.string());
-    }
+  // A temporary of this process's own (O_EXCL: created here, never an existing file or a
+  // link someone planted), renamed over `path` (rename replaces a link, never follows it).
+  static std::atomic<unsigned> counter{0};
+  std::filesystem::path temporary;
+  int fd = -1;
+  for (int attempt = 0; fd < 0 && attempt < 100; ++attempt) {
+    temporary = path.parent_path() /
+                fmt::format(".{}.{}-{}.partial", path.filename().string(), ::getpid(), counter++);
+    fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd < 0 && errno != EEXIST) break;
   }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error)
+  if (fd < 0) return fmt::format("cannot write {}: {}", path.string(), std::strerror(errno));
+  const char* data = text.data();
+  std::size_t left = text.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int e = n < 0 ? errno : EIO;
+      ::close(fd);
+      ::unlink(temporary.c_str());
+      return fmt::format("cannot write {}: {}", path.string(), std::strerror(e));
+    }
+    data += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0) {
+    const int e = errno;
+    ::unlink(temporary.c_str());
+    return fmt::format("cannot write {}: {}", path.string(), std::strerror(e));
+  }
+  if (::rename(temporary.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    ::unlink(temporary.c_str());
     return fmt::format("cannot rename {} to {}: {}", temporary.string(), path.string(),
-                       error.message());
+                       std::strerror(e));
+  }
   return {};
 }
 

@@ -21,8 +21,9 @@ nlohmann::json scenario_json(const Scenario& scenario);
 nlohmann::json summary_json(const Scenario& scenario, const SimulationResult& result,
                             const Metrics& metrics);
 
-// Writes `text` to `path` through a temporary file in the same folder and a rename, so a
-// reader never sees a partial file. Returns an error message, or empty on success.
+// Writes `text` to `path` through a temporary file of this process's own in the same folder
+// (.NAME.PID-N.partial, created with O_EXCL | O_NOFOLLOW) and a rename, so a reader never sees
+// a partial file and no link at `path` is followed. Returns an error message, or empty.
 std::string write_file_atomically(const std::filesystem::path& path, const std::string& text);
 
 // summary.json of one run into `dir`.
