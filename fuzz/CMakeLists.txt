@@ -29,7 +29,7 @@ target_include_directories(enmpc_core INTERFACE ${root}/include)
 
 add_subdirectory(${root}/src/sim ${CMAKE_CURRENT_BINARY_DIR}/sim)
 
-foreach(target fuzz_scenario_file fuzz_controllers fuzz_user_text)
+foreach(target fuzz_scenario_file fuzz_controllers fuzz_user_text fuzz_sweep)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE enmpc::sim)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)

@@ -5,23 +5,25 @@
 #   bash tools/fuzz.sh                    60 s per target
 #   bash tools/fuzz.sh --ci               what CI runs: 300,000 executions per target from seed 1,
 #                                         the same inputs every time (a red CI is reproducible,
-#                                         never a new random finding)
+#                                         never a new random finding); fuzz_sweep, whose inputs
+#                                         each open an SQLite store or expand a sweep, 30,000
 #   bash tools/fuzz.sh --runs 1000000     at least 1,000,000 executions per target
 #   bash tools/fuzz.sh --time 600 fuzz_controllers
 # Exits non-zero if a target finds a crash, a leak, UB or a failed check.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 limit=(-max_total_time=60)
+ci=0
 targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --time) limit=(-max_total_time="$2"); shift 2 ;;
     --runs) limit=(-runs="$2"); shift 2 ;;
-    --ci) limit=(-runs=300000 -seed=1); shift ;;
+    --ci) limit=(-runs=300000 -seed=1); ci=1; shift ;;
     *) targets+=("$1"); shift ;;
   esac
 done
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_scenario_file fuzz_controllers fuzz_user_text)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_scenario_file fuzz_controllers fuzz_user_text fuzz_sweep)
 cxx=$(command -v clang++-14 || command -v clang++)
 cmake -S fuzz -B build/fuzz -DCMAKE_CXX_COMPILER="$cxx" >/dev/null
 cmake --build build/fuzz -j2 >/dev/null
@@ -29,7 +31,9 @@ mkdir -p build/fuzz/artifacts
 pids=()
 for t in "${targets[@]}"; do
   mkdir -p "build/fuzz/corpus/$t"
-  ./build/fuzz/"$t" "${limit[@]}" -rss_limit_mb=2048 -timeout=30 -print_final_stats=1 \
+  args=("${limit[@]}")
+  [ "$ci" = 1 ] && [ "$t" = fuzz_sweep ] && args=(-runs=30000 -seed=1)
+  ./build/fuzz/"$t" "${args[@]}" -rss_limit_mb=2048 -timeout=30 -print_final_stats=1 \
     -artifact_prefix=build/fuzz/artifacts/"$t"- "build/fuzz/corpus/$t" "fuzz/corpus/$t" \
     >"build/fuzz/$t.log" 2>&1 &
   pids+=($!)
