@@ -80,13 +80,17 @@ int export_only(const SweepOptions& options) {
 
 void add_sweep_options(CLI::App& command, SweepOptions& o) {
   command.add_option("spec", o.spec, "Sweep spec (TOML, see sweeps/ and docs/SWEEPS.md)");
-  command.add_option("--out", o.out, "Folder for results.sqlite, results.csv and traces")
+  command
+      .add_option("--out", o.out,
+                  "Folder of the sweep (results.sqlite, results.csv, points/): new, empty or "
+                  "this sweep's; locked while it runs")
       ->default_str("out/<spec name>");
   command.add_option("--threads", o.threads, "Worker threads, in 1..1024")
       ->default_str("all cores; 1 per rank under MPI")
       ->check(CLI::Range(1, 1024));
   command.add_flag("--resume", o.resume,
-                   "Run only the points missing from OUT/results.sqlite (same spec only)");
+                   "Run only the points missing from OUT/results.sqlite and those whose files "
+                   "could not be written (same spec and build of enmpc only)");
   auto* every = command
                     .add_option("--trace-every", o.trace_every,
                                 "Write trace.csv, switching.csv and summary.json of every "
