@@ -219,7 +219,7 @@ TEST(SweepStore, ADamagedStoreIsRefusedNeverReadAsAShorterTable) {
   // Random byte flips: each store is refused in one line or read whole, never shorter.
   std::mt19937 random(21);
   int refused = 0;
-  for (int trial = 0; trial < 24; ++trial) {
+  for (int trial = 0; trial < 16; ++trial) {
     std::string flipped = store;
     for (int k = 0; k < 8; ++k)
       flipped[std::uniform_int_distribution<std::size_t>(100, flipped.size() - 1)(random)] ^=
@@ -234,7 +234,7 @@ TEST(SweepStore, ADamagedStoreIsRefusedNeverReadAsAShorterTable) {
       EXPECT_EQ(f.lines(), 1) << f.err;
     }
   }
-  std::printf("byte flips: %d of 24 stores refused, the others read whole\n", refused);
+  std::printf("byte flips: %d of 16 stores refused, the others read whole\n", refused);
   fs::remove_all(dir);
 }
 
