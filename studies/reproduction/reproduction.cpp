@@ -70,7 +70,7 @@ const Probe& probe_of(const Reproduction& r, const std::string& study, const std
 }
 
 std::string seconds(double t) {
-  return t < 0 ? "never" : fmt::format("{:.3f} s", t);
+  return !(t >= 0) ? "never" : fmt::format("{:.3f} s", t);  // never: NaN (sim::kNever)
 }
 std::string percent_less(double ours, double theirs) {
   if (!(theirs > 0)) return "n/a";
