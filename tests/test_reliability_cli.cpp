@@ -149,21 +149,30 @@ TEST(OutputSet, SigkillAtRandomMomentsNeverLeavesAMixedOrPartialSet) {
   // A complete first set, and the time a run takes.
   const auto started = std::chrono::steady_clock::now();
   ASSERT_EQ(run_enmpc(args(300), dir / "first").exit_code, 0);
-  const double run_us =
+  // The fastest complete run so far: a first run slowed by a loaded machine would otherwise
+  // spread the moments past the end of most later runs.
+  double run_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - started).count();
   double committed = 300;
   ASSERT_EQ(set_problem(out), "");
   std::mt19937 random(20261213);  // reproducible moments
   // Moments from the start to past the end: some land in the simulation, some in the swap and
   // the removal of the previous set, some after the run ended.
-  std::uniform_real_distribution<double> moment(0, 1.5 * run_us);
+  std::uniform_real_distribution<double> unit(0, 1.5);
   int killed = 0, completed = 0, trials = 0, killed_after_swap = 0;
-  for (; killed < 50 && trials < 150; ++trials) {
+  for (; killed < 50 && trials < 300; ++trials) {
     const double load = 301 + trials;
+    const auto spawned = std::chrono::steady_clock::now();
     Child child(args(load), dir / "trial");
-    std::this_thread::sleep_for(std::chrono::microseconds(static_cast<long>(moment(random))));
+    std::this_thread::sleep_for(
+        std::chrono::microseconds(static_cast<long>(unit(random) * run_us)));
     child.kill(SIGKILL);
     const Finished f = child.wait();
+    if (f.exit_code == 0) {
+      run_us = std::fmin(run_us, std::chrono::duration<double, std::micro>(
+                                     std::chrono::steady_clock::now() - spawned)
+                                     .count());
+    }
     killed += f.signal == SIGKILL;
     completed += f.exit_code == 0;
     double found = 0;
