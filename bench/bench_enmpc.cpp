@@ -12,7 +12,7 @@
 #include <map>
 #include <vector>
 
-#include "sim/algorithm1_baseline.hpp"
+#include "algorithm1_baseline.hpp"
 #include "sim/percentile.hpp"
 #include "sim/recorded_steps.hpp"
 #include "sim/simulation.hpp"
@@ -20,8 +20,6 @@
 namespace enmpc::bench {
 namespace {
 
-using sim::Algorithm1Baseline;
-using sim::BaselineResult;
 using sim::controller_params;
 using sim::experiment;
 using sim::record_steps;
@@ -55,7 +53,7 @@ constexpr std::size_t kWindow = 10;
 constexpr std::size_t kWindows = 1000;
 
 template <typename Body>
-void replay(benchmark::State& state, const Recording& r, Enmpc<double>& controller, Body body) {
+void replay(benchmark::State& state, const Recording& r, LimEnmpc<double>& controller, Body body) {
   const std::size_t spacing = r.steps.size() / kWindows;
   std::size_t window = 0, offset = 0, start = 0;
   for (auto _ : state) {
@@ -74,7 +72,7 @@ void replay(benchmark::State& state, const Recording& r, Enmpc<double>& controll
 void BM_Step(benchmark::State& state) {
   const int nu = static_cast<int>(state.range(0));
   const Recording& r = recording(nu);
-  Enmpc<double> controller(r.params);
+  LimEnmpc<double> controller(r.params);
   std::uint64_t nodes = 0, steps = 0;
   replay(state, r, controller, [&](const RecordedStep& s) {
     const EnmpcDecision<double> d = controller.step(s.input);
@@ -82,10 +80,8 @@ void BM_Step(benchmark::State& state) {
     nodes += d.nodes;
     ++steps;
   });
-  EnmpcSearch<double> search;
-  search.configure(r.params);
   state.counters["nodes"] = double(nodes) / double(steps);
-  state.counters["exhaustive_nodes"] = double(search.exhaustive_nodes());
+  state.counters["exhaustive_nodes"] = double(controller.search().exhaustive_nodes());
 }
 BENCHMARK(BM_Step)->DenseRange(1, 5);
 
@@ -113,7 +109,7 @@ void BM_StepBudget(benchmark::State& state) {
   const Recording& r = recording(nu);
   EnmpcParams<double> params = r.params;
   params.node_budget = static_cast<std::uint32_t>(state.range(1));
-  Enmpc<double> controller(params);
+  LimEnmpc<double> controller(params);
   std::vector<double> ns;
   ns.reserve(200000);
   std::uint64_t exhausted = 0, steps = 0;

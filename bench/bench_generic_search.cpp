@@ -2,7 +2,7 @@
 // decision from scratch (no seed) per iteration, on the LIM states recorded in closed loop
 // from the paper's 2 m/s and 0.1 m/s experiments (recorded_states.hpp), visited in a
 // scrambled order:
-//  - BM_FastSearch/Nu        the LIM's own search (enmpc_search.hpp), the reference;
+//  - BM_FastSearch/Nu        the LIM's own search (lim_two_level_search.hpp), the reference;
 //  - BM_GenericLim2l/Nu      the generic search on LIM x two-level (same decisions, bit for bit);
 //  - BM_GenericLimNpc3/Nu    the generic search on LIM x three-level NPC with Q_np = 100 /V^2;
 //                            the recorded machine state, u(k-1) the NPC twin of the recorded
@@ -19,7 +19,6 @@
 #include <vector>
 
 #include "enmpc/control/enmpc_search.hpp"
-#include "enmpc/control/generic_search.hpp"
 #include "enmpc/inverter/npc3_converter.hpp"
 #include "enmpc/inverter/two_level_converter.hpp"
 #include "enmpc/model/lim_machine.hpp"
@@ -70,14 +69,14 @@ void run(benchmark::State& state, const Recording& r, Solve solve, Exhaustive ex
 
 void BM_FastSearch(benchmark::State& state) {
   const Recording& r = recording(static_cast<int>(state.range(0)));
-  EnmpcSearch<double> search;
-  search.configure(r.params);
+  EnmpcSearch<Lim, TwoLevelConverter<double>> search;
+  search.configure(r.params, Lim(), TwoLevelConverter<double>());
   run(
       state, r,
       [&](const RecordedStep& s, std::size_t) {
         return search
-            .solve(s.input.measured, s.integral_error, s.previous, s.input.w.data(), 0.0, nullptr,
-                   kUnlimitedNodes)
+            .solve(s.input.measured, {}, s.integral_error, s.previous, s.input.w.data(), 0.0,
+                   nullptr, kUnlimitedNodes)
             .nodes;
       },
       search.exhaustive_nodes());
@@ -87,7 +86,7 @@ BENCHMARK(BM_FastSearch)->DenseRange(1, 3);
 void BM_GenericLim2l(benchmark::State& state) {
   const Recording& r = recording(static_cast<int>(state.range(0)));
   GenericSearch<Lim, TwoLevelConverter<double>> search;
-  search.configure(r.params, Lim(r.params.model), TwoLevelConverter<double>({r.params.vdc}));
+  search.configure(r.params, Lim(), TwoLevelConverter<double>());
   run(
       state, r,
       [&](const RecordedStep& s, std::size_t) {
@@ -103,15 +102,13 @@ BENCHMARK(BM_GenericLim2l)->DenseRange(1, 3);
 void BM_GenericLimNpc3(benchmark::State& state) {
   const Recording& r = recording(static_cast<int>(state.range(0)));
   GenericSearch<Lim, Npc3Converter<double>> search;
-  search.configure(r.params, Lim(r.params.model), Npc3Converter<double>({r.params.vdc, 1e-3}),
-                   100.0);
+  EnmpcParams<double> params = r.params;
+  params.neutral_point_weight = 100.0;  // [1/V^2]
+  search.configure(params, Lim(), Npc3Converter<double>({400.0, 1e-3}));
   run(
       state, r,
       [&](const RecordedStep& s, std::size_t k) {
-        const SwitchVector two = kSwitchStates[s.previous];
-        const SwitchIndex previous = npc3_index({static_cast<std::int8_t>(2 * two.u1 - 1),
-                                                 static_cast<std::int8_t>(2 * two.u2 - 1),
-                                                 static_cast<std::int8_t>(2 * two.u3 - 1)});
+        const SwitchIndex previous = sim::npc3_twin(s.previous);
         const double v_np = -5.0 + 10.0 * double(k % 101) / 100.0;  // [V]
         return search
             .solve(s.input.measured, {v_np}, s.integral_error, previous, s.input.w.data(), 0.0,

@@ -55,7 +55,7 @@ void BM_TradeoffStepTail(benchmark::State& state) {
   for (auto _ : state) {
     std::size_t i = 0;
     for (std::size_t e = 0; e < recorded.size(); ++e) {
-      Enmpc<double> controller(bench::controller_params(scenarios[e]));
+      LimEnmpc<double> controller(bench::controller_params(scenarios[e]));
       for (const bench::RecordedStep& step : recorded[e]) {
         const auto t0 = Clock::now();
         const EnmpcDecision<double> d = controller.step(step.input);

@@ -31,13 +31,14 @@ struct Terms {
 // terminal_weight = 0, the formulation's defaults). `w` already holds the reference shift.
 Terms terms(const EnmpcParams<double>& p, LimState<double> x, int previous, int u0, const double* w,
             double load) {
-  const auto model = LimCoefficients<double>::from(p.model);
+  const auto model = LimCoefficients<double>::from(LimParameters<double>{});  // Table 2
+  const double vdc = TwoLevelParameters<double>{}.vdc;                        // 400 V, as recorded
   Terms t;
   int u_prev = previous;
   for (int j = 0; j < p.prediction_steps; ++j) {
     const int u = j < 1 ? u0 : kZeroLow;
     if (j < 1) t.switching += p.P[0] * transitions(kSwitchStates[u_prev], kSwitchStates[u]);
-    x = euler_step(model, x, primary_voltage(kSwitchStates[u], p.vdc), load,
+    x = euler_step(model, x, primary_voltage(kSwitchStates[u], vdc), load,
                    p.step_multiples[j] * p.Ts);
     if (std::hypot(x.lambda_alpha, x.lambda_beta) > p.flux_max ||
         std::hypot(x.i_alpha, x.i_beta) > p.current_max)
@@ -60,7 +61,7 @@ void report(double speed, double pj) {
   const sim::Scenario s = bench::experiment(speed, 1, CostFormulation::kTradeoff, pj);
   const EnmpcParams<double> p = bench::controller_params(s);
   const auto steps = bench::record_steps(s);
-  Enmpc<double> controller(p);
+  LimEnmpc<double> controller(p);
   std::vector<double> at_opt_s, at_opt_q, at_opt_f, spread_q, spread_f, flux;
   long decisive = 0, counted = 0;
   for (std::size_t k = 0; k < steps.size(); ++k) {

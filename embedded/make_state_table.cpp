@@ -35,7 +35,7 @@ EnmpcInput<float> to_float(const EnmpcInput<double>& in) {
   out.measured = {float(in.measured.i_alpha), float(in.measured.i_beta),
                   float(in.measured.lambda_alpha), float(in.measured.lambda_beta),
                   float(in.measured.v)};
-  out.load_force = float(in.load_force);
+  out.load = float(in.load);
   for (std::size_t i = 0; i < in.w.size(); ++i) out.w[i] = float(in.w[i]);
   return out;
 }
@@ -46,8 +46,8 @@ std::vector<Row> rows_for(int nu) {
     const sim::Scenario scenario = bench::experiment(speed, nu);
     const EnmpcParams<double> params = bench::controller_params(scenario);
     const std::vector<bench::RecordedStep> recorded = bench::record_steps(scenario);
-    Enmpc<double> reference(params);
-    Enmpc<float> single(sim::with_scalar<float>(params));
+    LimEnmpc<double> reference(params);  // the motor of Table 2 on 400 V, as recorded
+    LimEnmpc<float> single(sim::with_scalar<float>(params));
     const std::size_t spacing = recorded.size() / kWindows;
     for (int w = 0; w < kWindows; ++w) {
       for (int i = 0; i < kWindowLength; ++i) {
@@ -88,7 +88,7 @@ std::string table_text() {
       const auto& m = r.step.input.measured;
       out << " {";
       for (double x :
-           {m.i_alpha, m.i_beta, m.lambda_alpha, m.lambda_beta, m.v, r.step.input.load_force}) {
+           {m.i_alpha, m.i_beta, m.lambda_alpha, m.lambda_beta, m.v, r.step.input.load}) {
         std::snprintf(buffer, sizeof buffer, "%a,", x);
         out << buffer;
       }
@@ -126,8 +126,8 @@ int check_c_interface() {
     for (const Row& r : rows_for(nu)) {
       if (r.window_start) enmpc_reset(c, r.step.previous, r.step.integral_error);
       const auto& x = r.step.input.measured;
-      enmpc_measurements m{
-          x.i_alpha, x.i_beta, x.v, x.lambda_alpha, x.lambda_beta, r.step.input.load_force, {}};
+      enmpc_measurements m{x.i_alpha,     x.i_beta,          x.v, x.lambda_alpha,
+                           x.lambda_beta, r.step.input.load, {}};
       for (int i = 0; i < kReferences; ++i) m.w[i] = r.step.input.w[i];
       enmpc_decision d;
       enmpc_step(c, &m, &d);

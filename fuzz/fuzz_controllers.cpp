@@ -85,10 +85,10 @@ enmpc::LimParameters<double> fuzz_model(Bytes& in) {
 
 void fuzz_enmpc(Bytes& in) {
   enmpc::EnmpcParams<double> p;
-  p.model = fuzz_model(in);
+  const enmpc::LimParameters<double> model = fuzz_model(in);
   p.control_horizon = 1 + in.byte() % 3;
   enmpc::set_default_schedule(p);
-  p.vdc = in.maybe(p.vdc, 400);
+  const enmpc::TwoLevelParameters<double> inverter{in.maybe(400.0, 400)};
   p.Ts = in.maybe(p.Ts, 1e-4);
   p.Q = in.maybe(p.Q, 1e6);
   p.Pi = in.maybe(p.Pi, 500);
@@ -100,15 +100,19 @@ void fuzz_enmpc(Bytes& in) {
   p.computation_delay = in.byte() % 2;
   p.load_knowledge = in.byte() % 2 ? enmpc::LoadKnowledge::kMeasured : enmpc::LoadKnowledge::kNone;
   if (in.byte() % 4 == 0) p.node_budget = in.byte() * 16u;
-  enmpc::Enmpc<double> controller;
-  const bool valid = controller.configure(p) == enmpc::Error::kNone;
-  require(valid == (p.validate() == enmpc::Error::kNone));
+  enmpc::LimEnmpc<double> controller;
+  const bool valid =
+      controller.configure(p, enmpc::LimMachine<double>(model),
+                           enmpc::TwoLevelConverter<double>(inverter)) == enmpc::Error::kNone;
+  require(valid ==
+          (p.validate() == enmpc::Error::kNone && model.validate() == enmpc::Error::kNone &&
+           inverter.validate() == enmpc::Error::kNone));
   for (int k = 0; k < 64 && !in.empty(); ++k) {
     enmpc::EnmpcInput<double> input;
     input.measured = {in.number(2), in.number(20), in.number(20), in.number(0.2), in.number(0.2)};
-    input.load_force = in.number(400);
+    input.load = in.number(400);
     const double w = in.number(2);
-    bool input_finite = finite(input.measured) && std::isfinite(input.load_force);
+    bool input_finite = finite(input.measured) && std::isfinite(input.load);
     for (double& wi : input.w) {
       wi = in.byte() % 16 == 0 ? in.number(2) : w;
       input_finite = input_finite && std::isfinite(wi);

@@ -1,5 +1,6 @@
-// The ENMPC controller against an exhaustive enumeration of objective (13) written here from
-// the paper, on thousands of random states; eq (14); faults; the infeasible fallback.
+// The ENMPC controller against the exhaustive enumeration of objective (13)
+// (enumeration_oracle.hpp) on thousands of random states; eq (14); faults; the infeasible
+// fallback.
 
 #include <gtest/gtest.h>
 
@@ -10,72 +11,13 @@
 #include <vector>
 
 #include "enmpc/control/enmpc.hpp"
+#include "enumeration_oracle.hpp"
 
 namespace enmpc {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-struct SequenceScore {
-  double cost = kInf;    // objective (13); infinity if a predicted state breaks a limit
-  double violation = 0;  // worst max(|lambda|/lambda_max, |i|/i_max) over the horizon
-};
-
-double clamp_integral(double e, double limit) {
-  return std::clamp(e, -limit, limit);
-}
-
-// Objective (13) of one input sequence, predicted with forward Euler over the multi-rate
-// schedule; E-hat(k+1) = E(k) + K (w(k) - v(k)) (eq 14), then n_j K (w - v-hat) per step.
-SequenceScore score(const EnmpcParams<double>& p, LimState<double> x, double E, int previous,
-                    const std::vector<int>& sequence, const double* w) {
-  const auto model = LimCoefficients<double>::from(p.model);
-  SequenceScore s;
-  double cost = 0;
-  bool feasible = true;
-  int u_prev = previous;
-  for (int j = 0; j < p.prediction_steps; ++j) {
-    const int u = j < p.control_horizon ? sequence[j] : sequence[p.control_horizon - 1];
-    if (j < p.control_horizon)
-      cost += p.P[j] * transitions(kSwitchStates[u_prev], kSwitchStates[u]);
-    const int n = p.step_multiples[j];
-    E = clamp_integral(E + n * p.K * (w[j] - x.v), p.integral_limit);
-    x = euler_step(model, x, primary_voltage(kSwitchStates[u], p.vdc), 0.0, n * p.Ts);
-    const double flux = std::hypot(x.lambda_alpha, x.lambda_beta);
-    const double current = std::hypot(x.i_alpha, x.i_beta);
-    s.violation = std::max({s.violation, flux / p.flux_max, current / p.current_max});
-    if (flux > p.flux_max || current > p.current_max) feasible = false;
-    cost += p.Q * (x.v - w[j + 1]) * (x.v - w[j + 1]) + p.Pi * E * E;
-    u_prev = u;
-  }
-  s.cost = feasible ? cost : kInf;
-  if (!feasible) s.violation = std::max(s.violation, 1.0 + 1e-300);
-  return s;
-}
-
-struct Enumeration {
-  std::vector<std::vector<int>> sequences;  // lexicographic in U's order, u(k) first
-  std::vector<SequenceScore> scores;
-  int best = -1;  // first minimum cost among feasible sequences
-};
-
-Enumeration enumerate_all(const EnmpcParams<double>& p, const LimState<double>& x, double E,
-                          int previous, const double* w) {
-  Enumeration result;
-  int count = 1;
-  for (int j = 0; j < p.control_horizon; ++j) count *= 8;
-  for (int index = 0; index < count; ++index) {
-    std::vector<int> sequence(p.control_horizon);
-    for (int j = p.control_horizon - 1, rest = index; j >= 0; --j, rest /= 8)
-      sequence[j] = rest % 8;
-    result.sequences.push_back(sequence);
-    result.scores.push_back(score(p, x, E, previous, sequence, w));
-    if (result.scores.back().cost < kInf &&
-        (result.best < 0 || result.scores.back().cost < result.scores[result.best].cost))
-      result.best = index;
-  }
-  return result;
-}
+using test::kInf;
+using test::Optimum;
 
 struct RandomCase {
   LimState<double> x;
@@ -84,7 +26,7 @@ struct RandomCase {
   std::array<double, kMaxPredictionSteps + 2> w;
 };
 
-RandomCase random_case(std::mt19937_64& rng, const Enmpc<double>& controller) {
+RandomCase random_case(std::mt19937_64& rng, const LimEnmpc<double>& controller) {
   std::uniform_real_distribution<double> unit(0, 1);
   RandomCase c;
   const double current = 45 * std::sqrt(unit(rng)), current_angle = 2 * M_PI * unit(rng);
@@ -104,7 +46,7 @@ void expect_matches_exhaustive(int nu, int cases, std::uint64_t seed) {
   p.control_horizon = nu;
   set_default_schedule(p);
   p.P = {3, 2, 1, 1, 1, 1};  // decreasing, as (12) asks, so the weights per step matter
-  Enmpc<double> controller(p);
+  LimEnmpc<double> controller(p);
   std::mt19937_64 rng(seed);
   int feasible = 0, infeasible = 0;
   for (int n = 0; n < cases; ++n) {
@@ -113,20 +55,19 @@ void expect_matches_exhaustive(int nu, int cases, std::uint64_t seed) {
     EnmpcInput<double> input;
     input.measured = c.x;
     input.w = c.w;
-    const Enumeration all = enumerate_all(p, c.x, c.E, c.previous, c.w.data());
+    const Optimum best = test::enumerate(p, test::lim_start(c.x, c.E, c.previous, c.w.data()));
     const EnmpcDecision<double> d = controller.step(input);
     ASSERT_FALSE(d.fault);
-    if (all.best < 0) {
+    if (best.sequence.empty()) {
       EXPECT_FALSE(d.feasible) << "case " << n;
       ++infeasible;
       continue;
     }
     ++feasible;
     ASSERT_TRUE(d.feasible) << "case " << n;
-    const double best = all.scores[all.best].cost;
-    EXPECT_NEAR(d.cost, best, 1e-9 * std::max(1.0, best)) << "case " << n;
-    EXPECT_EQ(d.switch_state, all.sequences[all.best][0]) << "case " << n << " cost " << best;
-    for (int j = 0; j < nu; ++j) EXPECT_EQ(d.sequence[j], all.sequences[all.best][j]);
+    EXPECT_EQ(d.cost, best.cost) << "case " << n;  // bit for bit
+    EXPECT_EQ(d.switch_state, best.sequence[0]) << "case " << n << " cost " << best.cost;
+    for (int j = 0; j < nu; ++j) EXPECT_EQ(d.sequence[j], best.sequence[j]);
   }
   EXPECT_GT(feasible, cases / 2);
   ::testing::Test::RecordProperty("infeasible_cases", infeasible);
@@ -145,7 +86,7 @@ TEST(EnmpcSearch, MatchesExhaustiveEnumerationNu3) {
 TEST(EnmpcSearch, IntegratedErrorEnteringTheCostMatchesExhaustive) {
   // Drive E(k) away from zero through eq (14) itself, then compare one decision.
   EnmpcParams<double> p;
-  Enmpc<double> controller(p);
+  LimEnmpc<double> controller(p);
   EnmpcInput<double> input;
   input.measured = {10, 0, 0.2, 0, 1.0};
   input.w.fill(1.05);
@@ -154,11 +95,12 @@ TEST(EnmpcSearch, IntegratedErrorEnteringTheCostMatchesExhaustive) {
   const double E = controller.integral_error();
   EXPECT_NEAR(E, 2 * 150 * 0.05, 1e-9);  // eq (14) twice: E += K (w - v)
   const int previous = controller.applied();
-  const Enumeration all = enumerate_all(p, input.measured, E, previous, input.w.data());
+  const Optimum best =
+      test::enumerate(p, test::lim_start(input.measured, E, previous, input.w.data()));
   const auto d = controller.step(input);
-  ASSERT_GE(all.best, 0);
-  EXPECT_NEAR(d.cost, all.scores[all.best].cost, 1e-9 * all.scores[all.best].cost);
-  EXPECT_EQ(d.switch_state, all.sequences[all.best][0]);
+  ASSERT_FALSE(best.sequence.empty());
+  EXPECT_EQ(d.cost, best.cost);
+  EXPECT_EQ(d.switch_state, best.sequence[0]);
 }
 
 // Prediction steps the search spends on a state where every sequence is feasible if nothing
@@ -181,7 +123,7 @@ TEST(EnmpcSearch, PrunesBelowTheFullEnumeration) {
     EnmpcParams<double> p;
     p.control_horizon = nu;
     set_default_schedule(p);
-    Enmpc<double> controller(p);
+    LimEnmpc<double> controller(p);
     std::mt19937_64 rng(7 + nu);
     std::uniform_real_distribution<double> unit(0, 1);
     std::uint64_t nodes = 0, unpruned = 0;
@@ -192,18 +134,21 @@ TEST(EnmpcSearch, PrunesBelowTheFullEnumeration) {
       c.x.i_beta *= 0.4;
       c.x.lambda_alpha *= 0.6;
       c.x.lambda_beta *= 0.6;
-      const Enumeration all = enumerate_all(p, c.x, c.E, c.previous, c.w.data());
-      if (!std::all_of(all.scores.begin(), all.scores.end(),
-                       [](const SequenceScore& s) { return s.cost < kInf; }))
-        continue;
+      const test::LimStart start = test::lim_start(c.x, c.E, c.previous, c.w.data());
+      bool all_feasible = true;
+      test::for_each_sequence<test::TwoLevel>(nu, [&](const std::vector<int>& sequence) {
+        all_feasible = all_feasible && test::score(p, start, sequence).feasible;
+      });
+      if (!all_feasible) continue;
+      const Optimum best = test::enumerate(p, start);
       controller.reset(static_cast<SwitchIndex>(c.previous), c.E);  // no seed: from scratch
       EnmpcInput<double> input;
       input.measured = c.x;
       input.w = c.w;
       const EnmpcDecision<double> d = controller.step(input);
       ASSERT_TRUE(d.feasible);
-      EXPECT_EQ(d.cost, all.scores[all.best].cost) << nu << " case " << n;
-      EXPECT_EQ(d.switch_state, all.sequences[all.best][0]) << nu << " case " << n;
+      EXPECT_EQ(d.cost, best.cost) << nu << " case " << n;
+      EXPECT_EQ(d.switch_state, best.sequence[0]) << nu << " case " << n;
       nodes += d.nodes;
       unpruned += unpruned_tree_nodes(p);
       ++compared;
@@ -217,7 +162,7 @@ TEST(EnmpcSearch, PrunesBelowTheFullEnumeration) {
 TEST(EnmpcIntegral, Eq14AccumulatesAndSaturatesAtTheLimit) {
   EnmpcParams<double> p;
   p.integral_limit = 10;
-  Enmpc<double> controller(p);
+  LimEnmpc<double> controller(p);
   EnmpcInput<double> input;
   input.measured.v = 0.5;
   input.w.fill(0.52);
@@ -231,7 +176,7 @@ TEST(EnmpcIntegral, Eq14AccumulatesAndSaturatesAtTheLimit) {
 }
 
 TEST(EnmpcFaults, NonFiniteInputGivesAValidZeroStateAndAFaultFlag) {
-  Enmpc<double> controller(EnmpcParams<double>{});
+  LimEnmpc<double> controller(EnmpcParams<double>{});
   controller.reset(0);  // (1,0,0): the nearest zero state is (0,0,0), one transition away
   EnmpcInput<double> input;
   input.measured = {1, 1, 0.1, 0.1, 1};
@@ -247,14 +192,14 @@ TEST(EnmpcFaults, NonFiniteInputGivesAValidZeroStateAndAFaultFlag) {
   d = controller.step(input);
   EXPECT_TRUE(d.fault);
   EXPECT_EQ(d.switch_state, kZeroHigh);
-  EXPECT_EQ(controller.fault_steps(), 1u);
+  EXPECT_EQ(controller.counters().fault_steps, 1u);
 }
 
 TEST(EnmpcIntegral, AnInfiniteLimitIsNotASetting) {
   // Found by fuzz_controllers: with |E| unguarded, E ran to infinity and then to NaN for good.
   EnmpcParams<double> p;
   p.integral_limit = INFINITY;
-  Enmpc<double> controller;
+  LimEnmpc<double> controller;
   EXPECT_EQ(controller.configure(p), Error::kEnmpcNonPositiveIntegralLimit);
   p.integral_limit = 1e300;  // huge but finite: E saturates there and stays finite
   p.K = 1e300;
@@ -269,13 +214,16 @@ TEST(EnmpcIntegral, AnInfiniteLimitIsNotASetting) {
 TEST(EnmpcFaults, InvalidSettingsAreReportedAndEveryStepFaults) {
   EnmpcParams<double> p;
   p.control_horizon = 0;
-  Enmpc<double> controller;
+  LimEnmpc<double> controller;
   EXPECT_EQ(controller.configure(p), Error::kEnmpcControlHorizonRange);
   p.control_horizon = 7;
   EXPECT_EQ(controller.configure(p), Error::kEnmpcControlHorizonRange);
   p = {};
-  p.vdc = -1;
-  EXPECT_EQ(controller.configure(p), Error::kEnmpcNonPositiveVdc);
+  EXPECT_EQ(controller.configure(p, LimMachine<double>(), TwoLevelConverter<double>({-1})),
+            Error::kTwoLevelNonPositiveVdc);
+  LimParameters<double> massless;
+  massless.M = 0;
+  EXPECT_EQ(controller.configure(p, LimMachine<double>(massless)), Error::kLimNonPositiveMass);
   EnmpcInput<double> input;
   const auto d = controller.step(input);
   EXPECT_TRUE(d.fault);
@@ -285,7 +233,7 @@ TEST(EnmpcFaults, InvalidSettingsAreReportedAndEveryStepFaults) {
 TEST(EnmpcConstraints, WhenNothingIsFeasibleTheLeastViolatingSequenceIsApplied) {
   EnmpcParams<double> p;
   p.current_max = 20;
-  Enmpc<double> controller(p);
+  LimEnmpc<double> controller(p);
   std::mt19937_64 rng(11);
   for (int n = 0; n < 200; ++n) {
     // 30 A already: every prediction breaks the 20 A limit.
@@ -295,24 +243,25 @@ TEST(EnmpcConstraints, WhenNothingIsFeasibleTheLeastViolatingSequenceIsApplied) 
     input.w.fill(1.0);
     const int previous = static_cast<int>(rng() % 8);
     controller.reset(static_cast<SwitchIndex>(previous));
-    const auto all = enumerate_all(p, input.measured, 0.0, previous, input.w.data());
-    ASSERT_LT(all.best, 0);
+    const test::LimStart start = test::lim_start(input.measured, 0.0, previous, input.w.data());
+    ASSERT_TRUE(test::enumerate(p, start).sequence.empty());
+    const Optimum least = test::least_violating(p, start);
     const auto d = controller.step(input);
     EXPECT_FALSE(d.feasible);
     EXPECT_FALSE(d.fault);
-    // Reference: smallest worst-case violation; the controller's choice must achieve it.
-    double least = kInf;
-    for (const auto& s : all.scores) least = std::min(least, s.violation);
-    EXPECT_NEAR(all.scores[d.switch_state].violation, least, 1e-12);
+    // The least worst-case violation, then the least cost, then the first: bit for bit.
+    ASSERT_FALSE(least.sequence.empty());
+    EXPECT_EQ(d.switch_state, least.sequence[0]) << n;
+    EXPECT_EQ(d.cost, least.cost) << n;
   }
-  EXPECT_EQ(controller.infeasible_steps(), 1u);  // reset() clears the count each case
+  EXPECT_EQ(controller.counters().infeasible_steps, 1u);  // reset() clears the count each case
 }
 
 TEST(EnmpcConstraints, FeasibleDecisionsKeepEveryPredictedStateInsideTheLimits) {
   EnmpcParams<double> p;
   p.control_horizon = 2;
   set_default_schedule(p);
-  Enmpc<double> controller(p);
+  LimEnmpc<double> controller(p);
   std::mt19937_64 rng(5);
   for (int n = 0; n < 1000; ++n) {
     const RandomCase c = random_case(rng, controller);
@@ -323,14 +272,15 @@ TEST(EnmpcConstraints, FeasibleDecisionsKeepEveryPredictedStateInsideTheLimits) 
     const auto d = controller.step(input);
     if (!d.feasible) continue;
     const std::vector<int> sequence(d.sequence.begin(), d.sequence.begin() + 2);
-    EXPECT_LE(score(p, c.x, 0, c.previous, sequence, c.w.data()).violation, 1.0);
+    EXPECT_LE(test::score(p, test::lim_start(c.x, 0, c.previous, c.w.data()), sequence).violation,
+              1.0);
   }
 }
 
 TEST(EnmpcDelay, WithOnePeriodDelayTheDecisionIsAppliedAtTheNextStep) {
   EnmpcParams<double> p;
   p.computation_delay = 1;
-  Enmpc<double> controller(p);
+  LimEnmpc<double> controller(p);
   EnmpcInput<double> input;
   input.measured = {10, 5, 0.2, 0.05, 1.0};
   SwitchIndex decided_before = controller.applied();
@@ -363,9 +313,8 @@ TEST(EnmpcParamsTest, DefaultSchedules) {
 
 TEST(EnmpcFloat, FloatControllerRunsAndAgreesOnAPlainState) {
   EnmpcParams<float> pf;
-  pf.model = LimParameters<double>{}.as<float>();
-  Enmpc<float> f(pf);
-  Enmpc<double> d(EnmpcParams<double>{});
+  LimEnmpc<float> f(pf, LimMachine<float>(LimParameters<double>{}.as<float>()));
+  LimEnmpc<double> d(EnmpcParams<double>{});
   EnmpcInput<float> in_f;
   EnmpcInput<double> in_d;
   in_f.measured = {12.f, -4.f, 0.15f, 0.2f, 1.0f};

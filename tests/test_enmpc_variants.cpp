@@ -1,8 +1,8 @@
 // The ENMPC controller's settings that the other exactness tests leave at their defaults,
-// each against an exhaustive enumeration written here from their documentation
-// (docs/controller.md, enmpc_params.hpp): E-hat per step (kPerStep) and frozen (kFrozen),
-// the measured load (LoadKnowledge::kMeasured), and a one-period computation delay.
-// Bit for bit: same cost, same sequence, first minimum in U order.
+// each against the exhaustive enumeration (enumeration_oracle.hpp, written from their
+// documentation: docs/controller.md, enmpc_params.hpp): E-hat per step (kPerStep) and frozen
+// (kFrozen), the measured load (LoadKnowledge::kMeasured), and a one-period computation delay. Bit
+// for bit: same cost, same sequence, first minimum in U order.
 
 #include <gtest/gtest.h>
 
@@ -13,70 +13,13 @@
 #include <vector>
 
 #include "enmpc/control/enmpc.hpp"
+#include "enumeration_oracle.hpp"
 
 namespace enmpc {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// E-hat added over prediction step j of n_j periods (docs/controller.md):
-//   scaled: n_j K (w - v);  per-step: K (w - v);  frozen: E-hat(k+1) = E(k) + K (w(k) - v(k))
-//   by eq (14), then held.
-double integral_gain(const EnmpcParams<double>& p, int j) {
-  switch (p.integral_prediction) {
-    case IntegralPrediction::kScaledByStepLength:
-      return p.K * p.step_multiples[j];
-    case IntegralPrediction::kPerStep:
-      return p.K;
-    case IntegralPrediction::kFrozen:
-      return j == 0 ? p.K : 0.0;
-  }
-  return 0;
-}
-
-// Objective (13) of one sequence from x with E-hat = E and u(k-1) = previous, w[j] = w at the
-// start of step j, predicted with load force `load`; infinity if a limit breaks.
-double objective(const EnmpcParams<double>& p, LimState<double> x, double E, int previous,
-                 const std::vector<int>& sequence, const double* w, double load) {
-  const auto model = LimCoefficients<double>::from(p.model);
-  double cost = 0;
-  int u_prev = previous;
-  for (int j = 0; j < p.prediction_steps; ++j) {
-    const int u = j < p.control_horizon ? sequence[j] : sequence[p.control_horizon - 1];
-    if (j < p.control_horizon)
-      cost += p.P[j] * transitions(kSwitchStates[u_prev], kSwitchStates[u]);
-    E = std::clamp(E + integral_gain(p, j) * (w[j] - x.v), -p.integral_limit,
-                   p.integral_limit);  // eq 14
-    const int n = p.step_multiples[j];
-    x = euler_step(model, x, primary_voltage(kSwitchStates[u], p.vdc), load, n * p.Ts);
-    if (std::hypot(x.lambda_alpha, x.lambda_beta) > p.flux_max ||
-        std::hypot(x.i_alpha, x.i_beta) > p.current_max)
-      return kInf;
-    cost += p.Q * (x.v - w[j + 1]) * (x.v - w[j + 1]) + p.Pi * E * E;  // objective 13
-    u_prev = u;
-  }
-  return cost;
-}
-
-struct Optimum {
-  std::vector<int> sequence;
-  double cost = kInf;
-};
-
-Optimum enumerate_all(const EnmpcParams<double>& p, const LimState<double>& x, double E,
-                      int previous, const double* w, double load) {
-  Optimum best;
-  int count = 1;
-  for (int j = 0; j < p.control_horizon; ++j) count *= 8;
-  std::vector<int> sequence(p.control_horizon);
-  for (int index = 0; index < count; ++index) {
-    for (int j = p.control_horizon - 1, rest = index; j >= 0; --j, rest /= 8)
-      sequence[j] = rest % 8;
-    const double cost = objective(p, x, E, previous, sequence, w, load);
-    if (cost < best.cost) best = {sequence, cost};  // strict: the first minimum stays
-  }
-  return best;
-}
+using test::kInf;
+using test::Optimum;
 
 EnmpcParams<double> params_for(int nu) {
   EnmpcParams<double> p;
@@ -92,7 +35,7 @@ struct Case {
   SwitchIndex previous;
 };
 
-Case random_case(std::mt19937_64& rng, const Enmpc<double>& controller) {
+Case random_case(std::mt19937_64& rng, const LimEnmpc<double>& controller) {
   std::uniform_real_distribution<double> unit(0, 1);
   const double current = 45 * std::sqrt(unit(rng)), current_angle = 2 * M_PI * unit(rng);
   const double flux = 0.44 * std::sqrt(unit(rng)), flux_angle = 2 * M_PI * unit(rng);
@@ -100,7 +43,7 @@ Case random_case(std::mt19937_64& rng, const Enmpc<double>& controller) {
   c.input.measured = {current * std::cos(current_angle), current * std::sin(current_angle),
                       flux * std::cos(flux_angle), flux * std::sin(flux_angle),
                       -0.5 + 3 * unit(rng)};
-  c.input.load_force = 400 * (unit(rng) - 0.5);  // [N]
+  c.input.load = 400 * (unit(rng) - 0.5);  // [N]
   const double w0 = c.input.measured.v + 0.1 * (unit(rng) - 0.5);
   const double slope = 20 * (unit(rng) - 0.5);  // [m/s^2]
   for (int i = 0; i < controller.reference_count(); ++i)
@@ -125,15 +68,16 @@ bool expect_decision(const EnmpcDecision<double>& d, const Optimum& best, int nu
 
 // No delay: the prediction starts at x(k) with E(k), u(k-1) and w(k..k+10).
 void expect_exact_without_delay(EnmpcParams<double> p, int cases, std::uint64_t seed) {
-  Enmpc<double> controller(p);
+  LimEnmpc<double> controller(p);
   std::mt19937_64 rng(seed);
   int feasible = 0;
   for (int n = 0; n < cases && !::testing::Test::HasFailure(); ++n) {
     const Case c = random_case(rng, controller);
     controller.reset(c.previous, c.integral);
-    const double load = p.load_knowledge == LoadKnowledge::kMeasured ? c.input.load_force : 0.0;
-    const Optimum best = enumerate_all(p, c.input.measured, controller.integral_error(), c.previous,
-                                       c.input.w.data(), load);
+    const double load = p.load_knowledge == LoadKnowledge::kMeasured ? c.input.load : 0.0;
+    const Optimum best =
+        test::enumerate(p, test::lim_start(c.input.measured, controller.integral_error(),
+                                           c.previous, c.input.w.data(), load));
     feasible += expect_decision(controller.step(c.input), best, p.control_horizon, n);
   }
   EXPECT_GT(feasible, cases / 2);
@@ -171,7 +115,7 @@ TEST(EnmpcVariants, MeasuredLoadChangesDecisions) {
   EnmpcParams<double> p = params_for(1);
   EnmpcParams<double> q = p;
   q.load_knowledge = LoadKnowledge::kMeasured;
-  Enmpc<double> without(p), with(q);
+  LimEnmpc<double> without(p), with(q);
   std::mt19937_64 rng(130);
   int differ = 0;
   for (int n = 0; n < 500; ++n) {
@@ -194,8 +138,8 @@ TEST(EnmpcVariants, OnePeriodDelayIsTheEnumeration) {
       EnmpcParams<double> p = params_for(nu);
       p.computation_delay = 1;
       p.load_knowledge = knowledge;
-      const auto model = LimCoefficients<double>::from(p.model);
-      Enmpc<double> controller(p);
+      const auto model = LimCoefficients<double>::from(LimParameters<double>{});  // Table 2
+      LimEnmpc<double> controller(p);
       std::mt19937_64 rng(140 + nu);
       const int cases = nu == 3 ? 100 : 500;
       int feasible = 0;
@@ -204,14 +148,15 @@ TEST(EnmpcVariants, OnePeriodDelayIsTheEnumeration) {
         controller.reset(c.previous, c.integral);
         SwitchIndex committed = c.previous;
         for (int step = 0; step < 2; ++step) {
-          const double load = knowledge == LoadKnowledge::kMeasured ? c.input.load_force : 0.0;
+          const double load = knowledge == LoadKnowledge::kMeasured ? c.input.load : 0.0;
           const LimState<double> x = c.input.measured;
           const LimState<double> x1 = euler_step(
-              model, x, primary_voltage(kSwitchStates[committed], p.vdc), load, p.Ts);  // 1-5
+              model, x, primary_voltage(kSwitchStates[committed], 400.0), load, p.Ts);  // 1-5
           const double E1 = std::clamp(controller.integral_error() + p.K * (c.input.w[0] - x.v),
                                        -p.integral_limit,
                                        p.integral_limit);  // eq 14
-          const Optimum best = enumerate_all(p, x1, E1, committed, c.input.w.data() + 1, load);
+          const Optimum best =
+              test::enumerate(p, test::lim_start(x1, E1, committed, c.input.w.data() + 1, load));
           const EnmpcDecision<double> d = controller.step(c.input);
           feasible += expect_decision(d, best, nu, n);
           EXPECT_EQ(controller.applied(), committed) << n;  // applied one period later

@@ -25,7 +25,7 @@ EnmpcInput<float> to_float(const EnmpcInput<double>& in) {
   out.measured = {float(in.measured.i_alpha), float(in.measured.i_beta),
                   float(in.measured.lambda_alpha), float(in.measured.lambda_beta),
                   float(in.measured.v)};
-  out.load_force = float(in.load_force);
+  out.load = float(in.load);
   for (std::size_t i = 0; i < in.w.size(); ++i) out.w[i] = float(in.w[i]);
   return out;
 }
@@ -37,8 +37,8 @@ struct Mismatch {
 // Each recorded instant decided afresh from the recorded E(k) and u(k-1), in both arithmetics.
 Mismatch mismatch(const sim::Scenario& scenario) {
   const EnmpcParams<double> params = bench::controller_params(scenario);
-  Enmpc<double> reference(params);
-  Enmpc<float> single(sim::with_scalar<float>(params));
+  LimEnmpc<double> reference(params);
+  LimEnmpc<float> single(sim::with_scalar<float>(params));
   Mismatch m;
   for (const bench::RecordedStep& s : bench::record_steps(scenario)) {
     reference.reset(s.previous, s.integral_error);

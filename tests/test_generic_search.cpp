@@ -1,9 +1,10 @@
-// The generic ENMPC search (generic_search.hpp) and controller (generic_enmpc.hpp) against an
-// exhaustive enumeration of the objective written here with plain loops (no pruning, every
-// sequence predicted from scratch, the first minimum in index order kept): bit for bit, same
-// cost and same sequence, for Nu = 1..3 on the NPC's 27 states and Nu = 1..5 on the two-level
-// inverter's 8, on random states, ties and states of a closed loop; and, for the LIM and the
-// two-level inverter, against the LIM's own fast search (enmpc_search.hpp).
+// The generic ENMPC search (generic_search.hpp) and the controller on it (enmpc.hpp) against
+// the exhaustive enumeration of the objective (enumeration_oracle.hpp: plain loops, no pruning,
+// every sequence predicted from scratch, the first minimum in index order kept): bit for bit,
+// same cost and same sequence, for Nu = 1..3 on the NPC's 27 states and Nu = 1..5 on the
+// two-level inverter's 8, on random states, ties and states of a closed loop; and, for the LIM
+// and the two-level inverter, against the LIM's own fast search (lim_two_level_search.hpp),
+// search against search and controller against controller.
 
 #include <gtest/gtest.h>
 
@@ -15,22 +16,22 @@
 #include <utility>
 #include <vector>
 
+#include "enmpc/control/enmpc.hpp"
 #include "enmpc/control/enmpc_search.hpp"
-#include "enmpc/control/generic_enmpc.hpp"
-#include "enmpc/control/generic_search.hpp"
 #include "enmpc/inverter/npc3_converter.hpp"
 #include "enmpc/inverter/two_level_converter.hpp"
 #include "enmpc/model/lim_machine.hpp"
 #include "enmpc/model/pmsm_machine.hpp"
+#include "enumeration_oracle.hpp"
 #include "recorded_states.hpp"
-#include "sim/generic_bench.hpp"
 
 namespace enmpc {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-using Lim = LimMachine<double>;
-using TwoLevel = TwoLevelConverter<double>;
+using test::kInf;
+using test::Lim;
+using test::Optimum;
+using test::TwoLevel;
 using Npc3 = Npc3Converter<double>;
 
 // The weights beyond objective (13): Q_np [1/V^2] and Q_i [1/A^2] (a bare number is Q_np).
@@ -40,80 +41,18 @@ struct Weights {
   double np, current;
 };
 
-template <class C>
-constexpr bool kHasNp = requires(const C c, typename C::State s) {
-  c.neutral_point_voltage(s);
-};
-
-// The objective of one sequence, predicted step by step: per step j the switching term
-// P_j T(u_{j-1}, u_j) (j < Nu), then Q e^2 + Pi E^2 (+ Q_np v_np^2) summed and added; the
-// last input held after Nu; infinity for a forbidden transition or a broken limit.
-template <class M, class C>
-double objective(const EnmpcParams<double>& p, const M& machine, const C& converter, Weights qnp,
-                 typename M::State x, typename C::State s, double E, int previous,
-                 const std::vector<int>& sequence, const double* w, double load) {
-  double cost = 0;
-  int u_prev = previous;
-  for (int j = 0; j < p.prediction_steps; ++j) {
-    const int u = j < p.control_horizon ? sequence[j] : sequence[p.control_horizon - 1];
-    const auto su = static_cast<SwitchIndex>(u), sp = static_cast<SwitchIndex>(u_prev);
-    if (j < p.control_horizon) {
-      if (!converter.allowed(sp, su)) return kInf;
-      cost += p.P[j] * converter.transitions(sp, su);
-    }
-    const int m = p.step_multiples[j];
-    // E-hat over step j (docs/controller.md): scaled n_j K, per-step K, frozen: E-hat(k+1) by
-    // eq (14), then held.
-    const double gain = p.integral_prediction == IntegralPrediction::kScaledByStepLength ? p.K * m
-                        : p.integral_prediction == IntegralPrediction::kPerStep          ? p.K
-                        : j == 0                                                         ? p.K
-                                                                                         : 0.0;
-    E = std::clamp(E + gain * (w[j] - machine.speed(x)), -p.integral_limit,
-                   p.integral_limit);  // eq 14
-    const double dt = p.Ts * m;
-    const auto voltage = converter.voltage(su, s);
-    const auto current = to_three_phase(machine.primary_current(x));
-    x = euler_step(machine, x, voltage, load, dt);
-    s = converter.advance(s, su, current, dt);
-    if (!(machine.current_magnitude(x) <= p.current_max)) return kInf;
-    if (M::kFluxLimited && !(machine.flux_magnitude(x) <= p.flux_max)) return kInf;
-    const double e = machine.speed(x) - w[j + 1];
-    double stage = p.Q * e * e + p.Pi * E * E;  // objective 13
-    if constexpr (kHasNp<C>) {
-      const double v = converter.neutral_point_voltage(s);
-      stage += qnp.np * v * v;
-    }
-    if (qnp.current > 0) {
-      const double i = machine.current_magnitude(x);
-      stage += qnp.current * i * i;  // copper loss
-    }
-    cost += stage;
-    u_prev = u;
-  }
-  return cost;
+EnmpcParams<double> with_weights(EnmpcParams<double> p, Weights q) {
+  p.neutral_point_weight = q.np;
+  p.current_weight = q.current;
+  return p;
 }
-
-struct Optimum {
-  std::vector<int> sequence;
-  double cost = kInf;
-};
 
 template <class M, class C>
 Optimum enumerate_all(const EnmpcParams<double>& p, const M& machine, const C& converter,
                       Weights qnp, const typename M::State& x, const typename C::State& s, double E,
                       int previous, const double* w, double load) {
-  Optimum best;
-  const int states = C::kStateCount;
-  int count = 1;
-  for (int j = 0; j < p.control_horizon; ++j) count *= states;
-  std::vector<int> sequence(p.control_horizon);
-  for (int index = 0; index < count; ++index) {
-    for (int j = p.control_horizon - 1, rest = index; j >= 0; --j, rest /= states)
-      sequence[j] = rest % states;
-    const double cost = objective(p, machine, converter, qnp, x, s, E, previous, sequence, w, load);
-    if (cost < best.cost) best = {sequence, cost};  // strict: the first minimum stays
-  }
-  return best;
+  return test::enumerate(with_weights(p, qnp), machine, converter,
+                         test::Start<M, C>{x, s, E, previous, w, load});
 }
 
 EnmpcParams<double> params_for(int nu) {
@@ -147,7 +86,7 @@ std::vector<double> random_reference(std::mt19937_64& rng, const EnmpcParams<dou
 
 template <class C>
 typename C::State random_converter_state(std::mt19937_64& rng) {
-  if constexpr (kHasNp<C>) {
+  if constexpr (test::kHasNeutralPoint<C>) {
     std::uniform_real_distribution<double> unit(0, 1);
     return {-6 + 12 * unit(rng)};  // v_np [V]
   } else {
@@ -161,9 +100,9 @@ bool expect_search_exact(const EnmpcParams<double>& p, const C& converter, Weigh
                          const LimState<double>& x, const typename C::State& s, double E,
                          int previous, const std::vector<double>& w, double load, const char* what,
                          int n) {
-  const Lim machine(p.model);
+  const Lim machine;
   GenericSearch<Lim, C> search;
-  EXPECT_EQ(search.configure(p, machine, converter, qnp.np, qnp.current), Error::kNone);
+  EXPECT_EQ(search.configure(with_weights(p, qnp), machine, converter), Error::kNone);
   const Optimum best = enumerate_all(p, machine, converter, qnp, x, s, E, previous, w.data(), load);
   const auto out = search.solve(x, s, E, static_cast<SwitchIndex>(previous), w.data(), load,
                                 nullptr, kUnlimitedNodes);
@@ -228,8 +167,8 @@ TEST(GenericSearch, CopperLossTermChangesDecisions) {
   // So the test above tells a search that drops the term from one that weighs it.
   const EnmpcParams<double> p = params_for(1);
   GenericSearch<Lim, TwoLevel> plain, lossy;
-  ASSERT_EQ(plain.configure(p, Lim(p.model), TwoLevel{}), Error::kNone);
-  ASSERT_EQ(lossy.configure(p, Lim(p.model), TwoLevel{}, 0, 1e3), Error::kNone);
+  ASSERT_EQ(plain.configure(p, Lim(), TwoLevel{}), Error::kNone);
+  ASSERT_EQ(lossy.configure(with_weights(p, Weights(0, 1e3)), Lim(), TwoLevel{}), Error::kNone);
   std::mt19937_64 rng(36);
   int differ = 0;
   for (int n = 0; n < 300; ++n) {
@@ -286,10 +225,10 @@ TEST(GenericSearch, NeverTakesAForbiddenTransition) {
   // From (1,1,1) toward a reference far below the speed: the unconstrained optimum would jump
   // legs to -1; every returned step must be allowed.
   const EnmpcParams<double> p = params_for(3);
-  const Lim machine(p.model);
+  const Lim machine;
   const Npc3 npc;
   GenericSearch<Lim, Npc3> search;
-  ASSERT_EQ(search.configure(p, machine, npc, kNpWeight), Error::kNone);
+  ASSERT_EQ(search.configure(with_weights(p, kNpWeight), machine, npc), Error::kNone);
   std::mt19937_64 rng(70);
   for (int n = 0; n < 20; ++n) {
     const LimState<double> x = random_lim_state(rng);
@@ -310,12 +249,11 @@ TEST(GenericSearch, NeverTakesAForbiddenTransition) {
 // fast search returns (another implementation, with its own pruning and batching).
 void expect_same_as_fast(const EnmpcParams<double>& p, const LimState<double>& x, double E,
                          SwitchIndex previous, const double* w, double load, int n) {
-  EnmpcSearch<double> fast;
-  fast.configure(p);
+  EnmpcSearch<Lim, TwoLevel> fast;  // the specialisation
+  ASSERT_EQ(fast.configure(p, Lim(), TwoLevel()), Error::kNone);
   GenericSearch<Lim, TwoLevel> generic;
-  ASSERT_EQ(generic.configure(p, Lim(p.model), TwoLevel({p.vdc}), 0.0, p.current_weight),
-            Error::kNone);
-  const auto a = fast.solve(x, E, previous, w, load, nullptr, kUnlimitedNodes);
+  ASSERT_EQ(generic.configure(p, Lim(), TwoLevel()), Error::kNone);
+  const auto a = fast.solve(x, {}, E, previous, w, load, nullptr, kUnlimitedNodes);
   const auto b = generic.solve(x, {}, E, previous, w, load, nullptr, kUnlimitedNodes);
   ASSERT_EQ(a.found, b.found) << n;
   if (!a.found) return;
@@ -372,8 +310,8 @@ TEST(GenericSearch, LimTwoLevelIsTheFastSearchWithPerStepOrFrozenIntegralAndALoa
     }
 }
 
-// The copper-loss term Q_i |i_s|^2 of both searches (EnmpcParams::current_weight for the fast
-// one, the configure() argument for the generic one): the same definition, the same bits.
+// The copper-loss term Q_i |i_s|^2 of both searches (EnmpcParams::current_weight): the same
+// definition, the same bits.
 TEST(GenericSearch, LimTwoLevelIsTheFastSearchWithACopperLossTerm) {
   std::mt19937_64 rng(82);
   std::uniform_real_distribution<double> unit(0, 1);
@@ -404,26 +342,26 @@ TEST(GenericSearch, LimTwoLevelIsTheFastSearchWithACopperLossTerm) {
   }
 }
 
-// A closed loop of the LIM fed by the NPC, controlled by GenericEnmpc: plant by RK4 with the
+// A closed loop of the LIM fed by the NPC, controlled by Enmpc<Lim, Npc3>: plant by RK4 with the
 // switch state held over the period, the neutral point by the converter's own advance().
 struct Npc3Loop {
   EnmpcParams<double> p;
   Lim machine;
   Npc3 npc;
-  GenericEnmpc<Lim, Npc3> controller;
+  Enmpc<Lim, Npc3> controller;
   // Pre-magnetised: from exact rest with no flux a held vector gives i parallel to lambda,
   // so no force within the horizon and the paper's objective keeps a zero vector at Nu = 1
   // (the LIM's own Enmpc does the same).
   LimState<double> x{10, 0, 0.2, 0, 0};
   Npc3::State s{};
 
-  Npc3Loop(int nu, double qnp) : p(params_for(nu)), machine(p.model) {
+  Npc3Loop(int nu, double qnp) : p(params_for(nu)) {
     p.P.fill(1);
-    EXPECT_EQ(controller.configure(p, machine, npc, qnp), Error::kNone);
+    EXPECT_EQ(controller.configure(with_weights(p, qnp), machine, npc), Error::kNone);
   }
   static double reference(double t) { return t < 0.2 ? 2.0 * t / 0.2 : 2.0; }  // [m/s]
-  GenericEnmpcInput<Lim, Npc3> input(long k) const {
-    GenericEnmpcInput<Lim, Npc3> in;
+  Enmpc<Lim, Npc3>::Input input(long k) const {
+    Enmpc<Lim, Npc3>::Input in;
     in.measured = x;
     in.converter = s;
     for (int i = 0; i < controller.reference_count(); ++i)
@@ -563,16 +501,25 @@ TEST(GenericSearch, RefusesWhatItDoesNotImplement) {
   p.formulation = CostFormulation::kTradeoff;
   EXPECT_EQ(search.configure(p, Lim{}, Npc3{}), Error::kSearchFormulation);
   p = EnmpcParams<double>{};
-  EXPECT_EQ(search.configure(p, Lim{}, Npc3{}, -1.0), Error::kSearchNeutralPointWeight);
-  EXPECT_EQ(search.configure(p, Lim{}, Npc3{}, NAN), Error::kSearchNeutralPointWeight);
-  EXPECT_EQ(search.configure(p, Lim{}, Npc3{}, 0, -1.0), Error::kSearchCurrentWeight);
+  EXPECT_EQ(search.configure(with_weights(p, -1.0), Lim{}, Npc3{}),
+            Error::kEnmpcNeutralPointWeight);
+  EXPECT_EQ(search.configure(with_weights(p, NAN), Lim{}, Npc3{}), Error::kEnmpcNeutralPointWeight);
+  EXPECT_EQ(search.configure(with_weights(p, Weights(0, -1.0)), Lim{}, Npc3{}),
+            Error::kEnmpcCurrentWeight);
   p.Q = -1;
-  EXPECT_EQ(search.configure(p, Lim{}, Npc3{}), Error::kSearchParams);
+  EXPECT_EQ(search.configure(p, Lim{}, Npc3{}), Error::kEnmpcNegativeWeight);
   const std::vector<double> w(5, 1.0);
   EXPECT_FALSE(search.solve({}, {}, 0, 13, w.data(), 0, nullptr, kUnlimitedNodes).found);
-  GenericEnmpc<Lim, Npc3> controller;
-  EXPECT_EQ(controller.configure(p, Lim{}, Npc3{}), Error::kSearchParams);
-  GenericEnmpcInput<Lim, Npc3> in;
+  Enmpc<Lim, Npc3> controller;
+  EXPECT_EQ(controller.configure(p, Lim{}, Npc3{}), Error::kEnmpcNegativeWeight);
+  Npc3Parameters<double> no_capacitor;
+  no_capacitor.capacitance = 0;
+  EXPECT_EQ(controller.configure(EnmpcParams<double>{}, Lim{}, Npc3(no_capacitor)),
+            Error::kNpc3NonPositiveCapacitance);
+  EnmpcParams<double> tradeoff;
+  tradeoff.formulation = CostFormulation::kTradeoff;
+  EXPECT_EQ(controller.configure(tradeoff, Lim{}, Npc3{}), Error::kSearchFormulation);
+  Enmpc<Lim, Npc3>::Input in;
   const auto d = controller.step(in);
   EXPECT_TRUE(d.fault);
   EXPECT_EQ(d.switch_state, 13);  // (0,0,0): the zero vector allowed from the initial state
@@ -581,7 +528,7 @@ TEST(GenericSearch, RefusesWhatItDoesNotImplement) {
 TEST(GenericSearch, NodeBudgetStopsEarlyAndSaysSo) {
   EnmpcParams<double> p = params_for(3);
   GenericSearch<Lim, Npc3> search;
-  ASSERT_EQ(search.configure(p, Lim(p.model), Npc3{}, kNpWeight), Error::kNone);
+  ASSERT_EQ(search.configure(with_weights(p, kNpWeight), Lim(), Npc3{}), Error::kNone);
   std::mt19937_64 rng(90);
   const LimState<double> x = random_lim_state(rng);
   const std::vector<double> w = random_reference(rng, p, x.v);
@@ -591,10 +538,10 @@ TEST(GenericSearch, NodeBudgetStopsEarlyAndSaysSo) {
 }
 
 TEST(GenericEnmpc, FaultOnNonFiniteInputReturnsAnAllowedZeroVector) {
-  GenericEnmpc<Lim, Npc3> controller;
+  Enmpc<Lim, Npc3> controller;
   ASSERT_EQ(controller.configure(params_for(1), Lim{}, Npc3{}), Error::kNone);
   controller.reset(npc3_index({1, 1, -1}));
-  GenericEnmpcInput<Lim, Npc3> in;
+  Enmpc<Lim, Npc3>::Input in;
   in.measured.v = NAN;
   const auto d = controller.step(in);
   EXPECT_TRUE(d.fault);
@@ -607,17 +554,17 @@ TEST(GenericEnmpc, FaultOnNonFiniteInputReturnsAnAllowedZeroVector) {
   const auto e = controller.step(in);
   EXPECT_TRUE(e.fault);
   EXPECT_EQ(e.switch_state, npc3_index({1, 1, 1}));  // already a zero vector: 0 transitions
-  EXPECT_EQ(controller.fault_steps(), 1u);           // reset() clears the count
+  EXPECT_EQ(controller.counters().fault_steps, 1u);  // reset() clears the count
 }
 
 TEST(GenericSearch, FloatCompilesAndDecides) {
   EnmpcParams<float> p;
   p.control_horizon = 2;
   set_default_schedule(p);
-  GenericEnmpc<LimMachine<float>, Npc3Converter<float>> controller;
-  ASSERT_EQ(controller.configure(p, LimMachine<float>(p.model), Npc3Converter<float>{}, 100.f),
-            Error::kNone);
-  GenericEnmpcInput<LimMachine<float>, Npc3Converter<float>> in;
+  p.neutral_point_weight = 100.f;
+  Enmpc<LimMachine<float>, Npc3Converter<float>> controller;
+  ASSERT_EQ(controller.configure(p, LimMachine<float>(), Npc3Converter<float>{}), Error::kNone);
+  Enmpc<LimMachine<float>, Npc3Converter<float>>::Input in;
   in.measured = {5.f, 0.f, 0.2f, 0.f, 1.f};
   in.converter.v_np = 1.f;
   in.w.fill(1.02f);
@@ -626,20 +573,18 @@ TEST(GenericSearch, FloatCompilesAndDecides) {
   EXPECT_LT(d.switch_state, 27);
 }
 
-TEST(GenericBench, TimesEveryRecordedDecisionOnTheNpcTwin) {
+TEST(RecordedSteps, TheNpcTwinOfATwoLevelStateHasItsVoltage) {
   EXPECT_EQ(sim::npc3_twin(0), npc3_index({1, -1, -1}));  // (1,0,0)
   EXPECT_EQ(sim::npc3_twin(kZeroLow), npc3_index({-1, -1, -1}));
   EXPECT_EQ(sim::npc3_twin(kZeroHigh), npc3_index({1, 1, 1}));
-  const sim::Scenario scenario = bench::experiment(2.0, 2);
-  std::vector<bench::RecordedStep> steps = bench::record_steps(scenario);
-  steps.resize(2000);
-  const sim::GenericBenchRow row =
-      sim::measure_generic_search(steps, bench::controller_params(scenario), 2);
-  EXPECT_EQ(row.nu, 2);
-  EXPECT_EQ(row.ns.size(), 4000u);
-  EXPECT_EQ(row.exhaustive_nodes, 27.0 * 27.0 * 4.0);
-  EXPECT_GT(row.nodes, 0.0);
-  EXPECT_LT(row.nodes, row.exhaustive_nodes / 4);  // pruned
+  const TwoLevel two;
+  const Npc3 three;
+  for (int u = 0; u < kSwitchStateCount; ++u) {
+    const auto a = two.voltage(static_cast<SwitchIndex>(u), {});
+    const auto b = three.voltage(sim::npc3_twin(static_cast<SwitchIndex>(u)), {0.0});
+    EXPECT_NEAR(a.alpha, b.alpha, 1e-9) << u;
+    EXPECT_NEAR(a.beta, b.beta, 1e-9) << u;
+  }
 }
 
 // The surface PMSM of pmsm_machine.hpp under the generic ENMPC (the settings of
@@ -655,8 +600,9 @@ std::pair<double, double> pmsm_run(double current_weight) {
   params.Pi = 0.5;
   params.K = 1.5;
   params.current_max = 300;
-  GenericEnmpc<PmsmMachine<double>, TwoLevel> enmpc;
-  EXPECT_EQ(enmpc.configure(params, plant, converter, 0.0, current_weight), Error::kNone);
+  params.current_weight = current_weight;
+  Enmpc<PmsmMachine<double>, TwoLevel> enmpc;
+  EXPECT_EQ(enmpc.configure(params, plant, converter), Error::kNone);
   const auto w = [](double t) { return t < 0.2 ? 500.0 * t : 100.0; };
   const auto load = [](double t) { return t < 0.5 ? 100.0 : 200.0; };
   PmsmState<double> x{};
@@ -664,7 +610,7 @@ std::pair<double, double> pmsm_run(double current_weight) {
   int count = 0;
   for (int k = 0; k < 10000; ++k) {
     const double t = k * params.Ts;
-    GenericEnmpcInput<PmsmMachine<double>, TwoLevel> input;
+    Enmpc<PmsmMachine<double>, TwoLevel>::Input input;
     input.measured = x;
     for (int i = 0; i < enmpc.reference_count(); ++i)
       input.w[i] = w(t + enmpc.reference_time(i) * params.Ts);
@@ -690,6 +636,115 @@ TEST(GenericEnmpc, CopperLossTermTamesThePmsmDirectAxisCurrent) {
   EXPECT_LT(id1, 40.0);
   EXPECT_LT(e0, 0.1);
   EXPECT_LT(e1, 0.1);
+}
+
+// ---- One engine: the controller on either search, and the one infeasibility policy.
+
+static_assert(Controller<Enmpc<Lim, Npc3>>);
+static_assert(Controller<Enmpc<PmsmMachine<double>, TwoLevel>>);
+static_assert(Controller<Enmpc<PmsmMachine<double>, Npc3>>);
+static_assert(Controller<Enmpc<LimMachine<float>, Npc3Converter<float>>>);
+
+using GenericLimEnmpc = Enmpc<Lim, TwoLevel, GenericSearch<Lim, TwoLevel>>;
+
+// The same step of the controller on the fast search and on the generic search: every field
+// of the decision, bit for bit, feasible or not.
+void expect_same_decision(const EnmpcDecision<double>& a, const EnmpcDecision<double>& b, int nu,
+                          int n) {
+  ASSERT_EQ(a.fault, b.fault) << n;
+  ASSERT_EQ(a.feasible, b.feasible) << n;
+  EXPECT_EQ(a.cost, b.cost) << n;
+  EXPECT_EQ(a.switch_state, b.switch_state) << n;
+  for (int j = 0; j < nu; ++j) ASSERT_EQ(a.sequence[j], b.sequence[j]) << n << " j " << j;
+  EXPECT_EQ(a.pattern.segments[0].state, b.pattern.segments[0].state) << n;
+}
+
+TEST(OneEngine, FastAndGenericControllersDecideAlikeFeasibleOrNot) {
+  std::mt19937_64 rng(100);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int nu = 1; nu <= 3; ++nu)
+    for (int delay = 0; delay <= 1; ++delay) {
+      EnmpcParams<double> p = params_for(nu);
+      p.computation_delay = delay;
+      p.current_max = 40;  // near the states drawn: many steps have nothing feasible
+      LimEnmpc<double> fast(p);
+      GenericLimEnmpc generic(p);
+      int infeasible = 0;
+      for (int n = 0; n < 300 && !::testing::Test::HasFailure(); ++n) {
+        EnmpcInput<double> input;
+        input.measured = random_lim_state(rng);
+        for (int i = 0; i < fast.reference_count(); ++i)
+          input.w[i] = input.measured.v + 0.1 * (unit(rng) - 0.5);
+        const auto previous = static_cast<SwitchIndex>(rng() % 8);
+        const double E = -150 + 300 * unit(rng);
+        fast.reset(previous, E);
+        generic.reset(previous, E);
+        for (int k = 0; k < 3; ++k) {  // seeded and committed states after the first step
+          const auto a = fast.step(input);
+          const auto b = generic.step(input);
+          expect_same_decision(a, b, nu, n);
+          infeasible += !a.feasible;
+          input.measured.v += 1e-3;
+        }
+        EXPECT_EQ(fast.integral_error(), generic.integral_error()) << n;
+        EXPECT_EQ(fast.counters().infeasible_steps, generic.counters().infeasible_steps) << n;
+      }
+      EXPECT_GT(infeasible, 5) << "Nu " << nu;  // the policy itself was compared
+    }
+}
+
+TEST(OneEngine, FastAndGenericControllersDecideAlikeOnTheRecordedRsMinus50Run) {
+  // Fig. 5's -50 % Rs at 0.1 m/s on the eq-15 estimate: the estimate drifts and nearly every
+  // step has no feasible sequence (summary.json: infeasible_steps 9886 of 10000).
+  sim::Scenario scenario = bench::experiment(0.1, 1);
+  scenario.plant.Rs *= 0.5;
+  scenario.duration = 0.3;
+  const std::vector<bench::RecordedStep> steps = bench::record_steps(scenario);
+  const EnmpcParams<double> p = bench::controller_params(scenario);
+  LimEnmpc<double> fast(p);
+  GenericLimEnmpc generic(p);
+  int infeasible = 0;
+  for (std::size_t k = 0; k < steps.size() && !::testing::Test::HasFailure(); ++k) {
+    const auto a = fast.step(steps[k].input);
+    const auto b = generic.step(steps[k].input);
+    expect_same_decision(a, b, 1, static_cast<int>(k));
+    infeasible += !a.feasible;
+  }
+  EXPECT_GT(infeasible, 1000);
+}
+
+TEST(OneEngine, WhenNothingIsFeasibleOnTheNpcTheLeastViolatingSequenceIsApplied) {
+  // 40 A already and a 30 A limit: every prediction breaks it (at most ~5 A per period). The
+  // decision must be the enumeration's least-violating sequence (least worst violation, then cost,
+  // then index order), forbidden transitions never taken.
+  std::mt19937_64 rng(101);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int nu = 1; nu <= 2; ++nu) {
+    EnmpcParams<double> p = with_weights(params_for(nu), kNpWeight);
+    p.current_max = 30;
+    Enmpc<Lim, Npc3> controller(p);
+    for (int n = 0; n < (nu == 1 ? 200 : 30); ++n) {
+      const double angle = 2 * M_PI * unit(rng);
+      Enmpc<Lim, Npc3>::Input input;
+      input.measured = {40 * std::cos(angle), 40 * std::sin(angle), 0.1, 0.0, 1.0};
+      input.converter = {-6 + 12 * unit(rng)};
+      input.w.fill(1.0);
+      const auto previous = static_cast<SwitchIndex>(rng() % 27);
+      controller.reset(previous);
+      const test::Start<Lim, Npc3> start{input.measured, input.converter, 0.0,
+                                         previous,       input.w.data(),  0.0};
+      ASSERT_TRUE(test::enumerate(p, Lim{}, Npc3{}, start).sequence.empty());
+      const Optimum least = test::least_violating(p, Lim{}, Npc3{}, start);
+      ASSERT_FALSE(least.sequence.empty());
+      const auto d = controller.step(input);
+      EXPECT_FALSE(d.feasible);
+      EXPECT_FALSE(d.fault);
+      EXPECT_EQ(d.cost, least.cost) << n;
+      for (int j = 0; j < nu; ++j) ASSERT_EQ(d.sequence[j], least.sequence[j]) << n << " " << j;
+      EXPECT_TRUE(Npc3{}.allowed(previous, d.switch_state));
+      EXPECT_EQ(controller.counters().infeasible_steps, 1u);
+    }
+  }
 }
 
 }  // namespace

@@ -51,17 +51,17 @@ void set_field(LimState<double>& x, int field, double value) {
 EnmpcInput<double> enmpc_input() {
   EnmpcInput<double> in;
   in.measured = sane();
-  in.load_force = 350;
+  in.load = 350;
   in.w.fill(2.0);
   return in;
 }
 
-Enmpc<double> enmpc(int nu) {
+LimEnmpc<double> enmpc(int nu) {
   EnmpcParams<double> p;
   p.control_horizon = nu;
   set_default_schedule(p);
   p.load_knowledge = LoadKnowledge::kMeasured;  // so the load is read
-  return Enmpc<double>(p);
+  return LimEnmpc<double>(p);
 }
 
 // Fields 0..4 of the measurement (currents, estimated flux, speed), 5 the load, 6.. the
@@ -70,7 +70,7 @@ void set_enmpc_field(EnmpcInput<double>& in, int field, double value) {
   if (field < 5) {
     set_field(in.measured, field, value);
   } else if (field == 5) {
-    in.load_force = value;
+    in.load = value;
   } else {
     in.w[static_cast<std::size_t>(field - 6)] = value;
   }
@@ -78,7 +78,7 @@ void set_enmpc_field(EnmpcInput<double>& in, int field, double value) {
 
 TEST(Nonsense, EnmpcNonFiniteInputFaultsWithAZeroState) {
   for (int nu = 1; nu <= 3; ++nu) {
-    Enmpc<double> c = enmpc(nu);
+    LimEnmpc<double> c = enmpc(nu);
     for (int field = 0; field < 6 + c.reference_count(); ++field) {
       for (double bad : kNonFinite) {
         EnmpcInput<double> in = enmpc_input();
@@ -95,7 +95,7 @@ TEST(Nonsense, EnmpcNonFiniteInputFaultsWithAZeroState) {
 
 TEST(Nonsense, EnmpcAbsurdAndNegativeInputGivesAValidStateAndRecovers) {
   for (int nu = 1; nu <= 3; ++nu) {
-    Enmpc<double> c = enmpc(nu);
+    LimEnmpc<double> c = enmpc(nu);
     for (int field = 0; field < 6 + c.reference_count(); ++field) {
       for (double bad : kAbsurd) {
         EnmpcInput<double> in = enmpc_input();
@@ -107,7 +107,7 @@ TEST(Nonsense, EnmpcAbsurdAndNegativeInputGivesAValidStateAndRecovers) {
     }
     EnmpcInput<double> backwards = enmpc_input();  // negative speed, currents, load, reference
     backwards.measured = {-8.0, 3.0, -0.12, -0.05, -1.95};
-    backwards.load_force = -350;
+    backwards.load = -350;
     backwards.w.fill(-2.0);
     for (int k = 0; k < 5; ++k) EXPECT_FALSE(c.step(backwards).fault);
     EXPECT_FALSE(c.step(enmpc_input()).fault) << "Nu " << nu << " does not recover";
@@ -115,22 +115,39 @@ TEST(Nonsense, EnmpcAbsurdAndNegativeInputGivesAValidStateAndRecovers) {
 }
 
 TEST(Nonsense, EnmpcInvalidSettingsAreRefusedAndEveryStepFaults) {
-  std::vector<EnmpcParams<double>> bad(8);
-  bad[0].model.Ls = 0;
-  bad[1].model.Lm = std::sqrt(bad[1].model.Ls * bad[1].model.Lr);
-  bad[2].model.M = -2.78;
-  bad[3].Ts = kNan;
-  bad[4].Q = -1;
-  bad[5].flux_max = kInf;
-  bad[6].control_horizon = 7;
-  bad[7].integral_limit = kNan;
-  for (const EnmpcParams<double>& p : bad) {
-    Enmpc<double> c;
-    EXPECT_NE(c.configure(p), Error::kNone);
+  std::vector<EnmpcParams<double>> bad(5);
+  bad[0].Ts = kNan;
+  bad[1].Q = -1;
+  bad[2].flux_max = kInf;
+  bad[3].control_horizon = 7;
+  bad[4].integral_limit = kNan;
+  std::vector<LimParameters<double>> bad_models(3);
+  bad_models[0].Ls = 0;
+  bad_models[1].Lm = std::sqrt(bad_models[1].Ls * bad_models[1].Lr);
+  bad_models[2].M = -2.78;
+  const auto expect_refused = [](Error e, LimEnmpc<double>& c) {
+    EXPECT_NE(e, Error::kNone);
     const EnmpcDecision<double> d = c.step(enmpc_input());
     EXPECT_TRUE(d.fault);
     EXPECT_LT(d.switch_state, kSwitchStateCount);
+  };
+  for (const EnmpcParams<double>& p : bad) {
+    LimEnmpc<double> c;
+    expect_refused(c.configure(p), c);
   }
+  for (const LimParameters<double>& m : bad_models) {
+    LimEnmpc<double> c;
+    expect_refused(c.configure(EnmpcParams<double>{}, LimMachine<double>(m)), c);
+  }
+  for (double vdc : {0.0, -400.0, kNan, kInf}) {
+    LimEnmpc<double> c;
+    expect_refused(
+        c.configure(EnmpcParams<double>{}, LimMachine<double>(), TwoLevelConverter<double>({vdc})),
+        c);
+  }
+  LimEnmpc<double> unconfigured;  // never configured: every step faults too
+  EXPECT_EQ(unconfigured.error(), Error::kNotConfigured);
+  EXPECT_TRUE(unconfigured.step(enmpc_input()).fault);
 }
 
 // ---- DTC and FOC -------------------------------------------------------------------------

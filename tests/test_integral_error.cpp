@@ -30,7 +30,7 @@ TEST(IntegralError, ANanIncrementIntegratesNothing) {
 TEST(IntegralError, TheControllerIntegratesWithTheSameFunction) {
   EnmpcParams<double> p;
   p.K = 0;  // E(k+1) = E(k) + 0 x (w - v): NaN once w - v overflows
-  Enmpc<double> controller(p);
+  LimEnmpc<double> controller(p);
   controller.reset(kZeroLow, 7.0);
   EnmpcInput<double> input;
   input.measured.v = -1e308;

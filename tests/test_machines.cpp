@@ -25,13 +25,8 @@
 #include "enmpc/model/pmsm_machine.hpp"
 #include "machine_reference.hpp"
 
-// ENMPC on the PMSM needs the generic search of i12-npc3; Pmsm.EnmpcWithTheGenericSearchTracks is
-// skipped in a tree without it.
-#if __has_include("enmpc/control/generic_enmpc.hpp")
-#include "enmpc/control/generic_enmpc.hpp"
+#include "enmpc/control/enmpc.hpp"
 #include "enmpc/inverter/two_level_converter.hpp"
-#define ENMPC_HAS_GENERIC_ENMPC 1
-#endif
 
 namespace enmpc {
 namespace {
@@ -309,10 +304,11 @@ struct LoopFigures {
 };
 
 template <typename M, typename Reference, typename Load>
-LoopFigures enmpc_loop(const M& plant, const EnmpcParams<double>& params, Reference w, Load load,
-                       double duration, double from) {
-  Enmpc<double> controller;
-  EXPECT_EQ(controller.configure(params), Error::kNone);
+LoopFigures enmpc_loop(const M& plant, const EnmpcParams<double>& params,
+                       const LimParameters<double>& model, Reference w, Load load, double duration,
+                       double from) {
+  LimEnmpc<double> controller;
+  EXPECT_EQ(controller.configure(params, LimMachine<double>(model)), Error::kNone);
   LoopFigures out;
   LimState<double> x{};
   const double ts = params.Ts;
@@ -329,7 +325,7 @@ LoopFigures enmpc_loop(const M& plant, const EnmpcParams<double>& params, Refere
     const EnmpcDecision<double> d = controller.step(input);
     transitions_total += transitions(previous, d.switch_state);
     previous = d.switch_state;
-    const AlphaBeta<double> voltage = primary_voltage(kSwitchStates[d.switch_state], params.vdc);
+    const AlphaBeta<double> voltage = primary_voltage(kSwitchStates[d.switch_state], 400.0);
     for (int i = 0; i < 10; ++i) x = rk4_step(plant, x, voltage, load(t), ts / 10);
     out.max_current = std::fmax(out.max_current, x.current_magnitude());
     out.max_flux = std::fmax(out.max_flux, x.flux_magnitude());
@@ -342,8 +338,8 @@ LoopFigures enmpc_loop(const M& plant, const EnmpcParams<double>& params, Refere
   }
   out.rms_error = std::sqrt(sum / std::max(count, 1));
   out.switchings_per_s = transitions_total / duration;
-  out.faults = controller.fault_steps();
-  out.infeasible = controller.infeasible_steps();
+  out.faults = controller.counters().fault_steps;
+  out.infeasible = controller.counters().infeasible_steps;
   return out;
 }
 
@@ -357,10 +353,10 @@ double induction_load(double t) {
 
 TEST(Induction, EnmpcThroughLimCoefficientsTracks) {
   const InductionMachine<double> plant;
-  const EnmpcParams<double> params = induction_enmpc_params(plant.parameters(), 400.0);
+  const EnmpcParams<double> params = induction_enmpc_params<double>();
   EXPECT_EQ(params.Q, 1e3);  // [1/(rad/s)^2]: the speed is in rad/s
-  const LoopFigures f =
-      enmpc_loop(plant, params, induction_speed, induction_load, 1.0, 0.1);  // after magnetising
+  const LoopFigures f = enmpc_loop(plant, params, plant.parameters().as_lim_parameters(),
+                                   induction_speed, induction_load, 1.0, 0.1);  // magnetised
   EXPECT_EQ(f.faults, 0u);
   EXPECT_LT(f.rms_error, 0.5) << "rad/s";
   EXPECT_LT(f.max_error, 2.0) << "rad/s";
@@ -466,12 +462,12 @@ TEST(Induction, DtcThroughLimParametersTracks) {
 // scenarios/machines/end_effects.toml at 2 m/s: the controller predicts with the plain LIM.
 TEST(EndEffects, EnmpcWithThePlainLimModelTracks) {
   const LimEndEffectsMachine<double> plant;
-  EnmpcParams<double> params = tradeoff_params<double>();
-  params.model = plant.parameters().without_end_effects();
+  const EnmpcParams<double> params = tradeoff_params<double>();
+  const LimParameters<double> model = plant.parameters().without_end_effects();
   const auto w = [](double t) { return t < 0.2 ? 10.0 * t : 2.0; };
   const auto load = [](double t) { return t < 0.5 ? 350.0 : 500.0; };
-  const LoopFigures f = enmpc_loop(plant, params, w, load, 1.0, 0.25);
-  const LoopFigures plain = enmpc_loop(LimMachine<double>{}, params, w, load, 1.0, 0.25);
+  const LoopFigures f = enmpc_loop(plant, params, model, w, load, 1.0, 0.25);
+  const LoopFigures plain = enmpc_loop(LimMachine<double>{}, params, model, w, load, 1.0, 0.25);
   EXPECT_EQ(f.faults, 0u);
   EXPECT_LT(f.rms_error, 0.02) << "m/s";
   EXPECT_LT(f.max_error, 0.1) << "m/s";
@@ -656,25 +652,20 @@ TEST(Pmsm, FocWithMtpaTracksInteriorMachine) {
               f.max_error, f.final_id);
 }
 
-// ENMPC on the PMSM with the generic search of i12-npc3 (control/generic_enmpc.hpp), skipped in a
-// tree without that header. Settings as
+// ENMPC on the PMSM with the generic search (control/generic_search.hpp). Settings as
 // scenarios/machines/pmsm.toml: paper objective, three unit prediction steps (docs/machines.md
 // says why), Q = 1e3 /(rad/s)^2, Pi = 0.5, K = 1.5, current limit 300 A.
 TEST(Pmsm, EnmpcWithTheGenericSearchTracks) {
-#ifndef ENMPC_HAS_GENERIC_ENMPC
-  GTEST_SKIP() << "control/generic_enmpc.hpp (i12-npc3) is not in this tree";
-#else
   const PmsmMachine<double> plant;
   const TwoLevelConverter<double> converter({400.0});
   EnmpcParams<double> params;  // the paper's objective (13)
-  params.vdc = 400;
   params.prediction_steps = 3;
   params.step_multiples = {1, 1, 1};
   params.Q = 1e3;
   params.Pi = 0.5;
   params.K = 1.5;
   params.current_max = 300;
-  GenericEnmpc<PmsmMachine<double>, TwoLevelConverter<double>> enmpc;
+  Enmpc<PmsmMachine<double>, TwoLevelConverter<double>> enmpc;
   ASSERT_EQ(enmpc.configure(params, plant, converter), Error::kNone);
   const auto w = [](double t) { return t < 0.2 ? 500.0 * t : 100.0; };
   const auto load = [](double t) { return t < 0.5 ? 100.0 : 200.0; };
@@ -683,7 +674,7 @@ TEST(Pmsm, EnmpcWithTheGenericSearchTracks) {
   int count = 0;
   for (int k = 0; k < 10000; ++k) {
     const double t = k * params.Ts;
-    GenericEnmpcInput<PmsmMachine<double>, TwoLevelConverter<double>> input;
+    Enmpc<PmsmMachine<double>, TwoLevelConverter<double>>::Input input;
     input.measured = x;
     for (int i = 0; i < enmpc.reference_count(); ++i)
       input.w[i] = w(t + enmpc.reference_time(i) * params.Ts);
@@ -701,7 +692,6 @@ TEST(Pmsm, EnmpcWithTheGenericSearchTracks) {
   EXPECT_LE(peak, 300 * 1.1);
   std::printf("surface PMSM ENMPC (generic search): rms %.3f rad/s, |i| %.0f A\n",
               std::sqrt(sum / count), peak);
-#endif
 }
 
 TEST(Pmsm, MtpaIsTheMinimumCurrentForTheTorque) {
@@ -803,7 +793,8 @@ TEST(NoHeap, MachinesAndPmsmFocStep) {
   const InductionMachine<double> induction;
   const PmsmMachine<double> pmsm;
   PmsmFoc<double> foc(PmsmFocParams<double>{});
-  Enmpc<double> enmpc(induction_enmpc_params(induction.parameters(), 400.0));
+  LimEnmpc<double> enmpc(induction_enmpc_params<double>(),
+                         LimMachine<double>(induction.parameters().as_lim_parameters()));
   LimState<double> a{1, 2, 0.1, 0.05, 1.5}, b{1, 2, 0.1, 0.05, 50};
   PmsmState<double> c{0, 0, 50, 0.2};
   test::CountAllocations count;

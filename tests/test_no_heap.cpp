@@ -11,7 +11,6 @@
 #include "enmpc/control/dtc.hpp"
 #include "enmpc/control/enmpc.hpp"
 #include "enmpc/control/foc.hpp"
-#include "enmpc/control/generic_enmpc.hpp"
 #include "enmpc/estimation/drift_compensated_flux_estimator.hpp"
 #include "enmpc/estimation/voltage_model_flux_estimator.hpp"
 #include "enmpc/inverter/npc3_converter.hpp"
@@ -51,14 +50,14 @@ TEST(NoHeap, EnmpcStepNu1To3) {
     set_default_schedule(p);
     for (int delay = 0; delay <= 1; ++delay) {
       p.computation_delay = delay;
-      Enmpc<double> controller(p);  // setup
+      LimEnmpc<double> controller(p);  // setup
       EnmpcInput<double> input;
       input.w.fill(2.0);
       CountAllocations count;
       for (int k = 0; k < 300; ++k) {
         input.measured = measured(k);
         if (k % 50 == 49) input.measured.v = std::numeric_limits<double>::quiet_NaN();
-        input.load_force = k % 2 ? 350.0 : 500.0;
+        input.load = k % 2 ? 350.0 : 500.0;
         (void)controller.step(input);
       }
       EXPECT_EQ(count.allocations(), 0u) << "Nu " << nu << " delay " << delay;
@@ -70,7 +69,7 @@ TEST(NoHeap, EnmpcStepWithNodeBudgetAndInfeasibleStart) {
   EnmpcParams<double> p;
   p.control_horizon = 2;
   p.node_budget = 40;
-  Enmpc<double> controller(p);
+  LimEnmpc<double> controller(p);
   EnmpcInput<double> input;
   input.w.fill(2.0);
   input.measured = {60.0, 0.0, 0.5, 0.0, 0.0};  // beyond both limits: least-violating path
@@ -181,17 +180,18 @@ TEST(NoHeap, SimulateAllocatesOnlyAtSetup) {
 }
 
 TEST(NoHeap, GenericEnmpcOnNpc3StepNu1To3) {
-  using Controller = GenericEnmpc<LimMachine<double>, Npc3Converter<double>>;
+  using Controller = Enmpc<LimMachine<double>, Npc3Converter<double>>;
   for (int nu = 1; nu <= 3; ++nu)
     for (int delay = 0; delay <= 1; ++delay) {
       EnmpcParams<double> p;
       p.control_horizon = nu;
       set_default_schedule(p);
       p.computation_delay = delay;
+      p.neutral_point_weight = 100;
+      p.current_weight = 1e-3;
       Controller controller;  // setup
-      ASSERT_EQ(
-          controller.configure(p, LimMachine<double>(p.model), Npc3Converter<double>{}, 100, 1e-3),
-          Error::kNone);
+      ASSERT_EQ(controller.configure(p, LimMachine<double>(), Npc3Converter<double>{}),
+                Error::kNone);
       Controller::Input input;
       input.w.fill(2.0);
       CountAllocations count;

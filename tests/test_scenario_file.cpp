@@ -80,7 +80,7 @@ flux_source = "true"
   EXPECT_EQ(s.load(0.25), 200);
   EXPECT_EQ(s.load(0.35), 50);
   EXPECT_NEAR(s.plant.Rs, 1.5 * 5.3685, 1e-12);
-  EXPECT_NEAR(s.controller.model.Rs, 5.3685, 1e-12);
+  EXPECT_NEAR(s.controller_model.Rs, 5.3685, 1e-12);
   EXPECT_EQ(s.plant_substeps, 20);
   EXPECT_EQ(s.controller.current_max, 40);
   EXPECT_EQ(s.controller.control_horizon, 3);

@@ -1,6 +1,7 @@
-// The fast branch-and-bound search (enmpc_search.hpp) against an exhaustive enumeration of
-// objective (13) written here from the paper, for Nu = 1..5, bit for bit (same cost, same
-// sequence, first minimum in U order), on random and recorded states; and the anytime mode.
+// The fast branch-and-bound search (lim_two_level_search.hpp) against the exhaustive
+// enumeration of objective (13) (enumeration_oracle.hpp), for Nu = 1..5, bit for bit (same
+// cost, same sequence, first minimum in U order), on random and recorded states; and the
+// anytime mode.
 
 #include <gtest/gtest.h>
 
@@ -11,56 +12,14 @@
 #include <vector>
 
 #include "enmpc/control/enmpc.hpp"
+#include "enumeration_oracle.hpp"
 #include "recorded_states.hpp"
 
 namespace enmpc {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Objective (13) of one sequence, predicted by forward Euler over the schedule (Algorithm 1's
-// order of additions: per step the switching term, then the tracking terms); infinity if a
-// predicted state breaks the flux or current limit.
-double objective(const EnmpcParams<double>& p, LimState<double> x, double E, int previous,
-                 const std::vector<int>& sequence, const double* w, double load) {
-  const auto model = LimCoefficients<double>::from(p.model);
-  double cost = 0;
-  int u_prev = previous;
-  for (int j = 0; j < p.prediction_steps; ++j) {
-    const int u = j < p.control_horizon ? sequence[j] : sequence[p.control_horizon - 1];
-    if (j < p.control_horizon)
-      cost += p.P[j] * transitions(kSwitchStates[u_prev], kSwitchStates[u]);
-    const int n = p.step_multiples[j];
-    E = std::clamp(E + n * p.K * (w[j] - x.v), -p.integral_limit, p.integral_limit);  // eq 14
-    x = euler_step(model, x, primary_voltage(kSwitchStates[u], p.vdc), load, n * p.Ts);
-    if (std::hypot(x.lambda_alpha, x.lambda_beta) > p.flux_max ||
-        std::hypot(x.i_alpha, x.i_beta) > p.current_max)
-      return kInf;
-    cost += p.Q * (x.v - w[j + 1]) * (x.v - w[j + 1]) + p.Pi * E * E;  // objective 13
-    u_prev = u;
-  }
-  return cost;
-}
-
-struct Optimum {
-  std::vector<int> sequence;
-  double cost = kInf;
-};
-
-Optimum enumerate_all(const EnmpcParams<double>& p, const LimState<double>& x, double E,
-                      int previous, const double* w, double load) {
-  Optimum best;
-  int count = 1;
-  for (int j = 0; j < p.control_horizon; ++j) count *= 8;
-  std::vector<int> sequence(p.control_horizon);
-  for (int index = 0; index < count; ++index) {
-    for (int j = p.control_horizon - 1, rest = index; j >= 0; --j, rest /= 8)
-      sequence[j] = rest % 8;
-    const double cost = objective(p, x, E, previous, sequence, w, load);
-    if (cost < best.cost) best = {sequence, cost};  // strict: the first minimum stays
-  }
-  return best;
-}
+using test::kInf;
+using test::Optimum;
 
 EnmpcParams<double> params_for(int nu) {
   EnmpcParams<double> p;
@@ -71,7 +30,7 @@ EnmpcParams<double> params_for(int nu) {
 }
 
 // A prediction start near the limits, with a reference near the speed.
-EnmpcInput<double> random_input(std::mt19937_64& rng, const Enmpc<double>& controller) {
+EnmpcInput<double> random_input(std::mt19937_64& rng, const LimEnmpc<double>& controller) {
   std::uniform_real_distribution<double> unit(0, 1);
   const double current = 48 * std::sqrt(unit(rng)), current_angle = 2 * M_PI * unit(rng);
   const double flux = 0.445 * std::sqrt(unit(rng)), flux_angle = 2 * M_PI * unit(rng);
@@ -86,11 +45,12 @@ EnmpcInput<double> random_input(std::mt19937_64& rng, const Enmpc<double>& contr
 }
 
 // One decision of `controller` (already in the state to test) against the enumeration.
-void expect_exact(Enmpc<double>& controller, const EnmpcInput<double>& input, const char* what,
+void expect_exact(LimEnmpc<double>& controller, const EnmpcInput<double>& input, const char* what,
                   int n) {
   const EnmpcParams<double>& p = controller.params();
-  const Optimum best = enumerate_all(p, input.measured, controller.integral_error(),
-                                     controller.applied(), input.w.data(), 0.0);
+  const Optimum best =
+      test::enumerate(p, test::lim_start(input.measured, controller.integral_error(),
+                                         controller.applied(), input.w.data()));
   const EnmpcDecision<double> d = controller.step(input);
   ASSERT_FALSE(d.fault);
   ASSERT_FALSE(d.budget_exhausted);
@@ -106,7 +66,7 @@ void expect_exact(Enmpc<double>& controller, const EnmpcInput<double>& input, co
 }
 
 void random_states(int nu, int cases, std::uint64_t seed) {
-  Enmpc<double> controller(params_for(nu));
+  LimEnmpc<double> controller(params_for(nu));
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0, 1);
   for (int n = 0; n < cases; ++n) {
@@ -138,7 +98,7 @@ TEST(SearchExact, TiesGoToTheFirstSequenceInUOrder) {
   EnmpcParams<double> p = params_for(3);
   p.Q = 0;
   p.Pi = 0;
-  Enmpc<double> controller(p);
+  LimEnmpc<double> controller(p);
   std::mt19937_64 rng(5);
   for (int n = 0; n < 50; ++n) {
     const EnmpcInput<double> input = random_input(rng, controller);
@@ -153,7 +113,7 @@ void recorded_states(int nu, double speed, int stride) {
   const sim::Scenario scenario = bench::experiment(speed, nu);
   const std::vector<bench::RecordedStep> steps = bench::record_steps(scenario);
   ASSERT_EQ(steps.size(), 10000u);
-  Enmpc<double> controller(bench::controller_params(scenario));
+  LimEnmpc<double> controller(bench::controller_params(scenario));
   for (std::size_t k = 0; k < steps.size(); ++k) {
     ASSERT_EQ(controller.applied(), steps[k].previous);  // the replay is the recorded run
     ASSERT_EQ(controller.integral_error(), steps[k].integral_error);
@@ -188,7 +148,7 @@ TEST(SearchExact, FloatCompilesAndDecides) {
   EnmpcParams<float> p;
   p.control_horizon = 3;
   set_default_schedule(p);
-  Enmpc<float> controller(p);
+  LimEnmpc<float> controller(p);
   EnmpcInput<float> input;
   input.measured = {5.f, 0.f, 0.2f, 0.f, 1.f};
   input.w.fill(1.02f);
@@ -202,7 +162,7 @@ TEST(SearchExact, FloatCompilesAndDecides) {
 TEST(SearchAnytime, AmpleBudgetIsExact) {
   EnmpcParams<double> p = params_for(3);
   p.node_budget = 1u << 30;
-  Enmpc<double> controller(p);
+  LimEnmpc<double> controller(p);
   std::mt19937_64 rng(21);
   for (int n = 0; n < 100; ++n) {
     controller.reset(static_cast<SwitchIndex>(n % 8));
@@ -214,7 +174,7 @@ TEST(SearchAnytime, TightBudgetStopsEarlyFlagsItAndAppliesAFeasibleSequence) {
   EnmpcParams<double> exact_params = params_for(4);
   EnmpcParams<double> p = exact_params;
   p.node_budget = 200;
-  Enmpc<double> bounded(p), exact(exact_params);
+  LimEnmpc<double> bounded(p), exact(exact_params);
   std::mt19937_64 rng(22);
   int exhausted = 0, worse = 0;
   for (int n = 0; n < 40; ++n) {
@@ -235,7 +195,10 @@ TEST(SearchAnytime, TightBudgetStopsEarlyFlagsItAndAppliesAFeasibleSequence) {
     if (!d.feasible) continue;
     // What it applies is a real sequence with its real cost, never better than the optimum.
     const std::vector<int> sequence(d.sequence.begin(), d.sequence.begin() + 4);
-    EXPECT_EQ(d.cost, objective(p, input.measured, 0.0, previous, sequence, input.w.data(), 0));
+    const test::Score s =
+        test::score(p, test::lim_start(input.measured, 0.0, previous, input.w.data()), sequence);
+    ASSERT_TRUE(s.feasible);
+    EXPECT_EQ(d.cost, s.cost);
     EXPECT_GE(d.cost, best.cost);
     worse += d.cost > best.cost;
   }
@@ -246,7 +209,7 @@ TEST(SearchAnytime, TightBudgetStopsEarlyFlagsItAndAppliesAFeasibleSequence) {
 TEST(SearchAnytime, BudgetIsDeterministic) {
   EnmpcParams<double> p = params_for(5);
   p.node_budget = 3000;
-  Enmpc<double> a(p), b(p);
+  LimEnmpc<double> a(p), b(p);
   std::mt19937_64 rng(23);
   for (int n = 0; n < 20; ++n) {
     const EnmpcInput<double> input = random_input(rng, a);
@@ -256,13 +219,13 @@ TEST(SearchAnytime, BudgetIsDeterministic) {
     EXPECT_EQ(da.nodes, db.nodes);
     EXPECT_EQ(da.budget_exhausted, db.budget_exhausted);
   }
-  EXPECT_EQ(a.budget_exhausted_steps(), b.budget_exhausted_steps());
+  EXPECT_EQ(a.counters().budget_exhausted_steps, b.counters().budget_exhausted_steps);
 }
 
 TEST(SearchAnytime, ZeroBudgetStillReturnsAValidStateWithoutSwitching) {
   EnmpcParams<double> p = params_for(2);
   p.node_budget = 0;
-  Enmpc<double> controller(p);
+  LimEnmpc<double> controller(p);
   controller.reset(3);
   EnmpcInput<double> input;
   input.measured = {5, 0, 0.2, 0, 1};
@@ -279,7 +242,7 @@ TEST(SearchAnytime, InfeasibleStartStaysWithinTheBudget) {
   // is feasible, and the exhaustive least-violating scan (8^5 x 7 steps) must not run.
   EnmpcParams<double> p = params_for(5);
   p.node_budget = 5000;
-  Enmpc<double> controller(p);
+  LimEnmpc<double> controller(p);
   controller.reset(2);
   EnmpcInput<double> input;
   input.measured = {5, 0, 0.6, 0, 1};
@@ -290,11 +253,11 @@ TEST(SearchAnytime, InfeasibleStartStaysWithinTheBudget) {
   EXPECT_FALSE(d.fault);
   EXPECT_LE(d.nodes, 5000u);
   EXPECT_EQ(d.switch_state, 2);  // holds u(k-1)
-  EXPECT_EQ(controller.infeasible_steps(), 1u);
-  EXPECT_EQ(controller.budget_exhausted_steps(), 1u);
+  EXPECT_EQ(controller.counters().infeasible_steps, 1u);
+  EXPECT_EQ(controller.counters().budget_exhausted_steps, 1u);
 
   // Without a budget the same state gets the least-violating sequence.
-  Enmpc<double> exact(params_for(5));
+  LimEnmpc<double> exact(params_for(5));
   exact.reset(2);
   const auto e = exact.step(input);
   EXPECT_FALSE(e.feasible);

@@ -186,7 +186,7 @@ spread = 0.2
       hi = std::max(hi, f);
     }
     EXPECT_DOUBLE_EQ(p.scenario.plant.Rs, nominal.Rs * p.factors[0]);
-    EXPECT_EQ(p.scenario.controller.model.Rs, nominal.Rs);  // the controller keeps Table 2
+    EXPECT_EQ(p.scenario.controller_model.Rs, nominal.Rs);  // the controller keeps Table 2
     invalid += !p.invalid.empty();
     // Common random numbers: design 1 and the other controllers meet the same plants.
     EXPECT_EQ(sweep_point(spec, 200 + id).scenario.plant.Lm, p.scenario.plant.Lm);

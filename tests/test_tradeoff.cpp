@@ -1,7 +1,7 @@
-// The trade-off formulation (docs/TRADEOFF.md): its exact search against an exhaustive
-// enumeration of its cost written here, Pj as a monotone knob with start-up from rest over the
-// documented range, the tuned baselines' load-step dip, and the recommended setting's ratio
-// against DTC at 100 us.
+// The trade-off formulation (docs/TRADEOFF.md): its exact search against the exhaustive
+// enumeration of its cost (enumeration_oracle.hpp), Pj as a monotone knob with start-up from rest
+// over the documented range, the tuned baselines' load-step dip, and the recommended setting's
+// ratio against DTC at 100 us.
 
 #include <gtest/gtest.h>
 
@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "enmpc/control/enmpc.hpp"
+#include "enumeration_oracle.hpp"
 #include "recorded_states.hpp"
 #include "sim/metrics.hpp"
 #include "sim/scenario_file.hpp"
@@ -22,63 +23,8 @@
 namespace enmpc {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// The trade-off cost of one sequence, from the definitions of docs/TRADEOFF.md: per step the
-// switching term (j < Nu), then the stage Q e^2 + Q_i |i_s|^2 (the copper-loss term of
-// docs/controller.md, |i_s| the magnitude of the predicted primary current at the step's end);
-// a zero vector after the control horizon; at the end the
-// cost-to-go Q_T (e + T_c (dv/dt - dw/dt))^2 + Q_lambda (|lambda + T_lambda dlambda/dt| -
-// lambda*)^2. Infinity if a predicted state breaks a limit. `w` already holds the shift s.
-double tradeoff_cost(const EnmpcParams<double>& p, LimState<double> x, int previous,
-                     const std::vector<int>& sequence, const double* w, double load) {
-  const auto model = LimCoefficients<double>::from(p.model);
-  double cost = 0;
-  int u_prev = previous;
-  const int N = p.prediction_steps;
-  for (int j = 0; j < N; ++j) {
-    const int u = j < p.control_horizon ? sequence[j] : kZeroLow;  // (0,0,0) after the horizon
-    if (j < p.control_horizon)
-      cost += p.P[j] * transitions(kSwitchStates[u_prev], kSwitchStates[u]);
-    x = euler_step(model, x, primary_voltage(kSwitchStates[u], p.vdc), load,
-                   p.step_multiples[j] * p.Ts);
-    if (std::hypot(x.lambda_alpha, x.lambda_beta) > p.flux_max ||
-        std::hypot(x.i_alpha, x.i_beta) > p.current_max)
-      return kInf;
-    const double current = std::sqrt(x.i_alpha * x.i_alpha + x.i_beta * x.i_beta);  // |i_s|
-    cost += p.Q * (x.v - w[j + 1]) * (x.v - w[j + 1]) + p.current_weight * current * current;
-    u_prev = u;
-  }
-  const LimState<double> rate = derivative(model, x, AlphaBeta<double>{}, load);
-  const double slope = (w[N] - w[N - 1]) / (p.step_multiples[N - 1] * p.Ts);
-  const double speed_error = x.v + p.cost_to_go_time * rate.v - (w[N] + p.cost_to_go_time * slope);
-  const double la = x.lambda_alpha + p.flux_time * rate.lambda_alpha;
-  const double lb = x.lambda_beta + p.flux_time * rate.lambda_beta;
-  const double flux_error = std::sqrt(la * la + lb * lb) - p.flux_reference;
-  cost +=
-      p.Q * p.terminal_weight * speed_error * speed_error + p.flux_weight * flux_error * flux_error;
-  return cost;
-}
-
-struct Optimum {
-  std::vector<int> sequence;
-  double cost = kInf;
-};
-
-Optimum enumerate_all(const EnmpcParams<double>& p, const LimState<double>& x, int previous,
-                      const double* w, double load) {
-  Optimum best;
-  int count = 1;
-  for (int j = 0; j < p.control_horizon; ++j) count *= 8;
-  std::vector<int> sequence(p.control_horizon);
-  for (int index = 0; index < count; ++index) {
-    for (int j = p.control_horizon - 1, rest = index; j >= 0; --j, rest /= 8)
-      sequence[j] = rest % 8;
-    const double cost = tradeoff_cost(p, x, previous, sequence, w, load);
-    if (cost < best.cost) best = {sequence, cost};  // strict: the first minimum stays
-  }
-  return best;
-}
+using test::kInf;
+using test::Optimum;
 
 EnmpcParams<double> params_for(int nu, double pj) {
   EnmpcParams<double> p = tradeoff_params<double>();
@@ -90,7 +36,7 @@ EnmpcParams<double> params_for(int nu, double pj) {
 }
 
 // One decision against the enumeration; the shift and load are what the controller used.
-void expect_exact(Enmpc<double>& controller, const EnmpcInput<double>& input, const char* what,
+void expect_exact(LimEnmpc<double>& controller, const EnmpcInput<double>& input, const char* what,
                   int n) {
   const EnmpcParams<double>& p = controller.params();
   const double shift = controller.reference_offset();
@@ -98,8 +44,8 @@ void expect_exact(Enmpc<double>& controller, const EnmpcInput<double>& input, co
   const EnmpcDecision<double> d = controller.step(input);
   std::array<double, kMaxPredictionSteps + 1> w{};
   for (int j = 0; j <= p.prediction_steps; ++j) w[j] = input.w[j] + shift;
-  const Optimum best =
-      enumerate_all(p, input.measured, previous, w.data(), controller.load_estimate());
+  const Optimum best = test::enumerate(
+      p, test::lim_start(input.measured, 0.0, previous, w.data(), controller.load_estimate()));
   ASSERT_FALSE(d.fault);
   if (best.cost == kInf) {
     EXPECT_FALSE(d.feasible) << what << " case " << n;
@@ -111,7 +57,7 @@ void expect_exact(Enmpc<double>& controller, const EnmpcInput<double>& input, co
     ASSERT_EQ(d.sequence[j], best.sequence[j]) << what << " case " << n << " j " << j;
 }
 
-EnmpcInput<double> random_input(std::mt19937_64& rng, const Enmpc<double>& controller) {
+EnmpcInput<double> random_input(std::mt19937_64& rng, const LimEnmpc<double>& controller) {
   std::uniform_real_distribution<double> unit(0, 1);
   const double current = 48 * std::sqrt(unit(rng)), current_angle = 2 * M_PI * unit(rng);
   const double flux = 0.445 * std::sqrt(unit(rng)), flux_angle = 2 * M_PI * unit(rng);
@@ -126,7 +72,7 @@ EnmpcInput<double> random_input(std::mt19937_64& rng, const Enmpc<double>& contr
 }
 
 void random_states(EnmpcParams<double> p, int cases, std::uint64_t seed) {
-  Enmpc<double> controller(p);
+  LimEnmpc<double> controller(p);
   std::mt19937_64 rng(seed);
   for (int n = 0; n < cases; ++n) {
     const EnmpcInput<double> input = random_input(rng, controller);
@@ -207,7 +153,7 @@ void recorded_states(int nu, double speed, double pj, int stride, double duratio
   scenario.current_weight = current_weight;  // Q_i, mapped by controller_params()
   const std::vector<bench::RecordedStep> steps = bench::record_steps(scenario);
   ASSERT_EQ(steps.size(), static_cast<std::size_t>(std::lround(duration / 100e-6)));
-  Enmpc<double> controller(bench::controller_params(scenario));
+  LimEnmpc<double> controller(bench::controller_params(scenario));
   for (std::size_t k = 0; k < steps.size(); ++k) {
     ASSERT_EQ(controller.applied(), steps[k].previous);  // the replay is the recorded run
     if (k % static_cast<std::size_t>(stride) == 0) {

@@ -10,9 +10,10 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_lmpc.hpp"
+#include "enmpc/control/enmpc.hpp"
+#include "enmpc/inverter/npc3_converter.hpp"
+#include "enmpc/model/lim_machine.hpp"
 #include "flag_checks.hpp"
-#include "sim/algorithm1_baseline.hpp"
-#include "sim/generic_bench.hpp"
 #include "sim/one_line.hpp"
 #include "sim/percentile.hpp"
 #include "sim/recorded_steps.hpp"
@@ -29,7 +30,6 @@ struct Row {
   double p999_ns;
   double nodes;             // prediction steps per decision, mean
   double exhaustive_nodes;  // 8^Nu sequences of N steps each
-  double baseline_ratio;    // median Algorithm 1 time / median fast time, same states
 };
 
 // The nearest-rank percentile of summary.json and `enmpc rt` (sim/percentile.hpp).
@@ -51,7 +51,7 @@ Row measure(int nu, int repeats, CostFormulation formulation, double pj) {
 
   // The controller replays each run in order, exactly as it ran in the loop (J_opt seeded by
   // its previous optimum), each step timed on its own.
-  Enmpc<double> controller(params);
+  LimEnmpc<double> controller(params);
   std::vector<double> ns;
   ns.reserve(steps.size() * static_cast<std::size_t>(repeats));
   std::uint64_t nodes = 0;
@@ -66,21 +66,6 @@ Row measure(int nu, int repeats, CostFormulation formulation, double pj) {
     }
   }
 
-  // Algorithm 1 from scratch on a sample of the same states (all of them for small Nu).
-  // (Algorithm 1 is objective (13): no baseline for the trade-off formulation.)
-  const sim::Algorithm1Baseline baseline(params);
-  const std::size_t stride = nu <= 2 ? 1 : (nu == 3 ? 10 : (nu == 4 ? 50 : 200));
-  std::vector<double> baseline_ns;
-  for (std::size_t k = 0; k < steps.size() && !params.tradeoff(); k += stride) {
-    const auto t0 = Clock::now();
-    const auto result = baseline.step(steps[k].input, steps[k].integral_error, steps[k].previous);
-    const auto t1 = Clock::now();
-    (void)result;
-    baseline_ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
-  }
-
-  EnmpcSearch<double> search;
-  search.configure(params);
   Row row;
   row.nu = nu;
   row.median_ns = percentile(ns, 0.5);
@@ -88,8 +73,7 @@ Row measure(int nu, int repeats, CostFormulation formulation, double pj) {
   row.p999_ns = percentile(ns, 0.999);
   row.max_ns = *std::max_element(ns.begin(), ns.end());
   row.nodes = static_cast<double>(nodes) / static_cast<double>(ns.size());
-  row.exhaustive_nodes = static_cast<double>(search.exhaustive_nodes());
-  row.baseline_ratio = baseline_ns.empty() ? 0.0 : percentile(baseline_ns, 0.5) / row.median_ns;
+  row.exhaustive_nodes = static_cast<double>(controller.search().exhaustive_nodes());
   return row;
 }
 
@@ -112,7 +96,7 @@ AnytimeRow measure_anytime(int nu, long budget) {
     if (budget > 0) scenario.controller.node_budget = static_cast<std::uint32_t>(budget);
     const auto steps = sim::record_steps(scenario);
     // Replaying in order through a fresh controller reproduces the run; time each step.
-    Enmpc<double> controller(sim::controller_params(scenario));
+    LimEnmpc<double> controller(sim::controller_params(scenario));
     double sq = 0;
     long held = 0, transitions_count = 0;
     SwitchIndex previous = controller.applied();
@@ -146,8 +130,54 @@ AnytimeRow measure_anytime(int nu, long budget) {
   return row;
 }
 
+struct Npc3Row {
+  std::vector<double> ns;       // wall time of each decision [ns], repeats x steps
+  double nodes = 0;             // prediction steps per decision, mean
+  double exhaustive_nodes = 0;  // 27^Nu N: every sequence predicted from scratch
+};
+
+// The search of ENMPC on the LIM fed by the NPC inverter (EnmpcSearch<LimMachine,
+// Npc3Converter>, the generic exact search) on the states recorded from the LIM on the
+// two-level inverter, each paired with the NPC twin of the recorded two-level state as u(k-1)
+// (sim::npc3_twin) and a neutral-point voltage spread evenly over +-5 V; replayed in order,
+// J_opt seeded by the previous optimum shifted by one, as the controller does in the loop.
+Npc3Row measure_npc3(const std::vector<sim::RecordedStep>& steps, EnmpcParams<double> params,
+                     int repeats) {
+  using Npc3 = Npc3Converter<double>;
+  Npc3Row row;
+  params.neutral_point_weight = 100.0;  // [1/V^2], the npc3 plug-in's default
+  EnmpcSearch<LimMachine<double>, Npc3> search;
+  if (steps.empty() || search.configure(params, LimMachine<double>(), Npc3()) != Error::kNone)
+    return row;
+  row.exhaustive_nodes = static_cast<double>(search.exhaustive_nodes());
+  row.ns.reserve(steps.size() * static_cast<std::size_t>(repeats));
+  const int nu = params.control_horizon;
+  std::uint64_t nodes = 0;
+  for (int r = 0; r < repeats; ++r) {
+    std::array<SwitchIndex, kMaxControlHorizon> optimum{};
+    bool has_optimum = false;
+    for (std::size_t k = 0; k < steps.size(); ++k) {
+      const sim::RecordedStep& s = steps[k];
+      const Npc3::State converter{-5.0 + 10.0 * double(k % 101) / 100.0};
+      std::array<SwitchIndex, kMaxControlHorizon> seed{};
+      for (int j = 0; j < nu; ++j) seed[j] = optimum[j + 1 < nu ? j + 1 : nu - 1];
+      const auto t0 = Clock::now();
+      const SearchOutcome<double> out =
+          search.solve(s.input.measured, converter, s.integral_error, sim::npc3_twin(s.previous),
+                       s.input.w.data(), 0.0, has_optimum ? seed.data() : nullptr, kUnlimitedNodes);
+      const auto t1 = Clock::now();
+      row.ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+      nodes += out.nodes;
+      has_optimum = out.found;
+      optimum = out.sequence;
+    }
+  }
+  row.nodes = static_cast<double>(nodes) / static_cast<double>(row.ns.size());
+  return row;
+}
+
 // The generic exact search (control/generic_search.hpp) on the three-level NPC inverter, on
-// the LIM states of both experiments (sim/generic_bench.hpp): 27^Nu sequences.
+// the LIM states of both experiments: 27^Nu sequences.
 int npc3_command(const BenchOptions& o) {
   const int max_nu = std::min(o.max_nu, 3);
   nlohmann::ordered_json out;
@@ -168,7 +198,7 @@ int npc3_command(const BenchOptions& o) {
       const auto recorded = sim::record_steps(scenario);
       steps.insert(steps.end(), recorded.begin(), recorded.end());
     }
-    const sim::GenericBenchRow r = sim::measure_generic_search(steps, params, o.repeats);
+    const Npc3Row r = measure_npc3(steps, params, o.repeats);
     if (r.ns.empty()) continue;
     const double visited = 100.0 * r.nodes / r.exhaustive_nodes;
     out["rows"].push_back({{"controller", "enmpc"},
@@ -262,8 +292,7 @@ void add_bench_options(CLI::App& cmd, BenchOptions& o) {
       ->capture_default_str();
   cmd.add_flag("--no-lmpc", o.no_lmpc, "Skip the linearised MPC's rows (docs/lmpc.md)");
   cmd.add_option("--formulation", o.formulation,
-                 "Objective timed: paper (objective 13, with the Algorithm 1 comparison) or "
-                 "tradeoff (docs/TRADEOFF.md)")
+                 "Objective timed: paper (objective 13) or tradeoff (docs/TRADEOFF.md)")
       ->capture_default_str();
   cmd.add_option("--pj", o.pj, "Switching weight P_j of the timed runs, in [0, 1e12]")
       ->capture_default_str();
@@ -311,8 +340,7 @@ int bench_command(const BenchOptions& o) {
                              {"p999_ns", r.p999_ns},
                              {"max_ns", r.max_ns},
                              {"nodes", r.nodes},
-                             {"exhaustive_nodes", r.exhaustive_nodes},
-                             {"baseline_ratio", r.baseline_ratio}});
+                             {"exhaustive_nodes", r.exhaustive_nodes}});
     for (const LmpcBenchRow& r : lmpc)
       out["rows"].push_back({{"controller", "lmpc"},
                              {"solver", r.solver},
@@ -333,15 +361,14 @@ int bench_command(const BenchOptions& o) {
       "(objective: {}, Pj = {:g}; schedule: Nu <= 2: Ts,Ts,4Ts,4Ts; Nu > 2: Nu x Ts then "
       "4Ts,4Ts{})\n\n",
       o.formulation, o.pj, formulation == CostFormulation::kTradeoff ? "; tradeoff adds 8Ts" : "");
-  fmt::print("{:>3} {:>11} {:>11} {:>11} {:>11} {:>10} {:>11} {:>9}\n", "Nu", "median ns", "p99 ns",
-             "p99.9 ns", "max ns", "nodes", "exhaustive", "speed-up");
+  fmt::print("{:>3} {:>11} {:>11} {:>11} {:>11} {:>10} {:>11}\n", "Nu", "median ns", "p99 ns",
+             "p99.9 ns", "max ns", "nodes", "exhaustive");
   for (const Row& r : rows)
-    fmt::print("{:>3} {:>11.0f} {:>11.0f} {:>11.0f} {:>11.0f} {:>10.0f} {:>11.0f} {:>8.1f}x\n",
-               r.nu, r.median_ns, r.p99_ns, r.p999_ns, r.max_ns, r.nodes, r.exhaustive_nodes,
-               r.baseline_ratio);
+    fmt::print("{:>3} {:>11.0f} {:>11.0f} {:>11.0f} {:>11.0f} {:>10.0f} {:>11.0f}\n", r.nu,
+               r.median_ns, r.p99_ns, r.p999_ns, r.max_ns, r.nodes, r.exhaustive_nodes);
   fmt::print(
-      "\nnodes: prediction steps per decision (mean); exhaustive: 8^Nu sequences x N steps;\n"
-      "speed-up: median time of Algorithm 1 transcribed directly / median time here.\n");
+      "\nnodes: prediction steps per decision (mean); exhaustive: 8^Nu sequences x N steps.\n"
+      "Algorithm 1 as printed, on the same states: bench/bench_enmpc (BM_Baseline).\n");
   if (lmpc.empty()) return 0;
   fmt::print(
       "\nLinearised MPC of [10] (docs/lmpc.md) per closed-loop step (linearise, build the QP, "

@@ -12,8 +12,10 @@
 
 int main() {
   // --- enmpc::core: one sampling instant of ENMPC (objective 13, Algorithm 1).
-  const enmpc::EnmpcParams<double> params{};  // Table 2 motor, Nu = 1, Ts = 100 us, 400 V
-  enmpc::Enmpc<double> controller(params);
+  const enmpc::EnmpcParams<double> params{};  // Nu = 1, Ts = 100 us
+  // The LIM of Table 2 on the two-level inverter at 400 V (the defaults of both models).
+  enmpc::LimEnmpc<double> controller(params, enmpc::LimMachine<double>(),
+                                     enmpc::TwoLevelConverter<double>({400.0}));
   enmpc::EnmpcInput<double> input{};
   input.measured = {.i_alpha = 10.0,
                     .i_beta = 5.0,

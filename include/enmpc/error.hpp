@@ -10,7 +10,8 @@ namespace enmpc {
 
 /// Why a model or a controller cannot be set up; codes are grouped by what they are about.
 enum class Error : std::uint8_t {
-  kNone,  ///< valid
+  kNone,           ///< valid
+  kNotConfigured,  ///< a controller or search stepped before a successful configure()
   // LIM parameters (LimParameters, Table 2)
   kLimNotFinite,                    ///< a field is NaN or infinite
   kLimNonPositiveResistance,        ///< Rs or Rr <= 0
@@ -42,6 +43,8 @@ enum class Error : std::uint8_t {
   kPmsmNonPositivePolePairs,   ///< p <= 0
   kPmsmNonPositiveInertia,     ///< J <= 0
   kPmsmNegativeFriction,       ///< B < 0
+  // Two-level inverter (TwoLevelParameters)
+  kTwoLevelNonPositiveVdc,  ///< Vdc <= 0 or not finite
   // Three-level NPC inverter (Npc3Parameters)
   kNpc3NonPositiveVdc,          ///< Vdc <= 0 or not finite
   kNpc3NonPositiveCapacitance,  ///< C <= 0 or not finite
@@ -49,23 +52,19 @@ enum class Error : std::uint8_t {
   kPiNegativeGain,    ///< Kp or Ki negative or not finite
   kPiLimitsReversed,  ///< output_min > output_max, or a limit is NaN
   // ENMPC settings (EnmpcParams)
-  kEnmpcModel,                 ///< the prediction model is not a physical LIM (see ParameterError)
-  kEnmpcNonPositiveVdc,        ///< Vdc <= 0 or not finite
-  kEnmpcNonPositiveTs,         ///< Ts <= 0 or not finite
-  kEnmpcControlHorizonRange,   ///< Nu outside 1..kMaxControlHorizon
-  kEnmpcPredictionStepsRange,  ///< N outside Nu..kMaxPredictionSteps
-  kEnmpcStepMultipleRange,     ///< a step length outside 1..kMaxStepMultiple periods
-  kEnmpcNegativeWeight,        ///< Q, Pi, K or a P_j negative or not finite
-  kEnmpcNonPositiveLimit,      ///< flux or current limit <= 0 or not finite
+  kEnmpcNonPositiveTs,             ///< Ts <= 0 or not finite
+  kEnmpcControlHorizonRange,       ///< Nu outside 1..kMaxControlHorizon
+  kEnmpcPredictionStepsRange,      ///< N outside Nu..kMaxPredictionSteps
+  kEnmpcStepMultipleRange,         ///< a step length outside 1..kMaxStepMultiple periods
+  kEnmpcNegativeWeight,            ///< Q, Pi, K or a P_j negative or not finite
+  kEnmpcNonPositiveLimit,          ///< flux or current limit <= 0 or not finite
   kEnmpcNonPositiveIntegralLimit,  ///< |E| limit <= 0 or NaN
   kEnmpcDelayRange,                ///< computation delay not 0 or 1 period
   kEnmpcTradeoffSetting,           ///< a setting of the trade-off formulation out of range
   kEnmpcCurrentWeight,             ///< the copper-loss weight Q_i negative or not finite
-  // Generic ENMPC search (GenericSearch::configure)
-  kSearchParams,               ///< EnmpcParams::validate() failed (see EnmpcParamError)
+  kEnmpcNeutralPointWeight,        ///< the neutral-point weight Q_np negative or not finite
+  // ENMPC search (EnmpcSearch::configure)
   kSearchFormulation,          ///< only the paper's objective (13) is implemented generically
-  kSearchNeutralPointWeight,   ///< Q_np negative or not finite
-  kSearchCurrentWeight,        ///< Q_i negative or not finite
   kSearchControlHorizonRange,  ///< kStateCount^Nu does not fit the 32-bit sequence index
   // DTC (DtcParams)
   kDtcModel,                ///< the controller's motor model is not physical
@@ -110,6 +109,10 @@ constexpr const char* describe(Error error) {
   switch (error) {
     case Error::kNone:
       return "valid";
+    case Error::kNotConfigured:
+      return "not configured";
+    case Error::kTwoLevelNonPositiveVdc:
+      return "Vdc must be a finite number > 0 V";
     case Error::kLimNotFinite:
       return "every parameter must be a finite number";
     case Error::kLimNonPositiveResistance:
@@ -172,10 +175,6 @@ constexpr const char* describe(Error error) {
       return "PI gains Kp and Ki must be finite and >= 0";
     case Error::kPiLimitsReversed:
       return "PI output limits must satisfy min <= max (and not be NaN)";
-    case Error::kEnmpcModel:
-      return "the controller's motor model is not physical";
-    case Error::kEnmpcNonPositiveVdc:
-      return "Vdc must be a finite number > 0 V";
     case Error::kEnmpcNonPositiveTs:
       return "Ts must be a finite number > 0 s";
     case Error::kEnmpcControlHorizonRange:
@@ -197,14 +196,10 @@ constexpr const char* describe(Error error) {
              "0, the load observer time finite and > 0";
     case Error::kEnmpcCurrentWeight:
       return "the copper-loss weight Q_i (current_weight) must be a finite number >= 0 [1/A^2]";
-    case Error::kSearchParams:
-      return "the ENMPC settings are invalid";
+    case Error::kEnmpcNeutralPointWeight:
+      return "the neutral-point weight must be a finite number >= 0";
     case Error::kSearchFormulation:
       return "the generic ENMPC search implements the paper's objective only (formulation = paper)";
-    case Error::kSearchNeutralPointWeight:
-      return "the neutral-point weight must be a finite number >= 0";
-    case Error::kSearchCurrentWeight:
-      return "the current (copper-loss) weight must be a finite number >= 0";
     case Error::kSearchControlHorizonRange:
       return "the control horizon is too long for this converter's number of switch states";
     case Error::kDtcModel:

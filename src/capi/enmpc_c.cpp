@@ -1,6 +1,7 @@
-// The C interface of include/enmpc/enmpc.h: a thin adapter of enmpc_params onto EnmpcParams
-// and of one step onto Enmpc::step with the voltage-model flux estimator (eq 15), laid out in
-// the caller's memory. No heap, no exceptions, no I/O: it builds for bare-metal Cortex-M.
+// The C interface of include/enmpc/enmpc.h: a thin adapter of enmpc_params onto EnmpcParams,
+// the LIM model and the two-level inverter, and of one step onto LimEnmpc::step with the
+// voltage-model flux estimator (eq 15), laid out in the caller's memory. No heap, no
+// exceptions, no I/O: it builds for bare-metal Cortex-M.
 
 #include "enmpc/enmpc.h"
 
@@ -24,7 +25,7 @@ struct enmpc_controller {
   bool configured = false;
   bool estimator_started = false;  // the estimator has seen its first current
   enmpc_flux_source flux_source = ENMPC_FLUX_ESTIMATED;
-  enmpc::Enmpc<Real> controller{};
+  enmpc::LimEnmpc<Real> controller{};
   enmpc::VoltageModelFluxEstimator<Real> estimator{};
   char message[256] = "not configured";  // the longest: the trade-off fields, ~235 bytes
 };
@@ -45,10 +46,6 @@ const char* field_of(enmpc::Error error) {
   switch (error) {
     case E::kNone:
       return "params";
-    case E::kEnmpcModel:
-      return "params.model";
-    case E::kEnmpcNonPositiveVdc:
-      return "params.vdc";
     case E::kEnmpcNonPositiveTs:
       return "params.Ts";
     case E::kEnmpcControlHorizonRange:
@@ -75,11 +72,13 @@ const char* field_of(enmpc::Error error) {
   }
 }
 
+enmpc::LimParameters<Real> model_of(const enmpc_params& c) {
+  return {c.model.Rs, c.model.Rr, c.model.Ls, c.model.Lr, c.model.Lm,
+          c.model.h,  c.model.M,  c.model.D,  c.model.np};
+}
+
 enmpc::EnmpcParams<Real> to_core(const enmpc_params& c) {
   enmpc::EnmpcParams<Real> p;
-  p.model = {c.model.Rs, c.model.Rr, c.model.Ls, c.model.Lr, c.model.Lm,
-             c.model.h,  c.model.M,  c.model.D,  c.model.np};
-  p.vdc = c.vdc;
   p.Ts = c.Ts;
   p.control_horizon = c.control_horizon;
   p.prediction_steps = c.prediction_steps;
@@ -111,10 +110,10 @@ enmpc::EnmpcParams<Real> to_core(const enmpc_params& c) {
   return p;
 }
 
-void from_core(const enmpc::EnmpcParams<Real>& p, enmpc_params& c) {
-  c.model = {p.model.Rs, p.model.Rr, p.model.Ls, p.model.Lr, p.model.Lm,
-             p.model.h,  p.model.M,  p.model.D,  p.model.np};
-  c.vdc = p.vdc;
+void from_core(const enmpc::EnmpcParams<Real>& p, const enmpc::LimParameters<Real>& m, Real vdc,
+               enmpc_params& c) {
+  c.model = {m.Rs, m.Rr, m.Ls, m.Lr, m.Lm, m.h, m.M, m.D, m.np};
+  c.vdc = vdc;
   c.Ts = p.Ts;
   c.control_horizon = p.control_horizon;
   c.prediction_steps = p.prediction_steps;
@@ -173,7 +172,8 @@ size_t enmpc_memory_size(void) {
 void enmpc_default_params(enmpc_params* params) {
   if (params == nullptr) return;
   *params = enmpc_params{};
-  from_core(enmpc::EnmpcParams<Real>{}, *params);
+  from_core(enmpc::EnmpcParams<Real>{}, enmpc::LimParameters<Real>{},
+            enmpc::TwoLevelParameters<Real>{}.vdc, *params);
 }
 
 void enmpc_default_schedule(enmpc_params* params) {
@@ -216,13 +216,18 @@ enmpc_status enmpc_configure(enmpc_controller* c, const enmpc_params* params) {
       params->formulation != ENMPC_FORMULATION_TRADEOFF)
     return fail("params.formulation", "must be 0 (paper, objective 13) or 1 (tradeoff)");
   const enmpc::EnmpcParams<Real> core = to_core(*params);
+  const enmpc::LimParameters<Real> model = model_of(*params);
+  const enmpc::TwoLevelParameters<Real> inverter{params->vdc};
+  if (const enmpc::Error e = model.validate(); e != enmpc::Error::kNone)
+    return fail("params.model", enmpc::describe(e));
+  if (const enmpc::Error e = inverter.validate(); e != enmpc::Error::kNone)
+    return fail("params.vdc", enmpc::describe(e));
   const enmpc::Error error = core.validate();
-  if (error == enmpc::Error::kEnmpcModel)
-    return fail("params.model", enmpc::describe(core.model.validate()));
   if (error != enmpc::Error::kNone) return fail(field_of(error), enmpc::describe(error));
-  if (c->controller.configure(core) != enmpc::Error::kNone)
+  if (c->controller.configure(core, enmpc::LimMachine<Real>(model),
+                              enmpc::TwoLevelConverter<Real>(inverter)) != enmpc::Error::kNone)
     return fail("params", "rejected by the controller");
-  c->estimator = enmpc::VoltageModelFluxEstimator<Real>(core.model, core.Ts);  // eq 15
+  c->estimator = enmpc::VoltageModelFluxEstimator<Real>(model, core.Ts);  // eq 15
   c->flux_source = static_cast<enmpc_flux_source>(params->flux_source);
   c->configured = true;
   copy_message(c->message, sizeof c->message, "params", "ok");
@@ -268,10 +273,11 @@ enmpc_status enmpc_step(enmpc_controller* c, const enmpc_measurements* m, enmpc_
       // integrates it (its mean voltage over the period, eq 9).
       const Real Ts = c->controller.params().Ts;
       const auto applied = enmpc::SwitchingPattern<Real>::hold(c->controller.applied(), Ts);
-      c->estimator.update(applied.average_voltage(c->controller.params().vdc), current);
+      c->estimator.update(applied.average_voltage(c->controller.converter().parameters().vdc),
+                          current);
     }
   }
-  enmpc::EnmpcInput<Real> input;
+  enmpc::EnmpcInput<Real> input{};
   input.measured.i_alpha = m->i_alpha;
   input.measured.i_beta = m->i_beta;
   input.measured.v = m->v;
@@ -283,7 +289,7 @@ enmpc_status enmpc_step(enmpc_controller* c, const enmpc_measurements* m, enmpc_
     input.measured.lambda_alpha = m->lambda_alpha;
     input.measured.lambda_beta = m->lambda_beta;
   }
-  input.load_force = m->load_force;
+  input.load = m->load_force;
   const int count = c->controller.reference_count();
   for (int i = 0; i < count; ++i) input.w[i] = m->w[i];
   for (int i = count; i < ENMPC_MAX_REFERENCES; ++i) input.w[i] = m->w[count - 1];

@@ -11,12 +11,14 @@ BasicEnmpcLoop<Scalar>::BasicEnmpcLoop(const Scenario& scenario)
     : period_(scenario.controller.Ts),
       reference_(scenario.reference),
       flux_source_(scenario.flux_source),
-      estimator_(scenario.flux_estimator, scenario.controller.model, scenario.controller.Ts,
+      estimator_(scenario.flux_estimator, scenario.controller_model, scenario.controller.Ts,
                  scenario.vdc, scenario.flux_crossover) {
   EnmpcParams<double> params = scenario.controller;
-  params.vdc = scenario.vdc;                        // the controller knows the DC link
-  params.current_weight = scenario.current_weight;  // Q_i: one setting for both searches
-  controller_.configure(with_scalar<Scalar>(params));
+  params.current_weight = scenario.current_weight;  // Q_i: one setting for every machine
+  // The controller knows its model of the motor and the DC link.
+  controller_.configure(with_scalar<Scalar>(params),
+                        LimMachine<Scalar>(with_scalar<Scalar>(scenario.controller_model)),
+                        TwoLevelConverter<Scalar>({Scalar(scenario.vdc)}));
 }
 
 template <typename Scalar>
@@ -31,11 +33,11 @@ SwitchingPattern<double> BasicEnmpcLoop<Scalar>::step(double t, const LimState<d
     input.measured.lambda_alpha = flux.alpha;
     input.measured.lambda_beta = flux.beta;
   }
-  input.load_force = Scalar(load);
+  input.load = Scalar(load);
   for (int i = 0; i < controller_.reference_count(); ++i)
     input.w[i] = Scalar(reference_(t + controller_.reference_time(i) * period_));
   if (probe_) probe_->before_step(input, controller_.integral_error(), controller_.applied());
-  nodes_ += controller_.step(input).nodes;
+  controller_.step(input);
   return SwitchingPattern<double>::hold(controller_.applied(), period_);
 }
 
@@ -53,8 +55,8 @@ AlphaBeta<double> BasicEnmpcLoop<Scalar>::secondary_flux_estimate() const {
 
 template <typename Scalar>
 LoopCounters BasicEnmpcLoop<Scalar>::counters() const {
-  return {controller_.infeasible_steps(), controller_.fault_steps(), nodes_,
-          controller_.budget_exhausted_steps()};
+  const StepCounters c = controller_.counters();
+  return {c.infeasible_steps, c.fault_steps, c.nodes, c.budget_exhausted_steps};
 }
 
 template class BasicEnmpcLoop<double>;

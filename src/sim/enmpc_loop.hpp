@@ -32,12 +32,11 @@ class BasicEnmpcLoop final : public LoopController {
   void set_probe(EnmpcInputProbe<Scalar>* probe) { probe_ = probe; }
 
  private:
-  Enmpc<Scalar> controller_;
+  LimEnmpc<Scalar> controller_;
   double period_;  // Ts [s] as the scenario gives it (the plant's clock stays double)
   PiecewiseLinearProfile reference_;
   FluxSource flux_source_;
   BasicFluxEstimator<Scalar> estimator_;
-  std::uint64_t nodes_ = 0;
   EnmpcInputProbe<Scalar>* probe_ = nullptr;
 };
 

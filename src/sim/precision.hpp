@@ -29,15 +29,13 @@ LimParameters<Scalar> with_scalar(const LimParameters<double>& p) {
 // (The trade-off formulation's fields are copied here but not in the C interface, which runs
 // objective (13) with their defaults: docs/TRADEOFF.md; nor is current_weight, Q_i, whose
 // default 0 leaves objective (13) as printed.)
-static_assert(sizeof(EnmpcParams<double>) == 296,
+static_assert(sizeof(EnmpcParams<double>) == 224,
               "EnmpcParams changed: copy the new fields in with_scalar() and in the C interface "
               "(include/enmpc/enmpc.h, src/capi/enmpc_c.cpp), then update this size");
 
 template <typename Scalar>
 EnmpcParams<Scalar> with_scalar(const EnmpcParams<double>& p) {
   EnmpcParams<Scalar> q;
-  q.model = with_scalar<Scalar>(p.model);
-  q.vdc = Scalar(p.vdc);
   q.Ts = Scalar(p.Ts);
   q.control_horizon = p.control_horizon;
   q.step_multiples = p.step_multiples;
@@ -63,6 +61,7 @@ EnmpcParams<Scalar> with_scalar(const EnmpcParams<double>& p) {
   q.load_observer_time = Scalar(p.load_observer_time);
   q.offset_time = Scalar(p.offset_time);
   q.current_weight = Scalar(p.current_weight);
+  q.neutral_point_weight = Scalar(p.neutral_point_weight);
   return q;
 }
 

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "closed_loop.hpp"
+#include "enmpc/inverter/npc3_converter.hpp"
 #include "enmpc_loop.hpp"
 
 namespace enmpc::sim {
@@ -24,7 +25,6 @@ class Recorder final : public EnmpcInputProbe<double> {
 
 EnmpcParams<double> controller_params(const Scenario& scenario) {
   EnmpcParams<double> params = scenario.controller;
-  params.vdc = scenario.vdc;
   params.current_weight = scenario.current_weight;
   return params;
 }
@@ -50,6 +50,12 @@ Scenario experiment(double speed, int control_horizon, CostFormulation formulati
   s.controller.P.fill(pj);
   set_default_schedule(s.controller);
   return s;
+}
+
+SwitchIndex npc3_twin(SwitchIndex two_level) {
+  const SwitchVector s = kSwitchStates[two_level < kSwitchStateCount ? two_level : kZeroLow];
+  return npc3_index({static_cast<std::int8_t>(2 * s.u1 - 1), static_cast<std::int8_t>(2 * s.u2 - 1),
+                     static_cast<std::int8_t>(2 * s.u3 - 1)});
 }
 
 }  // namespace enmpc::sim

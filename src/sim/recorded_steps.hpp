@@ -17,7 +17,8 @@ struct RecordedStep {
   SwitchIndex previous;   // u(k-1)
 };
 
-// The controller settings a scenario runs with: its Vdc is the inverter's (Scenario::vdc).
+// The controller settings a scenario runs with; its models are Scenario::controller_model and
+// the two-level inverter at Scenario::vdc (Table 2 and 400 V in experiment()).
 EnmpcParams<double> controller_params(const Scenario& scenario);
 
 // Runs `scenario` (ENMPC in double on the LIM and the two-level inverter) in closed loop as
@@ -30,5 +31,10 @@ std::vector<RecordedStep> record_steps(const Scenario& scenario);
 // paper's objective (13) unless told otherwise, and switching weight P_j = pj.
 Scenario experiment(double speed, int control_horizon,
                     CostFormulation formulation = CostFormulation::kPaper, double pj = 1);
+
+// The state of the three-level NPC inverter with each leg at +1 where the recorded two-level
+// state has 1 and at -1 where it has 0 (the same voltage, eq 9): how the recorded LIM states
+// are replayed on the NPC inverter (`enmpc bench --converter npc3`, bench/).
+SwitchIndex npc3_twin(SwitchIndex two_level);
 
 }  // namespace enmpc::sim

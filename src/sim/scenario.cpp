@@ -56,12 +56,11 @@ std::string validate(const Scenario& s) {
   if (std::string e = check_plugins(s); !e.empty()) return e;  // machine x converter x controller
   if (Error e = s.plant.validate(); e != Error::kNone)
     return fmt::format("plant parameters: {}", describe(e));
-  if (Error e = s.controller.model.validate(); e != Error::kNone)
+  if (Error e = s.controller_model.validate(); e != Error::kNone)
     return fmt::format("controller model parameters: {}", describe(e));
   if (!std::isfinite(s.vdc) || s.vdc <= 0) return "Vdc must be a finite number > 0 V";
   if (s.controller_kind == ControllerKind::kEnmpc) {
     EnmpcParams<double> enmpc = s.controller;
-    enmpc.vdc = s.vdc;
     enmpc.current_weight = s.current_weight;
     if (Error e = enmpc.validate(); e != Error::kNone)
       return fmt::format("controller: {}", describe(e));

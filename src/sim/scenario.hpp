@@ -56,8 +56,10 @@ struct Scenario {
   // The simulated motor: Table 2, changed only where an experiment says so (Rs +-50 %).
   LimParameters<double> plant{};
   // DC-link voltage of eq (9) [V], the same for the plant's inverter and every controller,
-  // which measures it (docs/model.md); controller.vdc is overwritten with it.
+  // which measures it (docs/model.md).
   double vdc = 400.0;
+  // ENMPC's prediction model of the machine (Table 2; the induction plug-in gives its own).
+  LimParameters<double> controller_model{};
   ControllerKind controller_kind = ControllerKind::kEnmpc;
   // ENMPC settings, with the controller's own nominal model. Its flux and current limits are
   // the drive's: every run's plant is checked against them.
@@ -76,8 +78,8 @@ struct Scenario {
   int plant_substeps = 10;  // RK4 sub-steps per sampling period (step <= Ts/10)
   FluxSource flux_source = FluxSource::kEstimated;
   FluxEstimatorKind flux_estimator = FluxEstimatorKind::kVoltageModel;
-  // ENMPC's copper-loss weight Q_i [1/A^2] in the generic search (GenericEnmpc::configure):
-  // read by the machines whose ENMPC is the generic search (pmsm), 0 = objective (13) alone.
+  // ENMPC's copper-loss weight Q_i [1/A^2] (EnmpcParams::current_weight, copied in by every
+  // ENMPC loop), 0 = objective (13) alone.
   double current_weight = 0;
   double flux_crossover = 300.0;  // [rad/s] of the drift-safe estimators
   // Settled: the speed error averaged over `settle_window` [s] stays within +-`settle_band`

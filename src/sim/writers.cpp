@@ -106,7 +106,7 @@ nlohmann::json controller_json(const Scenario& s) {
           {"offset_time", c.offset_time},
           {"current_weight", s.current_weight},
           {"flux_source", s.flux_source == FluxSource::kTrue ? "true" : "estimated"},
-          {"model", parameters_json(c.model)}};
+          {"model", parameters_json(s.controller_model)}};
 }
 
 nlohmann::json scenario_json(const Scenario& s) {

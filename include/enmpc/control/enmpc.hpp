@@ -1,98 +1,106 @@
 #pragma once
 /// @file
-/// Enumerative nonlinear MPC of the LIM speed (Section III): every switch sequence over the
-/// control horizon is predicted with the forward-Euler model, scored by objective (13) and
-/// pruned by Algorithm 1; sequences breaking the flux or current limit are rejected.
-/// The search itself (exact branch and bound, optional node budget) is enmpc_search.hpp.
+/// Enumerative nonlinear MPC of the speed (Section III) for any Machine x Converter: every
+/// switch sequence over the control horizon is predicted with the forward-Euler model, scored
+/// by objective (13) and pruned by Algorithm 1 (the search, enmpc_search.hpp); sequences
+/// breaking the flux or current limit are rejected. The controller around the search keeps
+/// what lives between steps: E(k) of eq (14), the applied (and, with a one-period delay, the
+/// committed) switch state, the previous optimum (the seed), the counters; and it holds the
+/// policies: a fault gives a zero vector, an infeasible step the least-violating sequence
+/// (docs/controller.md), a node budget the best sequence found so far.
 
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
+#include "enmpc/control/controller.hpp"
 #include "enmpc/control/enmpc_params.hpp"
 #include "enmpc/control/enmpc_search.hpp"
+#include "enmpc/error.hpp"
+#include "enmpc/inverter/converter.hpp"
 #include "enmpc/inverter/switch_state.hpp"
+#include "enmpc/inverter/switching_pattern.hpp"
+#include "enmpc/inverter/two_level_converter.hpp"
+#include "enmpc/model/integrators.hpp"
 #include "enmpc/model/lim_dynamics.hpp"
+#include "enmpc/model/lim_machine.hpp"
+#include "enmpc/model/machine.hpp"
 
 namespace enmpc {
 
-/// What the controller is given at instant k (Fig. 2).
-template <typename Scalar>
-struct EnmpcInput {
-  /// Measured primary currents and speed, estimated (or true) secondary flux.
-  LimState<Scalar> measured{};
-  /// Load force [N]; used only with LoadKnowledge::kMeasured.
-  Scalar load_force{};
-  /// Speed reference [m/s]: w[0] = w(k) and w[i] = w(k + Enmpc::reference_time(i)): the
-  /// instants that start and end each prediction step (from k+1 with a computation delay).
-  std::array<Scalar, kMaxPredictionSteps + 2> w{};
-};
+static_assert(kMaxReferences >= kMaxPredictionSteps + 2,
+              "w(k), the end of every prediction step and one period of delay");
 
-/// What the controller decided at instant k.
+/// What ENMPC decided at instant k.
 template <typename Scalar>
-struct EnmpcDecision {
-  SwitchIndex switch_state = kZeroLow;                     ///< index into U (eq 10) to apply
+struct EnmpcDecision : Decision<Scalar> {
+  SwitchIndex switch_state = kZeroLow;                     ///< u(k): the optimum's first input
   std::array<SwitchIndex, kMaxControlHorizon> sequence{};  ///< optimal u(k..k+Nu-1)
-  Scalar cost = std::numeric_limits<Scalar>::infinity();   ///< J* of objective (13)
+  Scalar cost = std::numeric_limits<Scalar>::infinity();   ///< J* of the objective
   bool feasible = false;    ///< some sequence kept flux and current within limits
-  bool fault = false;       ///< the input or the settings were unusable; a safe state was returned
   std::uint32_t nodes = 0;  ///< prediction steps (model evaluations) spent on this decision
   /// The node budget (EnmpcParams::node_budget) ran out: `sequence` is the best found so far,
   /// not necessarily the optimum.
   bool budget_exhausted = false;
 };
 
-template <typename Scalar>
+/// ENMPC on machine M and converter C with the search `Search` (EnmpcSearch: the fast path on
+/// the LIM and the two-level inverter, the generic search elsewhere; a test may choose).
+template <Machine M, Converter C, class Search = EnmpcSearch<M, C>>
+requires std::is_same_v<typename M::Scalar, typename C::Scalar>
 class Enmpc {
  public:
-  Enmpc() = default;
-  explicit Enmpc(const EnmpcParams<Scalar>& params) { configure(params); }
+  using Scalar = typename M::Scalar;
+  using Input = Measurement<Scalar, typename M::State, typename C::State>;
+  using Output = EnmpcDecision<Scalar>;
+  static constexpr int kStates = C::kStateCount;
 
-  /// Sets up the controller; with invalid settings it stays in a fault state in which every
-  /// step returns a zero vector with the fault flag raised.
-  Error configure(const EnmpcParams<Scalar>& params) {
+  Enmpc() = default;
+  explicit Enmpc(const EnmpcParams<Scalar>& params, const M& machine = M{},
+                 const C& converter = C{}) {
+    configure(params, machine, converter);
+  }
+
+  /// Sets up the controller with its settings and its models of the machine (the prediction
+  /// model) and of the converter (by default the paper's: Table 2 and a 400 V dc link).
+  /// With an invalid setting it stays in a fault state in which every step returns a zero
+  /// vector with the fault flag raised.
+  Error configure(const EnmpcParams<Scalar>& params, const M& machine = M{},
+                  const C& converter = C{}) {
     params_ = params;
+    machine_ = machine;
+    converter_ = converter;
     error_ = params.validate();
-    if (error_ != Error::kNone) return error_;
-    model_ = LimCoefficients<Scalar>::from(params.model);
-    voltages_ = voltage_table(params.vdc);
-    for (int j = 0; j < params.prediction_steps; ++j) {
-      step_length_[j] = params.Ts * Scalar(params.step_multiples[j]);
-      switch (params.integral_prediction) {
-        case IntegralPrediction::kScaledByStepLength:
-          integral_gain_[j] = params.K * Scalar(params.step_multiples[j]);
-          break;
-        case IntegralPrediction::kPerStep:
-          integral_gain_[j] = params.K;
-          break;
-        case IntegralPrediction::kFrozen:
-          // E-hat(k+1) = E(k) + K (w(k) - v(k)) (eq 14), then held (enmpc_params.hpp).
-          integral_gain_[j] = j == 0 ? params.K : Scalar(0);
-          break;
-      }
-    }
-    search_.configure(params);
+    if constexpr (requires { machine.parameters().validate(); })
+      if (error_ == Error::kNone) error_ = machine.parameters().validate();
+    if constexpr (requires { converter.parameters().validate(); })
+      if (error_ == Error::kNone) error_ = converter.parameters().validate();
+    if (error_ == Error::kNone) error_ = search_.configure(params, machine, converter);
     node_budget_ = params.node_budget ? *params.node_budget : kUnlimitedNodes;
     reset();
     return error_;
   }
 
-  /// Back to a start: previous switch state `applied`, integrated error E(k) = `integral_error`.
-  void reset(SwitchIndex applied = kZeroLow, Scalar integral_error = Scalar(0)) {
+  /// Back to a start: previous switch state `applied`, integrated error E(k) = `integral_error`;
+  /// the counters restart.
+  void reset(SwitchIndex applied = C::kInitialState, Scalar integral_error = Scalar(0)) {
     integral_error_ = integrate(integral_error, Scalar(0));
-    applied_ = applied < kSwitchStateCount ? applied : kZeroLow;
+    applied_ = applied < kStates ? applied : C::kInitialState;
     pending_ = applied_;
-    infeasible_steps_ = 0;
-    fault_steps_ = 0;
-    budget_exhausted_steps_ = 0;
+    counters_ = StepCounters{};
     has_previous_optimum_ = false;
     load_estimate_ = Scalar(0);
     has_observation_ = false;
     reference_offset_ = Scalar(0);
   }
 
-  /// Time of EnmpcInput::w[i] after t_k, in sampling periods.
+  Error error() const { return error_; }
+  /// Ts [s].
+  Scalar period() const { return params_.Ts; }
+  /// Time of Input::w[i] after t_k, in sampling periods: the instants that start and end each
+  /// prediction step (from k+1 with a computation delay).
   constexpr int reference_time(int i) const {
     const int delay = params_.computation_delay;
     if (i <= delay) return i;
@@ -101,36 +109,43 @@ class Enmpc {
       periods += params_.step_multiples[j];
     return periods;
   }
-  /// Number of entries of EnmpcInput::w the controller reads.
+  /// Number of entries of Input::w the controller reads.
   constexpr int reference_count() const {
     return params_.prediction_steps + 1 + params_.computation_delay;
   }
+  StepCounters counters() const { return counters_; }
 
   /// One sampling instant: decides the switch state and advances E by eq (14).
-  EnmpcDecision<Scalar> step(const EnmpcInput<Scalar>& input) {
-    EnmpcDecision<Scalar> decision;
+  Output step(const Input& input) {
+    Output decision;
+    // Every return returns `decision` itself, so it is built in place (no copy of the pattern).
     if (error_ != Error::kNone || !input_is_finite(input)) {
-      return fault(decision);
+      fault(decision);
+      return decision;
     }
-    LimState<Scalar> x = input.measured;
+    typename M::State x = input.measured;
+    typename C::State s = input.converter;
     Scalar integral = integral_error_;
-    if (params_.tradeoff()) observe_load(input.measured);
-    load_ = params_.load_knowledge == LoadKnowledge::kMeasured ? input.load_force
+    const Scalar w_now = input.w[0];
+    const Scalar speed = machine_.speed(input.measured);
+    if constexpr (kTradeoffCapable)
+      if (params_.tradeoff()) observe_load(input.measured);
+    load_ = params_.load_knowledge == LoadKnowledge::kMeasured ? input.load
             : params_.tradeoff()                               ? load_estimate_
                                                                : Scalar(0);
-    const Scalar w_now = input.w[0];
-    const Scalar shift = params_.tradeoff() ? reference_offset_ : Scalar(0);
     for (int j = 0; j <= params_.prediction_steps; ++j)
-      reference_[j] =
-          (params_.reference_preview ? input.w[j + params_.computation_delay] : w_now) + shift;
+      reference_[j] = (params_.reference_preview ? input.w[j + params_.computation_delay] : w_now) +
+                      reference_offset_;
 
     // With a one-period delay the state decided now acts from k+1: predict over the period
     // still running under the state already committed (pending_).
     SwitchIndex previous = applied_;
     if (params_.computation_delay == 1) {
-      const LimState<Scalar> x_next =
-          euler_step(model_, x, voltages_[pending_], load_, params_.Ts);  // eqs 1-5
-      integral = integrate(integral, params_.K * (w_now - x.v));          // eq 14
+      const auto voltage = converter_.voltage(pending_, s);
+      const auto current = to_three_phase(machine_.primary_current(x));
+      integral = integrate(integral, params_.K * (w_now - speed));              // eq 14
+      const auto x_next = euler_step(machine_, x, voltage, load_, params_.Ts);  // forward Euler
+      s = converter_.advance(s, pending_, current, params_.Ts);
       x = x_next;
       previous = pending_;
     }
@@ -140,12 +155,12 @@ class Enmpc {
     const int nu = params_.control_horizon;
     for (int j = 0; j < nu; ++j) seed[j] = previous_optimum_[j + 1 < nu ? j + 1 : nu - 1];
     const SearchOutcome<Scalar> outcome =
-        search_.solve(x, integral, previous, reference_.data(), load_,
+        search_.solve(x, s, integral, previous, reference_.data(), load_,
                       has_previous_optimum_ ? seed.data() : nullptr, node_budget_);
     decision.nodes = outcome.nodes;
     decision.budget_exhausted = outcome.budget_exhausted;
-    // The least-violating scan visits all 8^Nu sequences: under a budget it runs only if
-    // it fits in what is left.
+    // The least-violating scan visits all S^Nu sequences: under a budget it runs only if it
+    // fits in what is left.
     const bool scan_fits =
         node_budget_ == kUnlimitedNodes ||
         std::uint64_t(outcome.nodes) + search_.exhaustive_nodes() <= node_budget_;
@@ -154,9 +169,9 @@ class Enmpc {
       decision.cost = outcome.cost;
       decision.sequence = outcome.sequence;
     } else if (outcome.budget_exhausted || !scan_fits) {
-      // Nothing feasible seen within the budget: hold the seed (or the present state),
-      // which costs no switching.
-      if (!outcome.budget_exhausted) ++infeasible_steps_;
+      // Nothing feasible seen within the budget: hold the seed (or the present state), which
+      // costs no switching and is always allowed.
+      if (!outcome.budget_exhausted) ++counters_.infeasible_steps;
       decision.budget_exhausted = true;
       if (has_previous_optimum_) {
         decision.sequence = seed;
@@ -164,49 +179,63 @@ class Enmpc {
         decision.sequence.fill(previous);
       }
     } else {
-      ++infeasible_steps_;
-      if (!least_violating(x, integral, previous, decision)) return fault(decision);
+      ++counters_.infeasible_steps;
+      if (!least_violating(x, s, integral, previous, decision)) {
+        fault(decision);
+        return decision;
+      }
     }
-    if (decision.budget_exhausted) ++budget_exhausted_steps_;
+    if (decision.budget_exhausted) ++counters_.budget_exhausted_steps;
+    counters_.nodes += decision.nodes;
     decision.switch_state = decision.sequence[0];
     previous_optimum_ = decision.sequence;
     has_previous_optimum_ = true;
 
-    integral_error_ = integrate(integral_error_, params_.K * (w_now - input.measured.v));  // eq 14
-    if (params_.tradeoff() && params_.offset_time > Scalar(0)) {
-      // Offset-free: integrate the measured speed error into a reference shift, kept within
-      // +-1 m/s so a blocked mover cannot wind it up without bound.
-      const Scalar next =
-          reference_offset_ + params_.Ts * (w_now - input.measured.v) / params_.offset_time;
-      reference_offset_ = next > Scalar(1) ? Scalar(1) : (next < Scalar(-1) ? Scalar(-1) : next);
-    }
+    integral_error_ = integrate(integral_error_, params_.K * (w_now - speed));  // eq 14
+    if constexpr (kTradeoffCapable)
+      if (params_.tradeoff() && params_.offset_time > Scalar(0)) {
+        // Offset-free: integrate the measured speed error into a reference shift, kept within
+        // +-1 m/s so a blocked mover cannot wind it up without bound.
+        const Scalar next = reference_offset_ + params_.Ts * (w_now - speed) / params_.offset_time;
+        reference_offset_ = next > Scalar(1) ? Scalar(1) : (next < Scalar(-1) ? Scalar(-1) : next);
+      }
     if (params_.computation_delay == 1) {
       applied_ = pending_;
       pending_ = decision.switch_state;
     } else {
       applied_ = decision.switch_state;
     }
+    hold(decision.pattern, applied_);
     return decision;
   }
 
   const EnmpcParams<Scalar>& params() const { return params_; }
-  Error error() const { return error_; }
+  const M& machine() const { return machine_; }
+  const C& converter() const { return converter_; }
+  const Search& search() const { return search_; }
+  /// E(k) of eq (14).
   Scalar integral_error() const { return integral_error_; }
-  /// Switch state the inverter holds over the coming period (the decision, or with a delay
+  /// Switch state the converter holds over the coming period (the decision, or with a delay
   /// the previous one).
   SwitchIndex applied() const { return applied_; }
-  std::uint32_t infeasible_steps() const { return infeasible_steps_; }
-  std::uint32_t fault_steps() const { return fault_steps_; }
-  /// Steps on which the node budget ran out before the optimum was proved.
-  std::uint32_t budget_exhausted_steps() const { return budget_exhausted_steps_; }
   /// F_L-hat [N] the trade-off formulation predicts with (0 with the paper's objective).
   Scalar load_estimate() const { return load_estimate_; }
   /// Reference shift s [m/s] of the trade-off formulation added to every w(k+j).
   Scalar reference_offset() const { return reference_offset_; }
 
  private:
+  /// The trade-off formulation (load observer, reference shift) is the LIM's on two levels.
+  static constexpr bool kTradeoffCapable =
+      std::is_same_v<M, LimMachine<Scalar>> && std::is_same_v<C, TwoLevelConverter<Scalar>>;
+
+  /// `state` held over the coming period (the pattern a decision starts with is empty).
+  void hold(SwitchingPattern<Scalar>& pattern, SwitchIndex state) const {
+    pattern.segments[0] = {state, params_.Ts};
+    pattern.count = 1;
+  }
+
   /// Eq (14) with the paper's guard against wind-up: E saturates at +-integral_limit (the one
-  /// implementation, enmpc_search.hpp's integrate_clamped, with its NaN rule).
+  /// implementation, integrate_clamped, with its NaN rule).
   Scalar integrate(Scalar e, Scalar increment) const {
     return integrate_clamped(e, increment, params_.integral_limit);
   }
@@ -215,13 +244,14 @@ class Enmpc {
   /// eq (5) predicted one period ago from the state measured then (forward Euler: v(k+1) does
   /// not depend on u(k)), corrected with time constant T_o. Uses measurements only, like the
   /// baselines' speed loops.
-  void observe_load(const LimState<Scalar>& measured) {
+  void observe_load(const typename M::State& measured) requires kTradeoffCapable {
     if (has_observation_) {
+      const LimCoefficients<Scalar>& model = machine_.coefficients();
       const Scalar predicted =
-          observed_.v + params_.Ts * speed_rate(model_, electromagnetic_force(model_, observed_),
+          observed_.v + params_.Ts * speed_rate(model, electromagnetic_force(model, observed_),
                                                 observed_.v, load_estimate_);  // eq 5
-      const Scalar next =
-          load_estimate_ + params_.model.M * (predicted - measured.v) / params_.load_observer_time;
+      const Scalar next = load_estimate_ + machine_.parameters().M * (predicted - measured.v) /
+                                               params_.load_observer_time;
       // A wild measurement must not carry the estimate to infinity.
       constexpr Scalar kLimit = Scalar(1e6);  // [N]
       load_estimate_ = next > kLimit ? kLimit : (next < -kLimit ? -kLimit : next);
@@ -230,19 +260,36 @@ class Enmpc {
     has_observation_ = true;
   }
 
-  static bool input_is_finite(const EnmpcInput<Scalar>& input) {
-    if (!input.measured.is_finite() || !std::isfinite(input.load_force)) return false;
+  static bool input_is_finite(const Input& input) {
+    if (!input.measured.is_finite() || !std::isfinite(input.load)) return false;
+    if constexpr (requires { input.converter.is_finite(); }) {
+      if (!input.converter.is_finite()) return false;  // e.g. a NaN neutral-point voltage
+    }
     for (Scalar w : input.w)
       if (!std::isfinite(w)) return false;
     return true;
   }
 
-  /// A safe answer: the zero vector reached with the fewest transitions; E is left as is.
-  EnmpcDecision<Scalar>& fault(EnmpcDecision<Scalar>& decision) {
-    ++fault_steps_;
-    const SwitchIndex from = applied_ < kSwitchStateCount ? applied_ : kZeroLow;
-    const SwitchIndex safe =
-        transitions(from, kZeroLow) <= transitions(from, kZeroHigh) ? kZeroLow : kZeroHigh;
+  /// A safe answer: the zero vector (every leg at one level) allowed from the applied state
+  /// with the fewest transitions, the lowest index on ties ((0,0,0) for two levels). E is
+  /// left as is.
+  void fault(Output& decision) {
+    ++counters_.fault_steps;
+    const SwitchIndex from = applied_ < kStates ? applied_ : C::kInitialState;
+    SwitchIndex safe = from;
+    int fewest = std::numeric_limits<int>::max();
+    for (int u = 0; u < kStates; ++u) {
+      const auto candidate = static_cast<SwitchIndex>(u);
+      bool zero = true;
+      for (int leg = 1; leg < C::kLegs; ++leg)
+        zero = zero && converter_.leg_level(candidate, leg) == converter_.leg_level(candidate, 0);
+      if (!zero || !converter_.allowed(from, candidate)) continue;
+      const int count = converter_.transitions(from, candidate);
+      if (count < fewest) {
+        fewest = count;
+        safe = candidate;
+      }
+    }
     decision.switch_state = safe;
     decision.sequence.fill(safe);
     decision.fault = true;
@@ -250,100 +297,82 @@ class Enmpc {
     has_previous_optimum_ = false;
     applied_ = safe;
     pending_ = safe;
-    return decision;
+    hold(decision.pattern, safe);
   }
 
-  /// No sequence is feasible: pick the one whose worst predicted state exceeds the limits
-  /// least (relative to each limit), then the cheapest. Returns false if none is finite.
-  bool least_violating(const LimState<Scalar>& x0, Scalar integral0, SwitchIndex previous,
-                       EnmpcDecision<Scalar>& decision) {
+  /// The infeasibility policy: no sequence keeps the limits, so apply the one whose worst
+  /// predicted state exceeds them least (relative to each limit), then the cheapest, then the
+  /// first in index order; each sequence is the search's own prediction and objective
+  /// (Search::score). Forbidden transitions are never taken. Returns false if no sequence has
+  /// a finite violation and cost.
+  bool least_violating(const typename M::State& x0, const typename C::State& s0, Scalar integral0,
+                       SwitchIndex previous, Output& decision) {
     const int nu = params_.control_horizon;
-    int count = 1;
-    for (int j = 0; j < nu; ++j) count *= kSwitchStateCount;
+    std::uint32_t count = 1;
+    for (int j = 0; j < nu; ++j) count *= static_cast<std::uint32_t>(kStates);
     Scalar best_violation = std::numeric_limits<Scalar>::infinity();
     Scalar best_cost = std::numeric_limits<Scalar>::infinity();
     bool found = false;
-    for (int index = 0; index < count; ++index) {
-      std::array<SwitchIndex, kMaxControlHorizon> sequence{};
-      for (int j = nu - 1, rest = index; j >= 0; --j, rest /= kSwitchStateCount)
-        sequence[j] = static_cast<SwitchIndex>(rest % kSwitchStateCount);
-      LimState<Scalar> x = x0;
-      Scalar integral = integral0;
-      Scalar cost = 0, violation = 0;
-      SwitchIndex prev = previous;
-      const int steps = params_.predicted_steps();
-      for (int j = 0; j < steps; ++j) {
-        const SwitchIndex u = j < nu ? sequence[j] : (params_.tradeoff() ? kZeroLow : prev);
-        if (j < nu) cost += params_.P[j] * Scalar(kTransitionTable[prev][u]);
-        integral = integrate(integral, integral_gain_[j] * (reference_[j] - x.v));
-        x = euler_step(model_, x, voltages_[u], load_, step_length_[j]);
-        ++decision.nodes;
-        const Scalar e = x.v - reference_[j + 1];
-        const Scalar pi = params_.tradeoff() ? Scalar(0) : params_.Pi;
-        Scalar stage = params_.Q * e * e + pi * integral * integral;
-        if (params_.current_weight > Scalar(0)) {
-          const Scalar current = x.current_magnitude();
-          stage += params_.current_weight * current * current;  // copper loss
-        }
-        cost += stage;
-        const Scalar ratio = std::fmax(x.flux_magnitude() / params_.flux_max,
-                                       x.current_magnitude() / params_.current_max);
-        violation = std::fmax(violation, ratio);
-        prev = u;
-      }
-      if (params_.tradeoff()) {
-        const Scalar a = speed_rate(model_, electromagnetic_force(model_, x), x.v, load_);  // 5
-        const Scalar w_end = reference_[steps];
-        const Scalar slope = (w_end - reference_[steps - 1]) / step_length_[steps - 1];
-        const Scalar error =
-            x.v + params_.cost_to_go_time * a - (w_end + params_.cost_to_go_time * slope);
-        const LimState<Scalar> ahead =
-            advance(x, derivative(model_, x, AlphaBeta<Scalar>{}, load_), params_.flux_time);
-        const Scalar flux_error =
-            std::hypot(ahead.lambda_alpha, ahead.lambda_beta) - params_.flux_reference;
-        cost += params_.Q * params_.terminal_weight * error * error +
-                params_.flux_weight * flux_error * flux_error;  // terminal cost
-      }
-      if (!std::isfinite(violation) || !std::isfinite(cost)) continue;
-      if (violation < best_violation || (violation == best_violation && cost < best_cost)) {
-        best_violation = violation;
-        best_cost = cost;
+    std::array<SwitchIndex, kMaxControlHorizon> sequence{};
+    for (std::uint32_t index = 0; index < count; ++index) {
+      std::uint32_t rest = index;
+      for (int j = nu - 1; j >= 0; --j, rest /= static_cast<std::uint32_t>(kStates))
+        sequence[j] = static_cast<SwitchIndex>(rest % static_cast<std::uint32_t>(kStates));
+      const SequenceScore<Scalar> score =
+          search_.score(x0, s0, integral0, previous, reference_.data(), load_, sequence.data());
+      if (!std::isfinite(score.violation) || !std::isfinite(score.cost)) continue;
+      if (score.violation < best_violation ||
+          (score.violation == best_violation && score.cost < best_cost)) {
+        best_violation = score.violation;
+        best_cost = score.cost;
         decision.sequence = sequence;
         found = true;
       }
     }
+    decision.nodes += static_cast<std::uint32_t>(search_.exhaustive_nodes());
     decision.cost = best_cost;
     decision.feasible = false;
     return found;
   }
 
+  // What every step reads first, then the search, then the models (read on rare paths): near
+  // the start of the object, so a Cortex-M reaches each member with one immediate offset.
   EnmpcParams<Scalar> params_{};
-  Error error_ = Error::kNone;
-  LimCoefficients<Scalar> model_{};
-  std::array<AlphaBeta<Scalar>, kSwitchStateCount> voltages_{};
-  std::array<Scalar, kMaxPredictionSteps> step_length_{};
-  std::array<Scalar, kMaxPredictionSteps> integral_gain_{};
-  EnmpcSearch<Scalar> search_{};
+  Error error_ = Error::kNotConfigured;
   std::uint32_t node_budget_ = kUnlimitedNodes;
 
   // Between steps.
   Scalar integral_error_{};  ///< E(k) of eq (14)
-  SwitchIndex applied_ = kZeroLow;
-  SwitchIndex pending_ = kZeroLow;
-  std::uint32_t infeasible_steps_ = 0;
-  std::uint32_t fault_steps_ = 0;
-  std::uint32_t budget_exhausted_steps_ = 0;
+  SwitchIndex applied_ = C::kInitialState;
+  SwitchIndex pending_ = C::kInitialState;
+  StepCounters counters_{};
   std::array<SwitchIndex, kMaxControlHorizon> previous_optimum_{};
   bool has_previous_optimum_ = false;
 
-  Scalar load_estimate_{};       ///< F_L-hat of the trade-off formulation [N]
-  LimState<Scalar> observed_{};  ///< the state measured at k-1 (load observer)
+  Scalar load_estimate_{};        ///< F_L-hat of the trade-off formulation [N]
+  typename M::State observed_{};  ///< the state measured at k-1 (load observer)
   bool has_observation_ = false;
   Scalar reference_offset_{};  ///< s of the trade-off formulation [m/s]
 
-  // Scratch of one search.
+  // Scratch of one step.
   std::array<Scalar, kMaxPredictionSteps + 1> reference_{};  ///< w over the prediction
   Scalar load_{};
+
+  Search search_{};
+  M machine_{};
+  C converter_{};
 };
+
+/// The paper's controller: ENMPC of the LIM (eqs 1-7) on the two-level inverter (eqs 8-10),
+/// on the fast search.
+template <typename Scalar>
+using LimEnmpc = Enmpc<LimMachine<Scalar>, TwoLevelConverter<Scalar>>;
+
+/// What LimEnmpc is given at instant k.
+template <typename Scalar>
+using EnmpcInput = typename LimEnmpc<Scalar>::Input;
+
+static_assert(Controller<LimEnmpc<double>>);
+static_assert(Controller<LimEnmpc<float>>);
 
 }  // namespace enmpc

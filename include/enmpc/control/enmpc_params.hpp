@@ -9,8 +9,6 @@
 
 #include "enmpc/error.hpp"
 
-#include "enmpc/model/lim_parameters.hpp"
-
 namespace enmpc {
 
 /// Largest control horizon Nu accepted. The search visits up to 8^Nu input sequences;
@@ -51,13 +49,13 @@ enum class CostFormulation : std::uint8_t {
   kTradeoff,
 };
 
-/// Everything the ENMPC controller needs. Defaults are the paper's (Section IV-A).
+/// The ENMPC controller's settings. Defaults are the paper's (Section IV-A). The prediction
+/// model and the dc link are not settings: the machine and the converter carry their own
+/// parameters (Enmpc::configure).
 template <typename Scalar>
 struct EnmpcParams {
-  LimParameters<Scalar> model{};  ///< the controller's (nominal) motor model, Table 2
-  Scalar vdc = Scalar(400);       ///< DC-link voltage [V]; the paper gives none (docs/model.md)
-  Scalar Ts = Scalar(100e-6);     ///< sampling period [s] (Section IV-A)
-  int control_horizon = 1;        ///< Nu [-]; inputs are held after step Nu-1 (Section IV-A)
+  Scalar Ts = Scalar(100e-6);  ///< sampling period [s] (Section IV-A)
+  int control_horizon = 1;     ///< Nu [-]; inputs are held after step Nu-1 (Section IV-A)
   /// Lengths of the prediction steps in sampling periods; the paper's multi-rate choice is
   /// Ts, Ts, 4Ts, 4Ts = 10 Ts covered by N = 4 steps (Section IV-A).
   std::array<std::uint8_t, kMaxPredictionSteps> step_multiples{1, 1, 4, 4};
@@ -105,6 +103,9 @@ struct EnmpcParams {
   /// instant j = 1..N [1/A^2], a copper-loss term (Rs |i_s|^2 is the primary copper loss);
   /// both objectives; 0 (the default) leaves objective (13) and the trade-off cost as printed.
   Scalar current_weight = Scalar(0);
+  /// Q_np: weight of the squared neutral-point voltage v_np(k+j)^2 at every predicted instant
+  /// [1/V^2] on a converter with a neutral point (npc3); ignored without one.
+  Scalar neutral_point_weight = Scalar(0);
 
   constexpr bool tradeoff() const { return formulation == CostFormulation::kTradeoff; }
   /// Prediction steps the objective covers: N of the schedule, or Nu (trade-off).
@@ -120,8 +121,6 @@ struct EnmpcParams {
   Error validate() const {
     const auto finite_nonneg = [](Scalar x) { return std::isfinite(x) && x >= 0; };
     const auto finite_pos = [](Scalar x) { return std::isfinite(x) && x > 0; };
-    if (model.validate() != Error::kNone) return Error::kEnmpcModel;
-    if (!finite_pos(vdc)) return Error::kEnmpcNonPositiveVdc;
     if (!finite_pos(Ts)) return Error::kEnmpcNonPositiveTs;
     if (control_horizon < 1 || control_horizon > kMaxControlHorizon)
       return Error::kEnmpcControlHorizonRange;
@@ -142,6 +141,7 @@ struct EnmpcParams {
         !finite_nonneg(flux_time) || !finite_nonneg(offset_time) || !finite_pos(load_observer_time))
       return Error::kEnmpcTradeoffSetting;
     if (!finite_nonneg(current_weight)) return Error::kEnmpcCurrentWeight;
+    if (!finite_nonneg(neutral_point_weight)) return Error::kEnmpcNeutralPointWeight;
     return Error::kNone;
   }
 };

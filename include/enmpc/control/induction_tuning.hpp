@@ -19,14 +19,12 @@ namespace enmpc {
 ///    over the 1.8 ms horizon and the machine never magnetises (docs/machines.md);
 ///  * flux reference `rotor_flux` (0.4 Wb ~ the 3-hp machine's rated rotor flux, 180 V / 377
 ///    rad/s), limits `flux_max` [Wb] and `current_max` [A].
+/// Its prediction model is the machine's InductionParameters::as_lim_parameters().
 template <typename Scalar>
-constexpr EnmpcParams<Scalar> induction_enmpc_params(const InductionParameters<Scalar>& m,
-                                                     Scalar vdc, Scalar rotor_flux = Scalar(0.4),
+constexpr EnmpcParams<Scalar> induction_enmpc_params(Scalar rotor_flux = Scalar(0.4),
                                                      Scalar flux_max = Scalar(0.6),
                                                      Scalar current_max = Scalar(30)) {
   EnmpcParams<Scalar> p = tradeoff_params<Scalar>();
-  p.model = m.as_lim_parameters();
-  p.vdc = vdc;
   p.Q = Scalar(1e3);
   p.flux_reference = rotor_flux;
   p.flux_max = flux_max;

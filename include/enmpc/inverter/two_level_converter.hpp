@@ -4,7 +4,9 @@
 /// reference model of the concept, forwarding to switch_state.hpp.
 
 #include <array>
+#include <cmath>
 
+#include "enmpc/error.hpp"
 #include "enmpc/inverter/converter.hpp"
 #include "enmpc/inverter/switch_state.hpp"
 
@@ -13,6 +15,10 @@ namespace enmpc {
 template <typename Scalar>
 struct TwoLevelParameters {
   Scalar vdc = Scalar(400);  ///< dc-link voltage [V] (docs/model.md)
+
+  Error validate() const {
+    return std::isfinite(vdc) && vdc > 0 ? Error::kNone : Error::kTwoLevelNonPositiveVdc;
+  }
 };
 
 template <typename ScalarT>

@@ -60,7 +60,8 @@ std::string check(const Scenario& s) {
 // 100 rad/s in 0.5 s, load 5 -> 10 N m at 0.7 s, with the settings of induction_tuning.hpp.
 void defaults(Scenario& s) {
   const InductionParameters<double> m;
-  s.controller = induction_enmpc_params(m, s.vdc);
+  s.controller = induction_enmpc_params<double>();
+  s.controller_model = m.as_lim_parameters();
   s.dtc = induction_dtc_params(m, s.vdc);
   s.foc = induction_foc_params(m, s.vdc);
   s.reference = ramp_then_hold(100.0, 0.5);
@@ -73,7 +74,7 @@ SimulationResult simulate_on_two_level(const Scenario& scenario, TraceSink* sink
   // The controllers (and their flux estimator) know the machine of the [machine] table.
   Scenario run = scenario;
   const InductionParameters<double> machine = parameters_of(scenario);
-  run.controller.model = run.dtc.model = run.foc.model = machine.as_lim_parameters();
+  run.controller_model = run.dtc.model = run.foc.model = machine.as_lim_parameters();
   Loop loop(InductionMachine<double>(machine), TwoLevelConverter<double>({run.vdc}),
             std::make_unique<LimStructuredController<InductionMachine<double>>>(
                 make_loop_controller(run)),

@@ -1,12 +1,12 @@
 // Plug-in: the three-level neutral-point-clamped inverter (converter.type = "npc3",
 // include/enmpc/inverter/npc3_converter.hpp, docs/converters.md) driving the LIM, under ENMPC
-// with the generic exact search (control/generic_enmpc.hpp) and its neutral-point balancing
+// with the generic exact search (control/generic_search.hpp) and its neutral-point balancing
 // term. [converter] holds the dc-link capacitance and the balancing weight; vdc stays the
 // top-level key. The secondary-flux estimator (eq 15) is fed the converter's own voltage.
 
 #include <fmt/format.h>
 
-#include "enmpc/control/generic_enmpc.hpp"
+#include "enmpc/control/enmpc.hpp"
 #include "enmpc/inverter/npc3_converter.hpp"
 #include "enmpc/model/lim_machine.hpp"
 #include "generic_search_period.hpp"
@@ -61,17 +61,17 @@ class GenericEnmpcLoop final : public BasicLoopController<Lim, Npc3> {
         period_(s.controller.Ts),
         reference_(&s.reference),
         flux_source_(s.flux_source),
-        estimator_(s.flux_estimator, s.controller.model, s.controller.Ts, s.vdc, s.flux_crossover) {
+        estimator_(s.flux_estimator, s.controller_model, s.controller.Ts, s.vdc, s.flux_crossover) {
     EnmpcParams<double> params = s.controller;
-    params.vdc = s.vdc;
-    search_.search().configure(
-        params, Lim(params.model), converter,
-        s.converter.number("neutral_point_weight", kDefaultNeutralPointWeight), s.current_weight);
+    params.neutral_point_weight =
+        s.converter.number("neutral_point_weight", kDefaultNeutralPointWeight);
+    params.current_weight = s.current_weight;
+    search_.search().configure(params, Lim(s.controller_model), converter);
   }
   double period() const override { return period_; }
   void sense_converter(const Npc3::State& state) override { state_ = state; }
   SwitchingPattern<double> step(double t, const LimState<double>& plant, double load) override {
-    GenericEnmpcInput<Lim, Npc3> input;
+    GenericSearchPeriod<Lim, Npc3>::Input input;
     input.measured = plant;
     if (flux_source_ == FluxSource::kEstimated) {
       const AlphaBeta<double> flux = estimator_.secondary_flux();

@@ -2,14 +2,14 @@
 // include/enmpc/model/pmsm_machine.hpp, docs/machines.md), surface or interior, on the two-level
 // inverter: speeds in rad/s (mechanical), loads in N m. Controllers: FOC (control/pmsm_foc.hpp,
 // rotor angle from a position sensor) and ENMPC by the generic exact search
-// (control/generic_enmpc.hpp, objective (13) plus the copper-loss weight
+// (control/enmpc.hpp on generic_search.hpp, objective (13) plus the copper-loss weight
 // controller.current_weight). DTC and LMPC are not defined on it. Both controllers measure
 // i_s, omega_m and theta_e; the trace's flux-estimate columns are the stator flux
 // PmsmMachine::flux() of the true state (no estimator runs: nothing uses one).
 
 #include <fmt/format.h>
 
-#include "enmpc/control/generic_enmpc.hpp"
+#include "enmpc/control/enmpc.hpp"
 #include "enmpc/control/pmsm_foc.hpp"
 #include "enmpc/inverter/npc3_converter.hpp"
 #include "enmpc/model/pmsm_machine.hpp"
@@ -140,13 +140,14 @@ class EnmpcLoop final : public BasicLoopController<Pmsm, C> {
   EnmpcLoop(const Scenario& s, const Pmsm& machine, const C& converter, double neutral_point_weight)
       : machine_(machine), period_(s.controller.Ts), reference_(&s.reference) {
     EnmpcParams<double> params = s.controller;
-    params.vdc = s.vdc;
-    search_.search().configure(params, machine, converter, neutral_point_weight, s.current_weight);
+    params.neutral_point_weight = neutral_point_weight;
+    params.current_weight = s.current_weight;
+    search_.search().configure(params, machine, converter);
   }
   double period() const override { return period_; }
   void sense_converter(const typename C::State& state) override { state_ = state; }
   SwitchingPattern<double> step(double t, const PmsmState<double>& plant, double load) override {
-    GenericEnmpcInput<Pmsm, C> input;
+    typename GenericSearchPeriod<Pmsm, C>::Input input;
     input.measured = plant;
     input.converter = state_;
     input.load = load;

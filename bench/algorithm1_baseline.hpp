@@ -1,5 +1,5 @@
 #pragma once
-// The baseline of the benchmarks (`enmpc bench`, bench/bench_enmpc.cpp): a straightforward
+// The baseline of the benchmarks (bench/bench_enmpc.cpp's BM_Baseline): a straightforward
 // transcription of Algorithm 1 (Section III). Every one of the s = 8^Nu sequences is predicted from
 // scratch; a sequence is abandoned as soon as its partial cost exceeds J_opt (step 5); a predicted
 // state beyond a limit makes its cost infinite. No sharing, ordering or bounds: what the paper
@@ -11,7 +11,7 @@
 
 #include "enmpc/control/enmpc.hpp"
 
-namespace enmpc::sim {
+namespace enmpc::bench {
 
 struct BaselineResult {
   SwitchIndex switch_state = kZeroLow;
@@ -21,8 +21,10 @@ struct BaselineResult {
 
 class Algorithm1Baseline {
  public:
-  explicit Algorithm1Baseline(const EnmpcParams<double>& p)
-      : p_(p), model_(LimCoefficients<double>::from(p.model)), voltages_(voltage_table(p.vdc)) {}
+  // Settings `p`, the motor `model` (Table 2) and the dc link `vdc` [V].
+  explicit Algorithm1Baseline(const EnmpcParams<double>& p, const LimParameters<double>& model = {},
+                              double vdc = 400)
+      : p_(p), model_(LimCoefficients<double>::from(model)), voltages_(voltage_table(vdc)) {}
 
   // One decision at instant k for measured state x, E(k) and u(k-1) (no computation delay,
   // reference preview on, load unknown to the predictor: the defaults).
@@ -75,4 +77,4 @@ class Algorithm1Baseline {
   std::array<AlphaBeta<double>, kSwitchStateCount> voltages_;
 };
 
-}  // namespace enmpc::sim
+}  // namespace enmpc::bench
