@@ -24,7 +24,10 @@ class Algorithm1Baseline {
   // Settings `p`, the motor `model` (Table 2) and the dc link `vdc` [V].
   explicit Algorithm1Baseline(const EnmpcParams<double>& p, const LimParameters<double>& model = {},
                               double vdc = 400)
-      : p_(p), model_(LimCoefficients<double>::from(model)), voltages_(voltage_table(vdc)) {}
+      : p_(p),
+        paper_(p.paper_objective() ? *p.paper_objective() : PaperObjective<double>{}),
+        model_(LimCoefficients<double>::from(model)),
+        voltages_(voltage_table(vdc)) {}
 
   // One decision at instant k for measured state x, E(k) and u(k-1) (no computation delay,
   // reference preview on, load unknown to the predictor: the defaults).
@@ -47,16 +50,17 @@ class Algorithm1Baseline {
         const SwitchIndex uj = j < nu ? u[j] : u_prev;
         if (j < nu) J += p_.P[j] * double(kTransitionTable[u_prev][uj]);
         const double steps = p_.step_multiples[j];
-        E = integrate_clamped(E, p_.K * steps * (input.w[j] - x.v), p_.integral_limit);  // 14
-        x = euler_step(model_, x, voltages_[uj], 0.0, p_.Ts * steps);                    // eqs 1-5
+        E = integrate_clamped(E, paper_.K * steps * (input.w[j] - x.v),
+                              paper_.integral_limit);                  // eq 14
+        x = euler_step(model_, x, voltages_[uj], 0.0, p_.Ts * steps);  // eqs 1-5
         ++result.nodes;
         if (x.flux_magnitude() > p_.flux_max || x.current_magnitude() > p_.current_max) {
           complete = false;  // J := infinity
           break;
         }
         const double e = x.v - input.w[j + 1];
-        J += p_.Q * e * e + p_.Pi * E * E;  // step 4, objective 13
-        if (J > j_opt) {                    // step 5
+        J += p_.Q * e * e + paper_.Pi * E * E;  // step 4, objective 13
+        if (J > j_opt) {                        // step 5
           complete = false;
           break;
         }
@@ -73,6 +77,7 @@ class Algorithm1Baseline {
 
  private:
   EnmpcParams<double> p_;
+  PaperObjective<double> paper_;  // Algorithm 1 is objective (13)
   LimCoefficients<double> model_;
   std::array<AlphaBeta<double>, kSwitchStateCount> voltages_;
 };

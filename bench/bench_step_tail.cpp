@@ -35,8 +35,8 @@ sim::Scenario tail_scenario(const benchmark::State& state, double speed) {
   s.controller.Ts = static_cast<double>(state.range(2)) * 1e-6;
   set_default_schedule(s.controller);  // the coarse steps follow Ts (enmpc_params.hpp)
   s.current_weight = static_cast<double>(state.range(3));
-  if (state.range(4) == 0) s.controller.flux_weight = 0;
-  s.controller.offset_time = static_cast<double>(state.range(5)) * 1e-3;
+  if (state.range(4) == 0) s.controller.tradeoff_objective()->flux_weight = 0;
+  s.controller.tradeoff_objective()->offset_time = static_cast<double>(state.range(5)) * 1e-3;
   return s;
 }
 

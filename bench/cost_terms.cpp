@@ -27,8 +27,8 @@ struct Terms {
 };
 
 // One Nu = 1 candidate u: the switching term, then Q e^2 per predicted instant with a zero
-// vector after the first step, then Q_lambda (|lambda_r(k+N)| - lambda*)^2 (flux_time = 0,
-// terminal_weight = 0, the formulation's defaults). `w` already holds the reference shift.
+// vector after the first step, then Q_lambda (|lambda_r(k+N)| - lambda*)^2. `w` already holds
+// the reference shift.
 Terms terms(const EnmpcParams<double>& p, LimState<double> x, int previous, int u0, const double* w,
             double load) {
   const auto model = LimCoefficients<double>::from(LimParameters<double>{});  // Table 2
@@ -46,8 +46,9 @@ Terms terms(const EnmpcParams<double>& p, LimState<double> x, int previous, int 
     t.speed += p.Q * (x.v - w[j + 1]) * (x.v - w[j + 1]);
     u_prev = u;
   }
-  const double e = std::hypot(x.lambda_alpha, x.lambda_beta) - p.flux_reference;
-  t.flux = p.flux_weight * e * e;
+  const TradeoffObjective<double>& o = *p.tradeoff_objective();
+  const double e = std::hypot(x.lambda_alpha, x.lambda_beta) - o.flux_reference;
+  t.flux = o.flux_weight * e * e;
   return t;
 }
 

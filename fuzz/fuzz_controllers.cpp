@@ -91,10 +91,11 @@ void fuzz_enmpc(Bytes& in) {
   const enmpc::TwoLevelParameters<double> inverter{in.maybe(400.0, 400)};
   p.Ts = in.maybe(p.Ts, 1e-4);
   p.Q = in.maybe(p.Q, 1e6);
-  p.Pi = in.maybe(p.Pi, 500);
-  p.K = in.maybe(p.K, 150);
+  enmpc::PaperObjective<double>& paper = *p.paper_objective();
+  paper.Pi = in.maybe(paper.Pi, 500);
+  paper.K = in.maybe(paper.K, 150);
   p.P[0] = in.maybe(p.P[0], 1);
-  p.integral_limit = in.maybe(p.integral_limit, 1000);
+  paper.integral_limit = in.maybe(paper.integral_limit, 1000);
   p.flux_max = in.maybe(p.flux_max, 0.45);
   p.current_max = in.maybe(p.current_max, 50);
   p.computation_delay = in.byte() % 2;
@@ -195,8 +196,6 @@ void fuzz_estimators(Bytes& in) {
   const double Ts = 1e-4;
   enmpc::VoltageModelFluxEstimator<double> voltage_model(m, Ts);
   enmpc::DriftCompensationParams<double> dp;
-  dp.correction =
-      in.byte() % 2 ? enmpc::FluxCorrection::kLowPass : enmpc::FluxCorrection::kCurrentModel;
   dp.crossover = in.maybe(dp.crossover, 300);
   enmpc::DriftCompensatedFluxEstimator<double> drift_safe(m, Ts, dp);
   for (int k = 0; k < 64 && !in.empty(); ++k) {

@@ -129,28 +129,47 @@ std::string flag_of(const std::string& name) {
   return flag;
 }
 
-// Applies keyword overrides as the CLI applies its flags (the same checks and messages).
+// Applies keyword overrides as the CLI applies its flags (the same checks and messages): the
+// machine first, then the ENMPC objective, then the rest.
 void apply(sim::ScenarioFile& file, const py::kwargs& overrides) {
+  std::vector<std::pair<std::string, py::object>> ordered;
+  for (const char* first : {"machine", "formulation"})
+    if (overrides.contains(first)) ordered.emplace_back(first, overrides[first]);
   for (const auto& kv : overrides) {
     const std::string name = py::str(kv.first);
+    if (name != "machine" && name != "formulation")
+      ordered.emplace_back(name, py::reinterpret_borrow<py::object>(kv.second));
+  }
+  for (const auto& [name, value_object] : ordered) {
     const std::string flag = flag_of(name);
+    const py::handle value_handle = value_object;
     bool known = false;
     for (const sim::NumberSetting& s : sim::number_settings()) {
       if (!s.flag || flag != s.flag) continue;
       known = true;
-      if (py::isinstance<py::bool_>(kv.second) ||
-          !(py::isinstance<py::int_>(kv.second) || py::isinstance<py::float_>(kv.second)))
-        fail(fmt::format("{} must be a number (got {})", flag, std::string(py::repr(kv.second))));
-      const double value = kv.second.cast<double>();
+      if (py::isinstance<py::bool_>(value_handle) ||
+          !(py::isinstance<py::int_>(value_handle) || py::isinstance<py::float_>(value_handle)))
+        fail(
+            fmt::format("{} must be a number (got {})", flag, std::string(py::repr(value_handle))));
+      const double value = value_handle.cast<double>();
       if (std::string e = sim::check_number(s, value); !e.empty())
         fail(fmt::format("{} {}", s.flag, e));
-      for (sim::Scenario& run : file.runs)
-        if (sim::in_scope(run, s.scope)) s.set(run, value);
+      bool enmpc = false, applied = false;
+      for (sim::Scenario& run : file.runs) {
+        enmpc = enmpc || run.controller_kind == sim::ControllerKind::kEnmpc;
+        if (!sim::in_scope(run, s.scope)) continue;
+        s.set(run, value);
+        applied = true;
+      }
+      if (const char* formulation = sim::formulation_of(s.scope); formulation && enmpc && !applied)
+        fail(fmt::format(
+            "{} is a setting of the {} formulation (--formulation {}); no ENMPC run here uses it",
+            s.flag, formulation, formulation));
     }
     for (const sim::ChoiceSetting& s : sim::choice_settings()) {
       if (!s.flag || flag != s.flag) continue;
       known = true;
-      const std::string value = py::str(kv.second);
+      const std::string value = py::str(value_handle);
       if (std::string e = sim::check_choice(s, value); !e.empty())
         fail(fmt::format("{} {}", s.flag, e));
       for (sim::Scenario& run : file.runs)
@@ -226,7 +245,7 @@ class Controller {
                                         "integral_limit",
                                         "flux_max",
                                         "current_max",
-                                        "integral_prediction",
+
                                         "load_measured",
                                         "reference_preview",
                                         "computation_delay",
@@ -235,9 +254,7 @@ class Controller {
                                         "formulation",
                                         "flux_weight",
                                         "flux_reference",
-                                        "flux_time",
-                                        "terminal_weight",
-                                        "cost_to_go_time",
+
                                         "load_observer_time",
                                         "offset_time",
                                         "current_weight"};
@@ -263,6 +280,19 @@ class Controller {
         fail(fmt::format("params.formulation: must be \"paper\" or \"tradeoff\" (got {})", f));
       p.formulation = f == "tradeoff" ? ENMPC_FORMULATION_TRADEOFF : ENMPC_FORMULATION_PAPER;
     }
+    // The settings of the other objective are refused, as the settings table refuses them.
+    const bool tradeoff = p.formulation == ENMPC_FORMULATION_TRADEOFF;
+    const std::vector<const char*> other_objective =
+        tradeoff ? std::vector<const char*>{"Pi", "K", "integral_limit"}
+                 : std::vector<const char*>{"flux_weight", "flux_reference", "load_observer_time",
+                                            "offset_time"};
+    for (const char* key : other_objective)
+      if (given.contains(key))
+        fail(
+            fmt::format("params.{}: a setting of the {} formulation (formulation = \"{}\"); this "
+                        "controller's formulation is {}",
+                        key, tradeoff ? "paper" : "tradeoff", tradeoff ? "paper" : "tradeoff",
+                        tradeoff ? "tradeoff" : "paper"));
     // The default schedule of the horizon, formulation and Ts, unless one is given.
     enmpc_default_schedule(&p);
     if (given.contains("prediction_steps") &&
@@ -294,8 +324,7 @@ class Controller {
     p.integral_limit = number(given, "integral_limit", p.integral_limit);
     p.flux_max = number(given, "flux_max", p.flux_max);
     p.current_max = number(given, "current_max", p.current_max);
-    if (given.contains("integral_prediction"))
-      p.integral_prediction = given["integral_prediction"].cast<int>();
+
     if (given.contains("load_measured")) p.load_measured = given["load_measured"].cast<bool>();
     if (given.contains("reference_preview"))
       p.reference_preview = given["reference_preview"].cast<bool>();
@@ -310,9 +339,7 @@ class Controller {
     }
     p.flux_weight = number(given, "flux_weight", p.flux_weight);
     p.flux_reference = number(given, "flux_reference", p.flux_reference);
-    p.flux_time = number(given, "flux_time", p.flux_time);
-    p.terminal_weight = number(given, "terminal_weight", p.terminal_weight);
-    p.cost_to_go_time = number(given, "cost_to_go_time", p.cost_to_go_time);
+
     p.load_observer_time = number(given, "load_observer_time", p.load_observer_time);
     p.offset_time = number(given, "offset_time", p.offset_time);
     p.current_weight = number(given, "current_weight", p.current_weight);
@@ -426,12 +453,13 @@ with several controllers gives a list of these. Raises ValueError with the CLI's
 
 params: a dict of enmpc_params fields; missing ones take the paper's values (Section IV-A,
 Table 2): model (dict of Rs, Rr, Ls, Lr, Lm, h, M, D, np), vdc, Ts, control_horizon,
-step_multiples (default: the schedule of the horizon, formulation and Ts), Q, Pi, K, P,
-integral_limit, flux_max, current_max, integral_prediction (0, 1, 2), load_measured,
+step_multiples (default: the schedule of the horizon, formulation and Ts), Q, P, flux_max,
+current_max, load_measured,
 reference_preview, computation_delay, node_budget (0 = exact), flux_source ("estimated":
 built-in eq 15 estimator, or "given"), formulation ("paper": objective 13, or "tradeoff"),
-flux_weight, flux_reference, flux_time, terminal_weight, cost_to_go_time, load_observer_time,
-offset_time (read with "tradeoff" only), current_weight (Q_i, both). Raises ValueError naming
+Pi, K, integral_limit (with "paper" only), flux_weight, flux_reference, load_observer_time,
+offset_time (with "tradeoff" only: the other formulation's keys are refused), current_weight
+(Q_i, both). Raises ValueError naming
 the bad field.)")
       .def(py::init<const py::dict&>(), py::arg("params") = py::dict())
       .def("step", &Controller::step, py::arg("i_alpha"), py::arg("i_beta"), py::arg("v"),

@@ -55,12 +55,12 @@ constexpr bool kHasNeutralPoint = requires(const C c, typename C::State s) {
 // Q e^2 + Pi E-hat^2 (+ Q_np v_np^2 with a neutral point) (+ Q_i |i_s|^2 when Q_i > 0) summed
 // left to right and added. Paper: the last input held after Nu, E-hat by eq (14) with n_j K
 // per step of n_j periods, clamped at +-integral_limit. Trade-off (docs/TRADEOFF.md): no
-// Pi E-hat^2, 0 V after Nu, and at the end Q Q_T (e + T_c (dv/dt - dw/dt))^2 +
-// Q_lambda (|lambda + T_lambda dlambda/dt| - lambda*)^2.
+// Pi E-hat^2, 0 V after Nu, and at the end Q_lambda (|lambda(k+N)| - lambda*)^2.
 template <class M, class C>
 Score score(const EnmpcParams<double>& p, const M& machine, const C& converter,
             const Start<M, C>& start, const std::vector<int>& sequence) {
-  const bool tradeoff = p.formulation == CostFormulation::kTradeoff;
+  const PaperObjective<double>* paper = p.paper_objective();
+  const TradeoffObjective<double>* tradeoff = p.tradeoff_objective();
   typename M::State x = start.x;
   typename C::State s = start.s;
   double E = start.E, cost = 0, violation = 0;
@@ -76,12 +76,9 @@ Score score(const EnmpcParams<double>& p, const M& machine, const C& converter,
       cost += p.P[j] * converter.transitions(sp, su);
     }
     const int m = p.step_multiples[j];
-    const double gain = p.integral_prediction == IntegralPrediction::kScaledByStepLength ? p.K * m
-                        : p.integral_prediction == IntegralPrediction::kPerStep          ? p.K
-                        : j == 0                                                         ? p.K
-                                                                                         : 0.0;
-    E = std::clamp(E + gain * (start.w[j] - machine.speed(x)), -p.integral_limit,
-                   p.integral_limit);  // eq 14
+    if (paper)
+      E = std::clamp(E + paper->K * m * (start.w[j] - machine.speed(x)), -paper->integral_limit,
+                     paper->integral_limit);  // eq 14
     const double dt = p.Ts * m;
     const auto voltage =
         tradeoff && !free_input ? AlphaBeta<double>{} : converter.voltage(su, s);  // 0 V tail
@@ -99,7 +96,7 @@ Score score(const EnmpcParams<double>& p, const M& machine, const C& converter,
     violation = std::fmax(violation, ratio);
     const double e = machine.speed(x) - start.w[j + 1];
     double stage = p.Q * e * e;
-    if (!tradeoff) stage += p.Pi * E * E;  // objective 13
+    if (paper) stage += paper->Pi * E * E;  // objective 13
     if constexpr (kHasNeutralPoint<C>) {
       const double v = converter.neutral_point_voltage(s);
       stage += p.neutral_point_weight * v * v;
@@ -108,18 +105,11 @@ Score score(const EnmpcParams<double>& p, const M& machine, const C& converter,
     cost += stage;
     u_prev = u;
   }
-  if (tradeoff) {
-    // dv/dt and dlambda/dt at k+N under 0 V (eqs 3-5), the reference's slope over the last step.
-    const auto rate = machine.derivative(x, AlphaBeta<double>{}, start.load);
-    const double slope = (start.w[N] - start.w[N - 1]) / (p.step_multiples[N - 1] * p.Ts);
-    const double speed_error = machine.speed(x) + p.cost_to_go_time * machine.speed(rate) -
-                               (start.w[N] + p.cost_to_go_time * slope);
-    const auto flux = machine.flux(x), flux_rate = machine.flux(rate);
-    const double la = flux.alpha + p.flux_time * flux_rate.alpha;
-    const double lb = flux.beta + p.flux_time * flux_rate.beta;
-    const double flux_error = std::sqrt(la * la + lb * lb) - p.flux_reference;
-    cost += p.Q * p.terminal_weight * speed_error * speed_error +
-            p.flux_weight * flux_error * flux_error;
+  if (tradeoff && tradeoff->flux_weight > 0) {
+    const auto flux = machine.flux(x);
+    const double flux_error =
+        std::sqrt(flux.alpha * flux.alpha + flux.beta * flux.beta) - tradeoff->flux_reference;
+    cost += tradeoff->flux_weight * flux_error * flux_error;
   }
   return {cost, violation, feasible};
 }

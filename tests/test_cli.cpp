@@ -75,6 +75,12 @@ TEST(Cli, RejectsOutOfRangeAndMalformedFlags) {
   expect_rejected("--nu 3 --schedule 1,4", "--schedule");
   expect_rejected("--load-knowledge psychic", "--load-knowledge");
   expect_rejected("--no-such-flag", "--no-such-flag");
+  // A setting of the other ENMPC formulation, and the settings that no longer exist.
+  expect_rejected("--formulation tradeoff --pi 3", "--pi is a setting of the paper formulation");
+  expect_rejected("--flux-weight 3e6", "--flux-weight is a setting of the tradeoff formulation");
+  expect_rejected("--terminal-weight 0.5", "--terminal-weight");
+  expect_rejected("--integral-prediction frozen", "--integral-prediction");
+  expect_rejected("--flux-estimator low-pass", "--flux-estimator");
   // A value with a real line break (printf in /bin/sh) is echoed on one line.
   expect_rejected("--load-knowledge \"$(printf 'two\\nlines')\"", "--load-knowledge");
 }

@@ -13,7 +13,7 @@ namespace {
 // The paper's objective (13); the trade-off formulation has its own tests (test_tradeoff.cpp).
 Scenario at_speed(double speed) {
   Scenario s;
-  s.controller.formulation = CostFormulation::kPaper;
+  s.controller.objective = PaperObjective<double>{};
   set_default_schedule(s.controller);
   s.reference = ramp_then_hold(speed, 0.2);
   return s;
@@ -56,7 +56,7 @@ TEST(ClosedLoop, TrueFluxAlsoTracks) {
 TEST(ClosedLoop, WithoutLoadKnowledgeTheIntegralTermRemovesTheOffset) {
   // Anti-test: with Pi = 0 the unknown 350-500 N load leaves a large steady error.
   Scenario s = at_speed(2.0);
-  s.controller.Pi = 0;
+  s.controller.paper_objective()->Pi = 0;
   const Metrics without = compute_metrics(s, simulate(s));
   const Metrics with = compute_metrics(at_speed(2.0), simulate(at_speed(2.0)));
   EXPECT_GT(without.rms_speed_error, 5 * with.rms_speed_error);

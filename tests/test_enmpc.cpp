@@ -161,7 +161,7 @@ TEST(EnmpcSearch, PrunesBelowTheFullEnumeration) {
 
 TEST(EnmpcIntegral, Eq14AccumulatesAndSaturatesAtTheLimit) {
   EnmpcParams<double> p;
-  p.integral_limit = 10;
+  p.paper_objective()->integral_limit = 10;
   LimEnmpc<double> controller(p);
   EnmpcInput<double> input;
   input.measured.v = 0.5;
@@ -198,11 +198,11 @@ TEST(EnmpcFaults, NonFiniteInputGivesAValidZeroStateAndAFaultFlag) {
 TEST(EnmpcIntegral, AnInfiniteLimitIsNotASetting) {
   // Found by fuzz_controllers: with |E| unguarded, E ran to infinity and then to NaN for good.
   EnmpcParams<double> p;
-  p.integral_limit = INFINITY;
+  p.paper_objective()->integral_limit = INFINITY;
   LimEnmpc<double> controller;
   EXPECT_EQ(controller.configure(p), Error::kEnmpcNonPositiveIntegralLimit);
-  p.integral_limit = 1e300;  // huge but finite: E saturates there and stays finite
-  p.K = 1e300;
+  p.paper_objective()->integral_limit = 1e300;  // huge but finite: E saturates and stays finite
+  p.paper_objective()->K = 1e300;
   ASSERT_EQ(controller.configure(p), Error::kNone);
   EnmpcInput<double> input;
   input.measured = {1, 0, 0.1, 0, 0.0};

@@ -83,25 +83,6 @@ void expect_exact_without_delay(EnmpcParams<double> p, int cases, std::uint64_t 
   EXPECT_GT(feasible, cases / 2);
 }
 
-TEST(EnmpcVariants, PerStepIntegralIsTheEnumeration) {
-  for (int nu = 1; nu <= 3; ++nu) {
-    EnmpcParams<double> p = params_for(nu);
-    p.integral_prediction = IntegralPrediction::kPerStep;
-    expect_exact_without_delay(p, nu == 3 ? 200 : 1000, 100 + nu);
-  }
-}
-
-// kFrozen: docs/controller.md and enmpc_params.hpp say E-hat = E-hat(k+1) over the whole
-// horizon; the search held E(k) instead (integral gain 0 from the first step), one period
-// stale, until the one-line fix in enmpc_search.hpp/enmpc.hpp (issue 12, i12-loop).
-TEST(EnmpcVariants, FrozenIntegralIsTheEnumeration) {
-  for (int nu = 1; nu <= 3; ++nu) {
-    EnmpcParams<double> p = params_for(nu);
-    p.integral_prediction = IntegralPrediction::kFrozen;
-    expect_exact_without_delay(p, nu == 3 ? 200 : 1000, 110 + nu);
-  }
-}
-
 TEST(EnmpcVariants, MeasuredLoadIsTheEnumeration) {
   for (int nu = 1; nu <= 3; ++nu) {
     EnmpcParams<double> p = params_for(nu);
@@ -152,9 +133,9 @@ TEST(EnmpcVariants, OnePeriodDelayIsTheEnumeration) {
           const LimState<double> x = c.input.measured;
           const LimState<double> x1 = euler_step(
               model, x, primary_voltage(kSwitchStates[committed], 400.0), load, p.Ts);  // 1-5
-          const double E1 = std::clamp(controller.integral_error() + p.K * (c.input.w[0] - x.v),
-                                       -p.integral_limit,
-                                       p.integral_limit);  // eq 14
+          const PaperObjective<double>& o = *p.paper_objective();
+          const double E1 = std::clamp(controller.integral_error() + o.K * (c.input.w[0] - x.v),
+                                       -o.integral_limit, o.integral_limit);  // eq 14
           const Optimum best =
               test::enumerate(p, test::lim_start(x1, E1, committed, c.input.w.data() + 1, load));
           const EnmpcDecision<double> d = controller.step(c.input);

@@ -60,8 +60,8 @@ TEST(StatorFluxEstimator, IntegralOfEq15ByHand) {
 }
 
 struct EstimationErrors {
-  double pure = 0;          // VoltageModelFluxEstimator (eq 15)
-  double low_pass = 0;      // DriftCompensated, kLowPass
+  double pure = 0;  // VoltageModelFluxEstimator (eq 15)
+
   double blended = 0;       // DriftCompensated, kCurrentModel
   double stator_flux = 0;   // StatorFluxEstimator vs the plant's lambda_s
   double stator_force = 0;  // its force vs eq (6) [N]
@@ -81,13 +81,10 @@ EstimationErrors six_step(double plant_rs_scale, double speed, double duration,
   const double Ts = 100e-6, vdc = 60;
   const auto voltages = voltage_table(vdc);
   VoltageModelFluxEstimator<double> pure(nominal, Ts);
-  params.correction = FluxCorrection::kLowPass;
-  DriftCompensatedFluxEstimator<double> low_pass(nominal, Ts, params);
-  params.correction = FluxCorrection::kCurrentModel;
   DriftCompensatedFluxEstimator<double> blended(nominal, Ts, params);
   StatorFluxEstimator<double> stator(nominal, Ts);
   pure.reset({0, 0});
-  low_pass.reset({0, 0});
+
   blended.reset({0, 0}, {}, speed);
   stator.reset({0, 0});
   const SwitchIndex order[6] = {0, 5, 2, 4, 1, 3};
@@ -102,12 +99,12 @@ EstimationErrors six_step(double plant_rs_scale, double speed, double duration,
     const LimState<double>& x = plant.state();
     const AlphaBeta<double> i{x.i_alpha, x.i_beta};
     pure.update(V, i);
-    low_pass.update(V, i);
+
     blended.update(V, i, x.v);
     stator.update(V, i);
     if (k > steps / 2) {
       e.pure = std::max(e.pure, error(pure.secondary_flux(), x));
-      e.low_pass = std::max(e.low_pass, error(low_pass.secondary_flux(), x));
+
       e.blended = std::max(e.blended, error(blended.secondary_flux(), x));
       const double ls_a =
           nominal.sigma() * nominal.Ls * x.i_alpha + nominal.Lm / nominal.Lr * x.lambda_alpha;
@@ -134,15 +131,15 @@ TEST(DriftCompensatedFluxEstimator, StaysCloseWhenThePlantRsIsOffAtLowSpeed) {
   for (double scale : {1.0, 1.5, 0.5}) {
     const EstimationErrors e = six_step(scale, 0.1, 1.0);
     std::printf(
-        "Rs x %.1f, 0.1 m/s, 1 s six-step: max |lambda_r error| pure %.4f, low-pass %.4f, "
-        "current-model blend %.4f Wb\n",
-        scale, e.pure, e.low_pass, e.blended);
+        "Rs x %.1f, 0.1 m/s, 1 s six-step: max |lambda_r error| pure %.4f, current-model blend "
+        "%.4f Wb\n",
+        scale, e.pure, e.blended);
   }
   const EstimationErrors nominal = six_step(1.0, 0.1, 1.0);
   const EstimationErrors high = six_step(1.5, 0.1, 1.0);
   const EstimationErrors low = six_step(0.5, 0.1, 1.0);
-  // Measured (default omega_c = 300 rad/s): Rs x1.5: pure 0.351, low-pass 0.108, blend
-  // 0.063 Wb; Rs x0.5: pure 0.881, low-pass 0.448, blend 0.127 Wb; nominal: pure and blend
+  // Measured (default omega_c = 300 rad/s): Rs x1.5: pure 0.351, blend 0.063 Wb; Rs x0.5:
+  // pure 0.881, blend 0.127 Wb; nominal: pure and blend
   // < 1e-4 Wb. This six-step harness drives large currents (Vdc = 60 V at 20 Hz with the mover
   // held at 0.1 m/s, i.e. a large slip), so the Rs error term Delta_Rs i is large.
   EXPECT_LT(nominal.blended, 2e-3);
@@ -154,8 +151,7 @@ TEST(DriftCompensatedFluxEstimator, StaysCloseWhenThePlantRsIsOffAtLowSpeed) {
 
 TEST(DriftCompensatedFluxEstimator, FollowsTheVoltageModelAtHighSpeed) {
   const EstimationErrors e = six_step(1.0, 2.0, 0.5);
-  std::printf("nominal Rs, 2 m/s: pure %.2e, low-pass %.2e, blend %.2e Wb\n", e.pure, e.low_pass,
-              e.blended);
+  std::printf("nominal Rs, 2 m/s: pure %.2e, blend %.2e Wb\n", e.pure, e.blended);
   EXPECT_LT(e.blended, 2e-3);
 }
 

@@ -124,7 +124,7 @@ void random_searches(const C& converter, Weights qnp, int nu, int cases, std::ui
                      double Q = 1e6, double Pi = 500, double pj = 0) {
   EnmpcParams<double> p = params_for(nu);
   p.Q = Q;
-  p.Pi = Pi;
+  p.paper_objective()->Pi = Pi;
   if (pj > 0) p.P.fill(pj);
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0, 1);
@@ -179,23 +179,6 @@ TEST(GenericSearch, CopperLossTermChangesDecisions) {
     differ += a.found && b.found && a.sequence[0] != b.sequence[0];
   }
   EXPECT_GT(differ, 10);
-}
-
-TEST(GenericSearch, FrozenAndPerStepIntegralsAreTheEnumeration) {
-  for (IntegralPrediction mode : {IntegralPrediction::kFrozen, IntegralPrediction::kPerStep})
-    for (int nu = 1; nu <= 2; ++nu) {
-      EnmpcParams<double> p = params_for(nu);
-      p.integral_prediction = mode;
-      std::mt19937_64 rng(45 + nu);
-      std::uniform_real_distribution<double> unit(0, 1);
-      for (int n = 0; n < 200 && !::testing::Test::HasFailure(); ++n) {
-        const LimState<double> x = random_lim_state(rng);
-        const std::vector<double> w = random_reference(rng, p, x.v);
-        expect_search_exact(p, Npc3{}, kNpWeight, x, Npc3::State{-6 + 12 * unit(rng)},
-                            -150 + 300 * unit(rng), static_cast<int>(rng() % 27), w,
-                            300 * (unit(rng) - 0.5), "integral", n);
-      }
-    }
 }
 
 TEST(GenericSearch, HeavySwitchingWeightsAreTheEnumeration) {
@@ -292,22 +275,20 @@ TEST(GenericSearch, LimTwoLevelIsTheFastSearchOnRandomStates) {
   }
 }
 
-TEST(GenericSearch, LimTwoLevelIsTheFastSearchWithPerStepOrFrozenIntegralAndALoad) {
+TEST(GenericSearch, LimTwoLevelIsTheFastSearchWithALoad) {
   std::mt19937_64 rng(81);
   std::uniform_real_distribution<double> unit(0, 1);
-  for (IntegralPrediction mode : {IntegralPrediction::kPerStep, IntegralPrediction::kFrozen})
-    for (int nu = 1; nu <= 3; ++nu) {
-      EnmpcParams<double> p;
-      p.control_horizon = nu;
-      set_default_schedule(p);
-      p.integral_prediction = mode;
-      for (int n = 0; n < 200; ++n) {
-        const LimState<double> x = random_lim_state(rng);
-        const std::vector<double> w = random_reference(rng, p, x.v);
-        expect_same_as_fast(p, x, -150 + 300 * unit(rng), static_cast<SwitchIndex>(rng() % 8),
-                            w.data(), 400 * (unit(rng) - 0.5), n);
-      }
+  for (int nu = 1; nu <= 3; ++nu) {
+    EnmpcParams<double> p;
+    p.control_horizon = nu;
+    set_default_schedule(p);
+    for (int n = 0; n < 400; ++n) {
+      const LimState<double> x = random_lim_state(rng);
+      const std::vector<double> w = random_reference(rng, p, x.v);
+      expect_same_as_fast(p, x, -150 + 300 * unit(rng), static_cast<SwitchIndex>(rng() % 8),
+                          w.data(), 400 * (unit(rng) - 0.5), n);
     }
+  }
 }
 
 // The copper-loss term Q_i |i_s|^2 of both searches (EnmpcParams::current_weight): the same
@@ -498,7 +479,7 @@ TEST(GenericSearch, PrunesWellBelowTheUnprunedTreeAndStaysExact) {
 TEST(GenericSearch, RefusesWhatItDoesNotImplement) {
   GenericSearch<Lim, Npc3> search;
   EnmpcParams<double> p;
-  p.formulation = CostFormulation::kTradeoff;
+  p.objective = TradeoffObjective<double>{};
   EXPECT_EQ(search.configure(p, Lim{}, Npc3{}), Error::kSearchFormulation);
   p = EnmpcParams<double>{};
   EXPECT_EQ(search.configure(with_weights(p, -1.0), Lim{}, Npc3{}),
@@ -517,7 +498,7 @@ TEST(GenericSearch, RefusesWhatItDoesNotImplement) {
   EXPECT_EQ(controller.configure(EnmpcParams<double>{}, Lim{}, Npc3(no_capacitor)),
             Error::kNpc3NonPositiveCapacitance);
   EnmpcParams<double> tradeoff;
-  tradeoff.formulation = CostFormulation::kTradeoff;
+  tradeoff.objective = TradeoffObjective<double>{};
   EXPECT_EQ(controller.configure(tradeoff, Lim{}, Npc3{}), Error::kSearchFormulation);
   Enmpc<Lim, Npc3>::Input in;
   const auto d = controller.step(in);
@@ -597,8 +578,8 @@ std::pair<double, double> pmsm_run(double current_weight) {
   params.prediction_steps = 3;
   params.step_multiples = {1, 1, 1};
   params.Q = 1e3;
-  params.Pi = 0.5;
-  params.K = 1.5;
+  params.paper_objective()->Pi = 0.5;
+  params.paper_objective()->K = 1.5;
   params.current_max = 300;
   params.current_weight = current_weight;
   Enmpc<PmsmMachine<double>, TwoLevel> enmpc;

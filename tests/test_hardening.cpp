@@ -120,7 +120,7 @@ TEST(Nonsense, EnmpcInvalidSettingsAreRefusedAndEveryStepFaults) {
   bad[1].Q = -1;
   bad[2].flux_max = kInf;
   bad[3].control_horizon = 7;
-  bad[4].integral_limit = kNan;
+  bad[4].paper_objective()->integral_limit = kNan;
   std::vector<LimParameters<double>> bad_models(3);
   bad_models[0].Ls = 0;
   bad_models[1].Lm = std::sqrt(bad_models[1].Ls * bad_models[1].Lr);

@@ -29,7 +29,7 @@ TEST(IntegralError, ANanIncrementIntegratesNothing) {
 
 TEST(IntegralError, TheControllerIntegratesWithTheSameFunction) {
   EnmpcParams<double> p;
-  p.K = 0;  // E(k+1) = E(k) + 0 x (w - v): NaN once w - v overflows
+  p.paper_objective()->K = 0;  // E(k+1) = E(k) + 0 x (w - v): NaN once w - v overflows
   LimEnmpc<double> controller(p);
   controller.reset(kZeroLow, 7.0);
   EnmpcInput<double> input;

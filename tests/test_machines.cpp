@@ -662,8 +662,8 @@ TEST(Pmsm, EnmpcWithTheGenericSearchTracks) {
   params.prediction_steps = 3;
   params.step_multiples = {1, 1, 1};
   params.Q = 1e3;
-  params.Pi = 0.5;
-  params.K = 1.5;
+  params.paper_objective()->Pi = 0.5;
+  params.paper_objective()->K = 1.5;
   params.current_max = 300;
   Enmpc<PmsmMachine<double>, TwoLevelConverter<double>> enmpc;
   ASSERT_EQ(enmpc.configure(params, plant, converter), Error::kNone);

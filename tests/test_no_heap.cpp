@@ -94,9 +94,7 @@ TEST(NoHeap, DtcAndFocStep) {
 TEST(NoHeap, FluxEstimatorUpdates) {
   const LimParameters<double> m;
   VoltageModelFluxEstimator<double> voltage_model(m, 1e-4);
-  DriftCompensationParams<double> low_pass;
-  low_pass.correction = FluxCorrection::kLowPass;
-  DriftCompensatedFluxEstimator<double> lp(m, 1e-4, low_pass);
+
   DriftCompensatedFluxEstimator<double> cm(m, 1e-4, DriftCompensationParams<double>{});
   double sum = 0;
   CountAllocations count;
@@ -104,10 +102,9 @@ TEST(NoHeap, FluxEstimatorUpdates) {
     const LimState<double> x = measured(k);
     const AlphaBeta<double> v{k % 3 ? 266.0 : -133.0, k % 2 ? 230.0 : 0.0};
     voltage_model.update(v, {x.i_alpha, x.i_beta});
-    (void)lp.update(v, {x.i_alpha, x.i_beta}, x.v);
+
     (void)cm.update(v, {x.i_alpha, x.i_beta}, x.v);
-    sum +=
-        voltage_model.secondary_flux().alpha + lp.secondary_flux().beta + cm.secondary_flux().alpha;
+    sum += voltage_model.secondary_flux().alpha + cm.secondary_flux().alpha;
   }
   EXPECT_EQ(count.allocations(), 0u);
   EXPECT_TRUE(std::isfinite(sum));
@@ -141,17 +138,11 @@ TEST(NoHeap, SimulatorStepEveryController) {
   for (sim::ControllerKind kind :
        {sim::ControllerKind::kEnmpc, sim::ControllerKind::kDtc, sim::ControllerKind::kFoc}) {
     for (sim::FluxEstimatorKind estimator :
-         {sim::FluxEstimatorKind::kVoltageModel, sim::FluxEstimatorKind::kLowPass,
-          sim::FluxEstimatorKind::kCurrentModelBlend}) {
+         {sim::FluxEstimatorKind::kVoltageModel, sim::FluxEstimatorKind::kCurrentModelBlend}) {
       sim::Scenario s;
       s.controller_kind = kind;
       s.flux_estimator = estimator;
-      // The trade-off formulation does not start from rest on the low-pass estimate
-      // (docs/TRADEOFF.md); this test is about allocations, so it runs objective (13) there.
-      if (estimator == sim::FluxEstimatorKind::kLowPass) {
-        s.controller.formulation = CostFormulation::kPaper;
-        set_default_schedule(s.controller);
-      }
+
       s.label =
           std::string(sim::controller_kind_name(kind)) + " " + sim::flux_estimator_name(estimator);
       expect_loop_step_allocates_nothing(s);

@@ -186,10 +186,10 @@ TEST(Plugins, TheLimOnTheNpcInverterTracksUnderEnmpcOnly) {
   EXPECT_EQ(validate(s),
             "controller dtc is not defined for machine lim on converter npc3 (defined: enmpc)");
   s.controller_kind = ControllerKind::kEnmpc;
-  s.controller.formulation = CostFormulation::kTradeoff;
+  s.controller.objective = TradeoffObjective<double>{};
   EXPECT_EQ(validate(s).rfind("converter npc3: ENMPC's generic search has objective (13) only", 0),
             0u);
-  s.controller.formulation = CostFormulation::kPaper;
+  s.controller.objective = PaperObjective<double>{};
   s.machine.type = "lim-end-effects";
   EXPECT_EQ(validate(s).rfind("machine lim-end-effects on converter npc3 is not supported", 0), 0u)
       << validate(s);

@@ -99,6 +99,40 @@ TEST(ScenarioFile, EchoedStringsKeepTheMessageOnOneLine) {
             "bad.toml:3: controller[0].load_knowledge: must be none or measured (got x\\ty)");
 }
 
+// Settings whose meaning depends on the objective are the objective's own: one of the other
+// formulation is refused naming the key and its formulation, whatever the order of the keys.
+TEST(ScenarioFile, ASettingOfTheOtherFormulationIsRefused) {
+  EXPECT_EQ(error_of("[[controller]]\ntype = \"enmpc\"\nformulation = \"tradeoff\"\nPi = 3\n"),
+            "bad.toml:4: controller[0].Pi: is a setting of the paper formulation (formulation = "
+            "\"paper\"); this controller's formulation is tradeoff");
+  EXPECT_EQ(error_of("[[controller]]\ntype = \"enmpc\"\nflux_weight = 3\n"),
+            "bad.toml:3: controller[0].flux_weight: is a setting of the tradeoff formulation "
+            "(formulation = \"tradeoff\"); this controller's formulation is paper");
+  // flux_weight sorts before formulation: the objective is still applied first.
+  const std::string late = error_of(
+      "[[controller]]\ntype = \"enmpc\"\nflux_weight = 3e6\nformulation = "
+      "\"tradeoff\"\nK = 1\n");
+  EXPECT_NE(late.find("controller[0].K: is a setting of the paper formulation"), std::string::npos)
+      << late;
+  ScenarioFile file;
+  std::string error;
+  ASSERT_TRUE(parse_scenario(
+      "[[controller]]\ntype = \"enmpc\"\nflux_weight = 3e6\nformulation = \"tradeoff\"\n",
+      "ok.toml", file, error))
+      << error;
+  ASSERT_NE(file.runs[0].controller.tradeoff_objective(), nullptr);
+  EXPECT_EQ(file.runs[0].controller.tradeoff_objective()->flux_weight, 3e6);
+  // The rejected settings are no keys at all.
+  for (const char* key : {"terminal_weight = 0.5", "cost_to_go_time = 1e-3", "flux_time = 1e-3",
+                          "integral_prediction = \"frozen\""}) {
+    const std::string e = error_of(std::string("[[controller]]\ntype = \"enmpc\"\n") + key + "\n");
+    EXPECT_NE(e.find("unknown key for this controller type"), std::string::npos) << e;
+  }
+  EXPECT_EQ(error_of("[[controller]]\ntype = \"enmpc\"\nflux_estimator = \"low-pass\"\n"),
+            "bad.toml:3: controller[0].flux_estimator: must be voltage-model or "
+            "current-model-blend (got low-pass)");
+}
+
 TEST(ScenarioFile, ErrorsNameFileLineAndKey) {
   EXPECT_EQ(error_of("duration = 1\n[[controller]]\ntype = \"enmpc\"\nnu = 9\n"),
             "bad.toml:4: controller[0].nu: must be an integer in 1..6 (got 9)");

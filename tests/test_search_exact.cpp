@@ -97,7 +97,7 @@ TEST(SearchExact, TiesGoToTheFirstSequenceInUOrder) {
   // (1,0,1) cost 1 each, so u(k+1) after staying is free; every tie must go to the first.
   EnmpcParams<double> p = params_for(3);
   p.Q = 0;
-  p.Pi = 0;
+  p.paper_objective()->Pi = 0;
   LimEnmpc<double> controller(p);
   std::mt19937_64 rng(5);
   for (int n = 0; n < 50; ++n) {

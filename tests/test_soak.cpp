@@ -145,13 +145,6 @@ TEST(Soak, SixtySecondsVoltageModel) {
 TEST(Soak, SixtySecondsCurrentModelBlend) {
   soak_with(FluxEstimatorKind::kCurrentModelBlend, true, 0.008, 0.001);
 }
-// ENMPC on the low-pass-corrected estimate (300 rad/s) does not start from standstill: below
-// the crossover the correction pulls lambda_s towards zero, the controller sees too little flux
-// and the mover never follows (rms ~2.5 m/s, estimate off by ~1.2 Wb, measured). Reported in
-// docs/HARDENING.md; here only the heap and the absence of faults are held.
-TEST(Soak, SixtySecondsLowPassFiguresOnly) {
-  soak_with(FluxEstimatorKind::kLowPass, false, 0, 0);
-}
 
 }  // namespace
 }  // namespace enmpc::sim

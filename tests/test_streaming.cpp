@@ -71,7 +71,7 @@ TEST(Streaming, DefaultRunGivesTheSameSummaryAndTraceAsBefore) {
   Scenario s;
   s.name = "run";  // as `enmpc run` names the default experiment
   // The baseline was recorded with objective (13), the default before the trade-off one.
-  s.controller.formulation = CostFormulation::kPaper;
+  s.controller.objective = PaperObjective<double>{};
   set_default_schedule(s.controller);
   expect_as_before(baseline().at("default"), s);
 }

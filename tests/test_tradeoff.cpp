@@ -86,16 +86,6 @@ TEST(TradeoffExact, RandomStatesNu1To5) {
   for (int nu = 1; nu <= 5; ++nu) random_states(params_for(nu, 300), cases[nu - 1], 40 + nu);
 }
 
-TEST(TradeoffExact, RandomStatesWithTheSpeedCostToGoAndFluxExtrapolation) {
-  for (int nu = 1; nu <= 3; ++nu) {
-    EnmpcParams<double> p = params_for(nu, 1000);
-    p.terminal_weight = 0.5;
-    p.cost_to_go_time = 2e-3;
-    p.flux_time = 3e-3;
-    random_states(p, 300, 50 + nu);
-  }
-}
-
 // The copper-loss term Q_i |i_s(k+j)|^2 at every predicted instant (docs/controller.md):
 // weights from a tenth of the speed term's typical size to far above it.
 TEST(TradeoffExact, RandomStatesWithTheCopperLossNu1To5) {
@@ -108,19 +98,13 @@ TEST(TradeoffExact, RandomStatesWithTheCopperLossNu1To5) {
     }
 }
 
-TEST(TradeoffExact, CopperLossAloneAndWithTheCostToGo) {
+TEST(TradeoffExact, CopperLossAlone) {
   for (int nu = 1; nu <= 3; ++nu) {
     EnmpcParams<double> p = params_for(nu, 30);
     p.Q = 0;  // the current term against switching alone
-    p.flux_weight = 0;
+    p.tradeoff_objective()->flux_weight = 0;
     p.current_weight = 10;
     random_states(p, 200, 70 + nu);
-    p = params_for(nu, 1000);
-    p.current_weight = 30;
-    p.terminal_weight = 0.5;
-    p.cost_to_go_time = 2e-3;
-    p.flux_time = 3e-3;
-    random_states(p, 200, 80 + nu);
   }
 }
 
@@ -131,7 +115,7 @@ TEST(TradeoffExact, TiesWithTheCopperLossGoToTheFirstSequenceInUOrder) {
     p.current_weight = 10;
     random_states(p, 200, 90 + nu);
     p.Q = 0;
-    p.flux_weight = 0;
+    p.tradeoff_objective()->flux_weight = 0;
     random_states(p, 100, 95 + nu);
   }
 }
@@ -140,7 +124,7 @@ TEST(TradeoffExact, TiesGoToTheFirstSequenceInUOrder) {
   // With Q = Q_lambda = 0 only switchings cost: ties everywhere.
   EnmpcParams<double> p = params_for(3, 1);
   p.Q = 0;
-  p.flux_weight = 0;
+  p.tradeoff_objective()->flux_weight = 0;
   random_states(p, 50, 5);
 }
 
@@ -201,7 +185,7 @@ std::vector<int> schedule_of(const EnmpcParams<double>& p) {
 
 std::vector<int> default_schedule(CostFormulation formulation, int nu, double ts) {
   EnmpcParams<double> p;
-  p.formulation = formulation;
+  if (formulation == CostFormulation::kTradeoff) p.objective = TradeoffObjective<double>{};
   p.control_horizon = nu;
   p.Ts = ts;
   set_default_schedule(p);
@@ -438,8 +422,8 @@ TEST(TradeoffFront, TenMicrosecondSettingKeepsItsRatioAgainstDtc10us) {
   sim::Scenario s = enmpc_at(2.0, 2, 100);
   s.controller.Ts = 10e-6;
   sim::set_schedule(s.controller, {1, 1, 40, 40, 80});
-  s.controller.flux_weight = 0;
-  s.controller.offset_time = 0.01;
+  s.controller.tradeoff_objective()->flux_weight = 0;
+  s.controller.tradeoff_objective()->offset_time = 0.01;
   const Figures enmpc = run(s);
   expect_ratio(enmpc, dtc, 0.167);
 }
@@ -454,10 +438,7 @@ TEST(TradeoffFront, LowSpeedFluxHoldKeepsItsRatioAgainstDtc100us) {
   sim::Scenario s = enmpc_at(0.1, 2, 3000);
   s.controller.Ts = 25e-6;
   sim::set_schedule(s.controller, {1, 1, 16, 16, 32});
-  s.controller.flux_weight = 1e7;
-  s.controller.flux_reference = 0.04;
-  s.controller.load_observer_time = 1e-3;
-  s.controller.offset_time = 0.01;
+  *s.controller.tradeoff_objective() = {1e7, 0.04, 1e-3, 0.01};  // Q_lambda, lambda*, T_o, T_i
   const Figures enmpc = run(s);
   expect_ratio(enmpc, dtc, 0.449);
 }

@@ -21,7 +21,7 @@ const char* const kPaperScenarios[] = {"fig3_high_speed",       "fig4_low_speed"
 
 sim::Scenario experiment(double speed) {
   sim::Scenario s;
-  s.controller.formulation = CostFormulation::kPaper;  // the paper's objective (13)
+  s.controller.objective = PaperObjective<double>{};  // the paper's objective (13)
   set_default_schedule(s.controller);
   // The baselines as the paper-era tuning had them (docs/REPRODUCTION.md); the tuned defaults
   // are compared in docs/TRADEOFF.md.

@@ -167,10 +167,12 @@ std::string runs_from(const RunOptions& o, sim::ScenarioFile& file) {
 
   for (sim::Scenario& run : file.runs) {
     // The machine first: it sets the units of speeds and loads and the controller settings
-    // the other flags override.
-    for (const sim::ChoiceSetting& s : sim::choice_settings())
-      if (given(o, "--machine") && s.flag && std::string(s.flag) == "--machine")
-        s.set(run, o.choices.at("--machine"));
+    // the other flags override; then the ENMPC objective, whose settings the flags may give.
+    for (const char* first : {"--machine", "--formulation"})
+      for (const sim::ChoiceSetting& s : sim::choice_settings())
+        if (given(o, first) && s.flag && std::string(s.flag) == first &&
+            sim::in_scope(run, s.scope))
+          s.set(run, o.choices.at(first));
     for (const sim::NumberSetting& s : sim::number_settings())
       if (s.flag && given(o, s.flag) && sim::in_scope(run, s.scope)) {
         const sim::NumberSetting range = sim::range_for_machine(s, run.machine.type);
@@ -179,7 +181,8 @@ std::string runs_from(const RunOptions& o, sim::ScenarioFile& file) {
         s.set(run, o.numbers.at(s.flag));
       }
     for (const sim::ChoiceSetting& s : sim::choice_settings())
-      if (s.flag && given(o, s.flag) && sim::in_scope(run, s.scope))
+      if (s.flag && given(o, s.flag) && sim::in_scope(run, s.scope) &&
+          std::string(s.flag) != "--formulation")
         s.set(run, o.choices.at(s.flag));
     if (run.controller_kind != sim::ControllerKind::kEnmpc) continue;
     if (o.true_flux) run.flux_source = sim::FluxSource::kTrue;
@@ -189,6 +192,21 @@ std::string runs_from(const RunOptions& o, sim::ScenarioFile& file) {
         return fmt::format("--schedule {} (got {})", e, o.schedule);
       sim::set_schedule(run.controller, schedule);
     }
+  }
+  // A setting of one ENMPC objective applies to the runs of that objective; refused if no
+  // ENMPC run has it.
+  for (const sim::NumberSetting& s : sim::number_settings()) {
+    const char* formulation = sim::formulation_of(s.scope);
+    if (!formulation || !s.flag || !given(o, s.flag)) continue;
+    bool enmpc = false, applied = false;
+    for (const sim::Scenario& run : file.runs) {
+      enmpc = enmpc || run.controller_kind == sim::ControllerKind::kEnmpc;
+      applied = applied || sim::in_scope(run, s.scope);
+    }
+    if (enmpc && !applied)
+      return fmt::format(
+          "{} is a setting of the {} formulation (--formulation {}); no ENMPC run here uses it",
+          s.flag, formulation, formulation);
   }
   for (const sim::Scenario& run : file.runs)
     if (std::string e = sim::validate(run); !e.empty())

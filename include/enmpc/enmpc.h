@@ -43,20 +43,13 @@ typedef enum enmpc_status {
   ENMPC_ERROR_NOT_CONFIGURED = 5 /**< step before a successful enmpc_configure() */
 } enmpc_status;
 
-/** How E-hat is carried over a prediction step of n Ts (IntegralPrediction). */
-typedef enum enmpc_integral_prediction {
-  ENMPC_INTEGRAL_SCALED_BY_STEP_LENGTH = 0, /**< E += n K (w - v) (default) */
-  ENMPC_INTEGRAL_PER_STEP = 1,              /**< E += K (w - v) per prediction step */
-  ENMPC_INTEGRAL_FROZEN = 2                 /**< E-hat held over the horizon */
-} enmpc_integral_prediction;
-
 /** Where the secondary flux the controller predicts from comes from. */
 typedef enum enmpc_flux_source {
   ENMPC_FLUX_ESTIMATED = 0, /**< the built-in voltage-model estimator (eq 15) (default) */
   ENMPC_FLUX_GIVEN = 1      /**< the caller passes lambda_alpha/beta in the measurements */
 } enmpc_flux_source;
 
-/** The objective of the search (CostFormulation, docs/controller.md). */
+/** The objective of the search (EnmpcObjective, docs/controller.md). */
 typedef enum enmpc_formulation {
   ENMPC_FORMULATION_PAPER = 0,   /**< objective (13) as printed (default; `enmpc reproduce`) */
   ENMPC_FORMULATION_TRADEOFF = 1 /**< speed error, P_j T_j and a terminal flux term (TRADEOFF.md) */
@@ -75,8 +68,11 @@ typedef struct enmpc_motor {
   enmpc_real np; /**< pole pairs [-] */
 } enmpc_motor;
 
-/** Every setting of the controller, field for field EnmpcParams (enmpc_params.hpp). Start from
- * enmpc_default_params(). */
+/** Every setting of the controller: the motor model (LimMachine) and the dc link
+ * (TwoLevelConverter), the settings of both objectives (EnmpcParams), then `formulation` and the
+ * settings of each objective (PaperObjective, TradeoffObjective): only those of the chosen one
+ * are read, so a struct zeroed by hand keeps working for objective (13) once its three fields
+ * are set. Start from enmpc_default_params(). */
 typedef struct enmpc_params {
   enmpc_motor model;
   enmpc_real vdc;                                     /**< DC-link voltage [V] */
@@ -85,29 +81,25 @@ typedef struct enmpc_params {
   int prediction_steps;                               /**< N, Nu..ENMPC_MAX_PREDICTION_STEPS */
   uint8_t step_multiples[ENMPC_MAX_PREDICTION_STEPS]; /**< step lengths in Ts, 1..100 */
   enmpc_real Q;                            /**< speed-error weight [1/(m/s)^2] (objective 13) */
-  enmpc_real Pi;                           /**< integrated-error weight [-] (objective 13) */
-  enmpc_real K;                            /**< integral gain [1/(m/s)] per period (eq 14) */
   enmpc_real P[ENMPC_MAX_CONTROL_HORIZON]; /**< switching weights P_j (objective 13) */
-  enmpc_real integral_limit;               /**< |E| saturation of eq (14) */
   enmpc_real flux_max;                     /**< secondary-flux limit [Wb] */
   enmpc_real current_max;                  /**< primary-current limit [A] */
-  int integral_prediction;                 /**< an enmpc_integral_prediction */
-  int load_measured;     /**< 1: predict with the measured load force; 0: with F_L = 0 */
-  int reference_preview; /**< 1: use w(k+j) over the horizon; 0: hold w(k) */
-  int computation_delay; /**< 0 or 1 period */
-  uint32_t node_budget;  /**< anytime mode: at most this many nodes; 0 = no budget (exact) */
-  int flux_source;       /**< an enmpc_flux_source */
-  /** An enmpc_formulation. The seven fields after it are read with ENMPC_FORMULATION_TRADEOFF
-   * only (a struct zeroed by hand keeps working for objective 13); current_weight with both. */
-  int formulation;
+  enmpc_real current_weight; /**< Q_i: copper-loss weight on |i_s(k+j)|^2 [1/A^2]; 0 = off */
+  int load_measured;         /**< 1: predict with the measured load force; 0: with F_L = 0 */
+  int reference_preview;     /**< 1: use w(k+j) over the horizon; 0: hold w(k) */
+  int computation_delay;     /**< 0 or 1 period */
+  uint32_t node_budget;      /**< anytime mode: at most this many nodes; 0 = no budget (exact) */
+  int flux_source;           /**< an enmpc_flux_source */
+  int formulation;           /**< an enmpc_formulation: which of the two groups below is read */
+  /* ENMPC_FORMULATION_PAPER, objective (13): */
+  enmpc_real Pi;             /**< integrated-error weight [-] (objective 13) */
+  enmpc_real K;              /**< integral gain [1/(m/s)] per period (eq 14) */
+  enmpc_real integral_limit; /**< |E| saturation of eq (14) */
+  /* ENMPC_FORMULATION_TRADEOFF (docs/TRADEOFF.md): */
   enmpc_real flux_weight;        /**< Q_lambda: terminal flux-magnitude error weight [1/Wb^2] */
   enmpc_real flux_reference;     /**< lambda*: secondary-flux magnitude to hold [Wb] */
-  enmpc_real flux_time;          /**< T_lambda: terminal flux extrapolation time [s] */
-  enmpc_real terminal_weight;    /**< Q_T / Q: terminal speed-error weight [-] */
-  enmpc_real cost_to_go_time;    /**< T_c: end-of-horizon error extrapolation time [s] */
   enmpc_real load_observer_time; /**< T_o of the load-force observer [s], > 0 */
   enmpc_real offset_time;        /**< T_i of the reference shift [s]; 0 = off */
-  enmpc_real current_weight;     /**< Q_i: copper-loss weight on |i_s(k+j)|^2 [1/A^2]; 0 = off */
 } enmpc_params;
 
 /** What the drive measured at instant k. */

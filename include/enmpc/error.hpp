@@ -192,8 +192,8 @@ constexpr const char* describe(Error error) {
     case Error::kEnmpcDelayRange:
       return "computation delay must be 0 or 1 period";
     case Error::kEnmpcTradeoffSetting:
-      return "terminal and flux weights, cost-to-go time and flux reference must be finite and >= "
-             "0, the load observer time finite and > 0";
+      return "trade-off flux weight, flux reference and offset time must be finite and >= 0, "
+             "the load observer time finite and > 0";
     case Error::kEnmpcCurrentWeight:
       return "the copper-loss weight Q_i (current_weight) must be a finite number >= 0 [1/A^2]";
     case Error::kEnmpcNeutralPointWeight:

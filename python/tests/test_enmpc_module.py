@@ -157,13 +157,23 @@ def test_python_closed_loop_matches_enmpc_run_for_the_tradeoff_formulation():
     assert first_difference is None, f"step {first_difference}: {legs[first_difference]} vs run()"
     np.testing.assert_array_equal(np.array(speeds), same["trace"]["v"])
     # and it is not objective (13) under another name
-    paper = enmpc.run(None, duration=duration, **{**TRADEOFF_RUN, "formulation": "paper"})
+    tradeoff_only = ("flux_weight", "flux_reference", "load_observer_time", "offset_time")
+    paper_run = {k: v for k, v in TRADEOFF_RUN.items() if k not in tradeoff_only}
+    paper = enmpc.run(None, duration=duration, **{**paper_run, "formulation": "paper"})
     assert not np.array_equal(paper["trace"]["v"], same["trace"]["v"])
 
 
 def test_controller_refuses_bad_tradeoff_params_naming_the_field():
     with pytest.raises(ValueError, match="params.formulation"):
         enmpc.Controller({"formulation": "fast"})
+    with pytest.raises(ValueError, match="params.Pi: a setting of the paper formulation"):
+        enmpc.Controller({"formulation": "tradeoff", "Pi": 3.0})
+    with pytest.raises(ValueError, match="params.flux_weight: a setting of the tradeoff"):
+        enmpc.Controller({"flux_weight": 3.0})
+    with pytest.raises(ValueError, match="unknown parameter"):
+        enmpc.Controller({"terminal_weight": 0.5})
+    with pytest.raises(ValueError, match="--pi is a setting of the paper formulation"):
+        enmpc.run(None, duration=0.01, pi=3.0, formulation="tradeoff")
     with pytest.raises(ValueError, match="load_observer_time"):
         enmpc.Controller({"formulation": "tradeoff", "load_observer_time": 0.0})
     with pytest.raises(ValueError, match="params.current_weight"):

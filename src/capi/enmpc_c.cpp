@@ -63,8 +63,7 @@ const char* field_of(enmpc::Error error) {
     case E::kEnmpcDelayRange:
       return "params.computation_delay";
     case E::kEnmpcTradeoffSetting:
-      return "params.flux_weight/flux_reference/flux_time/terminal_weight/cost_to_go_time/"
-             "load_observer_time/offset_time";
+      return "params.flux_weight/flux_reference/load_observer_time/offset_time";
     case E::kEnmpcCurrentWeight:
       return "params.current_weight";
     default:
@@ -84,13 +83,9 @@ enmpc::EnmpcParams<Real> to_core(const enmpc_params& c) {
   p.prediction_steps = c.prediction_steps;
   for (int j = 0; j < ENMPC_MAX_PREDICTION_STEPS; ++j) p.step_multiples[j] = c.step_multiples[j];
   p.Q = c.Q;
-  p.Pi = c.Pi;
-  p.K = c.K;
   for (int j = 0; j < ENMPC_MAX_CONTROL_HORIZON; ++j) p.P[j] = c.P[j];
-  p.integral_limit = c.integral_limit;
   p.flux_max = c.flux_max;
   p.current_max = c.current_max;
-  p.integral_prediction = static_cast<enmpc::IntegralPrediction>(c.integral_prediction);
   p.load_knowledge =
       c.load_measured ? enmpc::LoadKnowledge::kMeasured : enmpc::LoadKnowledge::kNone;
   p.reference_preview = c.reference_preview != 0;
@@ -98,14 +93,10 @@ enmpc::EnmpcParams<Real> to_core(const enmpc_params& c) {
   if (c.node_budget > 0) p.node_budget = c.node_budget;
   p.current_weight = c.current_weight;
   if (c.formulation == ENMPC_FORMULATION_TRADEOFF) {
-    p.formulation = enmpc::CostFormulation::kTradeoff;
-    p.flux_weight = c.flux_weight;
-    p.flux_reference = c.flux_reference;
-    p.flux_time = c.flux_time;
-    p.terminal_weight = c.terminal_weight;
-    p.cost_to_go_time = c.cost_to_go_time;
-    p.load_observer_time = c.load_observer_time;
-    p.offset_time = c.offset_time;
+    p.objective = enmpc::TradeoffObjective<Real>{c.flux_weight, c.flux_reference,
+                                                 c.load_observer_time, c.offset_time};
+  } else {
+    p.objective = enmpc::PaperObjective<Real>{c.Pi, c.K, c.integral_limit};
   }
   return p;
 }
@@ -119,27 +110,29 @@ void from_core(const enmpc::EnmpcParams<Real>& p, const enmpc::LimParameters<Rea
   c.prediction_steps = p.prediction_steps;
   for (int j = 0; j < ENMPC_MAX_PREDICTION_STEPS; ++j) c.step_multiples[j] = p.step_multiples[j];
   c.Q = p.Q;
-  c.Pi = p.Pi;
-  c.K = p.K;
   for (int j = 0; j < ENMPC_MAX_CONTROL_HORIZON; ++j) c.P[j] = p.P[j];
-  c.integral_limit = p.integral_limit;
   c.flux_max = p.flux_max;
   c.current_max = p.current_max;
-  c.integral_prediction = static_cast<int>(p.integral_prediction);
   c.load_measured = p.load_knowledge == enmpc::LoadKnowledge::kMeasured;
   c.reference_preview = p.reference_preview ? 1 : 0;
   c.computation_delay = p.computation_delay;
   c.node_budget = p.node_budget ? *p.node_budget : 0;
   c.flux_source = ENMPC_FLUX_ESTIMATED;
-  c.formulation = p.tradeoff() ? ENMPC_FORMULATION_TRADEOFF : ENMPC_FORMULATION_PAPER;
-  c.flux_weight = p.flux_weight;
-  c.flux_reference = p.flux_reference;
-  c.flux_time = p.flux_time;
-  c.terminal_weight = p.terminal_weight;
-  c.cost_to_go_time = p.cost_to_go_time;
-  c.load_observer_time = p.load_observer_time;
-  c.offset_time = p.offset_time;
   c.current_weight = p.current_weight;
+  // Both groups: the chosen objective's settings, the other's defaults.
+  c.formulation = p.tradeoff() ? ENMPC_FORMULATION_TRADEOFF : ENMPC_FORMULATION_PAPER;
+  const enmpc::PaperObjective<Real>* paper = p.paper_objective();
+  const enmpc::PaperObjective<Real> paper_settings = paper ? *paper : enmpc::PaperObjective<Real>{};
+  c.Pi = paper_settings.Pi;
+  c.K = paper_settings.K;
+  c.integral_limit = paper_settings.integral_limit;
+  const enmpc::TradeoffObjective<Real>* tradeoff = p.tradeoff_objective();
+  const enmpc::TradeoffObjective<Real> tradeoff_settings =
+      tradeoff ? *tradeoff : enmpc::TradeoffObjective<Real>{};
+  c.flux_weight = tradeoff_settings.flux_weight;
+  c.flux_reference = tradeoff_settings.flux_reference;
+  c.load_observer_time = tradeoff_settings.load_observer_time;
+  c.offset_time = tradeoff_settings.offset_time;
 }
 
 bool live(const enmpc_controller* c) {
@@ -182,7 +175,7 @@ void enmpc_default_schedule(enmpc_params* params) {
   p.control_horizon = params->control_horizon;
   p.Ts = params->Ts;
   if (params->formulation == ENMPC_FORMULATION_TRADEOFF)
-    p.formulation = enmpc::CostFormulation::kTradeoff;
+    p.objective = enmpc::TradeoffObjective<Real>{};
   enmpc::set_default_schedule(p);
   params->prediction_steps = p.prediction_steps;
   for (int j = 0; j < ENMPC_MAX_PREDICTION_STEPS; ++j)
@@ -208,8 +201,7 @@ enmpc_status enmpc_configure(enmpc_controller* c, const enmpc_params* params) {
     return ENMPC_ERROR_PARAMS;
   };
   // What EnmpcParams cannot hold out of range is checked here; the rest by validate().
-  if (params->integral_prediction < 0 || params->integral_prediction > 2)
-    return fail("params.integral_prediction", "must be 0 (scaled), 1 (per step) or 2 (frozen)");
+
   if (params->flux_source != ENMPC_FLUX_ESTIMATED && params->flux_source != ENMPC_FLUX_GIVEN)
     return fail("params.flux_source", "must be 0 (estimated) or 1 (given)");
   if (params->formulation != ENMPC_FORMULATION_PAPER &&

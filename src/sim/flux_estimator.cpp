@@ -7,10 +7,8 @@ namespace enmpc::sim {
 namespace {
 
 template <typename Scalar>
-DriftCompensationParams<Scalar> correction(FluxEstimatorKind kind, double crossover) {
+DriftCompensationParams<Scalar> correction(double crossover) {
   DriftCompensationParams<Scalar> p;
-  p.correction = kind == FluxEstimatorKind::kLowPass ? FluxCorrection::kLowPass
-                                                     : FluxCorrection::kCurrentModel;
   p.crossover = Scalar(crossover);
   return p;
 }
@@ -25,7 +23,7 @@ BasicFluxEstimator<Scalar>::BasicFluxEstimator(FluxEstimatorKind kind,
       vdc_(vdc),
       voltage_model_(with_scalar<Scalar>(model), Scalar(period)),
       drift_compensated_(with_scalar<Scalar>(model), Scalar(period),
-                         correction<Scalar>(kind, crossover)) {
+                         correction<Scalar>(crossover)) {
   voltage_model_.reset({0, 0});  // the machine starts de-energised and at rest
   drift_compensated_.reset({0, 0}, {0, 0}, Scalar(0));
 }
@@ -45,7 +43,6 @@ void BasicFluxEstimator<Scalar>::update(AlphaBeta<double> mean, const LimState<d
     case FluxEstimatorKind::kVoltageModel:
       voltage_model_.update(voltage, current);
       break;
-    case FluxEstimatorKind::kLowPass:
     case FluxEstimatorKind::kCurrentModelBlend:
       drift_compensated_.update(voltage, current, Scalar(plant.v));  // the speed is measured
       break;
@@ -57,7 +54,6 @@ AlphaBeta<Scalar> BasicFluxEstimator<Scalar>::secondary_flux() const {
   switch (kind_) {
     case FluxEstimatorKind::kVoltageModel:
       return voltage_model_.secondary_flux();
-    case FluxEstimatorKind::kLowPass:
     case FluxEstimatorKind::kCurrentModelBlend:
       return drift_compensated_.secondary_flux();
   }

@@ -25,13 +25,11 @@ LimParameters<Scalar> with_scalar(const LimParameters<double>& p) {
 }
 
 // Every field is copied by name below (and in src/capi/enmpc_c.cpp): a field added to
-// EnmpcParams changes its size and stops the build here until it is copied too.
-// (The trade-off formulation's fields are copied here but not in the C interface, which runs
-// objective (13) with their defaults: docs/TRADEOFF.md; nor is current_weight, Q_i, whose
-// default 0 leaves objective (13) as printed.)
-static_assert(sizeof(EnmpcParams<double>) == 224,
+// EnmpcParams or to an objective changes its size and stops the build here until it is copied.
+static_assert(sizeof(EnmpcParams<double>) == 176 && sizeof(PaperObjective<double>) == 24 &&
+                  sizeof(TradeoffObjective<double>) == 32,
               "EnmpcParams changed: copy the new fields in with_scalar() and in the C interface "
-              "(include/enmpc/enmpc.h, src/capi/enmpc_c.cpp), then update this size");
+              "(include/enmpc/enmpc.h, src/capi/enmpc_c.cpp), then update these sizes");
 
 template <typename Scalar>
 EnmpcParams<Scalar> with_scalar(const EnmpcParams<double>& p) {
@@ -41,27 +39,20 @@ EnmpcParams<Scalar> with_scalar(const EnmpcParams<double>& p) {
   q.step_multiples = p.step_multiples;
   q.prediction_steps = p.prediction_steps;
   q.Q = Scalar(p.Q);
-  q.Pi = Scalar(p.Pi);
-  q.K = Scalar(p.K);
   for (int j = 0; j < kMaxControlHorizon; ++j) q.P[j] = Scalar(p.P[j]);
-  q.integral_limit = Scalar(p.integral_limit);
   q.flux_max = Scalar(p.flux_max);
   q.current_max = Scalar(p.current_max);
-  q.integral_prediction = p.integral_prediction;
   q.load_knowledge = p.load_knowledge;
   q.reference_preview = p.reference_preview;
   q.computation_delay = p.computation_delay;
   q.node_budget = p.node_budget;
-  q.formulation = p.formulation;
-  q.flux_weight = Scalar(p.flux_weight);
-  q.flux_reference = Scalar(p.flux_reference);
-  q.flux_time = Scalar(p.flux_time);
-  q.terminal_weight = Scalar(p.terminal_weight);
-  q.cost_to_go_time = Scalar(p.cost_to_go_time);
-  q.load_observer_time = Scalar(p.load_observer_time);
-  q.offset_time = Scalar(p.offset_time);
   q.current_weight = Scalar(p.current_weight);
   q.neutral_point_weight = Scalar(p.neutral_point_weight);
+  if (const PaperObjective<double>* o = p.paper_objective())
+    q.objective = PaperObjective<Scalar>{Scalar(o->Pi), Scalar(o->K), Scalar(o->integral_limit)};
+  if (const TradeoffObjective<double>* o = p.tradeoff_objective())
+    q.objective = TradeoffObjective<Scalar>{Scalar(o->flux_weight), Scalar(o->flux_reference),
+                                            Scalar(o->load_observer_time), Scalar(o->offset_time)};
   return q;
 }
 

@@ -46,7 +46,8 @@ Scenario experiment(double speed, int control_horizon, CostFormulation formulati
   Scenario s;
   s.reference = ramp_then_hold(speed, 0.2);
   s.controller.control_horizon = control_horizon;
-  s.controller.formulation = formulation;
+  if (formulation == CostFormulation::kTradeoff)
+    s.controller.objective = TradeoffObjective<double>{};
   s.controller.P.fill(pj);
   set_default_schedule(s.controller);
   return s;

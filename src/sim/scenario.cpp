@@ -12,8 +12,7 @@ const char* flux_estimator_name(FluxEstimatorKind kind) {
   switch (kind) {
     case FluxEstimatorKind::kVoltageModel:
       return "voltage-model";
-    case FluxEstimatorKind::kLowPass:
-      return "low-pass";
+
     case FluxEstimatorKind::kCurrentModelBlend:
       return "current-model-blend";
   }

@@ -19,7 +19,6 @@ enum class FluxSource { kEstimated, kTrue };
 // Which secondary-flux estimator runs beside the controller.
 enum class FluxEstimatorKind {
   kVoltageModel,       // eq (15): pure integrator, nominal parameters
-  kLowPass,            // eq (15) with a low-pass-corrected integrator (drift-safe)
   kCurrentModelBlend,  // eq (15) corrected towards the current model, eqs 3-4 (drift-safe)
 };
 
@@ -81,7 +80,7 @@ struct Scenario {
   // ENMPC's copper-loss weight Q_i [1/A^2] (EnmpcParams::current_weight, copied in by every
   // ENMPC loop), 0 = objective (13) alone.
   double current_weight = 0;
-  double flux_crossover = 300.0;  // [rad/s] of the drift-safe estimators
+  double flux_crossover = 300.0;  // [rad/s] of the drift-safe estimator
   // Settled: the speed error averaged over `settle_window` [s] stays within +-`settle_band`
   // [m/s]. The 5 ms window removes the switching ripple of the speed, about +-0.015 m/s at
   // every speed, which no band narrower than the ripple could otherwise tell from a transient

@@ -42,10 +42,24 @@ double number_of(const std::string& source, const toml::node& node, const std::s
   fail(source, node, key, "must be a number");
 }
 
-// A setting applies in a table of `scope`; controller-wide ones in every controller table.
+// A setting applies in a table of `scope`; controller-wide ones in every controller table, the
+// settings of one ENMPC objective in every ENMPC table (apply_key checks the objective).
 bool applies(SettingScope setting, SettingScope scope) {
   return setting == scope ||
-         (setting == SettingScope::kAnyController && scope != SettingScope::kRun);
+         (setting == SettingScope::kAnyController && scope != SettingScope::kRun) ||
+         (formulation_of(setting) && scope == SettingScope::kEnmpc);
+}
+
+// A setting of one ENMPC objective given to a run of the other: one line naming the key and
+// its formulation.
+void check_formulation(const std::string& source, const toml::node& node, const std::string& key,
+                       SettingScope setting, const Scenario& run) {
+  const char* formulation = formulation_of(setting);
+  if (!formulation || in_scope(run, setting)) return;
+  fail(source, node, key,
+       fmt::format("is a setting of the {} formulation (formulation = \"{}\"); this controller's "
+                   "formulation is {}",
+                   formulation, formulation, run.controller.tradeoff() ? "tradeoff" : "paper"));
 }
 
 const NumberSetting* find_number(const std::string& key, SettingScope scope) {
@@ -104,6 +118,7 @@ std::vector<Breakpoint> pairs_of(const std::string& source, const toml::node& no
 void apply_key(const std::string& source, const std::string& key, const toml::node& node,
                SettingScope scope, Scenario& run, std::vector<int>* schedule) {
   if (const NumberSetting* s = find_number(key, scope)) {
+    check_formulation(source, node, key, s->scope, run);
     if (key == "controller.pj" && node.is_array()) {
       const toml::array& list = *node.as_array();
       if (list.empty() || static_cast<int>(list.size()) > kMaxControlHorizon)
@@ -125,6 +140,7 @@ void apply_key(const std::string& source, const std::string& key, const toml::no
     return;
   }
   if (const ChoiceSetting* s = find_choice(key, scope)) {
+    check_formulation(source, node, key, s->scope, run);
     std::string value;
     if (auto b = node.value_exact<bool>()) {
       value = *b ? "true" : "false";
@@ -250,18 +266,7 @@ Scenario controller_run(const std::string& source, const toml::table& table, con
   const SettingScope scope = scope_of(run.controller_kind);
   std::vector<int> schedule;
   bool has_schedule = false;
-  for (auto&& [name, node] : table) {
-    const std::string key(name.str());
-    if (key == "type") continue;
-    if (key == "label") {
-      auto label = node.value_exact<std::string>();
-      if (!label) fail(source, node, context + ".label", "must be a non-empty string");
-      if (std::string e = check_user_text(*label, kMaxLabelBytes); !e.empty())
-        fail(source, node, context + ".label", e);
-      run.label = *label;
-      continue;
-    }
-    if (key == "schedule") has_schedule = true;
+  const auto apply = [&](const std::string& key, const toml::node& node) {
     try {
       apply_key(source, "controller." + key, node, scope, run, &schedule);
     } catch (Problem& p) {
@@ -271,6 +276,23 @@ Scenario controller_run(const std::string& source, const toml::table& table, con
         p.message.replace(at, generic.size(), ": " + context + ".");
       throw;
     }
+  };
+  // The objective first: the settings of one objective (other keys) belong to it.
+  const toml::node* formulation = table.get("formulation");
+  if (formulation) apply("formulation", *formulation);
+  for (auto&& [name, node] : table) {
+    const std::string key(name.str());
+    if (key == "type" || &node == formulation) continue;
+    if (key == "label") {
+      auto label = node.value_exact<std::string>();
+      if (!label) fail(source, node, context + ".label", "must be a non-empty string");
+      if (std::string e = check_user_text(*label, kMaxLabelBytes); !e.empty())
+        fail(source, node, context + ".label", e);
+      run.label = *label;
+      continue;
+    }
+    if (key == "schedule") has_schedule = true;
+    apply(key, node);
   }
   if (has_schedule) {
     if (std::string e = check_schedule(schedule, run.controller.control_horizon); !e.empty())

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <optional>
+#include <variant>
 
 #include <fmt/format.h>
 
@@ -17,6 +18,21 @@ namespace {
 
 using S = Scenario;
 constexpr double kBig = 1e12;
+
+// The settings of one ENMPC objective. The table applies a setting to the runs of its scope only
+// (in_scope), which hold that objective; a run of the other is left as it is, and its getter
+// reports the objective's default.
+template <class Objective>
+void set_in(S& s, double Objective::*field, double x) {
+  if (Objective* o = std::get_if<Objective>(&s.controller.objective)) o->*field = x;
+}
+template <class Objective>
+double get_in(const S& s, double Objective::*field) {
+  const Objective* o = std::get_if<Objective>(&s.controller.objective);
+  return o ? o->*field : Objective{}.*field;
+}
+using Paper = PaperObjective<double>;
+using Tradeoff = TradeoffObjective<double>;
 
 // Lambdas without captures convert to the function pointers of the table.
 const NumberSetting kNumbers[] = {
@@ -127,19 +143,21 @@ const NumberSetting kNumbers[] = {
     {"controller.Q", "--q", SettingScope::kEnmpc, 0, kBig, false, false, "1/(m/s)^2",
      "ENMPC speed-error weight Q of objective (13)", [](S& s, double x) { s.controller.Q = x; },
      [](const S& s) { return s.controller.Q; }},
-    {"controller.Pi", "--pi", SettingScope::kEnmpc, 0, kBig, false, false, "-",
-     "ENMPC integrated-error weight Pi of objective (13)",
-     [](S& s, double x) { s.controller.Pi = x; }, [](const S& s) { return s.controller.Pi; }},
-    {"controller.K", "--k", SettingScope::kEnmpc, 0, 1e9, false, false, "1/(m/s)",
-     "ENMPC integral gain K of eq (14)", [](S& s, double x) { s.controller.K = x; },
-     [](const S& s) { return s.controller.K; }},
+    {"controller.Pi", "--pi", SettingScope::kEnmpcPaper, 0, kBig, false, false, "-",
+     "ENMPC objective (13): integrated-error weight Pi",
+     [](S& s, double x) { set_in(s, &Paper::Pi, x); },
+     [](const S& s) { return get_in(s, &Paper::Pi); }},
+    {"controller.K", "--k", SettingScope::kEnmpcPaper, 0, 1e9, false, false, "1/(m/s)",
+     "ENMPC objective (13): integral gain K of eq (14)",
+     [](S& s, double x) { set_in(s, &Paper::K, x); },
+     [](const S& s) { return get_in(s, &Paper::K); }},
     {"controller.pj", "--pj", SettingScope::kEnmpc, 0, kBig, false, false, "-",
      "ENMPC switching weight P_j of objective (13), every j (a file may give a list)",
      [](S& s, double x) { s.controller.P.fill(x); }, [](const S& s) { return s.controller.P[0]; }},
-    {"controller.integral_limit", "--integral-limit", SettingScope::kEnmpc, 0, kBig, true, false,
-     "-", "ENMPC |E| at which eq (14) stops integrating",
-     [](S& s, double x) { s.controller.integral_limit = x; },
-     [](const S& s) { return s.controller.integral_limit; }},
+    {"controller.integral_limit", "--integral-limit", SettingScope::kEnmpcPaper, 0, kBig, true,
+     false, "-", "ENMPC objective (13): |E| at which eq (14) stops integrating",
+     [](S& s, double x) { set_in(s, &Paper::integral_limit, x); },
+     [](const S& s) { return get_in(s, &Paper::integral_limit); }},
     {"controller.node_budget", "--node-budget", SettingScope::kEnmpc, 0, 1e9, false, true, "nodes",
      "ENMPC anytime mode: prediction steps allowed per control step, 0 = unlimited (exact)",
      [](S& s, double x) {
@@ -158,36 +176,25 @@ const NumberSetting kNumbers[] = {
      "ENMPC copper-loss weight Q_i on |i_s|^2 at every predicted instant, both objectives and "
      "every machine (0 = off; docs/controller.md)",
      [](S& s, double x) { s.current_weight = x; }, [](const S& s) { return s.current_weight; }},
-    {"controller.terminal_weight", "--terminal-weight", SettingScope::kEnmpc, 0, kBig, false, false,
-     "-", "ENMPC trade-off formulation: terminal (cost-to-go) weight Q_T / Q",
-     [](S& s, double x) { s.controller.terminal_weight = x; },
-     [](const S& s) { return s.controller.terminal_weight; }},
-    {"controller.cost_to_go_time", "--cost-to-go", SettingScope::kEnmpc, 0, 1, false, false, "s",
-     "ENMPC trade-off formulation: time T_c over which the terminal speed error is extrapolated",
-     [](S& s, double x) { s.controller.cost_to_go_time = x; },
-     [](const S& s) { return s.controller.cost_to_go_time; }},
-    {"controller.flux_weight", "--flux-weight", SettingScope::kEnmpc, 0, kBig, false, false,
+    {"controller.flux_weight", "--flux-weight", SettingScope::kEnmpcTradeoff, 0, kBig, false, false,
      "1/Wb^2", "ENMPC trade-off formulation: terminal flux-magnitude weight Q_lambda",
-     [](S& s, double x) { s.controller.flux_weight = x; },
-     [](const S& s) { return s.controller.flux_weight; }},
-    {"controller.flux_reference", "--flux-reference", SettingScope::kEnmpc, 0, 10, false, false,
-     "Wb", "ENMPC trade-off formulation: secondary-flux magnitude lambda* to hold",
-     [](S& s, double x) { s.controller.flux_reference = x; },
-     [](const S& s) { return s.controller.flux_reference; }},
-    {"controller.flux_time", "--flux-time", SettingScope::kEnmpc, 0, 1, false, false, "s",
-     "ENMPC trade-off formulation: time T_lambda over which the terminal flux is extrapolated",
-     [](S& s, double x) { s.controller.flux_time = x; },
-     [](const S& s) { return s.controller.flux_time; }},
-    {"controller.offset_time", "--offset-time", SettingScope::kEnmpc, 0, 100, false, false, "s",
+     [](S& s, double x) { set_in(s, &Tradeoff::flux_weight, x); },
+     [](const S& s) { return get_in(s, &Tradeoff::flux_weight); }},
+    {"controller.flux_reference", "--flux-reference", SettingScope::kEnmpcTradeoff, 0, 10, false,
+     false, "Wb", "ENMPC trade-off formulation: secondary-flux magnitude lambda* to hold",
+     [](S& s, double x) { set_in(s, &Tradeoff::flux_reference, x); },
+     [](const S& s) { return get_in(s, &Tradeoff::flux_reference); }},
+    {"controller.offset_time", "--offset-time", SettingScope::kEnmpcTradeoff, 0, 100, false, false,
+     "s",
      "ENMPC trade-off formulation: time constant of the offset-removing reference shift, 0 = off",
-     [](S& s, double x) { s.controller.offset_time = x; },
-     [](const S& s) { return s.controller.offset_time; }},
-    {"controller.load_observer_time", "--load-observer-time", SettingScope::kEnmpc, 0, 10, true,
-     false, "s", "ENMPC trade-off formulation: time constant of the load-force observer",
-     [](S& s, double x) { s.controller.load_observer_time = x; },
-     [](const S& s) { return s.controller.load_observer_time; }},
+     [](S& s, double x) { set_in(s, &Tradeoff::offset_time, x); },
+     [](const S& s) { return get_in(s, &Tradeoff::offset_time); }},
+    {"controller.load_observer_time", "--load-observer-time", SettingScope::kEnmpcTradeoff, 0, 10,
+     true, false, "s", "ENMPC trade-off formulation: time constant of the load-force observer",
+     [](S& s, double x) { set_in(s, &Tradeoff::load_observer_time, x); },
+     [](const S& s) { return get_in(s, &Tradeoff::load_observer_time); }},
     {"controller.flux_crossover", nullptr, SettingScope::kAnyController, 0, 1e5, true, false,
-     "rad/s", "Crossover of the drift-safe flux estimators",
+     "rad/s", "Crossover of the drift-safe flux estimator (current-model-blend)",
      [](S& s, double x) { s.flux_crossover = x; }, [](const S& s) { return s.flux_crossover; }},
     {"controller.period", nullptr, SettingScope::kDtc, 1e-6, 1e-2, false, false, "s",
      "DTC sampling period", [](S& s, double x) { s.dtc.Ts = x; },
@@ -250,35 +257,23 @@ const ChoiceSetting kChoices[] = {
      [](const S& s) -> std::string {
        return s.controller.load_knowledge == LoadKnowledge::kMeasured ? "measured" : "none";
      }},
-    {"controller.integral_prediction",
-     "--integral-prediction",
-     SettingScope::kEnmpc,
-     {"scaled", "per-step", "frozen"},
-     "ENMPC E-hat over a step of n Ts: scaled (n K (w - v)), per-step (K (w - v)) or frozen",
-     [](S& s, const std::string& x) {
-       s.controller.integral_prediction = x == "per-step" ? IntegralPrediction::kPerStep
-                                          : x == "frozen" ? IntegralPrediction::kFrozen
-                                                          : IntegralPrediction::kScaledByStepLength;
-     },
-     [](const S& s) -> std::string {
-       switch (s.controller.integral_prediction) {
-         case IntegralPrediction::kPerStep:
-           return "per-step";
-         case IntegralPrediction::kFrozen:
-           return "frozen";
-         default:
-           return "scaled";
-       }
-     }},
+
     {"controller.formulation",
      "--formulation",
      SettingScope::kEnmpc,
      {"paper", "tradeoff"},
      "ENMPC objective: paper (objective 13 as printed, with Pi E-hat^2; the default) or "
-     "tradeoff (Q e^2 + terminal flux cost + estimated load, docs/TRADEOFF.md)",
+     "tradeoff (Q e^2 + terminal flux cost + estimated load, docs/TRADEOFF.md); each has its "
+     "own settings, applied after this one",
      [](S& s, const std::string& x) {
-       s.controller.formulation =
-           x == "paper" ? CostFormulation::kPaper : CostFormulation::kTradeoff;
+       // Another objective starts from its defaults; the same one keeps its settings.
+       if ((x == "tradeoff") != s.controller.tradeoff()) {
+         if (x == "tradeoff") {
+           s.controller.objective = Tradeoff{};
+         } else {
+           s.controller.objective = Paper{};
+         }
+       }
        // The schedule follows the formulation; a given schedule is applied after every key.
        set_default_schedule(s.controller);
      },
@@ -304,13 +299,11 @@ const ChoiceSetting kChoices[] = {
     {"controller.flux_estimator",
      "--flux-estimator",
      SettingScope::kAnyController,
-     {"voltage-model", "low-pass", "current-model-blend"},
-     "Secondary-flux estimator: voltage-model (eq 15), or the drift-safe low-pass or "
-     "current-model-blend variants",
+     {"voltage-model", "current-model-blend"},
+     "Secondary-flux estimator: voltage-model (eq 15) or the drift-safe current-model-blend",
      [](S& s, const std::string& x) {
-       s.flux_estimator = x == "low-pass"              ? FluxEstimatorKind::kLowPass
-                          : x == "current-model-blend" ? FluxEstimatorKind::kCurrentModelBlend
-                                                       : FluxEstimatorKind::kVoltageModel;
+       s.flux_estimator = x == "current-model-blend" ? FluxEstimatorKind::kCurrentModelBlend
+                                                     : FluxEstimatorKind::kVoltageModel;
      },
      [](const S& s) -> std::string { return flux_estimator_name(s.flux_estimator); }},
     {"controller.decoupling",
@@ -452,6 +445,10 @@ bool in_scope(const Scenario& run, SettingScope scope) {
       return true;
     case SettingScope::kEnmpc:
       return run.controller_kind == ControllerKind::kEnmpc;
+    case SettingScope::kEnmpcPaper:
+      return run.controller_kind == ControllerKind::kEnmpc && !run.controller.tradeoff();
+    case SettingScope::kEnmpcTradeoff:
+      return run.controller_kind == ControllerKind::kEnmpc && run.controller.tradeoff();
     case SettingScope::kDtc:
       return run.controller_kind == ControllerKind::kDtc;
     case SettingScope::kFoc:
@@ -462,6 +459,12 @@ bool in_scope(const Scenario& run, SettingScope scope) {
       return true;
   }
   return false;
+}
+
+const char* formulation_of(SettingScope scope) {
+  return scope == SettingScope::kEnmpcPaper      ? "paper"
+         : scope == SettingScope::kEnmpcTradeoff ? "tradeoff"
+                                                 : nullptr;
 }
 
 }  // namespace enmpc::sim

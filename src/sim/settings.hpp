@@ -15,6 +15,8 @@ namespace enmpc::sim {
 enum class SettingScope {
   kRun,            // every run of a scenario (plant, reference, load, inverter, limits, metrics)
   kEnmpc,          // runs whose controller is ENMPC ([[controller]] tables with type = "enmpc")
+  kEnmpcPaper,     // ENMPC runs with objective (13) (controller.formulation = "paper")
+  kEnmpcTradeoff,  // ENMPC runs with the trade-off formulation (formulation = "tradeoff")
   kDtc,            // runs whose controller is DTC (type = "dtc")
   kFoc,            // runs whose controller is FOC (type = "foc")
   kLmpc,           // runs whose controller is the linearised MPC (type = "lmpc")
@@ -64,5 +66,8 @@ void set_schedule(EnmpcParams<double>& params, const std::vector<int>& steps);
 
 // Whether a run's controller is in `scope`.
 bool in_scope(const Scenario& run, SettingScope scope);
+// For a setting of one ENMPC objective (kEnmpcPaper, kEnmpcTradeoff): its formulation's name,
+// "paper" or "tradeoff"; else nullptr.
+const char* formulation_of(SettingScope scope);
 
 }  // namespace enmpc::sim

@@ -22,18 +22,6 @@ nlohmann::json parameters_json(const LimParameters<double>& p) {
 
 namespace {
 
-const char* integral_prediction_name(IntegralPrediction mode) {
-  switch (mode) {
-    case IntegralPrediction::kScaledByStepLength:
-      return "scaled";
-    case IntegralPrediction::kPerStep:
-      return "per-step";
-    case IntegralPrediction::kFrozen:
-      return "frozen";
-  }
-  return "unknown";
-}
-
 nlohmann::json breakpoints_json(const std::vector<Breakpoint>& points) {
   nlohmann::json list = nlohmann::json::array();
   for (const Breakpoint& b : points) list.push_back({b.t, b.value});
@@ -81,32 +69,35 @@ nlohmann::json controller_json(const Scenario& s) {
   for (int j = 0; j < c.prediction_steps; ++j) steps.push_back(c.step_multiples[j]);
   nlohmann::json weights = nlohmann::json::array();
   for (int j = 0; j < c.control_horizon; ++j) weights.push_back(c.P[j]);
-  return {{"type", "enmpc"},
-          {"Ts", c.Ts},
-          {"Nu", c.control_horizon},
-          {"prediction_step_periods", steps},
-          {"prediction_interval_periods", c.horizon_periods()},
-          {"Q", c.Q},
-          {"Pi", c.Pi},
-          {"K", c.K},
-          {"P", weights},
-          {"integral_limit", c.integral_limit},
-          {"integral_prediction", integral_prediction_name(c.integral_prediction)},
-          {"load_knowledge", c.load_knowledge == LoadKnowledge::kMeasured ? "measured" : "none"},
-          {"reference_preview", c.reference_preview},
-          {"computation_delay_periods", c.computation_delay},
-          {"node_budget", c.node_budget ? static_cast<double>(*c.node_budget) : 0.0},
-          {"formulation", c.tradeoff() ? "tradeoff" : "paper"},
-          {"terminal_weight", c.terminal_weight},
-          {"flux_weight", c.flux_weight},
-          {"flux_reference", c.flux_reference},
-          {"flux_time", c.flux_time},
-          {"cost_to_go_time", c.cost_to_go_time},
-          {"load_observer_time", c.load_observer_time},
-          {"offset_time", c.offset_time},
-          {"current_weight", s.current_weight},
-          {"flux_source", s.flux_source == FluxSource::kTrue ? "true" : "estimated"},
-          {"model", parameters_json(s.controller_model)}};
+  // The settings of both objectives, then those of the objective the run uses.
+  nlohmann::json j = {
+      {"type", "enmpc"},
+      {"Ts", c.Ts},
+      {"Nu", c.control_horizon},
+      {"prediction_step_periods", steps},
+      {"prediction_interval_periods", c.horizon_periods()},
+      {"Q", c.Q},
+      {"P", weights},
+      {"load_knowledge", c.load_knowledge == LoadKnowledge::kMeasured ? "measured" : "none"},
+      {"reference_preview", c.reference_preview},
+      {"computation_delay_periods", c.computation_delay},
+      {"node_budget", c.node_budget ? static_cast<double>(*c.node_budget) : 0.0},
+      {"formulation", c.tradeoff() ? "tradeoff" : "paper"},
+      {"current_weight", s.current_weight},
+      {"flux_source", s.flux_source == FluxSource::kTrue ? "true" : "estimated"},
+      {"model", parameters_json(s.controller_model)}};
+  if (const PaperObjective<double>* o = c.paper_objective()) {
+    j["Pi"] = o->Pi;
+    j["K"] = o->K;
+    j["integral_limit"] = o->integral_limit;
+  }
+  if (const TradeoffObjective<double>* o = c.tradeoff_objective()) {
+    j["flux_weight"] = o->flux_weight;
+    j["flux_reference"] = o->flux_reference;
+    j["load_observer_time"] = o->load_observer_time;
+    j["offset_time"] = o->offset_time;
+  }
+  return j;
 }
 
 nlohmann::json scenario_json(const Scenario& s) {

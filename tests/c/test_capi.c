@@ -88,7 +88,7 @@ int main(void) {
   CHECK(fabs((double)params.flux_reference - 0.3) < 1e-6);
   CHECK(fabs((double)params.load_observer_time - 2e-3) < 1e-9);
   CHECK(fabs((double)params.offset_time - 50e-3) < 1e-9);
-  CHECK(params.flux_time == 0 && params.terminal_weight == 0 && params.cost_to_go_time == 0);
+  CHECK(params.Pi == 500 && params.K == 150 && params.integral_limit == 1000);
   params.formulation = 2;
   CHECK(enmpc_configure(c, &params) == ENMPC_ERROR_PARAMS);
   CHECK(strstr(enmpc_message(c), "params.formulation") != NULL);
@@ -97,7 +97,14 @@ int main(void) {
   CHECK(enmpc_configure(c, &params) == ENMPC_ERROR_PARAMS);
   CHECK(strstr(enmpc_message(c), "load_observer_time") != NULL);
   CHECK(strstr(enmpc_message(c), "> 0") != NULL); /* the message is not cut short */
-  params.formulation = ENMPC_FORMULATION_PAPER;   /* objective 13 does not read it */
+  params.Pi = -1; /* objective (13)'s: the trade-off formulation does not read it */
+  CHECK(enmpc_configure(c, &params) == ENMPC_ERROR_PARAMS);
+  CHECK(strstr(enmpc_message(c), "load_observer_time") != NULL);
+  params.load_observer_time = (enmpc_real)2e-3;
+  CHECK(enmpc_configure(c, &params) == ENMPC_OK);
+  params.Pi = 500;
+  params.load_observer_time = 0;
+  params.formulation = ENMPC_FORMULATION_PAPER; /* objective 13 does not read it */
   CHECK(enmpc_configure(c, &params) == ENMPC_OK);
   params.current_weight = -1;
   CHECK(enmpc_configure(c, &params) == ENMPC_ERROR_PARAMS);

@@ -143,8 +143,8 @@ class Enmpc {
     if (params_.computation_delay == 1) {
       const auto voltage = converter_.voltage(pending_, s);
       const auto current = to_three_phase(machine_.primary_current(x));
-      integral = integrate(integral, params_.K * (w_now - speed));              // eq 14
-      const auto x_next = euler_step(machine_, x, voltage, load_, params_.Ts);  // forward Euler
+      integral = integrate(integral, params_.integral_gain() * (w_now - speed));  // eq 14
+      const auto x_next = euler_step(machine_, x, voltage, load_, params_.Ts);    // forward Euler
       s = converter_.advance(s, pending_, current, params_.Ts);
       x = x_next;
       previous = pending_;
@@ -191,12 +191,13 @@ class Enmpc {
     previous_optimum_ = decision.sequence;
     has_previous_optimum_ = true;
 
-    integral_error_ = integrate(integral_error_, params_.K * (w_now - speed));  // eq 14
+    integral_error_ = integrate(integral_error_, params_.integral_gain() * (w_now - speed));  // 14
     if constexpr (kTradeoffCapable)
-      if (params_.tradeoff() && params_.offset_time > Scalar(0)) {
+      if (const TradeoffObjective<Scalar>* o = params_.tradeoff_objective();
+          o && o->offset_time > Scalar(0)) {
         // Offset-free: integrate the measured speed error into a reference shift, kept within
         // +-1 m/s so a blocked mover cannot wind it up without bound.
-        const Scalar next = reference_offset_ + params_.Ts * (w_now - speed) / params_.offset_time;
+        const Scalar next = reference_offset_ + params_.Ts * (w_now - speed) / o->offset_time;
         reference_offset_ = next > Scalar(1) ? Scalar(1) : (next < Scalar(-1) ? Scalar(-1) : next);
       }
     if (params_.computation_delay == 1) {
@@ -235,9 +236,10 @@ class Enmpc {
   }
 
   /// Eq (14) with the paper's guard against wind-up: E saturates at +-integral_limit (the one
-  /// implementation, integrate_clamped, with its NaN rule).
+  /// implementation, integrate_clamped, with its NaN rule); E stays 0 with the trade-off
+  /// formulation (gain and limit 0).
   Scalar integrate(Scalar e, Scalar increment) const {
-    return integrate_clamped(e, increment, params_.integral_limit);
+    return integrate_clamped(e, increment, params_.integral_limit());
   }
 
   /// Load-force observer of the trade-off formulation: the speed measured now against the one
@@ -245,13 +247,14 @@ class Enmpc {
   /// not depend on u(k)), corrected with time constant T_o. Uses measurements only, like the
   /// baselines' speed loops.
   void observe_load(const typename M::State& measured) requires kTradeoffCapable {
-    if (has_observation_) {
+    const TradeoffObjective<Scalar>* o = params_.tradeoff_objective();
+    if (has_observation_ && o) {
       const LimCoefficients<Scalar>& model = machine_.coefficients();
       const Scalar predicted =
           observed_.v + params_.Ts * speed_rate(model, electromagnetic_force(model, observed_),
                                                 observed_.v, load_estimate_);  // eq 5
       const Scalar next = load_estimate_ + machine_.parameters().M * (predicted - measured.v) /
-                                               params_.load_observer_time;
+                                               o->load_observer_time;
       // A wild measurement must not carry the estimate to infinity.
       constexpr Scalar kLimit = Scalar(1e6);  // [N]
       load_estimate_ = next > kLimit ? kLimit : (next < -kLimit ? -kLimit : next);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <variant>
 
 #include "enmpc/error.hpp"
 
@@ -20,38 +21,57 @@ inline constexpr int kMaxPredictionSteps = 16;
 /// Largest length of one prediction step, in sampling periods.
 inline constexpr int kMaxStepMultiple = 100;
 
-/// How the integrated error E-hat is carried over a prediction step of n*Ts (the paper is
-/// silent for its 4Ts steps).
-enum class IntegralPrediction : std::uint8_t {
-  kScaledByStepLength,  ///< E += n*K*(w - v): E-hat keeps integrating at the Ts rate (default)
-  kPerStep,             ///< E += K*(w - v) once per prediction step, whatever its length
-  kFrozen,              ///< E-hat(k+j) = E(k+1) over the whole horizon
-};
-
 /// What the predictor knows of the load force F_L (Fig. 2 feeds the controller no load).
 enum class LoadKnowledge : std::uint8_t {
   kNone,      ///< predicts with F_L = 0; the integral term (eq 14) absorbs the load (default)
   kMeasured,  ///< predicts with the F_L passed in the controller input
 };
 
-/// Which objective the controller minimises (docs/controller.md, docs/TRADEOFF.md).
+/// Which objective the controller minimises (docs/controller.md, docs/TRADEOFF.md): the names
+/// of the alternatives of EnmpcObjective.
 enum class CostFormulation : std::uint8_t {
-  /// Objective (13) as printed: Q e^2 + Pi E-hat^2 per predicted instant plus P_j T_j, with
-  /// the load absorbed by the integrated error of eq (14) (what `enmpc reproduce` uses).
-  kPaper,
-  /// Q e^2 per predicted instant plus P_j T_j; after the control horizon the inverter is
-  /// predicted to rest in a zero vector (the cheapest continuation, not the held input);
-  /// a cost-to-go at k+N: Q_T (e + T_c (dv/dt - dw/dt))^2 for the speed and Q_lambda
-  /// (|lambda + T_lambda dlambda/dt| - lambda*)^2 for the secondary flux; the load force is
-  /// estimated from the measured speed (a disturbance observer) and a slow integral of the
-  /// measured speed error shifts the reference (offset-free), instead of E-hat in the cost
-  /// (Pi and K are not used). The switching/tracking trade-off of docs/TRADEOFF.md.
-  kTradeoff,
+  kPaper,     ///< PaperObjective
+  kTradeoff,  ///< TradeoffObjective
 };
 
-/// The ENMPC controller's settings. Defaults are the paper's (Section IV-A). The prediction
-/// model and the dc link are not settings: the machine and the converter carry their own
-/// parameters (Enmpc::configure).
+/// Objective (13) as printed: Q e^2 + Pi E-hat^2 per predicted instant plus P_j T_j, with the
+/// load absorbed by the integrated error of eq (14); the input is held after the control
+/// horizon. E-hat is carried over a prediction step of m_j Ts as E += m_j K (w - v), integrating
+/// at the Ts rate of eq (14) (the paper is silent for its 4Ts steps). What `enmpc reproduce`
+/// runs and the default.
+template <typename Scalar>
+struct PaperObjective {
+  Scalar Pi = Scalar(500);  ///< integrated-error weight [-] (objective 13)
+  Scalar K = Scalar(150);   ///< integral gain [1/(m/s)] per period (eq 14)
+  /// |E| beyond which eq (14) stops integrating (Section III); the paper gives no value.
+  Scalar integral_limit = Scalar(1000);
+};
+
+/// The switching/tracking trade-off of docs/TRADEOFF.md: Q e^2 per predicted instant plus
+/// P_j T_j; after the control horizon the inverter is predicted to rest in a zero vector (the
+/// cheapest continuation, not the held input); a terminal flux term
+/// Q_lambda (|lambda(k+N)| - lambda*)^2; the load force estimated from the measured speed (a
+/// disturbance observer) and a slow integral of the measured speed error shifting the
+/// reference (offset-free), instead of E-hat in the cost.
+template <typename Scalar>
+struct TradeoffObjective {
+  /// Q_lambda: weight of the terminal secondary-flux magnitude error [1/Wb^2].
+  Scalar flux_weight = Scalar(1e6);
+  Scalar flux_reference = Scalar(0.3);  ///< lambda*: secondary-flux magnitude to hold [Wb]
+  /// T_o of the load-force observer F_L-hat += M (v-hat(k) - v(k)) / T_o [s].
+  Scalar load_observer_time = Scalar(2e-3);
+  /// T_i of the reference shift s += Ts (w(k) - v(k)) / T_i that removes a steady offset [s];
+  /// 0 switches it off.
+  Scalar offset_time = Scalar(50e-3);
+};
+
+/// The objective and the settings whose meaning depends on it, one alternative per objective.
+template <typename Scalar>
+using EnmpcObjective = std::variant<PaperObjective<Scalar>, TradeoffObjective<Scalar>>;
+
+/// The ENMPC controller's settings: those of both objectives, then `objective` with the settings
+/// of one. Defaults are the paper's (Section IV-A). The prediction model and the dc link are not
+/// settings: the machine and the converter carry their own parameters (Enmpc::configure).
 template <typename Scalar>
 struct EnmpcParams {
   Scalar Ts = Scalar(100e-6);  ///< sampling period [s] (Section IV-A)
@@ -61,15 +81,10 @@ struct EnmpcParams {
   std::array<std::uint8_t, kMaxPredictionSteps> step_multiples{1, 1, 4, 4};
   int prediction_steps = 4;  ///< N, the number of entries of step_multiples in use [-]
   Scalar Q = Scalar(1e6);    ///< speed-error weight [1/(m/s)^2] (objective 13)
-  Scalar Pi = Scalar(500);   ///< integrated-error weight [-] (objective 13)
-  Scalar K = Scalar(150);    ///< integral gain [1/(m/s)] per period (eq 14)
   /// Switching weights P_0..P_{Nu-1} (objective 13); the paper uses Pj = 1.
   std::array<Scalar, kMaxControlHorizon> P{1, 1, 1, 1, 1, 1};
-  /// |E| beyond which eq (14) stops integrating (Section III); the paper gives no value.
-  Scalar integral_limit = Scalar(1000);
   Scalar flux_max = Scalar(0.45);   ///< secondary-flux limit [Wb] (Section II-C)
   Scalar current_max = Scalar(50);  ///< primary-current limit [A] (Section II-C)
-  IntegralPrediction integral_prediction = IntegralPrediction::kScaledByStepLength;
   LoadKnowledge load_knowledge = LoadKnowledge::kNone;
   bool reference_preview = true;  ///< use w(k+j) at each predicted instant, else hold w(k)
   /// 0: the decision is applied at once (the paper's simulation); 1: it is applied one
@@ -79,26 +94,6 @@ struct EnmpcParams {
   /// sequence found so far is applied and EnmpcDecision::budget_exhausted is set. Empty (the
   /// default) = no budget, the exact optimum every step.
   std::optional<std::uint32_t> node_budget{};
-  /// The objective; the paper's by default, here and in the simulator (docs/controller.md says
-  /// why). The settings below are used by kTradeoff only, current_weight by both.
-  CostFormulation formulation = CostFormulation::kPaper;
-  /// Q_lambda: weight of the terminal secondary-flux magnitude error [1/Wb^2].
-  Scalar flux_weight = Scalar(1e6);
-  Scalar flux_reference = Scalar(0.3);  ///< lambda*: secondary-flux magnitude to hold [Wb]
-  /// T_lambda: time over which the terminal flux is extrapolated along eqs (3-4) [s]; 0 (the
-  /// default) weighs |lambda(k+N)| itself.
-  Scalar flux_time = Scalar(0);
-  /// Q_T / Q: weight of the terminal (cost-to-go) speed error relative to Q [-]; off by
-  /// default (docs/TRADEOFF.md: measured, it did not help).
-  Scalar terminal_weight = Scalar(0);
-  /// T_c: time over which the end-of-horizon speed error is extrapolated with the predicted
-  /// acceleration, e(k+N) + T_c (dv/dt - dw/dt) [s].
-  Scalar cost_to_go_time = Scalar(0);
-  /// Time constant of the load-force observer F_L-hat += M (v-hat(k) - v(k)) / T_o [s].
-  Scalar load_observer_time = Scalar(2e-3);
-  /// T_i of the reference shift s += Ts (w(k) - v(k)) / T_i that removes a steady offset [s];
-  /// 0 switches it off.
-  Scalar offset_time = Scalar(50e-3);
   /// Q_i: weight of the squared primary-current magnitude |i_s(k+j)|^2 at every predicted
   /// instant j = 1..N [1/A^2], a copper-loss term (Rs |i_s|^2 is the primary copper loss);
   /// both objectives; 0 (the default) leaves objective (13) and the trade-off cost as printed.
@@ -106,8 +101,41 @@ struct EnmpcParams {
   /// Q_np: weight of the squared neutral-point voltage v_np(k+j)^2 at every predicted instant
   /// [1/V^2] on a converter with a neutral point (npc3); ignored without one.
   Scalar neutral_point_weight = Scalar(0);
+  /// The objective with its own settings; the paper's by default, here and in the simulator
+  /// (docs/controller.md says why).
+  EnmpcObjective<Scalar> objective{};
 
-  constexpr bool tradeoff() const { return formulation == CostFormulation::kTradeoff; }
+  constexpr bool tradeoff() const {
+    return std::holds_alternative<TradeoffObjective<Scalar>>(objective);
+  }
+  constexpr CostFormulation formulation() const {
+    return tradeoff() ? CostFormulation::kTradeoff : CostFormulation::kPaper;
+  }
+  /// The settings of objective (13), or nullptr with the trade-off formulation.
+  constexpr const PaperObjective<Scalar>* paper_objective() const {
+    return std::get_if<PaperObjective<Scalar>>(&objective);
+  }
+  constexpr PaperObjective<Scalar>* paper_objective() {
+    return std::get_if<PaperObjective<Scalar>>(&objective);
+  }
+  /// The settings of the trade-off formulation, or nullptr with objective (13).
+  constexpr const TradeoffObjective<Scalar>* tradeoff_objective() const {
+    return std::get_if<TradeoffObjective<Scalar>>(&objective);
+  }
+  constexpr TradeoffObjective<Scalar>* tradeoff_objective() {
+    return std::get_if<TradeoffObjective<Scalar>>(&objective);
+  }
+  /// Pi, K and the |E| limit of eq (14): objective (13)'s, 0 with the trade-off formulation,
+  /// whose cost has no E-hat (E stays 0).
+  constexpr Scalar integral_weight() const {
+    return paper_objective() ? paper_objective()->Pi : Scalar(0);
+  }
+  constexpr Scalar integral_gain() const {
+    return paper_objective() ? paper_objective()->K : Scalar(0);
+  }
+  constexpr Scalar integral_limit() const {
+    return paper_objective() ? paper_objective()->integral_limit : Scalar(0);
+  }
   /// Prediction steps the objective covers: N of the schedule, or Nu (trade-off).
   constexpr int predicted_steps() const { return prediction_steps; }
 
@@ -129,17 +157,18 @@ struct EnmpcParams {
     for (int j = 0; j < prediction_steps; ++j)
       if (step_multiples[j] < 1 || step_multiples[j] > kMaxStepMultiple)
         return Error::kEnmpcStepMultipleRange;
-    if (!finite_nonneg(Q) || !finite_nonneg(Pi) || !finite_nonneg(K))
+    const PaperObjective<Scalar>* paper = paper_objective();
+    if (!finite_nonneg(Q) || (paper && (!finite_nonneg(paper->Pi) || !finite_nonneg(paper->K))))
       return Error::kEnmpcNegativeWeight;
     for (int j = 0; j < control_horizon; ++j)
       if (!finite_nonneg(P[j])) return Error::kEnmpcNegativeWeight;
     if (!finite_pos(flux_max) || !finite_pos(current_max)) return Error::kEnmpcNonPositiveLimit;
-    if (!finite_pos(integral_limit)) return Error::kEnmpcNonPositiveIntegralLimit;
+    if (paper && !finite_pos(paper->integral_limit)) return Error::kEnmpcNonPositiveIntegralLimit;
     if (computation_delay < 0 || computation_delay > 1) return Error::kEnmpcDelayRange;
-    if (!finite_nonneg(terminal_weight) || !finite_nonneg(cost_to_go_time) ||
-        !finite_nonneg(flux_weight) || !finite_nonneg(flux_reference) ||
-        !finite_nonneg(flux_time) || !finite_nonneg(offset_time) || !finite_pos(load_observer_time))
-      return Error::kEnmpcTradeoffSetting;
+    if (const TradeoffObjective<Scalar>* o = tradeoff_objective())
+      if (!finite_nonneg(o->flux_weight) || !finite_nonneg(o->flux_reference) ||
+          !finite_nonneg(o->offset_time) || !finite_pos(o->load_observer_time))
+        return Error::kEnmpcTradeoffSetting;
     if (!finite_nonneg(current_weight)) return Error::kEnmpcCurrentWeight;
     if (!finite_nonneg(neutral_point_weight)) return Error::kEnmpcNeutralPointWeight;
     return Error::kNone;
@@ -199,7 +228,7 @@ constexpr bool has_default_schedule(const EnmpcParams<Scalar>& p) {
 template <typename Scalar>
 constexpr EnmpcParams<Scalar> tradeoff_params() {
   EnmpcParams<Scalar> p;
-  p.formulation = CostFormulation::kTradeoff;
+  p.objective = TradeoffObjective<Scalar>{};
   set_default_schedule(p);
   return p;
 }

@@ -67,10 +67,10 @@ class GenericSearch {
     n_ = p.predicted_steps();
     steps_ = PredictionSteps<Scalar>(p);
     Q_ = p.Q;
-    Pi_ = p.Pi;
+    Pi_ = p.integral_weight();
     np_weight_ = p.neutral_point_weight;
     current_weight_ = p.current_weight;
-    integral_limit_ = p.integral_limit;
+    integral_limit_ = p.integral_limit();
     flux_max_ = p.flux_max;
     current_max_ = p.current_max;
     index_weight_[nu_ - 1] = 1;
@@ -130,7 +130,7 @@ class GenericSearch {
 
   static Error check(const EnmpcParams<Scalar>& p) {
     if (const Error e = p.validate(); e != Error::kNone) return e;
-    if (p.formulation != CostFormulation::kPaper) return Error::kSearchFormulation;
+    if (p.tradeoff()) return Error::kSearchFormulation;
     std::uint64_t count = 1;
     for (int j = 0; j < p.control_horizon; ++j) count *= kStates;
     if (count > 0xFFFFFFFFull) return Error::kSearchControlHorizonRange;

@@ -26,7 +26,7 @@ constexpr EnmpcParams<Scalar> induction_enmpc_params(Scalar rotor_flux = Scalar(
                                                      Scalar current_max = Scalar(30)) {
   EnmpcParams<Scalar> p = tradeoff_params<Scalar>();
   p.Q = Scalar(1e3);
-  p.flux_reference = rotor_flux;
+  p.tradeoff_objective()->flux_reference = rotor_flux;
   p.flux_max = flux_max;
   p.current_max = current_max;
   return p;

@@ -90,12 +90,10 @@ class LimTwoLevelSearch {
     steps_ = PredictionSteps<Scalar>(p);
     Q_ = p.Q;
     // The trade-off formulation replaces E-hat by an estimated load (enmpc.hpp): no Pi term.
-    Pi_ = p.tradeoff() ? Scalar(0) : p.Pi;
-    terminal_weight_ = p.tradeoff() ? p.Q * p.terminal_weight : Scalar(0);
-    cost_to_go_time_ = p.cost_to_go_time;
-    flux_weight_ = p.tradeoff() ? p.flux_weight : Scalar(0);
-    flux_reference_ = p.flux_reference;
-    flux_time_ = p.flux_time;
+    Pi_ = p.integral_weight();
+    const TradeoffObjective<Scalar>* tradeoff = p.tradeoff_objective();
+    flux_weight_ = tradeoff ? tradeoff->flux_weight : Scalar(0);
+    flux_reference_ = tradeoff ? tradeoff->flux_reference : Scalar(0);
     // Both objectives; skipped at Q_i = 0, so those costs keep their bits (and their speed).
     current_weight_ = p.current_weight;
     copper_loss_ = current_weight_ > Scalar(0);
@@ -104,7 +102,7 @@ class LimTwoLevelSearch {
     zero_tail_ = p.tradeoff();
     tail_alpha_ = zero_tail_ ? CandidateLanes<Scalar>{} : drive_alpha_;
     tail_beta_ = zero_tail_ ? CandidateLanes<Scalar>{} : drive_beta_;
-    integral_limit_ = p.integral_limit;
+    integral_limit_ = p.integral_limit();
     flux_max_ = p.flux_max;
     current_max_ = p.current_max;
     flux_max_sq_ = p.flux_max * p.flux_max;
@@ -164,9 +162,6 @@ class LimTwoLevelSearch {
   void begin(const Scalar* reference, Scalar load) {
     reference_ = reference;
     load_ = load;
-    // w extrapolated over T_c along the slope of the last prediction step (terminal cost).
-    terminal_reference_ = reference[n_] + cost_to_go_time_ * ((reference[n_] - reference[n_ - 1]) /
-                                                              steps_.length[n_ - 1]);
   }
 
   /// A node at depth d: inputs u(k..k+d-1) chosen, state x(k+d) predicted.
@@ -199,28 +194,14 @@ class LimTwoLevelSearch {
     return current_weight_ * magnitude * magnitude;
   }
 
-  bool has_terminal_cost() const {
-    return terminal_weight_ > Scalar(0) || flux_weight_ > Scalar(0);
-  }
+  bool has_terminal_cost() const { return flux_weight_ > Scalar(0); }
 
-  /// The cost-to-go of the trade-off formulation at x(k+N): Q_T times the square of the speed
-  /// error extrapolated over T_c with the predicted acceleration (eq 5), plus Q_lambda times
-  /// the square of the magnitude error of the flux extrapolated over T_lambda (eqs 3-4).
-  Scalar terminal_cost(Scalar i_alpha, Scalar i_beta, Scalar lambda_alpha, Scalar lambda_beta,
-                       Scalar v) const {
-    const Scalar force =
-        electromagnetic_force(model_, i_alpha, i_beta, lambda_alpha, lambda_beta);  // eq 6
-    const Scalar acceleration = speed_rate(model_, force, v, load_);                // eq 5
-    const Scalar error = v + cost_to_go_time_ * acceleration - terminal_reference_;
-    const Scalar ahead_alpha =
-        lambda_alpha +
-        flux_time_ * flux_rate_alpha(model_, i_alpha, lambda_alpha, lambda_beta, v);  // eq 3
-    const Scalar ahead_beta =
-        lambda_beta +
-        flux_time_ * flux_rate_beta(model_, i_beta, lambda_alpha, lambda_beta, v);  // eq 4
+  /// The terminal flux term of the trade-off formulation at x(k+N):
+  /// Q_lambda (|lambda(k+N)| - lambda*)^2.
+  Scalar terminal_cost(Scalar lambda_alpha, Scalar lambda_beta) const {
     const Scalar flux_error =
-        std::sqrt(ahead_alpha * ahead_alpha + ahead_beta * ahead_beta) - flux_reference_;
-    return terminal_weight_ * error * error + flux_weight_ * flux_error * flux_error;
+        std::sqrt(lambda_alpha * lambda_alpha + lambda_beta * lambda_beta) - flux_reference_;
+    return flux_weight_ * flux_error * flux_error;
   }
 
   /// One sequence, term by term in the search's order (Algorithm 1 for one sequence). kWhole:
@@ -255,8 +236,7 @@ class LimTwoLevelSearch {
       cost += stage;
       prev = u;
     }
-    if (has_terminal_cost())
-      cost += terminal_cost(x.i_alpha, x.i_beta, x.lambda_alpha, x.lambda_beta, x.v);
+    if (has_terminal_cost()) cost += terminal_cost(x.lambda_alpha, x.lambda_beta);
     out.cost = cost;
     out.violation = violation;
     out.feasible = feasible;
@@ -503,8 +483,7 @@ class LimTwoLevelSearch {
     }
     if (has_terminal_cost())
       for (int u = 0; u < kLanes; ++u)
-        if (cost[u] < infinity)
-          cost.set(u, cost[u] + terminal_cost(ia[u], ib[u], la[u], lb[u], v[u]));
+        if (cost[u] < infinity) cost.set(u, cost[u] + terminal_cost(la[u], lb[u]));
     order_zero_vectors(node.previous, depth, cost);
     std::array<SwitchIndex, kMaxControlHorizon> sequence{};
     decode_prefix(node.index, depth, sequence);
@@ -555,11 +534,8 @@ class LimTwoLevelSearch {
   std::array<std::uint32_t, kMaxControlHorizon> index_weight_{};
   Scalar Q_{}, Pi_{}, integral_limit_{}, flux_max_{}, current_max_{}, flux_max_sq_{},
       current_max_sq_{};
-  Scalar terminal_weight_{};  ///< Q_T = Q x terminal_weight, 0 with the paper's objective
-  Scalar cost_to_go_time_{};  ///< T_c [s]
   Scalar flux_weight_{};      ///< Q_lambda [1/Wb^2], 0 with the paper's objective
   Scalar flux_reference_{};   ///< lambda* [Wb]
-  Scalar flux_time_{};        ///< T_lambda [s]
   Scalar current_weight_{};   ///< Q_i [1/A^2]: copper-loss weight, both objectives
   bool copper_loss_ = false;  ///< Q_i > 0
   bool zero_tail_ = false;    ///< a zero vector after the control horizon
@@ -569,7 +545,7 @@ class LimTwoLevelSearch {
   // Scratch of one search.
   const Scalar* reference_ = nullptr;
   Scalar load_{};
-  Scalar terminal_reference_{};  ///< w(k+N) + T_c dw/dt [m/s]
+
   SearchIncumbent<Scalar> incumbent_{};
   CandidateLanes<Scalar> stage_{};  ///< stage cost per lane of the step being taken
 };

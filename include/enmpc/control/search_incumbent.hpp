@@ -44,17 +44,9 @@ struct PredictionSteps {
   explicit constexpr PredictionSteps(const EnmpcParams<Scalar>& p) {
     for (int j = 0; j < p.predicted_steps(); ++j) {
       length[j] = p.Ts * Scalar(p.step_multiples[j]);
-      switch (p.integral_prediction) {
-        case IntegralPrediction::kScaledByStepLength:
-          integral_gain[j] = p.K * Scalar(p.step_multiples[j]);
-          break;
-        case IntegralPrediction::kPerStep:
-          integral_gain[j] = p.K;
-          break;
-        case IntegralPrediction::kFrozen:
-          integral_gain[j] = j == 0 ? p.K : Scalar(0);  // E-hat(k+1) by eq 14, then held
-          break;
-      }
+      // E += m_j K (w - v): E-hat integrates at the Ts rate of eq (14); no E-hat (0) with the
+      // trade-off formulation.
+      integral_gain[j] = p.integral_gain() * Scalar(p.step_multiples[j]);
     }
     for (int j = 0; j < kMaxControlHorizon; ++j) switch_weight[j] = p.P[j];
   }

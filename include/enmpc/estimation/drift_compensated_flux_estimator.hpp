@@ -3,35 +3,26 @@
 /// Drift-safe variant of the voltage-model flux estimate of eq (15). The pure integrator
 /// lambda_s = integral(V - Rs i) dt is replaced by a corrected integrator
 ///   dlambda_s/dt = V - Rs i - omega_c (lambda_s - lambda_s_ref),
-/// and the secondary flux follows eq (15), lambda_r = (Lr/Lm)(lambda_s - sigma Ls i).
-///   * FluxCorrection::kLowPass: lambda_s_ref = 0, a plain first-order low-pass in place of the
-///     integrator (Hu & Wu, IEEE Trans. Power Electron. 13(5), 1998, "algorithm 1"): no drift,
-///     but a phase and magnitude error for stator frequencies near or below omega_c.
-///   * FluxCorrection::kCurrentModel (default): lambda_s_ref = sigma Ls i + (Lm/Lr) lambda_r_cm,
-///     lambda_r_cm from the current model, eqs (3)-(4) driven by the measured current and speed
-///     (Jansen & Lorenz, IEEE Trans. Ind. Appl. 30(1), 1994): below omega_c the estimate follows
-///     the current model, which does not use Rs; above it the voltage model, which does not use
-///     Rr or the speed.
+/// and the secondary flux follows eq (15), lambda_r = (Lr/Lm)(lambda_s - sigma Ls i), with
+/// lambda_s_ref = sigma Ls i + (Lm/Lr) lambda_r_cm, lambda_r_cm from the current model, eqs
+/// (3)-(4) driven by the measured current and speed (Jansen & Lorenz, IEEE Trans. Ind. Appl.
+/// 30(1), 1994): below omega_c the estimate follows the current model, which does not use Rs;
+/// above it the voltage model, which does not use Rr or the speed. (A plain low-pass in place of
+/// the integrator, lambda_s_ref = 0, cannot see the DC flux a machine builds from rest: ENMPC on
+/// it never starts.)
 /// Both integrations are exact for inputs held over a period (V held; i at the mean of the two
 /// measured samples; speed held), so they stay accurate when omega_c Ts or the electrical angle
 /// per period are not small.
 
 #include <cmath>
-#include <cstdint>
 
 #include "enmpc/model/lim_parameters.hpp"
 #include "enmpc/model/lim_state.hpp"
 
 namespace enmpc {
 
-enum class FluxCorrection : std::uint8_t {
-  kLowPass,       ///< lambda_s_ref = 0
-  kCurrentModel,  ///< lambda_s_ref from the current model (eqs 3-4)
-};
-
 template <typename Scalar>
 struct DriftCompensationParams {
-  FluxCorrection correction = FluxCorrection::kCurrentModel;
   /// Crossover omega_c [rad/s], 300 rad/s (~48 Hz): above the stator frequency at 0.1 m/s
   /// (np pi/h 0.1 + slip ~ 50-100 rad/s), so the Rs error there is divided by ~|j w + omega_c|;
   /// below the ~950 rad/s at 2 m/s, where the voltage model carries ~95 % of the estimate.
@@ -47,8 +38,7 @@ class DriftCompensatedFluxEstimator {
   /// `model` gives the nominal Rs, Rr, Ls, Lr, Lm, np, h; `Ts` [s] is the update period.
   DriftCompensatedFluxEstimator(const LimParameters<Scalar>& model, Scalar Ts,
                                 const DriftCompensationParams<Scalar>& params = {})
-      : correction_(params.correction),
-        Rs_(model.Rs),
+      : Rs_(model.Rs),
         flux_gain_(model.Lr / model.Lm),
         leakage_inductance_(model.sigma() * model.Ls),
         rotor_decay_(Scalar(1) / model.Tr()),
@@ -87,7 +77,7 @@ class DriftCompensatedFluxEstimator {
     const AlphaBeta<Scalar> mean_current{(last_current_.alpha + current.alpha) / Scalar(2),
                                          (last_current_.beta + current.beta) / Scalar(2)};
     const AlphaBeta<Scalar> start_reference = reference(last_current_);
-    if (correction_ == FluxCorrection::kCurrentModel) advance_current_model(mean_current, speed);
+    advance_current_model(mean_current, speed);
     const AlphaBeta<Scalar> end_reference = reference(current);
     const AlphaBeta<Scalar> mean_reference{(start_reference.alpha + end_reference.alpha) / 2,
                                            (start_reference.beta + end_reference.beta) / 2};
@@ -108,13 +98,12 @@ class DriftCompensatedFluxEstimator {
             flux_gain_ * (stator_flux_.beta - leakage_inductance_ * last_current_.beta)};
   }
   AlphaBeta<Scalar> primary_flux() const { return stator_flux_; }
-  /// The current model's own secondary flux (eqs 3-4) [Wb]; zero with kLowPass.
+  /// The current model's own secondary flux (eqs 3-4) [Wb].
   AlphaBeta<Scalar> current_model_secondary_flux() const { return current_model_flux_; }
 
  private:
-  /// lambda_s_ref = sigma Ls i + (Lm/Lr) lambda_r_cm, or 0 for the plain low-pass.
+  /// lambda_s_ref = sigma Ls i + (Lm/Lr) lambda_r_cm.
   AlphaBeta<Scalar> reference(AlphaBeta<Scalar> current) const {
-    if (correction_ == FluxCorrection::kLowPass) return {};
     return {leakage_inductance_ * current.alpha + current_model_flux_.alpha / flux_gain_,
             leakage_inductance_ * current.beta + current_model_flux_.beta / flux_gain_};
   }
@@ -137,7 +126,6 @@ class DriftCompensatedFluxEstimator {
                            e_re * z_im + e_im * z_re + g_re * u_im + g_im * u_re};
   }
 
-  FluxCorrection correction_ = FluxCorrection::kCurrentModel;
   Scalar Rs_{}, flux_gain_{}, leakage_inductance_{}, rotor_decay_{}, current_to_flux_{};
   Scalar electrical_rad_per_m_{}, Ts_{};
   Scalar corrector_decay_ = Scalar(1), corrector_gain_{};

@@ -92,8 +92,7 @@ void defaults(Scenario& s) {
   p.prediction_steps = 3;
   p.step_multiples = {1, 1, 1};
   p.Q = 1e3;
-  p.Pi = 0.5;
-  p.K = 1.5;
+  p.objective = PaperObjective<double>{0.5, 1.5, PaperObjective<double>{}.integral_limit};
   p.current_max = 300;
   s.controller = p;
   s.current_weight = 1e-4;
