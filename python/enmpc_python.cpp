@@ -382,7 +382,8 @@ class Controller {
 
   void reset(int previous, double integral_error) {
     if (previous < 0 || previous > 7) fail("previous: a switch state index 0..7");
-    enmpc_reset(c_, static_cast<uint8_t>(previous), integral_error);
+    if (enmpc_reset(c_, static_cast<uint8_t>(previous), integral_error) != ENMPC_OK)
+      fail(enmpc_message(c_));
   }
 
   double Ts() const { return params_.Ts; }
@@ -468,9 +469,11 @@ the bad field.)")
            R"(One sampling instant: measured currents [A] and speed [m/s], reference w [m/s] (one
 value, or one per entry of reference_times), flux [Wb] if flux_source is "given", load [N] if
 load_measured. Returns a dict: switch_state (index into U, eq 10), legs, cost, nodes,
-limits_hit, budget_exhausted, fault.)")
+limits_hit, budget_exhausted, fault. A non-finite current or one beyond 10 x current_max is a
+sensor fault for that step (fault = True); the estimator skips it and bridges the gap.)")
       .def("reset", &Controller::reset, py::arg("previous") = 6, py::arg("integral_error") = 0.0,
-           "Restart from switch state `previous` and integrated error E.")
+           "Restart from switch state `previous` (0..7) and integrated error E (finite); "
+           "ValueError otherwise.")
       .def_property_readonly("reference_times", &Controller::reference_times,
                              "Periods after k at which step() wants the reference w.")
       .def_property_readonly("Ts", &Controller::Ts, "Sampling period [s].")

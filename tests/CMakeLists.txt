@@ -59,6 +59,9 @@ foreach(lib enmpc_c enmpc_c_float)
   target_compile_options(test_${lib} PRIVATE -Wall -Wextra -Werror -pedantic)
   add_test(NAME test_${lib} COMMAND test_${lib})
 endforeach()
+# The C interface's estimator under bad current samples, in a closed loop on the simulated LIM.
+enmpc_add_test(test_capi_estimator test_capi_estimator.cpp)
+target_link_libraries(test_capi_estimator PRIVATE enmpc::c)
 # float32 decisions and closed loop against double (issue 13).
 enmpc_add_test(test_float_precision test_float_precision.cpp)
 target_include_directories(test_float_precision PRIVATE ${PROJECT_SOURCE_DIR}/bench)

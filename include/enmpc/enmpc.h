@@ -34,6 +34,10 @@ typedef double enmpc_real;
 #define ENMPC_MAX_PREDICTION_STEPS 16
 /** Entries of enmpc_measurements.w: w(k) and the end of every prediction step, plus a delay. */
 #define ENMPC_MAX_REFERENCES (ENMPC_MAX_PREDICTION_STEPS + 2)
+/** A measured current whose magnitude exceeds this many times params.current_max (500 A for the
+ * paper's 50 A limit), or that is not finite, is taken for a sensor fault, not for the
+ * machine's current: enmpc_step() faults that step and its flux estimator skips the sample. */
+#define ENMPC_CURRENT_PLAUSIBILITY 10
 
 typedef enum enmpc_status {
   ENMPC_OK = 0,
@@ -145,20 +149,27 @@ enmpc_status enmpc_init(void* memory, size_t size, enmpc_controller** controller
  * field and what is allowed. */
 enmpc_status enmpc_configure(enmpc_controller* controller, const enmpc_params* params);
 
-/** One line about the last enmpc_configure(): "ok" or what is wrong (static storage). */
+/** One line about the last enmpc_configure() or refused enmpc_reset(): "ok" or what is wrong
+ * (static storage). */
 const char* enmpc_message(const enmpc_controller* controller);
 
 /** Back to a start: switch state `previous` held (index into U, 6 = all lower switches on),
  * integrated error E = `integral_error`; the flux estimator restarts from zero flux at the
- * current of the next step. */
-void enmpc_reset(enmpc_controller* controller, uint8_t previous, enmpc_real integral_error);
+ * current of the next step. Returns ENMPC_ERROR_PARAMS and changes nothing if `previous` is
+ * not 0..7 or `integral_error` is not finite (enmpc_message() says which);
+ * ENMPC_ERROR_NOT_CONFIGURED before a successful enmpc_configure(). */
+enmpc_status enmpc_reset(enmpc_controller* controller, uint8_t previous, enmpc_real integral_error);
 
 /** Number of entries of enmpc_measurements.w read, and the time of entry i in periods. */
 int enmpc_reference_count(const enmpc_controller* controller);
 int enmpc_reference_time(const enmpc_controller* controller, int i);
 
 /** One sampling instant. Always fills `decision` with a valid switch state; returns
- * ENMPC_ERROR_NOT_CONFIGURED (with decision->fault = 1) when not configured. */
+ * ENMPC_ERROR_NOT_CONFIGURED (with decision->fault = 1) when not configured. Unusable
+ * measurements (non-finite values, a current beyond ENMPC_CURRENT_PLAUSIBILITY) give the zero
+ * vector with decision->fault = 1 for that step; the built-in estimator does not integrate such
+ * a current sample and integrates the periods it missed at the next usable one, so the steps
+ * after it decide as before. */
 enmpc_status enmpc_step(enmpc_controller* controller, const enmpc_measurements* measurements,
                         enmpc_decision* decision);
 

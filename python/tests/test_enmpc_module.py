@@ -180,3 +180,34 @@ def test_controller_refuses_bad_tradeoff_params_naming_the_field():
         enmpc.Controller({"current_weight": float("nan")})
     with pytest.raises(ValueError, match="params.prediction_steps"):
         enmpc.Controller({"prediction_steps": 3})
+
+
+def test_controller_rejects_a_bad_current_sample_for_one_step_and_uses_later_ones():
+    # The paper's experiment through the C interface's own estimator: one NaN, infinite or
+    # 1000 A current sample is a fault for its step only; the estimate is not poisoned.
+    duration, glitch_step = 0.3, 1500
+    for glitch in (float("nan"), float("inf"), 1000.0):
+        plant = enmpc.Plant(None, duration=duration)
+        controller = enmpc.Controller({})
+        faults, limits_hit_after = 0, 0
+        for k in range(plant.steps):
+            x = plant.state
+            t = k * plant.Ts
+            w = [plant.reference(t + n * plant.Ts) for n in controller.reference_times]
+            i_alpha = glitch if k == glitch_step else x["i_alpha"]
+            d = controller.step(i_alpha, x["i_beta"], x["v"], w)
+            faults += d["fault"]
+            if k > glitch_step:
+                limits_hit_after += d["limits_hit"]
+            plant.advance(d["switch_state"], plant.load(t))
+        assert faults == 1, glitch
+        assert limits_hit_after == 0, glitch
+        assert abs(plant.state["v"] - 2.0) < 0.02, glitch
+
+
+def test_controller_reset_refuses_non_finite_values():
+    controller = enmpc.Controller({})
+    for bad in (float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="integral_error"):
+            controller.reset(6, bad)
+    controller.reset(6, 12.5)

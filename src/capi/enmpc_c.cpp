@@ -5,7 +5,9 @@
 
 #include "enmpc/enmpc.h"
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <new>
 
 #include "enmpc/control/enmpc.hpp"
@@ -25,9 +27,15 @@ struct enmpc_controller {
   bool configured = false;
   bool estimator_started = false;  // the estimator has seen its first current
   enmpc_flux_source flux_source = ENMPC_FLUX_ESTIMATED;
+  // |i|^2 beyond which a current sample is a sensor fault [A^2] (ENMPC_CURRENT_PLAUSIBILITY).
+  Real current_bound_sq = Real(0);
+  // Periods since the estimator's last usable sample, and the integral of the voltage applied
+  // over them [V s]: the next usable sample integrates them in one step.
+  std::uint32_t skipped_periods = 0;
+  enmpc::AlphaBeta<Real> skipped_voltage_integral{};
   enmpc::LimEnmpc<Real> controller{};
   enmpc::VoltageModelFluxEstimator<Real> estimator{};
-  char message[256] = "not configured";  // the longest: the trade-off fields, ~235 bytes
+  char message[256] = "not configured";  // the longest: the trade-off fields, ~120 bytes
 };
 
 namespace {
@@ -221,9 +229,11 @@ enmpc_status enmpc_configure(enmpc_controller* c, const enmpc_params* params) {
     return fail("params", "rejected by the controller");
   c->estimator = enmpc::VoltageModelFluxEstimator<Real>(model, core.Ts);  // eq 15
   c->flux_source = static_cast<enmpc_flux_source>(params->flux_source);
+  const Real bound = Real(ENMPC_CURRENT_PLAUSIBILITY) * core.current_max;  // [A]
+  c->current_bound_sq = bound * bound;
   c->configured = true;
-  copy_message(c->message, sizeof c->message, "params", "ok");
   enmpc_reset(c, enmpc::kZeroLow, Real(0));
+  copy_message(c->message, sizeof c->message, "params", "ok");
   return ENMPC_OK;
 }
 
@@ -231,10 +241,24 @@ const char* enmpc_message(const enmpc_controller* c) {
   return live(c) ? c->message : "not an initialised controller";
 }
 
-void enmpc_reset(enmpc_controller* c, uint8_t previous, enmpc_real integral_error) {
-  if (!live(c) || !c->configured) return;
+enmpc_status enmpc_reset(enmpc_controller* c, uint8_t previous, enmpc_real integral_error) {
+  if (!live(c)) return ENMPC_ERROR_NULL;
+  if (!c->configured) return ENMPC_ERROR_NOT_CONFIGURED;
+  if (previous >= enmpc::kSwitchStateCount) {
+    copy_message(c->message, sizeof c->message, "previous",
+                 "must be a switch state index 0..7 (eq 10); the controller is unchanged");
+    return ENMPC_ERROR_PARAMS;
+  }
+  if (!std::isfinite(integral_error)) {
+    copy_message(c->message, sizeof c->message, "integral_error",
+                 "must be a finite number; the controller is unchanged");
+    return ENMPC_ERROR_PARAMS;
+  }
   c->controller.reset(previous, integral_error);
   c->estimator_started = false;
+  c->skipped_periods = 0;
+  c->skipped_voltage_integral = {};
+  return ENMPC_OK;
 }
 
 int enmpc_reference_count(const enmpc_controller* c) {
@@ -256,21 +280,40 @@ enmpc_status enmpc_step(enmpc_controller* c, const enmpc_measurements* m, enmpc_
     return ENMPC_ERROR_NOT_CONFIGURED;
   }
   const enmpc::AlphaBeta<Real> current{m->i_alpha, m->i_beta};
-  if (c->flux_source == ENMPC_FLUX_ESTIMATED) {
-    if (!c->estimator_started) {
-      c->estimator.reset(current);  // zero primary flux at the first measured current
-      c->estimator_started = true;
+  // A current no machine on this drive can carry (non-finite, or beyond the plausibility bound)
+  // is a sensor fault: the step faults and the estimator does not integrate it.
+  const Real current_sq = current.alpha * current.alpha + current.beta * current.beta;
+  const bool usable = current_sq <= c->current_bound_sq;  // false for NaN and infinity
+  if (c->flux_source == ENMPC_FLUX_ESTIMATED && c->estimator_started) {
+    // The state applied over the period that just ended, as the simulator's estimator
+    // integrates it (its mean voltage over the period, eq 9).
+    const Real Ts = c->controller.params().Ts;
+    const auto applied = enmpc::SwitchingPattern<Real>::hold(c->controller.applied(), Ts);
+    const enmpc::AlphaBeta<Real> voltage =
+        applied.average_voltage(c->controller.converter().parameters().vdc);
+    if (!usable) {
+      c->skipped_voltage_integral.alpha += Ts * voltage.alpha;
+      c->skipped_voltage_integral.beta += Ts * voltage.beta;
+      ++c->skipped_periods;
+    } else if (c->skipped_periods == 0) {
+      c->estimator.update(voltage, current);
     } else {
-      // The state applied over the period that just ended, as the simulator's estimator
-      // integrates it (its mean voltage over the period, eq 9).
-      const Real Ts = c->controller.params().Ts;
-      const auto applied = enmpc::SwitchingPattern<Real>::hold(c->controller.applied(), Ts);
-      c->estimator.update(applied.average_voltage(c->controller.converter().parameters().vdc),
-                          current);
+      // The periods of the unusable samples and this one: their mean voltage over their time.
+      const Real dt = Ts * Real(c->skipped_periods + 1);
+      const enmpc::AlphaBeta<Real> mean{
+          (c->skipped_voltage_integral.alpha + Ts * voltage.alpha) / dt,
+          (c->skipped_voltage_integral.beta + Ts * voltage.beta) / dt};
+      c->estimator.update(mean, current, dt);
+      c->skipped_periods = 0;
+      c->skipped_voltage_integral = {};
     }
+  } else if (c->flux_source == ENMPC_FLUX_ESTIMATED && usable) {
+    c->estimator.reset(current);  // zero primary flux at the first usable current
+    c->estimator_started = true;
   }
   enmpc::EnmpcInput<Real> input{};
-  input.measured.i_alpha = m->i_alpha;
+  // An unusable sample reaches the controller as NaN: its fault path answers (a zero vector).
+  input.measured.i_alpha = usable ? m->i_alpha : std::numeric_limits<Real>::quiet_NaN();
   input.measured.i_beta = m->i_beta;
   input.measured.v = m->v;
   if (c->flux_source == ENMPC_FLUX_ESTIMATED) {

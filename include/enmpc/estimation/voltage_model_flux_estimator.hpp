@@ -29,9 +29,15 @@ class VoltageModelFluxEstimator {
   /// Advances one period: `voltage` [V] was applied over it (constant, so its integral is
   /// exact), `current` [A] is measured at its end (trapezoidal rule for the Rs i_s term).
   void update(AlphaBeta<Scalar> voltage, AlphaBeta<Scalar> current) {
-    const Scalar half = Ts_ / Scalar(2);
-    stator_flux_.alpha += Ts_ * voltage.alpha - Rs_ * half * (last_current_.alpha + current.alpha);
-    stator_flux_.beta += Ts_ * voltage.beta - Rs_ * half * (last_current_.beta + current.beta);
+    update(voltage, current, Ts_);
+  }
+
+  /// Advances `dt` [s] (several periods, when the samples between were unusable): `voltage`
+  /// [V] is the mean applied over it, `current` [A] is measured at its end.
+  void update(AlphaBeta<Scalar> voltage, AlphaBeta<Scalar> current, Scalar dt) {
+    const Scalar half = dt / Scalar(2);
+    stator_flux_.alpha += dt * voltage.alpha - Rs_ * half * (last_current_.alpha + current.alpha);
+    stator_flux_.beta += dt * voltage.beta - Rs_ * half * (last_current_.beta + current.beta);
     last_current_ = current;
   }
 
