@@ -20,9 +20,9 @@
 #include "enmpc/enmpc.h"
 #include "enmpc/inverter/switch_state.hpp"
 #include "sim/column_trace.hpp"
+#include "sim/external_loop.hpp"
 #include "sim/metrics.hpp"
 #include "sim/one_line.hpp"
-#include "sim/external_loop.hpp"
 #include "sim/overrides.hpp"
 #include "sim/plugin_registry.hpp"
 #include "sim/scenario_file.hpp"
@@ -155,7 +155,8 @@ std::string text_of(const std::string& what, const py::handle& value) {
     for (const py::handle item : value) {
       if (!(py::isinstance<py::int_>(item) || py::isinstance<py::float_>(item)) ||
           py::isinstance<py::bool_>(item))
-        fail(fmt::format("{}: a list holds numbers only (got {})", what, std::string(py::repr(item))));
+        fail(fmt::format("{}: a list holds numbers only (got {})", what,
+                         std::string(py::repr(item))));
       text += fmt::format("{}{}", text.empty() ? "" : ",", item.cast<double>());
     }
     return text;
@@ -167,9 +168,19 @@ std::string text_of(const std::string& what, const py::handle& value) {
 // `settings` is a dict of any keys of a scenario file ({"controller.node_budget": 4000}), the
 // other keywords are `enmpc run` flags without the dashes.
 void apply(sim::ScenarioFile& file, const py::kwargs& overrides) {
-  std::vector<std::pair<std::string, std::string>> keys;
+  // As the CLI: the machine and the converter first (they set the units and the experiment the
+  // other keywords override), then the ENMPC objective (whose settings the others may give).
+  std::vector<std::pair<std::string, py::handle>> ordered;
+  for (const char* first : {"machine", "converter", "formulation"})
+    if (overrides.contains(first)) ordered.emplace_back(first, overrides[first]);
   for (const auto& kv : overrides) {
     const std::string name = py::str(kv.first);
+    if (name != "machine" && name != "converter" && name != "formulation")
+      ordered.emplace_back(name, kv.second);
+  }
+  std::vector<std::pair<std::string, std::string>> keys;
+  for (const auto& kv : ordered) {
+    const std::string& name = kv.first;
     if (name == "settings") {
       if (!py::isinstance<py::dict>(kv.second))
         fail("settings must be a dict of scenario keys, e.g. {\"controller.node_budget\": 4000}");
@@ -181,10 +192,11 @@ void apply(sim::ScenarioFile& file, const py::kwargs& overrides) {
     }
     const std::string flag = flag_of(name);
     if (sim::numbers_with_flag(flag).empty() && sim::choices_with_flag(flag).empty())
-      fail(fmt::format("unknown override {}: use the name of an `enmpc run` flag without the "
-                       "dashes, '-' written '_' (e.g. speed=0.1, nu=2), or settings={{KEY: "
-                       "VALUE}} for any key of a scenario file",
-                       name));
+      fail(
+          fmt::format("unknown override {}: use the name of an `enmpc run` flag without the "
+                      "dashes, '-' written '_' (e.g. speed=0.1, nu=2), or settings={{KEY: "
+                      "VALUE}} for any key of a scenario file",
+                      name));
     if (!sim::numbers_with_flag(flag).empty() &&
         (py::isinstance<py::bool_>(kv.second) ||
          !(py::isinstance<py::int_>(kv.second) || py::isinstance<py::float_>(kv.second) ||
@@ -262,7 +274,6 @@ class Controller {
                                         "integral_limit",
                                         "flux_max",
                                         "current_max",
-                                        "integral_prediction",
                                         "load_measured",
                                         "reference_preview",
                                         "computation_delay",
@@ -271,9 +282,6 @@ class Controller {
                                         "formulation",
                                         "flux_weight",
                                         "flux_reference",
-                                        "flux_time",
-                                        "terminal_weight",
-                                        "cost_to_go_time",
                                         "load_observer_time",
                                         "offset_time",
                                         "current_weight"};
@@ -299,6 +307,19 @@ class Controller {
         fail(fmt::format("params.formulation: must be \"paper\" or \"tradeoff\" (got {})", f));
       p.formulation = f == "tradeoff" ? ENMPC_FORMULATION_TRADEOFF : ENMPC_FORMULATION_PAPER;
     }
+    // The settings of the other objective are refused, as the settings table refuses them.
+    const bool tradeoff = p.formulation == ENMPC_FORMULATION_TRADEOFF;
+    const std::vector<const char*> other_objective =
+        tradeoff ? std::vector<const char*>{"Pi", "K", "integral_limit"}
+                 : std::vector<const char*>{"flux_weight", "flux_reference", "load_observer_time",
+                                            "offset_time"};
+    for (const char* key : other_objective)
+      if (given.contains(key))
+        fail(
+            fmt::format("params.{}: a setting of the {} formulation (formulation = \"{}\"); this "
+                        "controller's formulation is {}",
+                        key, tradeoff ? "paper" : "tradeoff", tradeoff ? "paper" : "tradeoff",
+                        tradeoff ? "tradeoff" : "paper"));
     // The default schedule of the horizon, formulation and Ts, unless one is given.
     enmpc_default_schedule(&p);
     if (given.contains("prediction_steps") &&
@@ -330,8 +351,6 @@ class Controller {
     p.integral_limit = number(given, "integral_limit", p.integral_limit);
     p.flux_max = number(given, "flux_max", p.flux_max);
     p.current_max = number(given, "current_max", p.current_max);
-    if (given.contains("integral_prediction"))
-      p.integral_prediction = given["integral_prediction"].cast<int>();
     if (given.contains("load_measured")) p.load_measured = given["load_measured"].cast<bool>();
     if (given.contains("reference_preview"))
       p.reference_preview = given["reference_preview"].cast<bool>();
@@ -346,9 +365,6 @@ class Controller {
     }
     p.flux_weight = number(given, "flux_weight", p.flux_weight);
     p.flux_reference = number(given, "flux_reference", p.flux_reference);
-    p.flux_time = number(given, "flux_time", p.flux_time);
-    p.terminal_weight = number(given, "terminal_weight", p.terminal_weight);
-    p.cost_to_go_time = number(given, "cost_to_go_time", p.cost_to_go_time);
     p.load_observer_time = number(given, "load_observer_time", p.load_observer_time);
     p.offset_time = number(given, "offset_time", p.offset_time);
     p.current_weight = number(given, "current_weight", p.current_weight);
@@ -391,7 +407,8 @@ class Controller {
 
   void reset(int previous, double integral_error) {
     if (previous < 0 || previous > 7) fail("previous: a switch state index 0..7");
-    enmpc_reset(c_, static_cast<uint8_t>(previous), integral_error);
+    if (enmpc_reset(c_, static_cast<uint8_t>(previous), integral_error) != ENMPC_OK)
+      fail(enmpc_message(c_));
   }
 
   double Ts() const { return params_.Ts; }
@@ -411,9 +428,10 @@ class PlantLoop {
     sim::ScenarioFile file = scenario_from(scenario);
     apply(file, overrides);
     if (file.runs.size() != 1)
-      fail(fmt::format("Plant takes a scenario with one controller (its period is the loop's); "
-                       "this one has {}",
-                       file.runs.size()));
+      fail(
+          fmt::format("Plant takes a scenario with one controller (its period is the loop's); "
+                      "this one has {}",
+                      file.runs.size()));
     scenario_ = file.runs.front();
     loop_ = sim::make_external_loop(scenario_);
   }
@@ -473,12 +491,13 @@ with several controllers gives a list of these. Raises ValueError with the CLI's
 
 params: a dict of enmpc_params fields; missing ones take the paper's values (Section IV-A,
 Table 2): model (dict of Rs, Rr, Ls, Lr, Lm, h, M, D, np), vdc, Ts, control_horizon,
-step_multiples (default: the schedule of the horizon, formulation and Ts), Q, Pi, K, P,
-integral_limit, flux_max, current_max, integral_prediction (0, 1, 2), load_measured,
+step_multiples (default: the schedule of the horizon, formulation and Ts), Q, P, flux_max,
+current_max, load_measured,
 reference_preview, computation_delay, node_budget (0 = exact), flux_source ("estimated":
 built-in eq 15 estimator, or "given"), formulation ("paper": objective 13, or "tradeoff"),
-flux_weight, flux_reference, flux_time, terminal_weight, cost_to_go_time, load_observer_time,
-offset_time (read with "tradeoff" only), current_weight (Q_i, both). Raises ValueError naming
+Pi, K, integral_limit (with "paper" only), flux_weight, flux_reference, load_observer_time,
+offset_time (with "tradeoff" only: the other formulation's keys are refused), current_weight
+(Q_i, both). Raises ValueError naming
 the bad field.)")
       .def(py::init<const py::dict&>(), py::arg("params") = py::dict())
       .def("step", &Controller::step, py::arg("i_alpha"), py::arg("i_beta"), py::arg("v"),
@@ -487,9 +506,11 @@ the bad field.)")
            R"(One sampling instant: measured currents [A] and speed [m/s], reference w [m/s] (one
 value, or one per entry of reference_times), flux [Wb] if flux_source is "given", load [N] if
 load_measured. Returns a dict: switch_state (index into U, eq 10), legs, cost, nodes,
-limits_hit, budget_exhausted, fault.)")
+limits_hit, budget_exhausted, fault. A non-finite current or one beyond 10 x current_max is a
+sensor fault for that step (fault = True); the estimator skips it and bridges the gap.)")
       .def("reset", &Controller::reset, py::arg("previous") = 6, py::arg("integral_error") = 0.0,
-           "Restart from switch state `previous` and integrated error E.")
+           "Restart from switch state `previous` (0..7) and integrated error E (finite); "
+           "ValueError otherwise.")
       .def_property_readonly("reference_times", &Controller::reference_times,
                              "Periods after k at which step() wants the reference w.")
       .def_property_readonly("Ts", &Controller::Ts, "Sampling period [s].")

@@ -15,7 +15,6 @@
 #include "enmpc/control/dtc.hpp"
 #include "enmpc/control/enmpc.hpp"
 #include "enmpc/control/foc.hpp"
-#include "enmpc/control/generic_enmpc.hpp"
 #include "enmpc/estimation/drift_compensated_flux_estimator.hpp"
 #include "enmpc/estimation/voltage_model_flux_estimator.hpp"
 #include "enmpc/inverter/npc3_converter.hpp"
@@ -54,14 +53,14 @@ TEST(NoHeap, EnmpcStepNu1To3) {
     set_default_schedule(p);
     for (int delay = 0; delay <= 1; ++delay) {
       p.computation_delay = delay;
-      Enmpc<double> controller(p);  // setup
+      LimEnmpc<double> controller(p);  // setup
       EnmpcInput<double> input;
       input.w.fill(2.0);
       CountAllocations count;
       for (int k = 0; k < 300; ++k) {
         input.measured = measured(k);
         if (k % 50 == 49) input.measured.v = std::numeric_limits<double>::quiet_NaN();
-        input.load_force = k % 2 ? 350.0 : 500.0;
+        input.load = k % 2 ? 350.0 : 500.0;
         (void)controller.step(input);
       }
       EXPECT_EQ(count.allocations(), 0u) << "Nu " << nu << " delay " << delay;
@@ -73,7 +72,7 @@ TEST(NoHeap, EnmpcStepWithNodeBudgetAndInfeasibleStart) {
   EnmpcParams<double> p;
   p.control_horizon = 2;
   p.node_budget = 40;
-  Enmpc<double> controller(p);
+  LimEnmpc<double> controller(p);
   EnmpcInput<double> input;
   input.w.fill(2.0);
   input.measured = {60.0, 0.0, 0.5, 0.0, 0.0};  // beyond both limits: least-violating path
@@ -98,9 +97,7 @@ TEST(NoHeap, DtcAndFocStep) {
 TEST(NoHeap, FluxEstimatorUpdates) {
   const LimParameters<double> m;
   VoltageModelFluxEstimator<double> voltage_model(m, 1e-4);
-  DriftCompensationParams<double> low_pass;
-  low_pass.correction = FluxCorrection::kLowPass;
-  DriftCompensatedFluxEstimator<double> lp(m, 1e-4, low_pass);
+
   DriftCompensatedFluxEstimator<double> cm(m, 1e-4, DriftCompensationParams<double>{});
   double sum = 0;
   CountAllocations count;
@@ -108,10 +105,9 @@ TEST(NoHeap, FluxEstimatorUpdates) {
     const LimState<double> x = measured(k);
     const AlphaBeta<double> v{k % 3 ? 266.0 : -133.0, k % 2 ? 230.0 : 0.0};
     voltage_model.update(v, {x.i_alpha, x.i_beta});
-    (void)lp.update(v, {x.i_alpha, x.i_beta}, x.v);
+
     (void)cm.update(v, {x.i_alpha, x.i_beta}, x.v);
-    sum +=
-        voltage_model.secondary_flux().alpha + lp.secondary_flux().beta + cm.secondary_flux().alpha;
+    sum += voltage_model.secondary_flux().alpha + cm.secondary_flux().alpha;
   }
   EXPECT_EQ(count.allocations(), 0u);
   EXPECT_TRUE(std::isfinite(sum));
@@ -148,21 +144,16 @@ void expect_loop_steps_allocate_nothing(sim::Scenario s) {
   ASSERT_FALSE(sim::simulate(s, &sink).failed) << s.label;
   EXPECT_EQ(sink.allocations, 0u) << s.label;
   EXPECT_TRUE(std::isfinite(sink.checksum));
-  // The loop moved the motor (ENMPC on the low-pass estimate does not follow the reference from
-  // standstill, docs/HARDENING.md: it runs the mover backwards).
+  // The loop moved the motor.
   EXPECT_GT(std::abs(sink.speed), 0.1) << s.label << ": the loop did not run the motor";
 }
 
 TEST(NoHeap, SimulatorStepEveryController) {
   for (const char* controller : {"enmpc", "dtc", "foc"}) {
-    for (const char* estimator : {"voltage-model", "low-pass", "current-model-blend"}) {
+    for (const char* estimator : {"voltage-model", "current-model-blend"}) {
       sim::Scenario s;
       s.controller = {controller, {}};
       s.controller.set("flux_estimator", estimator);
-      // The trade-off formulation does not start from rest on the low-pass estimate
-      // (studies/tradeoff/README.md); this test is about allocations, so it runs objective (13)
-      // there.
-      if (s.controller.type == "enmpc") s.controller.set("formulation", "paper");
       s.label = std::string(controller) + " " + estimator;
       expect_loop_steps_allocate_nothing(s);
     }
@@ -190,17 +181,18 @@ TEST(NoHeap, SimulateAllocatesOnlyAtSetup) {
 }
 
 TEST(NoHeap, GenericEnmpcOnNpc3StepNu1To3) {
-  using Controller = GenericEnmpc<LimMachine<double>, Npc3Converter<double>>;
+  using Controller = Enmpc<LimMachine<double>, Npc3Converter<double>>;
   for (int nu = 1; nu <= 3; ++nu)
     for (int delay = 0; delay <= 1; ++delay) {
       EnmpcParams<double> p;
       p.control_horizon = nu;
       set_default_schedule(p);
       p.computation_delay = delay;
+      p.neutral_point_weight = 100;
+      p.current_weight = 1e-3;
       Controller controller;  // setup
-      ASSERT_EQ(
-          controller.configure(p, LimMachine<double>(p.model), Npc3Converter<double>{}, 100, 1e-3),
-          Error::kNone);
+      ASSERT_EQ(controller.configure(p, LimMachine<double>(), Npc3Converter<double>{}),
+                Error::kNone);
       Controller::Input input;
       input.w.fill(2.0);
       CountAllocations count;

@@ -396,7 +396,7 @@ TEST(PluginTables, AKeyAPlugInDoesNotReadIsRefusedInOneLine) {
        "controller.Pi is read with formulation = \"paper\" only"},
       {"lim", "2l", "enmpc", nullptr, "controller.flux_weight", "1",
        "controller.flux_weight is read with formulation = \"tradeoff\" only"},
-      {"pmsm", "2l", "enmpc", nullptr, "controller.flux_estimator", "low-pass",
+      {"pmsm", "2l", "enmpc", nullptr, "controller.flux_estimator", "current-model-blend",
        "controller.flux_estimator is read on a machine with a flux estimator (the LIM family, "
        "induction) only"},
       {"lim", "2l", "enmpc", nullptr, "controller.neutral_point_weight", "50",

@@ -84,7 +84,7 @@ flux_source = "true"
   // The settings the run resolves: the plant's, and the controller's as its loop gets them.
   EXPECT_NEAR(find_number("plant.Rs", s)->get(s), 1.5 * 5.3685, 1e-12);
   const EnmpcSettings c = enmpc_settings(s);
-  EXPECT_NEAR(c.params.model.Rs, 5.3685, 1e-12);
+  EXPECT_NEAR(c.model.Rs, 5.3685, 1e-12);
   EXPECT_EQ(s.plant_substeps, 20);
   EXPECT_EQ(effective_limits(s).current_max, 40);
   EXPECT_EQ(c.params.current_max, 40);
@@ -102,6 +102,40 @@ TEST(ScenarioFile, EchoedStringsKeepTheMessageOnOneLine) {
             "bad.toml:2: controller[0].type: must be enmpc, dtc, foc or lmpc (got a\\nb)");
   EXPECT_EQ(error_of("[[controller]]\ntype = \"enmpc\"\nload_knowledge = \"x\\ty\"\n"),
             "bad.toml:3: controller[0].load_knowledge: must be none or measured (got x\\ty)");
+}
+
+// Settings whose meaning depends on the objective are the objective's own: one of the other
+// formulation is refused naming the key and its formulation, whatever the order of the keys.
+TEST(ScenarioFile, ASettingOfTheOtherFormulationIsRefused) {
+  EXPECT_EQ(error_of("[[controller]]\ntype = \"enmpc\"\nformulation = \"tradeoff\"\nPi = 3\n"),
+            "bad.toml:1: controller[0]: controller.Pi is read with formulation = \"paper\" only");
+  EXPECT_EQ(error_of("[[controller]]\ntype = \"enmpc\"\nflux_weight = 3\n"),
+            "bad.toml:1: controller[0]: controller.flux_weight is read with formulation = "
+            "\"tradeoff\" only");
+  // flux_weight sorts before formulation: the objective is still applied first.
+  const std::string late = error_of(
+      "[[controller]]\ntype = \"enmpc\"\nflux_weight = 3e6\nformulation = "
+      "\"tradeoff\"\nK = 1\n");
+  EXPECT_NE(late.find("controller.K is read with formulation = \"paper\" only"), std::string::npos)
+      << late;
+  ScenarioFile file;
+  std::string error;
+  ASSERT_TRUE(parse_scenario(
+      "[[controller]]\ntype = \"enmpc\"\nflux_weight = 3e6\nformulation = \"tradeoff\"\n",
+      "ok.toml", file, error))
+      << error;
+  const EnmpcSettings settings = enmpc_settings(file.runs[0]);
+  ASSERT_NE(settings.params.tradeoff_objective(), nullptr);
+  EXPECT_EQ(settings.params.tradeoff_objective()->flux_weight, 3e6);
+  // The rejected settings are no keys at all.
+  for (const char* key : {"terminal_weight = 0.5", "cost_to_go_time = 1e-3", "flux_time = 1e-3",
+                          "integral_prediction = \"frozen\""}) {
+    const std::string e = error_of(std::string("[[controller]]\ntype = \"enmpc\"\n") + key + "\n");
+    EXPECT_NE(e.find("is not a parameter of controller enmpc"), std::string::npos) << e;
+  }
+  EXPECT_EQ(error_of("[[controller]]\ntype = \"enmpc\"\nflux_estimator = \"low-pass\"\n"),
+            "bad.toml:3: controller[0].flux_estimator: must be voltage-model or "
+            "current-model-blend (got low-pass)");
 }
 
 TEST(ScenarioFile, ErrorsNameFileLineAndKey) {

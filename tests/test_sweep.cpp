@@ -205,7 +205,7 @@ spread = 0.2
     }
     EXPECT_DOUBLE_EQ(value_of(p, "plant.Rs"), nominal.Rs * p.factors[0]);
     // The controller keeps Table 2.
-    EXPECT_EQ(enmpc_settings(p.scenario).params.model.Rs, nominal.Rs);
+    EXPECT_EQ(enmpc_settings(p.scenario).model.Rs, nominal.Rs);
     invalid += !p.invalid.empty();
     // Common random numbers: design 1 and the other controllers meet the same plants.
     EXPECT_EQ(value_of(sweep_point(spec, 200 + id), "plant.Lm"), value_of(p, "plant.Lm"));

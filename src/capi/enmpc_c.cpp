@@ -1,10 +1,13 @@
-// The C interface of include/enmpc/enmpc.h: a thin adapter of enmpc_params onto EnmpcParams
-// and of one step onto Enmpc::step with the voltage-model flux estimator (eq 15), laid out in
-// the caller's memory. No heap, no exceptions, no I/O: it builds for bare-metal Cortex-M.
+// The C interface of include/enmpc/enmpc.h: a thin adapter of enmpc_params onto EnmpcParams,
+// the LIM model and the two-level inverter, and of one step onto LimEnmpc::step with the
+// voltage-model flux estimator (eq 15), laid out in the caller's memory. No heap, no
+// exceptions, no I/O: it builds for bare-metal Cortex-M.
 
 #include "enmpc/enmpc.h"
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <new>
 
 #include "enmpc/control/enmpc.hpp"
@@ -24,9 +27,15 @@ struct enmpc_controller {
   bool configured = false;
   bool estimator_started = false;  // the estimator has seen its first current
   enmpc_flux_source flux_source = ENMPC_FLUX_ESTIMATED;
-  enmpc::Enmpc<Real> controller{};
+  // |i|^2 beyond which a current sample is a sensor fault [A^2] (ENMPC_CURRENT_PLAUSIBILITY).
+  Real current_bound_sq = Real(0);
+  // Periods since the estimator's last usable sample, and the integral of the voltage applied
+  // over them [V s]: the next usable sample integrates them in one step.
+  std::uint32_t skipped_periods = 0;
+  enmpc::AlphaBeta<Real> skipped_voltage_integral{};
+  enmpc::LimEnmpc<Real> controller{};
   enmpc::VoltageModelFluxEstimator<Real> estimator{};
-  char message[256] = "not configured";  // the longest: the trade-off fields, ~235 bytes
+  char message[256] = "not configured";  // the longest: the trade-off fields, ~120 bytes
 };
 
 namespace {
@@ -45,10 +54,6 @@ const char* field_of(enmpc::Error error) {
   switch (error) {
     case E::kNone:
       return "params";
-    case E::kEnmpcModel:
-      return "params.model";
-    case E::kEnmpcNonPositiveVdc:
-      return "params.vdc";
     case E::kEnmpcNonPositiveTs:
       return "params.Ts";
     case E::kEnmpcControlHorizonRange:
@@ -66,8 +71,7 @@ const char* field_of(enmpc::Error error) {
     case E::kEnmpcDelayRange:
       return "params.computation_delay";
     case E::kEnmpcTradeoffSetting:
-      return "params.flux_weight/flux_reference/flux_time/terminal_weight/cost_to_go_time/"
-             "load_observer_time/offset_time";
+      return "params.flux_weight/flux_reference/load_observer_time/offset_time";
     case E::kEnmpcCurrentWeight:
       return "params.current_weight";
     default:
@@ -75,23 +79,21 @@ const char* field_of(enmpc::Error error) {
   }
 }
 
+enmpc::LimParameters<Real> model_of(const enmpc_params& c) {
+  return {c.model.Rs, c.model.Rr, c.model.Ls, c.model.Lr, c.model.Lm,
+          c.model.h,  c.model.M,  c.model.D,  c.model.np};
+}
+
 enmpc::EnmpcParams<Real> to_core(const enmpc_params& c) {
   enmpc::EnmpcParams<Real> p;
-  p.model = {c.model.Rs, c.model.Rr, c.model.Ls, c.model.Lr, c.model.Lm,
-             c.model.h,  c.model.M,  c.model.D,  c.model.np};
-  p.vdc = c.vdc;
   p.Ts = c.Ts;
   p.control_horizon = c.control_horizon;
   p.prediction_steps = c.prediction_steps;
   for (int j = 0; j < ENMPC_MAX_PREDICTION_STEPS; ++j) p.step_multiples[j] = c.step_multiples[j];
   p.Q = c.Q;
-  p.Pi = c.Pi;
-  p.K = c.K;
   for (int j = 0; j < ENMPC_MAX_CONTROL_HORIZON; ++j) p.P[j] = c.P[j];
-  p.integral_limit = c.integral_limit;
   p.flux_max = c.flux_max;
   p.current_max = c.current_max;
-  p.integral_prediction = static_cast<enmpc::IntegralPrediction>(c.integral_prediction);
   p.load_knowledge =
       c.load_measured ? enmpc::LoadKnowledge::kMeasured : enmpc::LoadKnowledge::kNone;
   p.reference_preview = c.reference_preview != 0;
@@ -99,48 +101,46 @@ enmpc::EnmpcParams<Real> to_core(const enmpc_params& c) {
   if (c.node_budget > 0) p.node_budget = c.node_budget;
   p.current_weight = c.current_weight;
   if (c.formulation == ENMPC_FORMULATION_TRADEOFF) {
-    p.formulation = enmpc::CostFormulation::kTradeoff;
-    p.flux_weight = c.flux_weight;
-    p.flux_reference = c.flux_reference;
-    p.flux_time = c.flux_time;
-    p.terminal_weight = c.terminal_weight;
-    p.cost_to_go_time = c.cost_to_go_time;
-    p.load_observer_time = c.load_observer_time;
-    p.offset_time = c.offset_time;
+    p.objective = enmpc::TradeoffObjective<Real>{c.flux_weight, c.flux_reference,
+                                                 c.load_observer_time, c.offset_time};
+  } else {
+    p.objective = enmpc::PaperObjective<Real>{c.Pi, c.K, c.integral_limit};
   }
   return p;
 }
 
-void from_core(const enmpc::EnmpcParams<Real>& p, enmpc_params& c) {
-  c.model = {p.model.Rs, p.model.Rr, p.model.Ls, p.model.Lr, p.model.Lm,
-             p.model.h,  p.model.M,  p.model.D,  p.model.np};
-  c.vdc = p.vdc;
+void from_core(const enmpc::EnmpcParams<Real>& p, const enmpc::LimParameters<Real>& m, Real vdc,
+               enmpc_params& c) {
+  c.model = {m.Rs, m.Rr, m.Ls, m.Lr, m.Lm, m.h, m.M, m.D, m.np};
+  c.vdc = vdc;
   c.Ts = p.Ts;
   c.control_horizon = p.control_horizon;
   c.prediction_steps = p.prediction_steps;
   for (int j = 0; j < ENMPC_MAX_PREDICTION_STEPS; ++j) c.step_multiples[j] = p.step_multiples[j];
   c.Q = p.Q;
-  c.Pi = p.Pi;
-  c.K = p.K;
   for (int j = 0; j < ENMPC_MAX_CONTROL_HORIZON; ++j) c.P[j] = p.P[j];
-  c.integral_limit = p.integral_limit;
   c.flux_max = p.flux_max;
   c.current_max = p.current_max;
-  c.integral_prediction = static_cast<int>(p.integral_prediction);
   c.load_measured = p.load_knowledge == enmpc::LoadKnowledge::kMeasured;
   c.reference_preview = p.reference_preview ? 1 : 0;
   c.computation_delay = p.computation_delay;
   c.node_budget = p.node_budget ? *p.node_budget : 0;
   c.flux_source = ENMPC_FLUX_ESTIMATED;
-  c.formulation = p.tradeoff() ? ENMPC_FORMULATION_TRADEOFF : ENMPC_FORMULATION_PAPER;
-  c.flux_weight = p.flux_weight;
-  c.flux_reference = p.flux_reference;
-  c.flux_time = p.flux_time;
-  c.terminal_weight = p.terminal_weight;
-  c.cost_to_go_time = p.cost_to_go_time;
-  c.load_observer_time = p.load_observer_time;
-  c.offset_time = p.offset_time;
   c.current_weight = p.current_weight;
+  // Both groups: the chosen objective's settings, the other's defaults.
+  c.formulation = p.tradeoff() ? ENMPC_FORMULATION_TRADEOFF : ENMPC_FORMULATION_PAPER;
+  const enmpc::PaperObjective<Real>* paper = p.paper_objective();
+  const enmpc::PaperObjective<Real> paper_settings = paper ? *paper : enmpc::PaperObjective<Real>{};
+  c.Pi = paper_settings.Pi;
+  c.K = paper_settings.K;
+  c.integral_limit = paper_settings.integral_limit;
+  const enmpc::TradeoffObjective<Real>* tradeoff = p.tradeoff_objective();
+  const enmpc::TradeoffObjective<Real> tradeoff_settings =
+      tradeoff ? *tradeoff : enmpc::TradeoffObjective<Real>{};
+  c.flux_weight = tradeoff_settings.flux_weight;
+  c.flux_reference = tradeoff_settings.flux_reference;
+  c.load_observer_time = tradeoff_settings.load_observer_time;
+  c.offset_time = tradeoff_settings.offset_time;
 }
 
 bool live(const enmpc_controller* c) {
@@ -173,7 +173,8 @@ size_t enmpc_memory_size(void) {
 void enmpc_default_params(enmpc_params* params) {
   if (params == nullptr) return;
   *params = enmpc_params{};
-  from_core(enmpc::EnmpcParams<Real>{}, *params);
+  from_core(enmpc::EnmpcParams<Real>{}, enmpc::LimParameters<Real>{},
+            enmpc::TwoLevelParameters<Real>{}.vdc, *params);
 }
 
 void enmpc_default_schedule(enmpc_params* params) {
@@ -182,7 +183,7 @@ void enmpc_default_schedule(enmpc_params* params) {
   p.control_horizon = params->control_horizon;
   p.Ts = params->Ts;
   if (params->formulation == ENMPC_FORMULATION_TRADEOFF)
-    p.formulation = enmpc::CostFormulation::kTradeoff;
+    p.objective = enmpc::TradeoffObjective<Real>{};
   enmpc::set_default_schedule(p);
   params->prediction_steps = p.prediction_steps;
   for (int j = 0; j < ENMPC_MAX_PREDICTION_STEPS; ++j)
@@ -208,25 +209,31 @@ enmpc_status enmpc_configure(enmpc_controller* c, const enmpc_params* params) {
     return ENMPC_ERROR_PARAMS;
   };
   // What EnmpcParams cannot hold out of range is checked here; the rest by validate().
-  if (params->integral_prediction < 0 || params->integral_prediction > 2)
-    return fail("params.integral_prediction", "must be 0 (scaled), 1 (per step) or 2 (frozen)");
+
   if (params->flux_source != ENMPC_FLUX_ESTIMATED && params->flux_source != ENMPC_FLUX_GIVEN)
     return fail("params.flux_source", "must be 0 (estimated) or 1 (given)");
   if (params->formulation != ENMPC_FORMULATION_PAPER &&
       params->formulation != ENMPC_FORMULATION_TRADEOFF)
     return fail("params.formulation", "must be 0 (paper, objective 13) or 1 (tradeoff)");
   const enmpc::EnmpcParams<Real> core = to_core(*params);
+  const enmpc::LimParameters<Real> model = model_of(*params);
+  const enmpc::TwoLevelParameters<Real> inverter{params->vdc};
+  if (const enmpc::Error e = model.validate(); e != enmpc::Error::kNone)
+    return fail("params.model", enmpc::describe(e));
+  if (const enmpc::Error e = inverter.validate(); e != enmpc::Error::kNone)
+    return fail("params.vdc", enmpc::describe(e));
   const enmpc::Error error = core.validate();
-  if (error == enmpc::Error::kEnmpcModel)
-    return fail("params.model", enmpc::describe(core.model.validate()));
   if (error != enmpc::Error::kNone) return fail(field_of(error), enmpc::describe(error));
-  if (c->controller.configure(core) != enmpc::Error::kNone)
+  if (c->controller.configure(core, enmpc::LimMachine<Real>(model),
+                              enmpc::TwoLevelConverter<Real>(inverter)) != enmpc::Error::kNone)
     return fail("params", "rejected by the controller");
-  c->estimator = enmpc::VoltageModelFluxEstimator<Real>(core.model, core.Ts);  // eq 15
+  c->estimator = enmpc::VoltageModelFluxEstimator<Real>(model, core.Ts);  // eq 15
   c->flux_source = static_cast<enmpc_flux_source>(params->flux_source);
+  const Real bound = Real(ENMPC_CURRENT_PLAUSIBILITY) * core.current_max;  // [A]
+  c->current_bound_sq = bound * bound;
   c->configured = true;
-  copy_message(c->message, sizeof c->message, "params", "ok");
   enmpc_reset(c, enmpc::kZeroLow, Real(0));
+  copy_message(c->message, sizeof c->message, "params", "ok");
   return ENMPC_OK;
 }
 
@@ -234,10 +241,24 @@ const char* enmpc_message(const enmpc_controller* c) {
   return live(c) ? c->message : "not an initialised controller";
 }
 
-void enmpc_reset(enmpc_controller* c, uint8_t previous, enmpc_real integral_error) {
-  if (!live(c) || !c->configured) return;
+enmpc_status enmpc_reset(enmpc_controller* c, uint8_t previous, enmpc_real integral_error) {
+  if (!live(c)) return ENMPC_ERROR_NULL;
+  if (!c->configured) return ENMPC_ERROR_NOT_CONFIGURED;
+  if (previous >= enmpc::kSwitchStateCount) {
+    copy_message(c->message, sizeof c->message, "previous",
+                 "must be a switch state index 0..7 (eq 10); the controller is unchanged");
+    return ENMPC_ERROR_PARAMS;
+  }
+  if (!std::isfinite(integral_error)) {
+    copy_message(c->message, sizeof c->message, "integral_error",
+                 "must be a finite number; the controller is unchanged");
+    return ENMPC_ERROR_PARAMS;
+  }
   c->controller.reset(previous, integral_error);
   c->estimator_started = false;
+  c->skipped_periods = 0;
+  c->skipped_voltage_integral = {};
+  return ENMPC_OK;
 }
 
 int enmpc_reference_count(const enmpc_controller* c) {
@@ -259,20 +280,40 @@ enmpc_status enmpc_step(enmpc_controller* c, const enmpc_measurements* m, enmpc_
     return ENMPC_ERROR_NOT_CONFIGURED;
   }
   const enmpc::AlphaBeta<Real> current{m->i_alpha, m->i_beta};
-  if (c->flux_source == ENMPC_FLUX_ESTIMATED) {
-    if (!c->estimator_started) {
-      c->estimator.reset(current);  // zero primary flux at the first measured current
-      c->estimator_started = true;
+  // A current no machine on this drive can carry (non-finite, or beyond the plausibility bound)
+  // is a sensor fault: the step faults and the estimator does not integrate it.
+  const Real current_sq = current.alpha * current.alpha + current.beta * current.beta;
+  const bool usable = current_sq <= c->current_bound_sq;  // false for NaN and infinity
+  if (c->flux_source == ENMPC_FLUX_ESTIMATED && c->estimator_started) {
+    // The state applied over the period that just ended, as the simulator's estimator
+    // integrates it (its mean voltage over the period, eq 9).
+    const Real Ts = c->controller.params().Ts;
+    const auto applied = enmpc::SwitchingPattern<Real>::hold(c->controller.applied(), Ts);
+    const enmpc::AlphaBeta<Real> voltage =
+        applied.average_voltage(c->controller.converter().parameters().vdc);
+    if (!usable) {
+      c->skipped_voltage_integral.alpha += Ts * voltage.alpha;
+      c->skipped_voltage_integral.beta += Ts * voltage.beta;
+      ++c->skipped_periods;
+    } else if (c->skipped_periods == 0) {
+      c->estimator.update(voltage, current);
     } else {
-      // The state applied over the period that just ended, as the simulator's estimator
-      // integrates it (its mean voltage over the period, eq 9).
-      const Real Ts = c->controller.params().Ts;
-      const auto applied = enmpc::SwitchingPattern<Real>::hold(c->controller.applied(), Ts);
-      c->estimator.update(applied.average_voltage(c->controller.params().vdc), current);
+      // The periods of the unusable samples and this one: their mean voltage over their time.
+      const Real dt = Ts * Real(c->skipped_periods + 1);
+      const enmpc::AlphaBeta<Real> mean{
+          (c->skipped_voltage_integral.alpha + Ts * voltage.alpha) / dt,
+          (c->skipped_voltage_integral.beta + Ts * voltage.beta) / dt};
+      c->estimator.update(mean, current, dt);
+      c->skipped_periods = 0;
+      c->skipped_voltage_integral = {};
     }
+  } else if (c->flux_source == ENMPC_FLUX_ESTIMATED && usable) {
+    c->estimator.reset(current);  // zero primary flux at the first usable current
+    c->estimator_started = true;
   }
-  enmpc::EnmpcInput<Real> input;
-  input.measured.i_alpha = m->i_alpha;
+  enmpc::EnmpcInput<Real> input{};
+  // An unusable sample reaches the controller as NaN: its fault path answers (a zero vector).
+  input.measured.i_alpha = usable ? m->i_alpha : std::numeric_limits<Real>::quiet_NaN();
   input.measured.i_beta = m->i_beta;
   input.measured.v = m->v;
   if (c->flux_source == ENMPC_FLUX_ESTIMATED) {
@@ -283,7 +324,7 @@ enmpc_status enmpc_step(enmpc_controller* c, const enmpc_measurements* m, enmpc_
     input.measured.lambda_alpha = m->lambda_alpha;
     input.measured.lambda_beta = m->lambda_beta;
   }
-  input.load_force = m->load_force;
+  input.load = m->load_force;
   const int count = c->controller.reference_count();
   for (int i = 0; i < count; ++i) input.w[i] = m->w[i];
   for (int i = count; i < ENMPC_MAX_REFERENCES; ++i) input.w[i] = m->w[count - 1];

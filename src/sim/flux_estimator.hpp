@@ -12,7 +12,6 @@ namespace enmpc::sim {
 // Which secondary-flux estimator runs beside a LIM-family controller.
 enum class FluxEstimatorKind {
   kVoltageModel,       // eq (15): pure integrator, nominal parameters
-  kLowPass,            // eq (15) with a low-pass-corrected integrator (drift-safe)
   kCurrentModelBlend,  // eq (15) corrected towards the current model, eqs 3-4 (drift-safe)
 };
 const char* flux_estimator_name(FluxEstimatorKind kind);

@@ -2,17 +2,17 @@
 
 #include <memory>
 
+#include "enmpc/inverter/npc3_converter.hpp"
 #include "enmpc_loop.hpp"
 
 namespace enmpc::sim {
 namespace {
 
-class Recorder final : public EnmpcInputProbe<double> {
+class Recorder final : public EnmpcInputProbe {
  public:
   explicit Recorder(std::vector<RecordedStep>& steps) : steps_(steps) {}
-  void before_step(const EnmpcInput<double>& input, double integral_error,
-                   SwitchIndex previous) override {
-    steps_.push_back({input, integral_error, previous});
+  void before_step(const EnmpcInput<double>& input, const LimEnmpc<double>& controller) override {
+    steps_.push_back({input, controller.integral_error(), controller.applied()});
   }
 
  private:
@@ -43,6 +43,12 @@ Scenario experiment(double speed, int control_horizon, CostFormulation formulati
   s.controller.set("nu", static_cast<double>(control_horizon));
   s.controller.set("pj", pj);
   return s;
+}
+
+SwitchIndex npc3_twin(SwitchIndex two_level) {
+  const SwitchVector s = kSwitchStates[two_level < kSwitchStateCount ? two_level : kZeroLow];
+  return npc3_index({static_cast<std::int8_t>(2 * s.u1 - 1), static_cast<std::int8_t>(2 * s.u2 - 1),
+                     static_cast<std::int8_t>(2 * s.u3 - 1)});
 }
 
 }  // namespace enmpc::sim

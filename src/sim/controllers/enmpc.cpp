@@ -1,13 +1,14 @@
 // Controller plug-in: the paper's ENMPC (objective 13, Algorithm 1; include/enmpc/control/
-// enmpc.hpp). On a machine whose state is the LIM's with the two-level inverter it runs the fast
-// search with the flux estimator of eq (15); on any other machine x converter the generic exact
-// search (control/generic_enmpc.hpp), with the neutral-point term where the converter has one.
+// enmpc.hpp), Enmpc<Machine, Converter> in the loop adapter of controller_loop.hpp. On a
+// machine whose state is the LIM's with the two-level inverter it predicts with the plain LIM
+// on the fast search, with the flux estimator of eq (15); on the LIM with another converter
+// and on the PMSM the generic exact search, with the neutral-point term where the converter has
+// one.
 
 #include <optional>
 
 #include "enmpc/control/induction_tuning.hpp"
 #include "flux_source_field.hpp"
-#include "sim/enmpc_generic_loop.hpp"
 #include "sim/enmpc_loop.hpp"
 
 namespace enmpc::sim {
@@ -15,6 +16,8 @@ namespace {
 
 using S = EnmpcSettings;
 using P = EnmpcParams<double>;
+using Paper = PaperObjective<double>;
+using Tradeoff = TradeoffObjective<double>;
 constexpr double kBig = 1e12;
 constexpr const char* kFormulations[] = {"paper", "tradeoff"};
 constexpr Named<LoadKnowledge> kLoadKnowledge[] = {{"none", LoadKnowledge::kNone},
@@ -32,13 +35,29 @@ bool paper(const Scenario&, const S& s) {
 bool tradeoff(const Scenario&, const S& s) {
   return s.params.tradeoff();
 }
-// A key of one formulation's objective: refused with the other.
-template <auto Member>
-constexpr ControllerField<S> objective_number(Setting setting, const char* summary, bool of_paper) {
-  setting.condition = of_paper ? "with formulation = \"paper\"" : "with formulation = \"tradeoff\"";
-  ControllerField<S> f = number<Member>(setting, summary);
-  f.read = of_paper ? paper : tradeoff;
-  return f;
+// A key of one objective's settings (Member of PaperObjective or TradeoffObjective): read
+// with that objective only, refused with the other.
+template <class Objective>
+Objective* objective_of(P& p) {
+  return std::get_if<Objective>(&p.objective);
+}
+template <class Objective>
+const Objective* objective_of(const P& p) {
+  return std::get_if<Objective>(&p.objective);
+}
+template <class Objective, double Objective::*Member>
+constexpr ControllerField<S> objective_number(Setting setting, const char* summary) {
+  constexpr bool kPaper = std::is_same_v<Objective, Paper>;
+  setting.condition = kPaper ? "with formulation = \"paper\"" : "with formulation = \"tradeoff\"";
+  return {setting,
+          [](S& s, const SettingValue& v) {
+            if (Objective* o = objective_of<Objective>(s.params)) o->*Member = number_of(v);
+          },
+          [](const S& s) -> SettingValue {
+            const Objective* o = objective_of<Objective>(s.params);
+            return o ? o->*Member : Objective{}.*Member;
+          },
+          summary, kPaper ? paper : tradeoff};
 }
 
 // Whether the run's pair runs the fast search (LIM family on two levels).
@@ -72,8 +91,10 @@ struct EnmpcPlugin {
                       "default) or tradeoff (Q e^2 + terminal flux cost + estimated load, "
                       "studies/tradeoff)"),
        [](S& s, const SettingValue& v) {
-         s.params.formulation =
-             choice_of(v) == "tradeoff" ? CostFormulation::kTradeoff : CostFormulation::kPaper;
+         // A new objective starts from its defaults; the same one keeps the machine's tuning.
+         const bool tradeoff = choice_of(v) == "tradeoff";
+         if (tradeoff && !s.params.tradeoff()) s.params.objective = Tradeoff{};
+         if (!tradeoff && s.params.tradeoff()) s.params.objective = Paper{};
          set_default_schedule(s.params);
        },
        [](const S& s) -> SettingValue {
@@ -105,13 +126,13 @@ struct EnmpcPlugin {
       number<&P::Q>(number_setting("Q", "--q", 0, kBig, false, false, "1/(m/s)^2",
                                    "ENMPC speed-error weight Q of objective (13)"),
                     "Q"),
-      objective_number<&P::Pi>(
+      objective_number<Paper, &Paper::Pi>(
           number_setting("Pi", "--pi", 0, kBig, false, false, "-",
                          "ENMPC integrated-error weight Pi of objective (13)"),
-          "Pi", true),
-      objective_number<&P::K>(number_setting("K", "--k", 0, 1e9, false, false, "1/(m/s)",
-                                             "ENMPC integral gain K of eq (14)"),
-                              "K", true),
+          "Pi"),
+      objective_number<Paper, &Paper::K>(number_setting("K", "--k", 0, 1e9, false, false, "1/(m/s)",
+                                                        "ENMPC integral gain K of eq (14)"),
+                                         "K"),
       {[] {
          Setting s = number_setting(
              "pj", "--pj", 0, kBig, false, false, "-",
@@ -130,17 +151,17 @@ struct EnmpcPlugin {
          }
        },
        [](const S& s) -> SettingValue { return s.params.P[0]; }},
-      objective_number<&P::integral_limit>(
+      objective_number<Paper, &Paper::integral_limit>(
           number_setting("integral_limit", nullptr, 0, kBig, true, false, "-",
                          "ENMPC |E| at which eq (14) stops integrating"),
-          "integral_limit", true),
+          "integral_limit"),
       {number_setting("node_budget", nullptr, 0, 1e9, false, true, "nodes",
                       "ENMPC anytime mode: prediction steps allowed per control step, 0 = "
                       "unlimited (exact)"),
        [](S& s, const SettingValue& v) {
          const double x = number_of(v);
-         s.params.node_budget = x > 0 ? std::optional<std::uint32_t>(static_cast<std::uint32_t>(x))
-                                      : std::nullopt;
+         s.params.node_budget =
+             x > 0 ? std::optional<std::uint32_t>(static_cast<std::uint32_t>(x)) : std::nullopt;
        },
        [](const S& s) -> SettingValue {
          return s.params.node_budget ? static_cast<double>(*s.params.node_budget) : 0.0;
@@ -162,33 +183,34 @@ struct EnmpcPlugin {
          s.condition = "on a converter with a neutral point (npc3)";
          return s;
        }(),
-       [](S& s, const SettingValue& v) { s.neutral_point_weight = number_of(v); },
-       [](const S& s) -> SettingValue { return s.neutral_point_weight; }, "neutral_point_weight",
-       [](const Scenario& s, const S&) { return has_neutral_point(s); }},
-      objective_number<&P::flux_weight>(
+       [](S& s, const SettingValue& v) { s.params.neutral_point_weight = number_of(v); },
+       [](const S& s) -> SettingValue { return s.params.neutral_point_weight; },
+       "neutral_point_weight", [](const Scenario& s, const S&) { return has_neutral_point(s); }},
+      objective_number<Tradeoff, &Tradeoff::flux_weight>(
           number_setting("flux_weight", nullptr, 0, kBig, false, false, "1/Wb^2",
                          "ENMPC trade-off formulation: terminal flux-magnitude weight Q_lambda"),
-          "flux_weight", false),
-      objective_number<&P::flux_reference>(
+          "flux_weight"),
+      objective_number<Tradeoff, &Tradeoff::flux_reference>(
           number_setting("flux_reference", nullptr, 0, 10, false, false, "Wb",
                          "ENMPC trade-off formulation: secondary-flux magnitude lambda* to hold"),
-          "flux_reference", false),
-      objective_number<&P::offset_time>(
+          "flux_reference"),
+      objective_number<Tradeoff, &Tradeoff::offset_time>(
           number_setting("offset_time", nullptr, 0, 100, false, false, "s",
                          "ENMPC trade-off formulation: time constant of the offset-removing "
                          "reference shift, 0 = off"),
-          "offset_time", false),
-      objective_number<&P::load_observer_time>(
+          "offset_time"),
+      objective_number<Tradeoff, &Tradeoff::load_observer_time>(
           number_setting("load_observer_time", nullptr, 0, 10, true, false, "s",
                          "ENMPC trade-off formulation: time constant of the load-force observer"),
-          "load_observer_time", false),
+          "load_observer_time"),
       {number_setting("flux_max", nullptr, 0, 10, true, false, "Wb",
                       "This run's secondary-flux limit (overrides limits.flux_max)"),
        [](S&, const SettingValue&) {},  // read by effective_limits()
        [](const S& s) -> SettingValue { return s.params.flux_max; }},
       {number_setting("current_max", nullptr, 0, 1000, true, false, "A",
                       "This run's primary-current limit (overrides limits.current_max)"),
-       [](S&, const SettingValue&) {}, [](const S& s) -> SettingValue { return s.params.current_max; }},
+       [](S&, const SettingValue&) {},
+       [](const S& s) -> SettingValue { return s.params.current_max; }},
       enum_field<S, &S::params, &P::load_knowledge, kLoadKnowledge>(
           "load_knowledge", "--load-knowledge",
           "What the ENMPC predictor knows of F_L: none (predicts F_L = 0) or measured",
@@ -248,26 +270,26 @@ struct EnmpcPlugin {
   template <class MP>
   static S defaults(const Scenario& s) {
     S settings;
+    settings.params.neutral_point_weight = 100;  // [1/V^2], on a converter with a neutral point
     if constexpr (std::is_same_v<MP, InductionPlugin>) {
-      settings.params = induction_enmpc_params(nominal_parameters<MP>(s), s.vdc);
+      settings.params = induction_enmpc_params<double>();
+      settings.params.neutral_point_weight = 100;
     } else if constexpr (std::is_same_v<MP, PmsmPlugin>) {
       // scenarios/machines/pmsm.toml's tuning: three unit prediction steps (docs/machines.md
       // says why), Q = 1e3 /(rad/s)^2, Pi = 0.5, K = 1.5, Q_i = 1e-4 /A^2.
       settings.params.prediction_steps = 3;
       settings.params.step_multiples = {1, 1, 1};
       settings.params.Q = 1e3;
-      settings.params.Pi = 0.5;
-      settings.params.K = 1.5;
+      settings.params.objective = Paper{0.5, 1.5, Paper{}.integral_limit};
       settings.params.current_weight = 1e-4;
-    } else if constexpr (!std::is_void_v<MP>) {
-      if constexpr (LimStructuredPlugin<MP>)
-        settings.params.model = MP::lim_model(nominal_parameters<MP>(s));
     }
+    if constexpr (LimStructuredPlugin<MP>)
+      settings.model = MP::lim_model(nominal_parameters<MP>(s));
     return settings;
   }
   // The controller knows the DC link and the drive's limits.
   static void finish(S& settings, const Scenario& s) {
-    settings.params.vdc = s.vdc;
+    settings.vdc = s.vdc;
     const DriveLimits limits = effective_limits(s);
     settings.params.flux_max = limits.flux_max;
     settings.params.current_max = limits.current_max;
@@ -300,7 +322,7 @@ struct EnmpcPlugin {
         scenario.machine.type,
         [&]<class MP>() -> nlohmann::json {
           if constexpr (LimStructuredPlugin<MP>) {
-            return lim_parameters_json(p.model);
+            return lim_parameters_json(s.model);
           } else {
             return MP::parameters_json(scenario.machine, nominal_parameters<MP>(scenario));
           }
@@ -320,24 +342,39 @@ struct EnmpcPlugin {
                                   std::is_same_v<MP, LimPlugin> || std::is_same_v<MP, PmsmPlugin>;
 
   template <class MP, class CP>
-  static auto make(const Scenario& scenario, const S& s,
-                   const typename MP::Parameters& nominal, const typename CP::Model& converter) {
+  static auto make(const Scenario& scenario, const S& s, const typename MP::Parameters& nominal,
+                   const typename CP::Model& converter) {
     using M = typename MP::Model;
     using C = typename CP::Model;
     using Result = std::unique_ptr<BasicLoopController<M, C>>;
     if constexpr (LimStructuredPlugin<MP> && std::is_same_v<CP, TwoLevelPlugin>) {
-      if (s.precision == ControllerPrecision::kFloat)
-        return Result(std::make_unique<BasicEnmpcLoop<float, M>>(s, scenario.reference));
-      return Result(std::make_unique<BasicEnmpcLoop<double, M>>(s, scenario.reference));
-    } else if constexpr (LimStructuredPlugin<MP>) {
-      // The generic search predicts with the plain LIM the controllers know.
-      return Result(std::make_unique<GenericEnmpcLoop<M, C, LimMachine<double>>>(
-          s, LimMachine<double>(MP::lim_model(nominal)), MP::model(plant_parameters<MP>(scenario)),
-          converter, scenario.reference));
+      const auto loop = [&]<typename Scalar>() {
+        FluxObserver<M, C, Scalar> observer(converter, s.estimator, s.model, s.params.Ts, s.vdc,
+                                            s.flux_source);
+        return Result(std::make_unique<ControllerLoop<M, C, LimEnmpc<Scalar>>>(
+            make_lim_enmpc<Scalar>(s), std::move(observer), scenario.reference, s.params.Ts));
+      };
+      if (s.precision == ControllerPrecision::kFloat) return loop.template operator()<float>();
+      return loop.template operator()<double>();
     } else {
-      return Result(std::make_unique<GenericEnmpcLoop<M, C>>(
-          s, MP::model(nominal), MP::model(plant_parameters<MP>(scenario)), converter,
-          scenario.reference));
+      // The generic search; it predicts with the plain LIM the controllers know (the LIM), or
+      // with the machine itself (the PMSM).
+      using Model = std::conditional_t<LimStructuredPlugin<MP>, LimMachine<double>, M>;
+      EnmpcParams<double> params = s.params;
+      if constexpr (!HasNeutralPoint<C>) params.neutral_point_weight = 0;
+      Enmpc<Model, C> controller;
+      if constexpr (LimStructuredPlugin<MP>) {
+        controller.configure(params, Model(s.model), converter);
+        FluxObserver<M, C> observer(converter, s.estimator, s.model, s.params.Ts, s.vdc,
+                                    s.flux_source);
+        return Result(std::make_unique<ControllerLoop<M, C, Enmpc<Model, C>>>(
+            std::move(controller), std::move(observer), scenario.reference));
+      } else {
+        controller.configure(params, MP::model(nominal), converter);
+        FluxObserver<M, C> observer(converter, MP::model(plant_parameters<MP>(scenario)));
+        return Result(std::make_unique<ControllerLoop<M, C, Enmpc<Model, C>>>(
+            std::move(controller), std::move(observer), scenario.reference));
+      }
     }
   }
 };
@@ -348,8 +385,14 @@ EnmpcSettings enmpc_settings(const Scenario& scenario) {
   return resolve<EnmpcPlugin>(scenario);
 }
 
-LimClosedLoop make_lim_enmpc_loop(const Scenario& scenario, EnmpcInputProbe<double>* probe) {
-  auto controller = std::make_unique<EnmpcLoop>(enmpc_settings(scenario), scenario.reference);
+LimClosedLoop make_lim_enmpc_loop(const Scenario& scenario, EnmpcInputProbe* probe) {
+  const EnmpcSettings s = enmpc_settings(scenario);
+  const TwoLevelConverter<double> converter(TwoLevelPlugin::parameters(scenario));
+  auto controller = std::make_unique<EnmpcLoop>(
+      make_lim_enmpc<double>(s),
+      FluxObserver<LimMachine<double>, TwoLevelConverter<double>>(
+          converter, s.estimator, s.model, s.params.Ts, s.vdc, s.flux_source),
+      scenario.reference, s.params.Ts);
   controller->set_probe(probe);
   return LimClosedLoop(LimPlugin::model(plant_parameters<LimPlugin>(scenario)),
                        TwoLevelPlugin::model(TwoLevelPlugin::parameters(scenario)),

@@ -8,8 +8,7 @@
 
 namespace enmpc::sim {
 
-inline constexpr const char* kEstimatorNames[] = {"voltage-model", "low-pass",
-                                                  "current-model-blend"};
+inline constexpr const char* kEstimatorNames[] = {"voltage-model", "current-model-blend"};
 
 // Whether the run's machine has a LIM-structured state (and so a flux estimator).
 inline bool runs_estimator(const Scenario& s) {
@@ -23,14 +22,14 @@ struct EstimatorFields {
     Setting s{"flux_estimator", "--flux-estimator", SettingKind::kChoice};
     s.allowed = kEstimatorNames;
     s.help =
-        "Secondary-flux estimator: voltage-model (eq 15), or the drift-safe low-pass or "
-        "current-model-blend variants";
+        "Secondary-flux estimator: voltage-model (eq 15) or the drift-safe "
+        "current-model-blend";
     s.condition = "on a machine with a flux estimator (the LIM family, induction)";
     return s;
   }
   static constexpr Setting crossover_setting() {
     Setting s{"flux_crossover", nullptr, SettingKind::kNumber, 0, 1e5, true, false, "rad/s"};
-    s.help = "Crossover of the drift-safe flux estimators";
+    s.help = "Crossover of the drift-safe flux estimator";
     s.condition = "on a machine with a flux estimator (the LIM family, induction)";
     return s;
   }
@@ -39,8 +38,7 @@ struct EstimatorFields {
     return {kind_setting(),
             [](Settings& x, const SettingValue& v) {
               const std::string& name = choice_of(v);
-              (x.*estimator).kind = name == "low-pass" ? FluxEstimatorKind::kLowPass
-                                    : name == "current-model-blend"
+              (x.*estimator).kind = name == "current-model-blend"
                                         ? FluxEstimatorKind::kCurrentModelBlend
                                         : FluxEstimatorKind::kVoltageModel;
             },

@@ -1,5 +1,5 @@
 #pragma once
-// The baseline of the benchmarks (`enmpc bench`, bench/bench_enmpc.cpp): a straightforward
+// The baseline of the benchmarks (bench/bench_enmpc.cpp's BM_Baseline): a straightforward
 // transcription of Algorithm 1 (Section III). Every one of the s = 8^Nu sequences is predicted from
 // scratch; a sequence is abandoned as soon as its partial cost exceeds J_opt (step 5); a predicted
 // state beyond a limit makes its cost infinite. No sharing, ordering or bounds: what the paper
@@ -11,7 +11,7 @@
 
 #include "enmpc/control/enmpc.hpp"
 
-namespace enmpc::sim {
+namespace enmpc::bench {
 
 struct BaselineResult {
   SwitchIndex switch_state = kZeroLow;
@@ -21,8 +21,13 @@ struct BaselineResult {
 
 class Algorithm1Baseline {
  public:
-  explicit Algorithm1Baseline(const EnmpcParams<double>& p)
-      : p_(p), model_(LimCoefficients<double>::from(p.model)), voltages_(voltage_table(p.vdc)) {}
+  // Settings `p`, the motor `model` (Table 2) and the dc link `vdc` [V].
+  explicit Algorithm1Baseline(const EnmpcParams<double>& p, const LimParameters<double>& model = {},
+                              double vdc = 400)
+      : p_(p),
+        paper_(p.paper_objective() ? *p.paper_objective() : PaperObjective<double>{}),
+        model_(LimCoefficients<double>::from(model)),
+        voltages_(voltage_table(vdc)) {}
 
   // One decision at instant k for measured state x, E(k) and u(k-1) (no computation delay,
   // reference preview on, load unknown to the predictor: the defaults).
@@ -45,16 +50,17 @@ class Algorithm1Baseline {
         const SwitchIndex uj = j < nu ? u[j] : u_prev;
         if (j < nu) J += p_.P[j] * double(kTransitionTable[u_prev][uj]);
         const double steps = p_.step_multiples[j];
-        E = integrate_clamped(E, p_.K * steps * (input.w[j] - x.v), p_.integral_limit);  // 14
-        x = euler_step(model_, x, voltages_[uj], 0.0, p_.Ts * steps);                    // eqs 1-5
+        E = integrate_clamped(E, paper_.K * steps * (input.w[j] - x.v),
+                              paper_.integral_limit);                  // eq 14
+        x = euler_step(model_, x, voltages_[uj], 0.0, p_.Ts * steps);  // eqs 1-5
         ++result.nodes;
         if (x.flux_magnitude() > p_.flux_max || x.current_magnitude() > p_.current_max) {
           complete = false;  // J := infinity
           break;
         }
         const double e = x.v - input.w[j + 1];
-        J += p_.Q * e * e + p_.Pi * E * E;  // step 4, objective 13
-        if (J > j_opt) {                    // step 5
+        J += p_.Q * e * e + paper_.Pi * E * E;  // step 4, objective 13
+        if (J > j_opt) {                        // step 5
           complete = false;
           break;
         }
@@ -71,8 +77,9 @@ class Algorithm1Baseline {
 
  private:
   EnmpcParams<double> p_;
+  PaperObjective<double> paper_;  // Algorithm 1 is objective (13)
   LimCoefficients<double> model_;
   std::array<AlphaBeta<double>, kSwitchStateCount> voltages_;
 };
 
-}  // namespace enmpc::sim
+}  // namespace enmpc::bench
