@@ -24,13 +24,22 @@ install(TARGETS enmpc_core enmpc_c enmpc_c_float EXPORT enmpcCoreTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT enmpcCoreTargets NAMESPACE enmpc:: DESTINATION ${ENMPC_INSTALL_CMAKEDIR})
 
-# Simulation library: src/sim/*.hpp into include/enmpc/sim, so consumers write
-# #include <enmpc/sim/simulation.hpp>. Its headers include each other by file name ("scenario.hpp")
-# and the core by "enmpc/...", both of which resolve from there. scenario_table.hpp (it exposes
-# toml++) and the plug-ins' own headers (plugins/) are private to the library.
-install(DIRECTORY src/sim/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/enmpc/sim
-        FILES_MATCHING PATTERN "*.hpp" PATTERN "scenario_table.hpp" EXCLUDE
-        PATTERN "plugins" EXCLUDE)
+# Simulation library: its interface (docs/ARCHITECTURE.md, "What is interface") and the headers
+# these include, into include/enmpc/sim, so consumers write #include <enmpc/sim/simulation.hpp>.
+# They include each other by file name ("scenario.hpp") and the core by "enmpc/...", both of
+# which resolve from there; tools/package_check.sh compiles each one alone against the installed
+# tree, so a missing include fails there. The loop adapters, the plug-ins, the sweep machinery
+# and the writers' internals are private to the library.
+set(ENMPC_SIM_INTERFACE_HEADERS
+    # the interface
+    scenario.hpp scenario_file.hpp settings.hpp overrides.hpp simulation.hpp metrics.hpp
+    writers.hpp trace_sink.hpp trace_writers.hpp external_loop.hpp plugin_registry.hpp
+    controller_table.hpp
+    # what it includes
+    csv_stream.hpp disturbance_metrics.hpp duration_histogram.hpp error_quadrature.hpp
+    file_digest.hpp profiles.hpp run_statistics.hpp setting.hpp)
+list(TRANSFORM ENMPC_SIM_INTERFACE_HEADERS PREPEND src/sim/)
+install(FILES ${ENMPC_SIM_INTERFACE_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/enmpc/sim)
 # The tool links with the run path of its shared dependencies (hdf5, openmpi); built with it
 # already, the install copies it as is (rewriting it fails on the trailing ':' CMake leaves there).
 set_target_properties(enmpc PROPERTIES BUILD_WITH_INSTALL_RPATH ON INSTALL_RPATH_USE_LINK_PATH ON)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The installable package (docs/ARCHITECTURE.md, "Using enmpc from your CMake project"), checked
 # from an already-built tree (default build/test): install it into a temporary prefix, then
-#   1. the install tree holds every public header of the source tree (include/enmpc, src/sim);
+#   1. the install tree holds every core header (include/enmpc) and the simulation library's
+#      interface (cmake/package.cmake's list), and no other header of src/sim;
 #   2. find_package(enmpc 0.1 COMPONENTS core) loads the core alone, every installed core header
 #      compiles against enmpc::core only, and a version 0.2 is refused;
 #   3. every installed header compiles in one file against enmpc::sim;
@@ -18,10 +19,14 @@ fail() { echo "package_check: $*" >&2; exit 1; }
 
 cmake --install "$build" --prefix "$prefix" >/dev/null
 
-# 1. Headers: the source tree's public ones (scenario_table.hpp is private, cmake/package.cmake).
+# 1. Headers: every core header, and the sim headers cmake/package.cmake lists (whether that
+# list is closed under #include is step 3: each installed header is compiled).
+sim_headers=$(sed -n '/^set(ENMPC_SIM_INTERFACE_HEADERS/,/)/p' cmake/package.cmake |
+  grep -v '^ *#' | grep -o '[a-z_0-9]*\.hpp')
+[ -n "$sim_headers" ] || fail "no ENMPC_SIM_INTERFACE_HEADERS list in cmake/package.cmake"
 {
   (cd include && find enmpc -name '*.hpp' -o -name '*.h')
-  (cd src/sim && find . -maxdepth 1 -name '*.hpp' ! -name scenario_table.hpp | sed 's|^\./|enmpc/sim/|')
+  for h in $sim_headers; do echo "enmpc/sim/$h"; done
 } | sort >"$work/expected"
 (cd "$prefix/include" && find enmpc -type f) | sort >"$work/installed"
 if ! diff "$work/expected" "$work/installed" >"$work/diff"; then
