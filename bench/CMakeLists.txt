@@ -6,20 +6,20 @@ add_executable(bench_enmpc bench_enmpc.cpp)
 target_include_directories(bench_enmpc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bench_enmpc PRIVATE enmpc::sim benchmark::benchmark)
 
-# The results store of `enmpc sweep` (issue 9); tools/sweep_bench.sh measures the sweep itself.
+# The results store of `enmpc sweep`; tools/sweep_bench.sh measures the sweep itself.
 add_executable(bench_sweep_store bench_sweep_store.cpp)
 target_link_libraries(bench_sweep_store PRIVATE enmpc::sim benchmark::benchmark)
 
-# Issue 10: work against preemption in the tail of the trade-off formulation's step time.
+# Work against preemption in the tail of the trade-off formulation's step time.
 add_executable(bench_step_tail bench_step_tail.cpp)
 target_include_directories(bench_step_tail PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bench_step_tail PRIVATE enmpc::sim benchmark::benchmark)
-# Issue 10: the terms of the trade-off cost on recorded closed-loop states (not a timing).
+# The terms of the trade-off cost on recorded closed-loop states (not a timing).
 add_executable(cost_terms cost_terms.cpp)
 target_include_directories(cost_terms PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cost_terms PRIVATE enmpc::sim fmt::fmt)
 
-# The generic ENMPC search on LIM x 2l and LIM x npc3 (issue 12).
+# The generic ENMPC search on LIM x 2l and LIM x npc3.
 add_executable(bench_generic_search bench_generic_search.cpp)
 target_include_directories(bench_generic_search PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bench_generic_search PRIVATE enmpc::sim benchmark::benchmark)

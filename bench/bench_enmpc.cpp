@@ -1,4 +1,4 @@
-// Google Benchmark of the ENMPC controller (issue 4 targets, Release build):
+// Google Benchmark of the ENMPC controller (Release build):
 //  - BM_Step/Nu        one decision of the exact search, on states recorded from the 2 m/s and
 //                      0.1 m/s experiments, replayed in order (so J_opt is seeded as in the loop);
 //  - BM_Baseline/Nu    Algorithm 1 transcribed straightforwardly, on the same states;

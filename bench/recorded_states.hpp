@@ -1,6 +1,6 @@
 #pragma once
-// Moved to src/sim/recorded_steps.hpp (issue 12: one closed loop); these names stay for the
-// benchmarks, tests and tools that replay recorded states.
+// The recorded steps of src/sim/recorded_steps.hpp (stepped by the one closed loop) under the
+// names the benchmarks, tests and tools that replay recorded states use.
 
 #include "sim/recorded_steps.hpp"
 

@@ -11,7 +11,7 @@
 # false. Debian's compiled libtomlplusplus.so has the defect built in, so the parser is compiled
 # from the patched headers here (TOML_HEADER_ONLY=1) and the .so is not linked.
 #
-# Gives the INTERFACE target enmpc_toml. A toml++ whose header no longer has the defect is used
+# Gives the INTERFACE target enmpc_toml. A toml++ whose header lacks the defect is used
 # as it is; one whose header has neither the defect nor its fix stops the configuration, so that
 # a changed header is looked at rather than compiled unpatched.
 if(TARGET enmpc_toml)

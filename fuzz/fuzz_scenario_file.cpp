@@ -1,7 +1,7 @@
 // libFuzzer target: the scenario-file reader (sim::parse_scenario) on arbitrary text, and every
 // run it accepts simulated for at most 20 control periods, with metrics, trace and summary
 // formatted in memory, so that a setting the reader lets through but the loop cannot take shows.
-// Whole files also go through output naming (issue 8): every accepted file's runs get distinct
+// Whole files also go through output naming: every accepted file's runs get distinct
 // folder names of [a-z0-9-] that are not "figures", and its labels and title reach the gnuplot
 // script only as strings (its code is that of the same file with plain labels) and the
 // comparison CSV only as fields that read back as written.

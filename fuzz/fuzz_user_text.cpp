@@ -1,4 +1,4 @@
-// libFuzzer target (issue 8): arbitrary bytes as labels and a title through everything that
+// libFuzzer target: arbitrary bytes as labels and a title through everything that
 // writes user text for another language: the gnuplot script (its code must not change: user
 // text only inside strings), CSV fields (read back as written, RFC 4180), Markdown cells (no
 // line break, no unescaped pipe), folder names ([a-z0-9-], never empty) and one-line messages.

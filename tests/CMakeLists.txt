@@ -32,15 +32,15 @@ target_include_directories(test_search_exact PRIVATE ${PROJECT_SOURCE_DIR}/bench
 enmpc_add_test(test_tradeoff test_tradeoff.cpp)
 target_include_directories(test_tradeoff PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 
-# Baselines of issue 3: DTC, FOC with SVPWM, flux estimators.
+# Baselines: DTC, FOC with SVPWM, flux estimators.
 enmpc_add_test(test_dtc test_dtc.cpp)
 enmpc_add_test(test_svpwm test_svpwm.cpp)
 enmpc_add_test(test_foc test_foc.cpp)
 enmpc_add_test(test_flux_estimators test_flux_estimators.cpp)
-# Machines of issue 12: lim-end-effects, induction, pmsm (+ the PMSM FOC).
+# Machines: lim-end-effects, induction, pmsm (+ the PMSM FOC).
 enmpc_add_test(test_machines test_machines.cpp)
 
-# Hardening (issue 5): no heap in the loop, controllers under nonsense, numerical faults,
+# Hardening: no heap in the loop, controllers under nonsense, numerical faults,
 # determinism, soak.
 enmpc_add_test(test_no_heap test_no_heap.cpp)
 enmpc_add_test(test_hardening test_hardening.cpp)
@@ -55,7 +55,7 @@ add_executable(test_soak test_soak.cpp)
 target_link_libraries(test_soak PRIVATE enmpc::sim GTest::gtest_main)
 gtest_discover_tests(test_soak DISCOVERY_TIMEOUT 60 PROPERTIES LABELS soak)
 
-# C interface (issue 13): a strict C99 program against the double and the float library.
+# C interface: a strict C99 program against the double and the float library.
 foreach(lib enmpc_c enmpc_c_float)
   add_executable(test_${lib} c/test_capi.c)
   target_link_libraries(test_${lib} PRIVATE ${lib} m)
@@ -67,7 +67,7 @@ endforeach()
 # The C interface's estimator under bad current samples, in a closed loop on the simulated LIM.
 enmpc_add_test(test_capi_estimator test_capi_estimator.cpp)
 target_link_libraries(test_capi_estimator PRIVATE enmpc::c)
-# float32 decisions and closed loop against double (issue 13).
+# float32 decisions and closed loop against double.
 enmpc_add_test(test_float_precision test_float_precision.cpp)
 target_include_directories(test_float_precision PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 
@@ -77,7 +77,7 @@ target_compile_definitions(test_streaming PRIVATE ENMPC_EXECUTABLE="$<TARGET_FIL
   ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_streaming enmpc)
 
-# Sweeps (issue 9).
+# Sweeps.
 enmpc_add_test(test_sweep test_sweep.cpp)
 enmpc_add_test(test_sweep_cli test_sweep_cli.cpp)
 target_compile_definitions(test_sweep_cli PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>")
@@ -85,7 +85,7 @@ if(ENMPC_WITH_MPI AND MPIEXEC_EXECUTABLE)
   target_compile_definitions(test_sweep_cli PRIVATE ENMPC_MPIRUN="${MPIEXEC_EXECUTABLE}")
 endif()
 add_dependencies(test_sweep_cli enmpc)
-# The linearised MPC of [10] (issue 11): model, QP solvers, closed loop, settings.
+# The linearised MPC of [10]: model, QP solvers, closed loop, settings.
 enmpc_add_test(test_lmpc test_lmpc.cpp)
 enmpc_add_test(test_lmpc_solvers test_lmpc_solvers.cpp)
 # 10,000 QPs through Ipopt, a few minutes: label "soak" (the sanitizer pass skips it).
@@ -96,14 +96,14 @@ enmpc_add_test(test_lmpc_cli test_lmpc_cli.cpp)
 target_compile_definitions(test_lmpc_cli PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>")
 add_dependencies(test_lmpc_cli enmpc)
 
-# Reliability round 2 (issue 8): the executable under hostile use.
+# The executable under hostile use: flags, files, paths, signals.
 foreach(name test_reliability_cli test_user_input_cli)
   enmpc_add_test(${name} ${name}.cpp)
   target_compile_definitions(${name} PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
     ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${name} enmpc)
 endforeach()
-# Reliability round 3: sweep folders, stores, pareto under hostile use (docs/HARDENING.md).
+# Sweep folders, stores, pareto under hostile use (docs/HARDENING.md).
 find_package(SQLite3 REQUIRED)
 enmpc_add_test(test_sweep_reliability_cli test_sweep_reliability_cli.cpp)
 target_compile_definitions(test_sweep_reliability_cli PRIVATE
@@ -111,12 +111,12 @@ target_compile_definitions(test_sweep_reliability_cli PRIVATE
 target_link_libraries(test_sweep_reliability_cli PRIVATE SQLite::SQLite3)
 add_dependencies(test_sweep_reliability_cli enmpc)
 enmpc_add_test(test_user_text test_user_text.cpp)
-add_subdirectory(headers)  # core headers stand alone; the umbrella <enmpc/enmpc.hpp> (issue 12)
-# Converters and the generic ENMPC search (issue 12, i12-npc3).
+add_subdirectory(headers)  # core headers stand alone; the umbrella <enmpc/enmpc.hpp>
+# Converters and the generic ENMPC search.
 enmpc_add_test(test_npc3 test_npc3.cpp)
 enmpc_add_test(test_generic_search test_generic_search.cpp)
 target_include_directories(test_generic_search PRIVATE ${PROJECT_SOURCE_DIR}/bench)
-# kPerStep, kFrozen, measured load and delay = 1 against an enumeration (issue 12 also-fix).
+# kPerStep, kFrozen, measured load and delay = 1 against an enumeration.
 enmpc_add_test(test_enmpc_variants test_enmpc_variants.cpp)
 
 # Issue 12: the one closed loop and the plug-ins change no result (pinned before the refactor).
@@ -135,7 +135,7 @@ enmpc_add_test(test_rotary_plugins test_rotary_plugins.cpp)
 target_compile_definitions(test_rotary_plugins PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
   ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_rotary_plugins enmpc)
-# The speed error between the control instants (issue 10, docs/metrics.md).
+# The speed error between the control instants (docs/metrics.md).
 enmpc_add_test(test_continuous_error test_continuous_error.cpp)
 # The plug-in tables enumerated: every allowed machine x converter x controller runs, every other
 # is refused; every key is read by the file reader and --set.

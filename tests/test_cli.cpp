@@ -76,7 +76,7 @@ TEST(Cli, RejectsOutOfRangeAndMalformedFlags) {
   expect_rejected("--nu 3 --schedule 1,4", "controller.schedule must list 3..16 step lengths");
   expect_rejected("--load-knowledge psychic", "--load-knowledge");
   expect_rejected("--no-such-flag", "--no-such-flag");
-  // A setting of the other ENMPC formulation, and the settings that no longer exist.
+  // A setting of the other ENMPC formulation, and settings enmpc does not have.
   expect_rejected("--formulation tradeoff --pi 3",
                   "controller.Pi is read with formulation = \"paper\" only");
   expect_rejected("--set controller.flux_weight=3e6",

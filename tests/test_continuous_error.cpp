@@ -1,4 +1,4 @@
-// Issue 10: the speed error between the control instants (docs/metrics.md, "Continuous-time
+// The speed error between the control instants (docs/metrics.md, "Continuous-time
 // error"). The quadrature and the accumulators against signals of known integral; the closed
 // loop's per-period integral against the analytic one of a motor held at rest under a ramp
 // reference; and closed-loop figures of FOC and ENMPC against their sampled ones.

@@ -1,4 +1,4 @@
-// Determinism (issue 5): two runs of every scenario of scenarios/ (shortened) give
+// Determinism: two runs of every scenario of scenarios/ (shortened) give
 // byte-identical trace.csv and summary.json, but for the wall-time field controller_ns.
 
 #include <gtest/gtest.h>

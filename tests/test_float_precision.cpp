@@ -1,4 +1,4 @@
-// float32 is safe for ENMPC (issue 13, docs/EMBEDDED.md):
+// float32 is safe for ENMPC (docs/EMBEDDED.md):
 //  - on the recorded states of both paper experiments (2 m/s and 0.1 m/s, Section V), the
 //    float controller decides as the double one on all but <= 0.1 % of the steps;
 //  - a float controller and estimator on the double plant give the closed-loop rms speed error

@@ -1,4 +1,4 @@
-// Hardening (issue 5): controllers given nonsense return a valid switch state and raise the
+// Hardening: controllers given nonsense return a valid switch state and raise the
 // fault flag; impossible plants are refused and a diverging plant stops the run with a failed
 // summary and no trace. Every defect the fuzzers found is reproduced here.
 
@@ -225,8 +225,8 @@ TEST(Nonsense, FocNonFiniteAbsurdAndNegativeInput) {
 
 // Found by fuzz_controllers (fuzz/corpus/fuzz_controllers/regression_foc_carrier_period_overflow):
 // a carrier of 1e-303 Hz passes validate() (finite, > 0); with a speed of -1e300 m/s,
-// omega_e Tc overflowed, the rotor-flux angle became NaN and stayed NaN, every later step
-// returning 000 without a fault. Now such a step faults and the angle is kept.
+// omega_e Tc overflows; unguarded, the rotor-flux angle would turn NaN and stay NaN, every later
+// step returning 000 without a fault. Such a step faults and the angle is kept.
 TEST(Nonsense, RegressionFocAngleOverflowFaultsAndKeepsTheAngle) {
   FocParams<double> p;
   p.carrier_frequency = 1.0481e-303;
@@ -245,8 +245,8 @@ TEST(Nonsense, RegressionFocAngleOverflowFaultsAndKeepsTheAngle) {
 }
 
 // Found by fuzz_controllers (regression_foc_subnormal_carrier): a subnormal carrier frequency
-// (5e-314 Hz) is finite and > 0, but its period is infinite; configure() accepted it and the
-// angle became NaN. configure() now refuses it.
+// (5e-314 Hz) is finite and > 0, but its period is infinite and would turn the angle NaN:
+// configure() refuses it.
 TEST(Nonsense, RegressionFocSubnormalCarrierIsRefused) {
   FocParams<double> p;
   p.carrier_frequency = 5.12279e-314;

@@ -1,4 +1,4 @@
-// The enmpc executable under issue 5: a run whose plant diverges exits non-zero, leaves a
+// The enmpc executable hardened: a run whose plant diverges exits non-zero, leaves a
 // summary marked failed and no trace; two runs of every scenario write identical files but
 // for the wall-time field controller_ns.
 

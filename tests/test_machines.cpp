@@ -1,7 +1,8 @@
-// The machines of issue 12 against independent references: analytic steady states (per-phase
-// phasor circuits, dq phasor equations), limits of Duncan's f(Q), an adaptive Dormand-Prince
-// integration against the plant's RK4, and a closed loop per machine that tracks its own
-// scenario (a small loop here, on integrators.hpp: the one closed loop of src/sim is i12-loop's).
+// The machines (lim-end-effects, induction, pmsm) against independent references: analytic
+// steady states (per-phase phasor circuits, dq phasor equations), limits of Duncan's f(Q), an
+// adaptive Dormand-Prince integration against the plant's RK4, and a closed loop per machine
+// that tracks its own scenario (a small loop here, on integrators.hpp, independent of the one
+// closed loop of src/sim).
 
 #include <gtest/gtest.h>
 

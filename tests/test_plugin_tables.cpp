@@ -53,7 +53,7 @@ Scenario run_of(const Triple& t) {
 }
 
 // Names a plug-in added later does not change: the defaults first, each type once, and where
-// today's controllers run (from the concepts their core controllers require).
+// each controller runs (from the concepts its core controller requires).
 TEST(PluginTables, TheDefaultsComeFirstEachTypeOnceAndTheControllersRunWhereTheirConceptsAllow) {
   EXPECT_EQ(machine_types().front(), "lim");
   EXPECT_EQ(converter_types().front(), "2l");

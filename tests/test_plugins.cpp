@@ -1,4 +1,4 @@
-// Selection of machine and converter (issue 12, src/sim/plugin_registry.hpp): scenario keys
+// Selection of machine and converter (src/sim/plugin_registry.hpp): scenario keys
 // machine.type / converter.type with their tables, flags --machine / --converter, refusals.
 
 #include <gtest/gtest.h>

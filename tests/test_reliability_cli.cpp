@@ -1,5 +1,5 @@
-// Reliability round 2 (issue 8), on the enmpc executable: one test (or more) per defect class
-// of the issue, each written to fail on main at dfa8df1 (docs/HARDENING.md lists which did).
+// The enmpc executable under hostile use: one test (or more) per defect class of
+// docs/HARDENING.md ("Output sets, paths and signals").
 // Output sets are killed at random moments (SIGKILL, >= 50 trials) and starved of disk
 // (RLIMIT_FSIZE, and a full tmpfs where mounting one is allowed); after each trial the folder
 // must hold exactly one complete set: the files its manifest lists, with their sizes and
@@ -452,7 +452,7 @@ long rss_kb(pid_t pid) {
   return -1;
 }
 
-// An hour at Ts = 10 us is 360 million steps (on main: std::bad_alloc, exit 134). Without a
+// An hour at Ts = 10 us is 360 million steps. Without a
 // trace it runs in bounded memory (sampled for 2 s, then stopped); with one, on a disk too
 // small for its ~58 GB, it is refused before simulating.
 TEST(Memory, HugeRunsRunInBoundedMemoryOrAreRefusedUpFront) {

@@ -1,4 +1,4 @@
-// Soak (issue 5): 60 s of simulated operation at 2 m/s with the load stepping every second
+// Soak: 60 s of simulated operation at 2 m/s with the load stepping every second
 // (350 N <-> 500 N), ENMPC on each flux estimator. The heap stays flat (all allocations are
 // setup and the reserved trace, the same number as for a 6 s run), the secondary-flux estimate
 // stays within a bound of the true flux, and the speed keeps tracking second after second.

@@ -353,8 +353,8 @@ sim::Scenario dtc_at(double speed, double period) {
 }
 
 TEST(TunedBaselines, LoadStepDipStaysBelowTheMeasuredBound) {
-  // Measured (studies/tradeoff/README.md): DTC 100 us 0.080 / 0.090 m/s, FOC 5 kHz 0.032 m/s; with
-  // the former speed loops 0.171 / 0.157 and 0.103 / 0.101 m/s.
+  // Measured (studies/tradeoff/README.md): DTC 100 us 0.080 / 0.090 m/s, FOC 5 kHz 0.032 m/s
+  // (untuned speed-loop gains: 0.171 / 0.157 and 0.103 / 0.101 m/s).
   for (double speed : {2.0, 0.1}) {
     EXPECT_LT(run(dtc_at(speed, 100e-6)).load_dip, 0.1) << speed;
     sim::Scenario foc = dtc_at(speed, 100e-6);

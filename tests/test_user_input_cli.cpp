@@ -1,6 +1,6 @@
-// Reliability round 2 (issue 8), on the enmpc executable: every input judged. Each test
-// reproduces a defect of the issue exactly and expects one line on stderr naming the flag or
-// key and what is allowed, exit code 2 and nothing written (or a clean, documented success).
+// Every input of the enmpc executable judged: each test gives one bad input and expects one
+// line on stderr naming the flag or key and what is allowed, exit code 2 and nothing written
+// (or a clean, documented success).
 
 #include <gtest/gtest.h>
 
@@ -129,7 +129,7 @@ TEST(Labels, LabelsThatNameOneFolderAreRefusedBeforeSimulating) {
 TEST(FlagRanges, RtRefusesAZeroPeriodRunAndSharedFlagsHaveOneRange) {
   const fs::path dir = scratch("rt");
   const Finished zero = run_enmpc({"rt", "--duration", "0.000049"}, dir / "rt");
-  EXPECT_EQ(zero.exit_code, 2) << zero.err;  // on main: SIGSEGV
+  EXPECT_EQ(zero.exit_code, 2) << zero.err;
   EXPECT_EQ(zero.lines(), 1) << zero.err;
   EXPECT_NE(zero.err.find("--duration"), std::string::npos);
   EXPECT_NE(zero.err.find("[0.0001, 3600] s"), std::string::npos) << zero.err;

@@ -1,4 +1,4 @@
-// User text as data (issue 8): labels and titles through the gnuplot script, CSV and Markdown
+// User text as data: labels and titles through the gnuplot script, CSV and Markdown
 // writers, and the output set's promises, at the unit level.
 
 #include <gtest/gtest.h>

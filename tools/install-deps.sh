@@ -7,13 +7,13 @@ set -euo pipefail
 # sweep over MPI ranks (ENMPC_WITH_MPI, on when found).
 packages=(g++ cmake make libgtest-dev libbenchmark-dev libtomlplusplus-dev libcli11-dev libfmt-dev
           nlohmann-json3-dev gnuplot-nox libsqlite3-dev libopenmpi-dev openmpi-bin)
-# Issue 13: matio (enmpc run --format mat); the Cortex-M cross build and its QEMU run
+# matio (enmpc run --format mat); the Cortex-M cross build and its QEMU run
 # (tools/embedded.sh); the Python module (pybind11, NumPy) and its tests with Debian's
 # /usr/bin/python3, pytest and SciPy (reads .mat files back).
 packages+=(pkg-config libmatio-dev gcc-arm-none-eabi libnewlib-arm-none-eabi
            libstdc++-arm-none-eabi-newlib qemu-system-arm pybind11-dev python3-pybind11 python3-dev
            python3-numpy python3-pytest python3-scipy python3-matplotlib)
-# Issue 11: Ipopt, the QP solver of the linearised MPC (docs/lmpc.md).
+# Ipopt, the QP solver of the linearised MPC (docs/lmpc.md).
 packages+=(coinor-libipopt-dev)
 missing=()
 for p in "${packages[@]}"; do

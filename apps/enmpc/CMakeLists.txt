@@ -7,5 +7,5 @@ target_link_libraries(enmpc_cli_support PUBLIC enmpc::sim fmt::fmt)
 add_executable(enmpc main.cpp run_options.cpp run_command.cpp settings_command.cpp
   bench_command.cpp bench_lmpc.cpp rt_command.cpp)
 target_link_libraries(enmpc PRIVATE enmpc::sim enmpc_cli_support CLI11::CLI11 fmt::fmt)
-# Sweeps and Pareto fronts (issue 9).
+# Sweeps and Pareto fronts.
 target_sources(enmpc PRIVATE sweep_command.cpp sweep_progress.cpp pareto_command.cpp)

@@ -60,9 +60,8 @@ def test_unknown_format_is_refused_and_writes_nothing():
 
 
 def test_mat_and_csv_runs_hold_the_same_schedule_for_the_tradeoff_formulation():
-    # The 5-step schedule seen once in results.mat next to a 4-step one was a pin of the paper's
-    # schedule while the default formulation was the trade-off one; both writers report the
-    # run's own schedule (summary_json), whichever flag order sets formulation and Nu.
+    # Both writers report the run's own schedule (summary_json), not the paper's, whichever flag
+    # order sets formulation and Nu.
     for order in (["--formulation", "tradeoff", "--nu", "2"], ["--nu", "2", "--formulation", "tradeoff"]):
         flags = ["--duration", "0.02", *order]
         mat_result, mat_out = run(*flags, "--format", "mat")

@@ -52,7 +52,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 target_link_libraries(enmpc_sim PRIVATE PkgConfig::MATIO)
 
-# Sweeps (issue 9): spec, records, SQLite store, runner, MPI, Pareto fronts.
+# Sweeps: spec, records, SQLite store, runner, MPI, Pareto fronts.
 find_package(SQLite3 REQUIRED)
 target_sources(enmpc_sim PRIVATE sweep_spec.cpp sweep_record.cpp sweep_store.cpp sweep_runner.cpp
   sweep_mpi.cpp sweep_pareto.cpp sweep_folder.cpp)

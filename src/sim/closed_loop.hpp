@@ -7,8 +7,8 @@
 //
 // One control step k is decide() then apply(): decide() samples the plant at t = k Tc and asks
 // the controller (rt times it alone); apply() integrates over [t, t + Tc) and reports the
-// step's row. For the LIM on the two-level inverter the arithmetic is that of the former
-// sim::Plant loop, so outputs are byte-identical (tests/test_default_run_pin.cpp).
+// step's row. For the LIM on the two-level inverter tests/test_default_run_pin.cpp pins its
+// outputs byte for byte.
 
 #include <algorithm>
 #include <array>

@@ -1,5 +1,5 @@
 #pragma once
-// The speed error between the control instants (issue 10, docs/metrics.md "Continuous-time
+// The speed error between the control instants (docs/metrics.md "Continuous-time
 // error"): the integral of (v - w)^2 over a control period, from the plant's RK4 sub-step
 // states, and the largest |v - w| at those points. Streaming, no storage: the closed loop hands
 // each sub-step point over as it is produced.

@@ -1,8 +1,8 @@
 #pragma once
 // The figures of docs/metrics.md accumulated while the run goes, row by row, in memory that
 // does not grow with the duration (a ring of one settling window, a timing histogram).
-// compute_metrics() turns them into Metrics; the values are the same, to the bit, as those of
-// the former pass over the whole stored trace.
+// compute_metrics() turns them into Metrics; the values are the same, to the bit, as a pass
+// over the whole stored trace would give.
 
 #include <cstdint>
 #include <vector>

@@ -33,8 +33,8 @@
 ///    700 N left the mean force at ~583 N (Ts = 100 us, +-150 N): under the paper's 500 N the
 ///    mover stalled at 2.28 m/s against a 3 m/s reference that ENMPC holds. The speed PI is
 ///    therefore limited at force_max + force_band (DtcForceLimit::kMeanForce, the default);
-///    kReference limits F* itself at force_max, the former behaviour (docs/baselines.md).
-/// The same defaults work at Ts = 10..100 us. Swept (sweeps/dtc_bands.toml, docs/baselines.md):
+///    kReference limits F* itself at force_max (studies/baselines/README.md).
+/// The same defaults work at Ts = 10..100 us. Swept (studies/baselines/README.md):
 /// the bands minimising ripple x transitions are these at 25 and 100 us and +-0.005 Wb / +-75 N
 /// at 10 and 50 us; these defaults stay within 1.32x of that product at every Ts.
 

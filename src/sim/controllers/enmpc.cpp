@@ -328,7 +328,7 @@ struct EnmpcPlugin {
           }
         },
         [] { return nlohmann::json(); });
-    // Written for float runs only, so the summaries of double runs stay what they were.
+    // Written for float runs only, so a double run's summary has no precision key.
     if (s.precision == ControllerPrecision::kFloat) j["precision"] = "float";
   }
   static double period(const S& s) { return s.params.Ts; }
