@@ -1,5 +1,5 @@
 // The enmpc executable under hostile use: one test (or more) per defect class of
-// docs/HARDENING.md ("Output sets, paths and signals").
+// docs/HARDENING.md, "Output sets" and "Memory bound".
 // Output sets are killed at random moments (SIGKILL, >= 50 trials) and starved of disk
 // (RLIMIT_FSIZE, and a full tmpfs where mounting one is allowed); after each trial the folder
 // must hold exactly one complete set: the files its manifest lists, with their sizes and
