@@ -169,7 +169,7 @@ int enmpc_reference_time(const enmpc_controller* controller, int i);
  * measurements (non-finite values, a current beyond ENMPC_CURRENT_PLAUSIBILITY) give the zero
  * vector with decision->fault = 1 for that step; the built-in estimator does not integrate such
  * a current sample and integrates the periods it missed at the next usable one, so the steps
- * after it decide as if the sample had been usable. */
+ * after it decide normally. */
 enmpc_status enmpc_step(enmpc_controller* controller, const enmpc_measurements* measurements,
                         enmpc_decision* decision);
 
