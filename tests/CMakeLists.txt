@@ -116,7 +116,7 @@ add_subdirectory(headers)  # core headers stand alone; the umbrella <enmpc/enmpc
 enmpc_add_test(test_npc3 test_npc3.cpp)
 enmpc_add_test(test_generic_search test_generic_search.cpp)
 target_include_directories(test_generic_search PRIVATE ${PROJECT_SOURCE_DIR}/bench)
-# kPerStep, kFrozen, measured load and delay = 1 against an enumeration.
+# The measured load and delay = 1 against an enumeration.
 enmpc_add_test(test_enmpc_variants test_enmpc_variants.cpp)
 
 # Issue 12: the one closed loop and the plug-ins change no result (pinned before the refactor).

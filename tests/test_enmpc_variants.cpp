@@ -1,8 +1,8 @@
 // The ENMPC controller's settings that the other exactness tests leave at their defaults,
 // each against the exhaustive enumeration (enumeration_oracle.hpp, written from their
-// documentation: docs/controller.md, enmpc_params.hpp): E-hat per step (kPerStep) and frozen
-// (kFrozen), the measured load (LoadKnowledge::kMeasured), and a one-period computation delay. Bit
-// for bit: same cost, same sequence, first minimum in U order.
+// documentation: docs/controller.md, enmpc_params.hpp): the measured load
+// (LoadKnowledge::kMeasured) and a one-period computation delay. Bit for bit: same cost, same
+// sequence, first minimum in U order.
 
 #include <gtest/gtest.h>
 
