@@ -1,4 +1,4 @@
-// The tail of the per-step search time of the trade-off formulation (docs/TRADEOFF.md,
+// The tail of the per-step search time of the trade-off formulation (studies/tradeoff/README.md,
 // "Real time"): work against preemption. Each benchmark iteration replays the recorded states
 // of both paper experiments (2 x 10,000 steps) through a fresh controller and times every step.
 // Replays are deterministic, so the minimum over the iterations of one state's time is its work

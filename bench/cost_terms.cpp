@@ -1,7 +1,8 @@
 // How large the terms of the trade-off cost are, and how much each separates the candidates
-// (docs/TRADEOFF.md, section 8): replays the recorded closed loop of each paper experiment
-// (trade-off formulation, Nu = 1) and, at every step, evaluates the 8 candidates term by term
-// from the definitions of docs/TRADEOFF.md (written out here, as in tests/test_tradeoff.cpp).
+// (studies/tradeoff/README.md, section 8): replays the recorded closed loop of each paper
+// experiment (trade-off formulation, Nu = 1) and, at every step, evaluates the 8 candidates term by
+// term from the definitions of studies/tradeoff/README.md (written out here, as in
+// tests/test_tradeoff.cpp).
 //   build/release/bench/cost_terms [Pj]
 // Prints, per experiment, medians over the steps of: each term at the optimum, each term's
 // spread (max - min over the feasible candidates), and how often the flux term changes the

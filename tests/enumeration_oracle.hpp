@@ -54,7 +54,7 @@ constexpr bool kHasNeutralPoint = requires(const C c, typename C::State s) {
 // printed: per step j the switching term P_j T(u_{j-1}, u_j) (j < Nu), then the stage
 // Q e^2 + Pi E-hat^2 (+ Q_np v_np^2 with a neutral point) (+ Q_i |i_s|^2 when Q_i > 0) summed
 // left to right and added. Paper: the last input held after Nu, E-hat by eq (14) with n_j K
-// per step of n_j periods, clamped at +-integral_limit. Trade-off (docs/TRADEOFF.md): no
+// per step of n_j periods, clamped at +-integral_limit. Trade-off (studies/tradeoff/README.md): no
 // Pi E-hat^2, 0 V after Nu, and at the end Q_lambda (|lambda(k+N)| - lambda*)^2.
 template <class M, class C>
 Score score(const EnmpcParams<double>& p, const M& machine, const C& converter,

@@ -292,7 +292,7 @@ void add_bench_options(CLI::App& cmd, BenchOptions& o) {
       ->capture_default_str();
   cmd.add_flag("--no-lmpc", o.no_lmpc, "Skip the linearised MPC's rows (docs/lmpc.md)");
   cmd.add_option("--formulation", o.formulation,
-                 "Objective timed: paper (objective 13) or tradeoff (docs/TRADEOFF.md)")
+                 "Objective timed: paper (objective 13) or tradeoff (studies/tradeoff/README.md)")
       ->capture_default_str();
   cmd.add_option("--pj", o.pj, "Switching weight P_j of the timed runs, in [0, 1e12]")
       ->capture_default_str();

@@ -12,11 +12,12 @@ struct BenchOptions {
   int repeats = 3;       // replays of each recording, to gather samples [-]
   bool anytime = false;  // instead: the node-budget study at Nu = anytime_nu
   int anytime_nu = 5;
-  long lmpc_ipopt_steps = 200;        // steps per experiment timed with Ipopt (docs/lmpc.md)
-  bool no_lmpc = false;               // skip the linearised MPC's rows
-  std::string formulation = "paper";  // objective timed: paper or tradeoff (docs/TRADEOFF.md)
-  double pj = 1;                      // switching weight P_j of the timed runs
-  std::string converter = "2l";       // npc3: the generic search on the three-level inverter
+  long lmpc_ipopt_steps = 200;  // steps per experiment timed with Ipopt (docs/lmpc.md)
+  bool no_lmpc = false;         // skip the linearised MPC's rows
+  std::string formulation =
+      "paper";                   // objective timed: paper or tradeoff (studies/tradeoff/README.md)
+  double pj = 1;                 // switching weight P_j of the timed runs
+  std::string converter = "2l";  // npc3: the generic search on the three-level inverter
 };
 
 void add_bench_options(CLI::App& command, BenchOptions& options);

@@ -27,8 +27,8 @@ enum class LoadKnowledge : std::uint8_t {
   kMeasured,  ///< predicts with the F_L passed in the controller input
 };
 
-/// Which objective the controller minimises (docs/controller.md, docs/TRADEOFF.md): the names
-/// of the alternatives of EnmpcObjective.
+/// Which objective the controller minimises (docs/controller.md, studies/tradeoff/README.md): the
+/// names of the alternatives of EnmpcObjective.
 enum class CostFormulation : std::uint8_t {
   kPaper,     ///< PaperObjective
   kTradeoff,  ///< TradeoffObjective
@@ -47,7 +47,7 @@ struct PaperObjective {
   Scalar integral_limit = Scalar(1000);
 };
 
-/// The switching/tracking trade-off of docs/TRADEOFF.md: Q e^2 per predicted instant plus
+/// The switching/tracking trade-off of studies/tradeoff/README.md: Q e^2 per predicted instant plus
 /// P_j T_j; after the control horizon the inverter is predicted to rest in a zero vector (the
 /// cheapest continuation, not the held input); a terminal flux term
 /// Q_lambda (|lambda(k+N)| - lambda*)^2; the load force estimated from the measured speed (a
@@ -176,7 +176,7 @@ struct EnmpcParams {
 };
 
 /// Sampling period at which the trade-off formulation's default schedule was measured [s]
-/// (docs/TRADEOFF.md): its coarse steps keep the time they cover there.
+/// (studies/tradeoff/README.md): its coarse steps keep the time they cover there.
 inline constexpr double kScheduleReferencePeriod = 100e-6;
 
 /// round(periods x kScheduleReferencePeriod / Ts) clamped to 1..kMaxStepMultiple: a coarse
@@ -196,9 +196,9 @@ constexpr std::uint8_t coarse_step_multiple(int periods, Scalar Ts) {
 /// whatever Ts (objective 13 as printed, what `enmpc reproduce` runs). The trade-off
 /// formulation adds a step of 8Ts (1.8 ms for Nu <= 2 at Ts = 100 us, about the primary
 /// current time constant, so the zero-vector tail shows how a pulse's force decays;
-/// docs/TRADEOFF.md) and keeps its coarse steps' time at any Ts: round(4 x 100 us / Ts) and
-/// round(8 x 100 us / Ts) periods, clamped to 1..kMaxStepMultiple; the fine steps stay 1 Ts.
-/// At Ts = 100 us both formulations get exactly the schedules above.
+/// studies/tradeoff/README.md) and keeps its coarse steps' time at any Ts: round(4 x 100 us / Ts)
+/// and round(8 x 100 us / Ts) periods, clamped to 1..kMaxStepMultiple; the fine steps stay 1 Ts. At
+/// Ts = 100 us both formulations get exactly the schedules above.
 template <typename Scalar>
 constexpr void set_default_schedule(EnmpcParams<Scalar>& p) {
   p.step_multiples = {};

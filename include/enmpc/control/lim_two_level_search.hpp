@@ -4,7 +4,7 @@
 /// inverter (eqs 8-10) over the switch sequences of the control horizon (Section III,
 /// Algorithm 1), fast enough for Nu = 5 inside one sampling period: the specialisation of
 /// EnmpcSearch for LimMachine x TwoLevelConverter (enmpc_search.hpp); generic_search.hpp is
-/// the primary template. It also runs the trade-off formulation (docs/TRADEOFF.md).
+/// the primary template. It also runs the trade-off formulation (studies/tradeoff/README.md).
 ///
 /// It returns bit for bit what exhaustive enumeration returns: every candidate's cost is
 /// accumulated in the same order as Algorithm 1 (per step j: J += P_j T(u_j, u_{j-1}), then
