@@ -13,6 +13,7 @@ add_library(enmpc_sim STATIC
   scenario_file.cpp
   comparison.cpp
   metrics.cpp
+  metric_table.cpp
   writers.cpp
   output_set.cpp
   result_folder.cpp

@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "controller_table.hpp"
+#include "metric_table.hpp"
 #include "plugin_registry.hpp"
 
 namespace enmpc::sim {
@@ -50,44 +51,20 @@ nlohmann::json scenario_json(const Scenario& s) {
   };
 }
 
+nlohmann::json timing_json(const TimingStats& t) {
+  return {{"mean", t.mean_ns}, {"p50", t.p50_ns}, {"p99", t.p99_ns}, {"max", t.max_ns}};
+}
+
 nlohmann::json summary_json(const Scenario& scenario, const SimulationResult& result,
                             const Metrics& m) {
   nlohmann::json j = scenario_json(scenario);
   j["status"] = result.failed ? "failed" : "ok";
-  j["tracking"] = m.tracking;
   if (result.failed) j["failure"] = result.failure;
-  j["simulated_time"] = m.simulated_time;
-  j["transitions_per_s"] = m.transitions_per_s;
-  j["state_changes_per_s"] = m.state_changes_per_s;
-  j["device_switching_hz"] = m.device_switching_hz;
-  j["rms_speed_error"] = m.rms_speed_error;
-  j["max_speed_error"] = m.max_speed_error;
-  j["error_evaluation_start"] = m.evaluation_start;
-  j["settling_time_start"] = m.settling_time_start;
-  j["settling_time_load"] = m.settling_time_load;
-  j["ripple_rms"] = m.ripple_rms;
-  j["load_dip"] = m.load_dip;
-  j["load_recovery_time"] = m.load_recovery_time;
-  // NaN when the window holds no period: nlohmann::json writes it as null.
-  j["rms_speed_error_continuous"] = m.rms_speed_error_continuous;
-  j["ripple_rms_continuous"] = m.ripple_rms_continuous;
-  j["load_dip_continuous"] = m.load_dip_continuous;
-  j["rms_current"] = m.rms_current;
-  j["max_flux"] = m.max_flux;
-  j["max_current"] = m.max_current;
-  j["max_neutral_point_voltage"] = m.max_neutral_point_voltage;
-  j["max_flux_estimate_error"] = m.max_flux_estimate_error;
-  j["constraint_violations"] = m.constraint_violations;
-  j["infeasible_steps"] = m.infeasible_steps;
-  j["fault_steps"] = m.fault_steps;
-  j["budget_exhausted_steps"] = m.budget_exhausted_steps;
-  j["solver_failures"] = m.solver_failures;
-  j["nodes_per_step"] = m.nodes_per_step;
+  // A NaN (a row that may be null) is written as null by nlohmann::json.
+  for (const MetricRow& row : metric_table())
+    std::visit([&](auto value) { j[std::string(row.key)] = value; }, metric_value(row, m));
   // The only field that differs between identical runs: the wall time of controller steps.
-  j["controller_ns"] = {{"mean", m.controller_ns.mean_ns},
-                        {"p50", m.controller_ns.p50_ns},
-                        {"p99", m.controller_ns.p99_ns},
-                        {"max", m.controller_ns.max_ns}};
+  j["controller_ns"] = timing_json(m.controller_ns);
   return j;
 }
 

@@ -15,6 +15,9 @@ namespace enmpc::sim {
 
 // All settings of a scenario, as written into summary.json.
 nlohmann::json scenario_json(const Scenario& scenario);
+// controller_ns of summary.json: mean, p50, p99 and max of the controller steps [ns].
+nlohmann::json timing_json(const TimingStats& timing);
+// The settings, the status and every row of the metric table (metric_table.hpp).
 nlohmann::json summary_json(const Scenario& scenario, const SimulationResult& result,
                             const Metrics& metrics);
 

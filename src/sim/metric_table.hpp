@@ -1,0 +1,46 @@
+#pragma once
+// The metric table: one row per figure of merit of a run (docs/metrics.md). summary.json, the
+// comparison tables, the sweep store's columns, enmpc pareto's axes and Python's result iterate
+// it; a new metric is a field of Metrics, its computation in metrics.cpp and one row here.
+
+#include <span>
+#include <string>
+#include <string_view>
+#include <variant>
+
+#include "metrics.hpp"
+
+namespace enmpc::sim {
+
+// Where a metric is read in Metrics: a real number, a count or a yes/no.
+using MetricField = std::variant<double Metrics::*, long Metrics::*, bool Metrics::*>;
+using MetricValue = std::variant<double, long, bool>;
+
+struct MetricRow {
+  std::string_view key{};   // in summary.json, comparison.csv, the sweep store and pareto's --x
+  std::string_view unit{};  // "m/s", "1/s", "periods"; empty for a yes/no
+  std::string_view help{};  // one line
+  MetricField field{};
+  // NaN is a time that never came, an empty window or a quantity the converter lacks: null
+  // in summary.json, "–" in comparison.md and empty in CSV ("Never", "Empty window").
+  bool may_be_null = false;
+  bool in_comparison = false;           // a column of comparison.csv, in table order
+  std::string_view markdown_heading{};  // its column in comparison.md; empty: not there
+  int markdown_decimals = 0;            // of a real number in comparison.md
+  bool lower_is_better = false;         // a figure to minimise: an axis of enmpc pareto
+  int montecarlo_rank = 0;              // place in pareto's Monte-Carlo summary; 0: not there
+  bool montecarlo_histogram = false;    // a panel of montecarlo.png
+};
+
+// Every metric, in the order of comparison.csv's columns first.
+std::span<const MetricRow> metric_table();
+
+// The row of `key`, or nullptr.
+const MetricRow* find_metric(std::string_view key);
+
+MetricValue metric_value(const MetricRow& row, const Metrics& metrics);
+
+// `key [unit]`, or the key alone when it has no unit or no row (an axis label).
+std::string metric_label(std::string_view key);
+
+}  // namespace enmpc::sim
