@@ -1,13 +1,14 @@
 #include "sweep_record.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <set>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "metric_table.hpp"
 #include "program_version.hpp"
 #include "run_writer.hpp"
 #include "sweep_folder.hpp"
@@ -17,11 +18,6 @@ namespace enmpc::sim {
 namespace {
 
 using nlohmann::json;
-
-// Fields of summary.json that are timings, kept apart from the deterministic columns.
-bool is_timing(const std::string& name) {
-  return name.starts_with("controller_ns");
-}
 
 // Nested objects become dotted names; lists stay JSON text.
 void flatten(const json& j, const std::string& prefix,
@@ -49,22 +45,29 @@ Cell cell_of(const json& v) {
   return v.dump();
 }
 
-std::set<std::string> setting_keys() {
-  std::set<std::string> keys;
-  const json settings = scenario_json(Scenario{});
-  for (auto it = settings.begin(); it != settings.end(); ++it) keys.insert(it.key());
-  return keys;
+// The metric columns: every number of the metric table (not the yes/no ones), sorted by key
+// as summary.json sorts them.
+std::vector<const MetricRow*> metric_columns() {
+  std::vector<const MetricRow*> rows;
+  for (const MetricRow& row : metric_table())
+    if (!std::holds_alternative<bool Metrics::*>(row.field)) rows.push_back(&row);
+  std::sort(rows.begin(), rows.end(),
+            [](const MetricRow* a, const MetricRow* b) { return a->key < b->key; });
+  return rows;
 }
 
-// summary.json's fields that are neither settings nor status: the metrics, in its order.
-std::vector<std::pair<std::string, json>> metric_fields(const json& summary) {
-  static const std::set<std::string> settings = setting_keys();
-  json metrics = json::object();
-  for (auto it = summary.begin(); it != summary.end(); ++it)
-    if (!settings.contains(it.key()) && it.key() != "status" && it.key() != "failure")
-      metrics[it.key()] = *it;
+Cell metric_cell(const MetricRow& row, const Metrics& m) {
+  const MetricValue v = metric_value(row, m);
+  if (const long* n = std::get_if<long>(&v)) return static_cast<std::int64_t>(*n);
+  const double x = std::get<double>(v);
+  if (!std::isfinite(x)) return std::monostate{};  // null: never, or an empty window
+  return x;
+}
+
+// controller_ns.<statistic>, kept apart from the deterministic columns.
+std::vector<std::pair<std::string, json>> timing_fields(const Metrics& m) {
   std::vector<std::pair<std::string, json>> fields;
-  flatten(metrics, "", fields);
+  flatten(timing_json(m.controller_ns), "controller_ns", fields);
   return fields;
 }
 
@@ -93,18 +96,9 @@ SweepColumns sweep_columns(const SweepSpec& spec) {
   }
   add("status", ColumnRole::kStatus);
   add("failure", ColumnRole::kStatus);
-  const Scenario& any = spec.families.front().base;
-  std::vector<std::string> timings;
-  for (const auto& [name, value] : metric_fields(summary_json(any, SimulationResult{}, Metrics{})))
-    if (value.is_number() || value.is_null()) {
-      if (is_timing(name)) {
-        timings.push_back(name);
-      } else {
-        add(name, ColumnRole::kMetric);
-      }
-    }
+  for (const MetricRow* row : metric_columns()) add(std::string(row->key), ColumnRole::kMetric);
   add("wall_s", ColumnRole::kTiming);
-  for (const std::string& t : timings) add(t, ColumnRole::kTiming);
+  for (const auto& [name, value] : timing_fields(Metrics{})) add(name, ColumnRole::kTiming);
   return c;
 }
 
@@ -136,8 +130,9 @@ PointRecord point_record(const SweepSpec& spec, const SweepColumns& columns,
   }
   put("status", std::string(result.failed ? "failed" : "ok"));
   if (result.failed) put("failure", result.failure);
-  for (const auto& [name, value] : metric_fields(summary_json(point.scenario, result, metrics)))
-    put(name, cell_of(value));
+  for (const MetricRow* row : metric_columns())
+    put(std::string(row->key), metric_cell(*row, metrics));
+  for (const auto& [name, value] : timing_fields(metrics)) put(name, cell_of(value));
   put("wall_s", wall_s);
   return record;
 }

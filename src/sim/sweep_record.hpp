@@ -1,8 +1,8 @@
 #pragma once
 // The columns of a sweep's results table and one point's row. The input columns are the
-// flattened settings of summary.json (scenario_json), the metric columns every numeric field
-// of summary.json that is not a setting: a metric added to summary.json becomes a column
-// without any change here.
+// flattened settings of summary.json (scenario_json), the metric columns every number of the
+// metric table (metric_table.hpp) in key order: a metric added there becomes a column without
+// any change here.
 
 #include <cstdint>
 #include <string>
