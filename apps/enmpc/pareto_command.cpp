@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -12,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gnuplot_run.hpp"
+#include "sim/metric_table.hpp"
 #include "sim/one_line.hpp"
 #include "sim/result_folder.hpp"
 #include "sim/sweep_folder.hpp"
@@ -25,33 +27,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using sim::Cell;
-
-// Units of the metrics of docs/metrics.md, for axis labels (fixed text, never user text).
-std::string with_unit(const std::string& metric) {
-  static const std::map<std::string, std::string> units = {{"transitions_per_s", "1/s"},
-                                                           {"state_changes_per_s", "1/s"},
-                                                           {"device_switching_hz", "Hz"},
-                                                           {"rms_speed_error", "m/s"},
-                                                           {"max_speed_error", "m/s"},
-                                                           {"settling_time_start", "s"},
-                                                           {"settling_time_load", "s"},
-                                                           {"max_flux", "Wb"},
-                                                           {"max_current", "A"},
-                                                           {"max_flux_estimate_error", "Wb"},
-                                                           {"constraint_violations", "periods"},
-                                                           {"infeasible_steps", "steps"},
-                                                           {"fault_steps", "steps"},
-                                                           {"nodes_per_step", "nodes"},
-                                                           {"ripple_rms", "m/s"},
-                                                           {"load_dip", "m/s"},
-                                                           {"load_recovery_time", "s"},
-                                                           {"rms_speed_error_continuous", "m/s"},
-                                                           {"ripple_rms_continuous", "m/s"},
-                                                           {"load_dip_continuous", "m/s"},
-                                                           {"rms_current", "A"}};
-  const auto it = units.find(metric);
-  return it == units.end() ? metric : metric + " [" + it->second + "]";
-}
 
 int refuse(const std::string& what) {
   fmt::print(stderr, "enmpc pareto: error: {}\n", sim::one_line(what));
@@ -85,12 +60,14 @@ struct Table {
   }
 };
 
-// The metric columns: between `failure` and `wall_s`.
+// The axes: the metric columns (between `failure` and `wall_s`) that the metric table says
+// are figures to minimise.
 std::vector<std::string> metric_names(const Table& t) {
   std::vector<std::string> out;
   const int from = t.col("failure"), to = t.col("wall_s");
   for (int i = from + 1; from >= 0 && i < (to < 0 ? static_cast<int>(t.names.size()) : to); ++i)
-    out.push_back(t.names[i]);
+    if (const sim::MetricRow* row = sim::find_metric(t.names[i]); row && row->lower_is_better)
+      out.push_back(t.names[i]);
   return out;
 }
 
@@ -304,7 +281,7 @@ int pareto_fronts(const ParetoOptions& o, const Table& t, Outputs& out) {
   std::string plots = fmt::format(
       "set datafile separator '\\t'\nset key outside bottom center horizontal\nset grid\n"
       "set xlabel '{}'\nset ylabel '{}'\n{}",
-      with_unit(o.x), with_unit(o.y), log ? "set logscale xy\n" : "");
+      sim::metric_label(o.x), sim::metric_label(o.y), log ? "set logscale xy\n" : "");
   std::string plot_cmd =
       "plot 'pareto_all.dat' using 1:2 with points pt 7 ps 0.5 lc rgb '#c8c8c8' "
       "title 'all points'";
@@ -356,9 +333,13 @@ int pareto_fronts(const ParetoOptions& o, const Table& t, Outputs& out) {
 
 // Monte-Carlo sweeps: distributions over the perturbed plants.
 int montecarlo(const ParetoOptions& o, const Table& t, Outputs& out) {
-  const std::vector<std::string> wanted = {
-      "rms_speed_error",       "max_speed_error",   "max_current",       "max_flux",
-      "constraint_violations", "transitions_per_s", "settling_time_load"};
+  // The metric table's Monte-Carlo rows, in their rank.
+  std::vector<const sim::MetricRow*> wanted;
+  for (const sim::MetricRow& row : sim::metric_table())
+    if (row.montecarlo_rank > 0) wanted.push_back(&row);
+  std::sort(wanted.begin(), wanted.end(), [](const sim::MetricRow* a, const sim::MetricRow* b) {
+    return a->montecarlo_rank < b->montecarlo_rank;
+  });
   const int status = t.col("status"), label = t.col("label");
   std::map<std::string, long> states;
   for (const auto& row : t.rows) states[sim::cell_text(row[status])]++;
@@ -374,7 +355,8 @@ int montecarlo(const ParetoOptions& o, const Table& t, Outputs& out) {
       "set datafile separator '\\t'\nset style fill transparent solid 0.45\n"
       "set multiplot layout 2,2\n";
   int panel = 0;
-  for (const std::string& metric : wanted) {
+  for (const sim::MetricRow* row : wanted) {
+    const std::string metric(row->key);
     const int m = t.col(metric);
     if (m < 0) continue;
     for (std::size_t l = 0; l < labels.size(); ++l) {
@@ -390,8 +372,7 @@ int montecarlo(const ParetoOptions& o, const Table& t, Outputs& out) {
                          p(0.05, ""), p(0.5, ""), p(0.95, ""), p(1.0, ""));
       md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", sim::markdown_cell(labels[l]),
                         metric, v.size(), p(0.05, "–"), p(0.5, "–"), p(0.95, "–"), p(1.0, "–"));
-      if (panel < 4 && (metric == "rms_speed_error" || metric == "max_current" ||
-                        metric == "max_flux" || metric == "constraint_violations")) {
+      if (panel < 4 && row->montecarlo_histogram) {
         const sim::Histogram h = sim::histogram(v, 30);
         std::string data = data_field(labels[l]) + "\t-\n";
         for (std::size_t b = 0; b < h.counts.size(); ++b)
@@ -400,10 +381,9 @@ int montecarlo(const ParetoOptions& o, const Table& t, Outputs& out) {
         out.write(fmt::format("mc_{}_{}.dat", metric, l), data);
       }
     }
-    if (panel < 4 && (metric == "rms_speed_error" || metric == "max_current" ||
-                      metric == "max_flux" || metric == "constraint_violations")) {
+    if (panel < 4 && row->montecarlo_histogram) {
       plots += fmt::format("set title '{}'\nset xlabel '{}'\nset ylabel 'plants'\nplot ", metric,
-                           with_unit(metric));
+                           sim::metric_label(metric));
       for (std::size_t l = 0; l < labels.size(); ++l)
         plots += fmt::format("{}'mc_{}_{}.dat' using 1:2 with boxes title columnheader(1)",
                              l ? ", " : "", metric, l);
