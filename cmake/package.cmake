@@ -34,7 +34,7 @@ set(ENMPC_SIM_INTERFACE_HEADERS
     # the interface
     scenario.hpp scenario_file.hpp settings.hpp overrides.hpp simulation.hpp metrics.hpp
     writers.hpp trace_sink.hpp trace_writers.hpp external_loop.hpp plugin_registry.hpp
-    controller_table.hpp
+    controller_table.hpp metric_table.hpp
     # what it includes
     csv_stream.hpp disturbance_metrics.hpp duration_histogram.hpp error_quadrature.hpp
     file_digest.hpp profiles.hpp run_statistics.hpp setting.hpp)
