@@ -32,7 +32,10 @@ if(ENMPC_WITH_MPI AND NOT MPI_CXX_FOUND)
   message(FATAL_ERROR "ENMPC_WITH_MPI is ON but MPI was not found (install libopenmpi-dev)")
 endif()
 
-add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wno-psabi)
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-psabi)  # GCC's note on the ABI of the 16-byte SIMD packs
+endif()
 
 # core: header-only, no heap, no exceptions, no I/O, no clock reads.
 add_library(enmpc_core INTERFACE)
@@ -60,6 +63,11 @@ if(ENMPC_BUILD_TESTS)
 endif()
 if(ENMPC_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+# The libFuzzer targets, in the sanitizer tree of tools/sanitized_build.sh (clang only).
+option(ENMPC_BUILD_FUZZ "Build the libFuzzer targets of fuzz/ (clang, sanitizers)" OFF)
+if(ENMPC_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 # cmake --install and find_package(enmpc) (docs/ARCHITECTURE.md).
 include(cmake/package.cmake)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets of fuzz/ with clang (ASan + UBSan) into build/fuzz and runs each,
-# in parallel, from the seed corpus in fuzz/corpus/<target>/ (new inputs go to
-# build/fuzz/corpus/<target>/, crashes to build/fuzz/artifacts/). docs/HARDENING.md.
+# Builds the libFuzzer targets of fuzz/ in the sanitizer tree (tools/sanitized_build.sh: clang,
+# ASan + UBSan, build/asan, the same objects as the sanitized test suite) and runs each, in
+# parallel, from the seed corpus in fuzz/corpus/<target>/ (new inputs go to
+# build/asan/fuzz/corpus/<target>/, crashes to build/asan/fuzz/artifacts/). docs/HARDENING.md.
 #   bash tools/fuzz.sh                    60 s per target
 #   bash tools/fuzz.sh --ci               what CI runs: 300,000 executions per target from seed 1,
 #                                         the same inputs every time (a red CI is reproducible,
@@ -22,27 +23,26 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ ${#targets[@]} -gt 0 ] || targets=(fuzz_scenario_file fuzz_controllers fuzz_user_text)
-cxx=$(command -v clang++-14 || command -v clang++)
-cmake -S fuzz -B build/fuzz -DCMAKE_CXX_COMPILER="$cxx" >/dev/null
-cmake --build build/fuzz -j2 >/dev/null
-mkdir -p build/fuzz/artifacts
+bash tools/sanitized_build.sh "${targets[@]}" >/dev/null
+out=build/asan/fuzz
+mkdir -p "$out/artifacts"
 pids=()
 for t in "${targets[@]}"; do
-  mkdir -p "build/fuzz/corpus/$t"
-  ./build/fuzz/"$t" "${limit[@]}" -rss_limit_mb=2048 -timeout=30 -print_final_stats=1 \
-    -artifact_prefix=build/fuzz/artifacts/"$t"- "build/fuzz/corpus/$t" "fuzz/corpus/$t" \
-    >"build/fuzz/$t.log" 2>&1 &
+  mkdir -p "$out/corpus/$t"
+  "$out/$t" "${limit[@]}" -rss_limit_mb=2048 -timeout=30 -print_final_stats=1 \
+    -artifact_prefix="$out/artifacts/$t"- "$out/corpus/$t" "fuzz/corpus/$t" \
+    >"$out/$t.log" 2>&1 &
   pids+=($!)
 done
 status=0
 for i in "${!targets[@]}"; do
   t=${targets[$i]}
   if wait "${pids[$i]}"; then
-    echo "$t: clean, $(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' "build/fuzz/$t.log" | grep -o '[0-9]*$') executions"
+    echo "$t: clean, $(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' "$out/$t.log" | grep -o '[0-9]*$') executions"
   else
     status=1
-    echo "$t: FAILED (log build/fuzz/$t.log, inputs build/fuzz/artifacts/$t-*)"
-    grep -m5 -E 'ERROR|runtime error|SUMMARY' "build/fuzz/$t.log" || tail -20 "build/fuzz/$t.log"
+    echo "$t: FAILED (log $out/$t.log, inputs $out/artifacts/$t-*)"
+    grep -m5 -E 'ERROR|runtime error|SUMMARY' "$out/$t.log" || tail -20 "$out/$t.log"
   fi
 done
 exit $status

@@ -15,6 +15,9 @@ packages+=(pkg-config libmatio-dev gcc-arm-none-eabi libnewlib-arm-none-eabi
            python3-numpy python3-pytest python3-scipy python3-matplotlib)
 # Issue 11: Ipopt, the QP solver of the linearised MPC (docs/lmpc.md).
 packages+=(coinor-libipopt-dev)
+# clang-14 and its sanitizer and libFuzzer runtimes build the one sanitizer tree (the suite
+# under ASan + UBSan and the fuzz targets, tools/sanitized_build.sh); Ninja builds both trees.
+packages+=(clang-14 libclang-rt-14-dev ninja-build)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
