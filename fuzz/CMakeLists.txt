@@ -7,7 +7,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
                       "-DCMAKE_CXX_COMPILER=clang++-14, as tools/sanitized_build.sh does")
 endif()
 
-foreach(target fuzz_scenario_file fuzz_controllers fuzz_user_text)
+foreach(target fuzz_scenario_file fuzz_controllers fuzz_user_text fuzz_sweep)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE enmpc::sim)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)

@@ -112,22 +112,22 @@ TEST(EndEffects, NoEndEffectIsThePlainLim) {
 
 TEST(EndEffects, ValidateNamesTheError) {
   LimEndEffectsParameters<double> p;
-  EXPECT_EQ(p.validate(), LimEndEffectsParameterError::kNone);
+  EXPECT_EQ(p.validate(), Error::kNone);
   p.primary_length = 0;
-  EXPECT_EQ(p.validate(), LimEndEffectsParameterError::kNonPositivePrimaryLength);
+  EXPECT_EQ(p.validate(), Error::kEndEffectsNonPositivePrimaryLength);
   p = {};
   p.primary_length = std::nan("");
-  EXPECT_EQ(p.validate(), LimEndEffectsParameterError::kNotFinite);
+  EXPECT_EQ(p.validate(), Error::kEndEffectsNotFinite);
   p = {};
   p.secondary_leakage_share = 1.0;
-  EXPECT_EQ(p.validate(), LimEndEffectsParameterError::kLeakageShareRange);
+  EXPECT_EQ(p.validate(), Error::kEndEffectsLeakageShareRange);
   p = {};
   p.lim.Ls = 0.02;  // < Lm: no primary leakage
   p.lim.Lr = 0.04;
-  EXPECT_EQ(p.validate(), LimEndEffectsParameterError::kNonPositiveLeakage);
+  EXPECT_EQ(p.validate(), Error::kEndEffectsNonPositiveLeakage);
   p = {};
   p.lim.Rs = -1;
-  EXPECT_EQ(p.validate(), LimEndEffectsParameterError::kLim);
+  EXPECT_EQ(p.validate(), Error::kEndEffectsLim);
   // The leakage split: 0.5 of Table 2's equal leakages changes nothing; 0.3 moves it.
   p = {};
   p.secondary_leakage_share = 0.5;
@@ -240,8 +240,8 @@ TEST(EndEffects, Rk4AgreesWithAdaptiveReference) {
 
 TEST(Induction, MapsOntoTheLimStructure) {
   const InductionParameters<double> p;
-  EXPECT_EQ(p.validate(), InductionParameterError::kNone);
-  EXPECT_EQ(p.as_lim_parameters().validate(), ParameterError::kNone);
+  EXPECT_EQ(p.validate(), Error::kNone);
+  EXPECT_EQ(p.as_lim_parameters().validate(), Error::kNone);
   const LimCoefficients<double> c = induction_coefficients(p);
   expect_coefficients_near(LimCoefficients<double>::from(p.as_lim_parameters()), c, 1e-14);
   EXPECT_NEAR(c.flux_rotation, 2.0, 1e-15);
@@ -252,13 +252,13 @@ TEST(Induction, MapsOntoTheLimStructure) {
   EXPECT_NEAR(p.Ls - p.Lm, 0.754 / (2 * kPi * 60), 1e-12);
   InductionParameters<double> bad;
   bad.J = 0;
-  EXPECT_EQ(bad.validate(), InductionParameterError::kNonPositiveInertia);
+  EXPECT_EQ(bad.validate(), Error::kInductionNonPositiveInertia);
   bad = {};
   bad.Lm = bad.Ls * 1.01;
-  EXPECT_EQ(bad.validate(), InductionParameterError::kMagnetizingNotBelowCoupling);
+  EXPECT_EQ(bad.validate(), Error::kInductionMagnetizingNotBelowCoupling);
   bad = {};
   bad.B = -1;
-  EXPECT_EQ(bad.validate(), InductionParameterError::kNegativeFriction);
+  EXPECT_EQ(bad.validate(), Error::kInductionNegativeFriction);
 }
 
 // Torque at slip s from the per-phase equivalent circuit (with peak phasors
@@ -312,7 +312,7 @@ template <typename M, typename Reference, typename Load>
 LoopFigures enmpc_loop(const M& plant, const EnmpcParams<double>& params, Reference w, Load load,
                        double duration, double from) {
   Enmpc<double> controller;
-  EXPECT_EQ(controller.configure(params), EnmpcParamError::kNone);
+  EXPECT_EQ(controller.configure(params), Error::kNone);
   LoopFigures out;
   LimState<double> x{};
   const double ts = params.Ts;
@@ -376,7 +376,7 @@ template <typename M, typename Reference, typename Load>
 LoopFigures foc_lim_loop(const M& plant, const FocParams<double>& params, Reference w, Load load,
                          double duration, double from, double* final_flux = nullptr) {
   Foc<double> foc;
-  EXPECT_EQ(foc.configure(params), FocParamError::kNone);
+  EXPECT_EQ(foc.configure(params), Error::kNone);
   LoopFigures out;
   LimState<double> x{};
   const double tc = params.carrier_period();
@@ -384,7 +384,7 @@ LoopFigures foc_lim_loop(const M& plant, const FocParams<double>& params, Refere
   int count = 0;
   for (int k = 0; k < int(std::lround(duration / tc)); ++k) {
     const double t = k * tc;
-    const FocDecision<double> d = foc.step({{x.i_alpha, x.i_beta}, x.v, w(t)});
+    const FocDecision<double> d = foc.step(measured_current_and_speed<double>({x.i_alpha, x.i_beta}, x.v, w(t)));
     for (int s = 0; s < d.pattern.count; ++s) {
       const auto& seg = d.pattern.segments[s];
       const AlphaBeta<double> v = primary_voltage(kSwitchStates[seg.state], params.vdc);
@@ -407,7 +407,7 @@ template <typename M, typename Reference, typename Load>
 LoopFigures dtc_lim_loop(const M& plant, const DtcParams<double>& params, Reference w, Load load,
                          double duration, double from) {
   Dtc<double> dtc;
-  EXPECT_EQ(dtc.configure(params), DtcParamError::kNone);
+  EXPECT_EQ(dtc.configure(params), Error::kNone);
   LoopFigures out;
   LimState<double> x{};
   double sum = 0;
@@ -415,7 +415,7 @@ LoopFigures dtc_lim_loop(const M& plant, const DtcParams<double>& params, Refere
   SwitchIndex previous = kZeroLow;
   for (int k = 0; k < int(std::lround(duration / params.Ts)); ++k) {
     const double t = k * params.Ts;
-    const DtcDecision<double> d = dtc.step({{x.i_alpha, x.i_beta}, x.v, w(t)});
+    const DtcDecision<double> d = dtc.step(measured_current_and_speed<double>({x.i_alpha, x.i_beta}, x.v, w(t)));
     transitions_total += transitions(previous, d.switch_state);
     previous = d.switch_state;
     const AlphaBeta<double> v = primary_voltage(kSwitchStates[d.switch_state], params.vdc);
@@ -515,18 +515,18 @@ TEST(EndEffects, DtcAndFocWithThePlainLimModelTrack) {
 TEST(Pmsm, ParametersAndValidate) {
   const PmsmParameters<double> s = surface_pmsm_parameters<double>();
   EXPECT_TRUE(s.surface());
-  EXPECT_EQ(s.validate(), PmsmParameterError::kNone);
+  EXPECT_EQ(s.validate(), Error::kNone);
   EXPECT_NEAR(s.Ld, 0.4 / (2 * kPi * 50), 1e-15);
   EXPECT_NEAR(s.psi_pm * 2 * kPi * 50 / std::sqrt(2.0), 112.3, 1e-9);  // open-circuit voltage
   const PmsmParameters<double> i = interior_pmsm_parameters<double>();
   EXPECT_FALSE(i.surface());
-  EXPECT_EQ(i.validate(), PmsmParameterError::kNone);
+  EXPECT_EQ(i.validate(), Error::kNone);
   PmsmParameters<double> bad;
   bad.psi_pm = -0.1;
-  EXPECT_EQ(bad.validate(), PmsmParameterError::kNegativeMagnetFlux);
+  EXPECT_EQ(bad.validate(), Error::kPmsmNegativeMagnetFlux);
   bad = {};
   bad.Lq = 0;
-  EXPECT_EQ(bad.validate(), PmsmParameterError::kNonPositiveInductance);
+  EXPECT_EQ(bad.validate(), Error::kPmsmNonPositiveInductance);
   static_assert(!PmsmMachine<double>::kFluxLimited);
 }
 
@@ -589,7 +589,7 @@ template <typename Reference, typename Load>
 FocFigures foc_loop(const PmsmMachine<double>& plant, const PmsmFocParams<double>& params,
                     Reference w, Load load, double duration, double from) {
   PmsmFoc<double> foc;
-  EXPECT_EQ(foc.configure(params), PmsmFocParamError::kNone);
+  EXPECT_EQ(foc.configure(params), Error::kNone);
   FocFigures out;
   PmsmState<double> x{};
   const double tc = params.carrier_period();
@@ -598,7 +598,9 @@ FocFigures foc_loop(const PmsmMachine<double>& plant, const PmsmFocParams<double
   int count = 0;
   for (int k = 0; k < periods; ++k) {
     const double t = k * tc;
-    PmsmFocInput<double> input{plant.primary_current(x), x.omega_m, x.theta_e, w(t)};
+    PmsmFoc<double>::Input input;
+    input.measured = x;  // the encoder's angle and the phase currents: the state itself
+    input.w[0] = w(t);
     const PmsmFocDecision<double> d = foc.step(input);
     for (int s = 0; s < d.pattern.count; ++s) {
       const auto& seg = d.pattern.segments[s];
@@ -675,7 +677,7 @@ TEST(Pmsm, EnmpcWithTheGenericSearchTracks) {
   params.K = 1.5;
   params.current_max = 300;
   GenericEnmpc<PmsmMachine<double>, TwoLevelConverter<double>> enmpc;
-  ASSERT_EQ(enmpc.configure(params, plant, converter), GenericSearchError::kNone);
+  ASSERT_EQ(enmpc.configure(params, plant, converter), Error::kNone);
   const auto w = [](double t) { return t < 0.2 ? 500.0 * t : 100.0; };
   const auto load = [](double t) { return t < 0.5 ? 100.0 : 200.0; };
   PmsmState<double> x{};
@@ -713,8 +715,8 @@ TEST(Pmsm, MtpaIsTheMinimumCurrentForTheTorque) {
   params.speed_bandwidth = 1;  // tiny integral: T* ~ Kp e
   PmsmFoc<double> foc(params);
   const auto& m = params.model;
-  PmsmFocInput<double> input{{0, 0}, 0.0, 0.0, 0.0};
-  input.speed_reference = 40.0 / (2 * m.J * 1.0);  // T* = Kp e = 40 N m
+  PmsmFoc<double>::Input input;
+  input.w[0] = 40.0 / (2 * m.J * 1.0);  // T* = Kp e = 40 N m
   const PmsmFocDecision<double> d = foc.step(input);
   const double torque = d.torque_reference;
   ASSERT_NEAR(torque, 40.0, 0.5);
@@ -748,7 +750,10 @@ TEST(Pmsm, FeedForwardHoldsZeroCurrentForOnePeriod) {
     const PmsmMachine<double> plant(held);
     const double omega_m = model.surface() ? 150.0 : 300.0;
     PmsmState<double> x{0, 0, omega_m, 0.7};
-    const PmsmFocDecision<double> d = foc.step({plant.primary_current(x), omega_m, 0.7, omega_m});
+    PmsmFoc<double>::Input input;
+    input.measured = x;
+    input.w[0] = omega_m;
+    const PmsmFocDecision<double> d = foc.step(input);
     ASSERT_FALSE(d.fault);
     for (int s = 0; s < d.pattern.count; ++s) {
       const auto& seg = d.pattern.segments[s];
@@ -765,13 +770,16 @@ TEST(Pmsm, FeedForwardHoldsZeroCurrentForOnePeriod) {
 
 TEST(Pmsm, FocGivenNonsenseReturnsAZeroVectorAndAFault) {
   PmsmFoc<double> foc(PmsmFocParams<double>{});
-  const PmsmFocDecision<double> d = foc.step({{std::nan(""), 0}, 0, 0, 10});
+  PmsmFoc<double>::Input nonsense;
+  nonsense.measured.i_d = std::nan("");
+  nonsense.w[0] = 10;
+  const PmsmFocDecision<double> d = foc.step(nonsense);
   EXPECT_TRUE(d.fault);
   EXPECT_EQ(d.pattern.count, 1);
   EXPECT_EQ(d.pattern.segments[0].state, kZeroLow);
   PmsmFocParams<double> bad;
   bad.model.psi_pm = 0;
-  EXPECT_EQ(PmsmFoc<double>().configure(bad), PmsmFocParamError::kNoMagnet);
+  EXPECT_EQ(PmsmFoc<double>().configure(bad), Error::kPmsmFocNoMagnet);
 }
 
 // The float instantiations (microcontroller) evaluate the same equations.
@@ -814,7 +822,10 @@ TEST(NoHeap, MachinesAndPmsmFocStep) {
     input.w.fill(60.0);
     const EnmpcDecision<double> d = enmpc.step(input);
     b = rk4_step(induction, b, primary_voltage(kSwitchStates[d.switch_state], 400.0), 5.0, 1e-4);
-    const PmsmFocDecision<double> f = foc.step({pmsm.primary_current(c), c.omega_m, c.theta_e, 60});
+    PmsmFoc<double>::Input measured;
+    measured.measured = c;
+    measured.w[0] = 60;
+    const PmsmFocDecision<double> f = foc.step(measured);
     c = rk4_step(pmsm, c, f.voltage_applied, 10.0, 2e-4);
   }
   EXPECT_EQ(count.allocations(), 0u);

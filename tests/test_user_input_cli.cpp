@@ -142,8 +142,9 @@ TEST(FlagRanges, RtRefusesAZeroPeriodRunAndSharedFlagsHaveOneRange) {
     EXPECT_EQ(f.exit_code, 2) << args[0];
     EXPECT_NE(f.err.find("must be an integer in 1..6 (got 7)"), std::string::npos) << f.err;
   }
-  for (const auto& args : std::vector<std::vector<std::string>>{{"run", "--node-budget", "-1"},
-                                                                {"rt", "--node-budget", "-1"}}) {
+  // run takes the key by --set (it has no flag there), rt by its own flag.
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"run", "--set", "controller.node_budget=-1"}, {"rt", "--node-budget", "-1"}}) {
     const Finished f = run_enmpc(args, dir / "budget");
     EXPECT_EQ(f.exit_code, 2);
     EXPECT_NE(f.err.find("must be an integer in 0..1000000000 nodes (got -1)"), std::string::npos)
@@ -247,7 +248,7 @@ TEST(Messages, EveryMessageIsOneLineNamingTheFlagAndItsRange) {
   expect_refused({"run", "--duration", "1e-300"}, {"--duration", "[0.0001, 3600] s"}, dir);
   expect_refused({"run", "--duration", "abc"}, {"--duration", "(0, 3600] s", "abc"}, dir);
   expect_refused({"frobnicate"},
-                 {"unknown subcommand 'frobnicate'", "run, sweep, pareto, bench or rt"}, dir);
+                 {"unknown subcommand 'frobnicate'", "run, sweep, pareto, settings, bench or rt"}, dir);
   expect_refused({"run", "--out", "/proc/x\ny"}, {"--out /proc/x\\ny"}, dir);
   write(dir / "nl.toml", "[[controller]]\ntype = \"enmpc\"\nlabel = \"two\\nlines\"\n");
   expect_refused({"run", (dir / "nl.toml").string()}, {"controller[0].label", "one line"}, dir);

@@ -1,12 +1,19 @@
 #include "run_options.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <set>
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "flag_checks.hpp"
+#include "sim/controller_table.hpp"
 #include "sim/one_line.hpp"
 #include "sim/plugin_registry.hpp"
+#include "sim/overrides.hpp"
 #include "sim/settings.hpp"
 
 namespace enmpc::app {
@@ -17,118 +24,199 @@ bool given(const RunOptions& o, const std::string& flag) {
   return it != o.options.end() && it->second->count() > 0;
 }
 
-// Step lengths in Ts separated by commas; each checked on its 64-bit value, before it is
-// narrowed to int.
-bool parse_schedule(const std::string& text, std::vector<int>& steps) {
-  std::stringstream stream(text);
-  std::string item;
-  steps.clear();
-  while (std::getline(stream, item, ',')) {
-    std::size_t used = 0;
-    long long n = 0;
-    try {
-      n = std::stoll(item, &used);
-    } catch (...) {
-      return false;
+// The --help group of a setting: its plug-in's, or the run's.
+std::string group_of(const sim::SettingScope& scope) {
+  switch (scope.table) {
+    case sim::SettingTable::kRun:
+      return "Experiment";
+    case sim::SettingTable::kMachine:
+    case sim::SettingTable::kPlant:
+      return "Machine and plant";
+    case sim::SettingTable::kConverter:
+      return "Converter";
+    case sim::SettingTable::kController: {
+      std::string name = scope.owner;
+      for (char& c : name) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+      return name;
     }
-    if (used != item.size() || n < 1 || n > kMaxStepMultiple) return false;
-    steps.push_back(static_cast<int>(n));
   }
-  return !steps.empty();
+  return "Experiment";
+}
+
+// The default scenario with the plug-in of `scope`, to show a setting's default.
+sim::Scenario defaults_for(const sim::SettingScope& scope) {
+  sim::Scenario s;
+  if (scope.table == sim::SettingTable::kController) s.controller = {scope.owner, {}};
+  if (scope.table == sim::SettingTable::kConverter) s.converter = {scope.owner, {}};
+  if (scope.table == sim::SettingTable::kMachine || scope.table == sim::SettingTable::kPlant)
+    sim::select_machine(s, scope.owner);
+  return s;
+}
+
+// "controller.nu of enmpc, lmpc", or "controller.Ts of enmpc, controller.period of dtc" where the
+// owners name their keys differently.
+std::string owners_text(const std::vector<std::pair<std::string, std::string>>& key_owner) {
+  std::vector<std::pair<std::string, std::vector<std::string>>> by_key;
+  for (const auto& [key, owner] : key_owner) {
+    auto it = std::find_if(by_key.begin(), by_key.end(), [&](const auto& e) { return e.first == key; });
+    if (it == by_key.end()) {
+      by_key.push_back({key, {}});
+      it = by_key.end() - 1;
+    }
+    if (!owner.empty()) it->second.push_back(owner);
+  }
+  std::vector<std::string> parts;
+  for (const auto& [key, owners] : by_key)
+    parts.push_back(owners.empty() ? key : fmt::format("{} of {}", key, fmt::join(owners, ", ")));
+  return fmt::format("{}", fmt::join(parts, ", "));
+}
+
+// Whether all of `text` is a number (strtod reads it to the end).
+bool is_number(const std::string& text) {
+  char* end = nullptr;
+  std::strtod(text.c_str(), &end);
+  return !text.empty() && end == text.c_str() + text.size();
+}
+
+// "enmpc, dtc, foc or lmpc".
+std::string controller_alternatives() {
+  const std::vector<std::string> types = sim::controller_types();
+  std::vector<const char*> names;
+  for (const std::string& t : types) names.push_back(t.c_str());
+  return sim::alternatives(names);
 }
 
 }  // namespace
 
 void add_run_options(CLI::App& cmd, RunOptions& o) {
-  const sim::Scenario defaults;
   cmd.add_option("scenario", o.scenario_file,
                  "Scenario file (TOML, see scenarios/ and docs/scenarios.md); flags override it. "
                  "Without it: the paper's 2 m/s experiment with ENMPC");
+  const std::string output = "Output";
   cmd.add_option("--out", o.out,
                  "Folder for the results, replaced whole by each run (it must be new, empty or "
                  "hold earlier results only)")
-      ->capture_default_str();
-  cmd.add_flag("--quiet", o.quiet, "Print nothing but errors");
+      ->capture_default_str()
+      ->group(output);
+  cmd.add_flag("--quiet", o.quiet, "Print nothing but errors")->group(output);
   o.options["--trace-every"] =
       cmd.add_option("--trace-every", o.trace_every,
                      "Write every N-th control step to trace.csv, in 1..1000000000 (switching.csv "
                      "and summary.json always use every step)")
           ->capture_default_str()
           ->type_name("INT")
-          ->check(integer_check("--trace-every", 1, 1e9));
+          ->check(integer_check("--trace-every", 1, 1e9))
+          ->group(output);
   cmd.add_option("--format", o.format,
                  "Trace file: csv (trace.csv) or mat (results.mat, MATLAB v5: structs trace and "
                  "summary; see docs/EMBEDDED.md)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->group(output);
   cmd.add_flag("--no-trace", o.no_trace,
                "Write neither trace.csv nor switching.csv, only summary.json (and the "
-               "comparison)");
+               "comparison)")
+      ->group(output);
   cmd.add_flag("--plot", o.plot,
-               "Also draw the figures (PNG and SVG, into OUT/figures) with gnuplot, if installed");
+               "Also draw the figures (PNG and SVG, into OUT/figures) with gnuplot, if installed")
+      ->group(output);
+  o.options["--controller"] =
+      cmd.add_option("--controller", o.controller,
+                     fmt::format("Controller of the default experiment (no scenario file): {}",
+                                 controller_alternatives()))
+          ->capture_default_str()
+          ->group("Experiment");
+
+  // One option per flag of the settings tables; a flag several plug-ins share (--nu of ENMPC
+  // and LMPC) is one option that sets the key of whichever the run has.
+  std::set<std::string> declared;
+  const auto declare = [&](const std::string& flag, const char* help,
+                           const sim::SettingScope& scope, const std::string& shown,
+                           const std::string& range, const sim::NumberSetting* number) {
+    if (!declared.insert(flag).second) return;
+    std::vector<std::string> owners;
+    std::vector<std::pair<std::string, std::string>> key_owner;
+    std::string groups;
+    const bool machines = scope.table == sim::SettingTable::kMachine ||
+                          scope.table == sim::SettingTable::kPlant;
+    const auto add_owner = [&](const std::string& own_key, const char* owner) {
+      const std::string name = owner && !machines ? owner : "";
+      if (std::find(key_owner.begin(), key_owner.end(), std::pair(own_key, name)) ==
+          key_owner.end())
+        key_owner.emplace_back(own_key, name);
+      if (owner && std::find(owners.begin(), owners.end(), owner) == owners.end())
+        owners.emplace_back(owner);
+    };
+    for (const sim::NumberSetting* s : sim::numbers_with_flag(flag)) add_owner(s->key, s->scope.owner);
+    for (const sim::ChoiceSetting* s : sim::choices_with_flag(flag)) add_owner(s->key, s->scope.owner);
+    groups = owners.size() > 1 && !machines
+                 ? fmt::format("{}", fmt::join(owners, ", "))
+                 : group_of(scope);
+    if (owners.size() > 1 && !machines)
+      for (char& c : groups) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    std::string& value = o.values[flag];
+    value = shown;
+    CLI::Option* option = cmd.add_option(
+        flag, value,
+        fmt::format("{}{} (file key {})", help, range.empty() ? "" : ", in " + range,
+                    owners_text(key_owner)));
+    option->capture_default_str()->group(groups);
+    if (number && !number->is_list()) option->type_name(number->integer ? "INT" : "FLOAT")->check(number_check(*number));
+    if (number && number->is_list()) option->type_name("LIST");
+    o.options[flag] = option;
+  };
   for (const sim::NumberSetting& s : sim::number_settings()) {
     if (!s.flag) continue;
-    double& value = o.numbers[s.flag];
-    value = s.get(defaults);
-    // range_text() carries the unit: "in (0, 3600] s".
-    o.options[s.flag] =
-        cmd.add_option(s.flag, value,
-                       fmt::format("{}, in {} (file key {})", s.help, sim::range_text(s), s.key))
-            ->capture_default_str()
-            ->type_name(s.integer ? "INT" : "FLOAT")
-            ->check(number_check(s));
+    const sim::Scenario d = defaults_for(s.scope);
+    declare(s.flag, s.help, s.scope, fmt::format("{}", s.get(d)), sim::range_text(s), &s);
   }
   for (const sim::ChoiceSetting& s : sim::choice_settings()) {
     if (!s.flag) continue;
-    std::string& value = o.choices[s.flag];
-    value = s.get(defaults);
-    o.options[s.flag] =
-        cmd.add_option(s.flag, value, fmt::format("{} (file key {})", s.help, s.key))
-            ->capture_default_str();
+    const sim::Scenario d = defaults_for(s.scope);
+    std::string allowed;
+    for (std::size_t i = 0; i < s.allowed.size(); ++i)
+      allowed += (i == 0 ? "" : i + 1 == s.allowed.size() ? " or " : ", ") + s.allowed[i];
+    declare(s.flag, s.help, s.scope, s.get(d), allowed, nullptr);
   }
-  o.options["--schedule"] = cmd.add_option(
-      "--schedule", o.schedule,
-      "ENMPC prediction step lengths in Ts, comma-separated (e.g. 1,1,4,4): at least Nu and at "
-      "most 16 steps of 1..100 Ts, not rescaled by --ts; default: the one for Nu, the "
-      "formulation and Ts (see --ts; file key controller.schedule)");
-  o.options["--controller"] =
-      cmd.add_option("--controller", o.controller,
-                     "Controller of the default experiment (no scenario file): enmpc, dtc, foc or "
-                     "lmpc (the linearised MPC of [10], docs/lmpc.md)")
-          ->capture_default_str();
+  o.options["--set"] =
+      cmd.add_option("--set", o.sets,
+                     "KEY=VALUE: any key of a scenario file (docs/scenarios.md), e.g. "
+                     "controller.speed_kp=300 or machine.Rs=0.5; a list as 1,1,4,4; applied after "
+                     "the other flags, to every run that has the key; repeatable")
+          ->type_name("KEY=VALUE")
+          ->group("Any key");
   cmd.add_flag("--true-flux", o.true_flux,
-               "Give ENMPC the true secondary flux instead of the eq (15) estimate (file key "
-               "controller.flux_source = \"true\")");
-  cmd.add_flag("--no-preview", o.no_preview,
-               "ENMPC holds w(k) over the horizon instead of previewing w(k+j) (file key "
-               "controller.preview = false)");
+               "Give ENMPC (or LMPC) the true secondary flux instead of the eq (15) estimate "
+               "(file key controller.flux_source = \"true\")")
+      ->group("ENMPC, LMPC");
 }
 
 std::string runs_from(const RunOptions& o, sim::ScenarioFile& file) {
-  // Check every given flag before reading anything, so a bad flag is named as a flag.
-  // Speeds and loads in the units of the machine (--machine, else the LIM's); with a scenario
-  // file that names its own machine they are checked once it is read (below).
-  const std::string flag_machine = given(o, "--machine") ? o.choices.at("--machine") : "lim";
+  // Check every given number flag's text before reading anything, so a bad flag is named as a
+  // flag. Speeds and loads in the units of the machine (--machine, else the LIM's); with a
+  // scenario file that names its own machine they are checked once it is read (below).
+  const std::string flag_machine = given(o, "--machine") ? o.values.at("--machine") : "lim";
+  // A flag several plug-ins share (--nu of ENMPC and LMPC) has each owner's range: here only
+  // that its text is a number; the range of the run's own is checked where it is applied.
   for (const sim::NumberSetting& s : sim::number_settings())
-    if (s.flag && given(o, s.flag)) {
-      const sim::NumberSetting range = sim::range_for_machine(s, flag_machine);
+    if (s.flag && given(o, s.flag) && !s.is_list()) {
       if (!o.scenario_file.empty() && !given(o, "--machine") && sim::has_machine_range(s)) continue;
-      if (std::string e = sim::check_number(range, o.numbers.at(s.flag)); !e.empty())
-        return fmt::format("{} {}", s.flag, e);
+      double value = 0;
+      const sim::NumberSetting range = sim::range_for_machine(s, flag_machine);
+      const std::string& text = o.values.at(s.flag);
+      std::string e = sim::check_number_text(range, text, value);
+      if (sim::numbers_with_flag(s.flag).size() > 1 && std::isfinite(value) && is_number(text))
+        e.clear();  // a number: its range is the run's controller's, checked when applied
+      if (!e.empty()) return fmt::format("{} {}", s.flag, e);
     }
   for (const sim::ChoiceSetting& s : sim::choice_settings())
     if (s.flag && given(o, s.flag))
-      if (std::string e = sim::check_choice(s, o.choices.at(s.flag)); !e.empty())
+      if (std::string e = sim::check_choice(s, o.values.at(s.flag)); !e.empty())
         return fmt::format("{} {}", s.flag, e);
-  std::vector<int> schedule;
-  if (given(o, "--schedule") && !parse_schedule(o.schedule, schedule))
-    return fmt::format(
-        "--schedule must be step lengths of 1..{} Ts separated by commas, e.g. 1,1,4,4 (got {})",
-        kMaxStepMultiple, o.schedule);
   if (o.out.empty()) return "--out must name a folder";
   const bool controller_given = given(o, "--controller");
-  if (controller_given && o.controller != "enmpc" && o.controller != "dtc" &&
-      o.controller != "foc" && o.controller != "lmpc")
-    return fmt::format("--controller must be enmpc, dtc, foc or lmpc (got {})",
+  const sim::ControllerEntry* controller = sim::find_controller(o.controller);
+  if (controller_given && !controller)
+    return fmt::format("--controller must be {} (got {})", controller_alternatives(),
                        sim::one_line(o.controller));
   if (controller_given && !o.scenario_file.empty())
     return "--controller selects the default experiment's controller; a scenario file names its "
@@ -140,6 +228,10 @@ std::string runs_from(const RunOptions& o, sim::ScenarioFile& file) {
     return fmt::format("--format must be csv or mat (got {})", o.format);
   if (o.format == "mat" && o.plot)
     return "--plot draws from trace.csv: it cannot go with --format mat";
+  for (const std::string& set : o.sets)
+    if (set.find('=') == std::string::npos || set.front() == '=')
+      return fmt::format("--set must be KEY=VALUE, e.g. controller.speed_kp=300 (got {})",
+                         sim::one_line(set));
 
   if (o.scenario_file.empty()) {
     file = {};
@@ -149,14 +241,8 @@ std::string runs_from(const RunOptions& o, sim::ScenarioFile& file) {
     file.runs.back().name = "run";
     if (controller_given) {
       sim::Scenario& run = file.runs.back();
-      run.controller_kind = o.controller == "dtc"    ? sim::ControllerKind::kDtc
-                            : o.controller == "foc"  ? sim::ControllerKind::kFoc
-                            : o.controller == "lmpc" ? sim::ControllerKind::kLmpc
-                                                     : sim::ControllerKind::kEnmpc;
-      run.label = o.controller == "dtc"    ? "DTC"
-                  : o.controller == "foc"  ? "FOC"
-                  : o.controller == "lmpc" ? "LMPC"
-                                           : "ENMPC";
+      run.controller = {controller->type, {}};
+      run.label = controller->label;
       file.title = fmt::format("{}, the paper's high-speed experiment unless flags say otherwise",
                                run.label);
     }
@@ -165,31 +251,30 @@ std::string runs_from(const RunOptions& o, sim::ScenarioFile& file) {
     if (!sim::load_scenario_file(o.scenario_file, file, error)) return error;
   }
 
-  for (sim::Scenario& run : file.runs) {
-    // The machine first: it sets the units of speeds and loads and the controller settings
-    // the other flags override.
-    for (const sim::ChoiceSetting& s : sim::choice_settings())
-      if (given(o, "--machine") && s.flag && std::string(s.flag) == "--machine")
-        s.set(run, o.choices.at("--machine"));
-    for (const sim::NumberSetting& s : sim::number_settings())
-      if (s.flag && given(o, s.flag) && sim::in_scope(run, s.scope)) {
-        const sim::NumberSetting range = sim::range_for_machine(s, run.machine.type);
-        if (std::string e = sim::check_number(range, o.numbers.at(s.flag)); !e.empty())
-          return fmt::format("{} {}", s.flag, e);
-        s.set(run, o.numbers.at(s.flag));
-      }
-    for (const sim::ChoiceSetting& s : sim::choice_settings())
-      if (s.flag && given(o, s.flag) && sim::in_scope(run, s.scope))
-        s.set(run, o.choices.at(s.flag));
-    if (run.controller_kind != sim::ControllerKind::kEnmpc) continue;
-    if (o.true_flux) run.flux_source = sim::FluxSource::kTrue;
-    if (o.no_preview) run.controller.reference_preview = false;
-    if (given(o, "--schedule")) {
-      if (std::string e = sim::check_schedule(schedule, run.controller.control_horizon); !e.empty())
-        return fmt::format("--schedule {} (got {})", e, o.schedule);
-      sim::set_schedule(run.controller, schedule);
-    }
+  // The machine and the converter first: the machine sets the units of speeds and loads and
+  // its own experiment, which the other flags override.
+  for (const char* first : {"--machine", "--converter"})
+    if (given(o, first))
+      if (std::string e = sim::apply_flag(file.runs, first, o.values.at(first)); !e.empty()) return e;
+  std::set<std::string> done = {"--machine", "--converter"};
+  for (const sim::ChoiceSetting& s : sim::choice_settings())
+    if (s.flag && given(o, s.flag) && done.insert(s.flag).second)
+      if (std::string e = sim::apply_flag(file.runs, s.flag, o.values.at(s.flag)); !e.empty()) return e;
+  for (const sim::NumberSetting& s : sim::number_settings())
+    if (s.flag && given(o, s.flag) && done.insert(s.flag).second)
+      if (std::string e = sim::apply_flag(file.runs, s.flag, o.values.at(s.flag)); !e.empty()) return e;
+  for (const std::string& set : o.sets) {
+    const std::size_t at = set.find('=');
+    if (std::string e = sim::apply_setting_text(file.runs, set.substr(0, at), set.substr(at + 1),
+                                           "--set " + sim::one_line(set.substr(0, at)));
+        !e.empty())
+      return e;
   }
+  if (o.true_flux)
+    if (std::string e = sim::apply_setting_text(file.runs, "controller.flux_source", "true",
+                                           "--true-flux");
+        !e.empty())
+      return e;
   for (const sim::Scenario& run : file.runs)
     if (std::string e = sim::validate(run); !e.empty())
       return fmt::format("{}{}", o.scenario_file.empty() ? "" : o.scenario_file + ": ", e);

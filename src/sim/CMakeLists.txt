@@ -1,19 +1,23 @@
+# The plug-ins of src/sim/controllers/ are each one file: a new one needs no line here.
+file(GLOB enmpc_controller_plugins CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/controllers/*.cpp)
 add_library(enmpc_sim STATIC
   profiles.cpp
-  plant.cpp
+  setting.cpp
   scenario.cpp
   simulation.cpp
-  loop_controller.cpp
-  enmpc_loop.cpp
-  baseline_loops.cpp
   flux_estimator.cpp
   settings.cpp
+  overrides.cpp
+  external_loop.cpp
   one_line.cpp
   scenario_file.cpp
   comparison.cpp
   metrics.cpp
   writers.cpp
   output_set.cpp
+  result_folder.cpp
+  bounded_file.cpp
+  program_version.cpp
   table_text.cpp
   plot_script.cpp
   duration_histogram.cpp
@@ -24,17 +28,17 @@ add_library(enmpc_sim STATIC
   run_writer.cpp
   input_limits.cpp
   mat_writer.cpp
-  lmpc_settings.cpp
   lmpc_loop.cpp
   lmpc_solver.cpp
   lmpc_ipopt.cpp
   recorded_steps.cpp
   plugin_registry.cpp
-  plugins/lim_end_effects.cpp
-  plugins/npc3.cpp
-  plugins/induction.cpp
-  plugins/pmsm.cpp)
+  controller_table.cpp
+  ${enmpc_controller_plugins})
 add_library(enmpc::sim ALIAS enmpc_sim)
+# The version a sweep store records (program_version.hpp); empty in the fuzz project.
+set_source_files_properties(program_version.cpp PROPERTIES
+  COMPILE_DEFINITIONS "ENMPC_VERSION=\"${enmpc_VERSION}\"")
 # Installed, its headers are <enmpc/sim/*.hpp> (cmake/package.cmake).
 target_include_directories(enmpc_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/..>
   $<INSTALL_INTERFACE:include>)
@@ -51,7 +55,7 @@ target_link_libraries(enmpc_sim PRIVATE PkgConfig::MATIO)
 # Sweeps (issue 9): spec, records, SQLite store, runner, MPI, Pareto fronts.
 find_package(SQLite3 REQUIRED)
 target_sources(enmpc_sim PRIVATE sweep_spec.cpp sweep_record.cpp sweep_store.cpp sweep_runner.cpp
-  sweep_mpi.cpp sweep_pareto.cpp)
+  sweep_mpi.cpp sweep_pareto.cpp sweep_folder.cpp)
 target_link_libraries(enmpc_sim PRIVATE SQLite::SQLite3)
 if(ENMPC_WITH_MPI)
   target_compile_definitions(enmpc_sim PRIVATE ENMPC_WITH_MPI=1)

@@ -2,14 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <numeric>
-#include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <toml++/toml.h>
 
+#include "bounded_file.hpp"
 #include "one_line.hpp"
+#include "plugin_registry.hpp"
 #include "scenario_file.hpp"
 #include "scenario_table.hpp"
 #include "sweep_random.hpp"
@@ -45,43 +46,6 @@ std::string string_of(const std::string& source, const toml::node& node, const s
   auto s = node.value_exact<std::string>();
   if (!s) fail(source, node, key, "must be a string");
   return *s;
-}
-
-const NumberSetting* find_number(const std::string& key, const Scenario& run) {
-  for (const NumberSetting& s : number_settings())
-    if (key == s.key && in_scope(run, s.scope)) return &s;
-  return nullptr;
-}
-
-const ChoiceSetting* find_choice(const std::string& key, const Scenario& run) {
-  for (const ChoiceSetting& s : choice_settings())
-    if (key == s.key && in_scope(run, s.scope)) return &s;
-  return nullptr;
-}
-
-bool known_key(const std::string& key) {
-  for (const NumberSetting& s : number_settings())
-    if (key == s.key) return true;
-  for (const ChoiceSetting& s : choice_settings())
-    if (key == s.key) return true;
-  return false;
-}
-
-struct PlantParameter {
-  const char* name;
-  double LimParameters<double>::*member;
-};
-const PlantParameter kPlantParameters[] = {
-    {"Rs", &LimParameters<double>::Rs}, {"Rr", &LimParameters<double>::Rr},
-    {"Ls", &LimParameters<double>::Ls}, {"Lr", &LimParameters<double>::Lr},
-    {"Lm", &LimParameters<double>::Lm}, {"h", &LimParameters<double>::h},
-    {"M", &LimParameters<double>::M},   {"D", &LimParameters<double>::D},
-};
-
-double LimParameters<double>::*plant_member(const std::string& name) {
-  for (const PlantParameter& p : kPlantParameters)
-    if (name == p.name) return p.member;
-  return nullptr;
 }
 
 // The n values of linspace / logspace; the ends are exact.
@@ -177,7 +141,7 @@ MonteCarlo parse_montecarlo(const std::string& source, const toml::table& table)
     const std::string k(name.str());
     const std::string where = "montecarlo." + k;
     if (k == "samples") {
-      mc.samples = count_of(source, node, where, 1, kLargeSweep * 1000);
+      mc.samples = count_of(source, node, where, 1, kMaxSweep);
       has_samples = true;
     } else if (k == "seed") {
       mc.seed = static_cast<std::uint64_t>(count_of(source, node, where, 0, INT64_MAX));
@@ -195,9 +159,6 @@ MonteCarlo parse_montecarlo(const std::string& source, const toml::table& table)
       if (!list || list->empty()) fail(source, node, where, "must be a non-empty list");
       for (const toml::node& item : *list) {
         const std::string p = string_of(source, item, where);
-        if (!plant_member(p))
-          fail(source, item, where,
-               fmt::format("unknown plant parameter '{}' (allowed: Rs Rr Ls Lr Lm h M D)", p));
         if (std::find(mc.parameters.begin(), mc.parameters.end(), p) != mc.parameters.end())
           fail(source, item, where, fmt::format("'{}' is listed twice", p));
         mc.parameters.push_back(p);
@@ -208,7 +169,6 @@ MonteCarlo parse_montecarlo(const std::string& source, const toml::table& table)
     }
   }
   if (!has_samples) fail(source, table, "montecarlo.samples", "missing: how many plants to draw");
-  if (mc.parameters.empty()) mc.parameters = perturbable_parameters();
   return mc;
 }
 
@@ -238,7 +198,7 @@ void check_axis_for(const std::string& source, const toml::table& table, int ind
 }
 
 long checked_product(long a, long b) {
-  constexpr long kCap = kLargeSweep * 1000;
+  constexpr long kCap = kMaxSweep;
   if (a > kCap / std::max(1L, b)) return kCap + 1;
   return a * b;
 }
@@ -265,7 +225,17 @@ void draw_designs(SweepSpec& spec, SweepFamily& family, int family_index) {
   }
 }
 
-void parse(const toml::table& root, const std::string& source, SweepSpec& spec) {
+std::string too_many_points(const std::string& source, long points, long max_points) {
+  const std::string count =
+      points > kMaxSweep ? fmt::format("over {}", kMaxSweep) : fmt::format("{}", points);
+  if (points <= kMaxSweep)
+    return fmt::format("{}: the sweep has {} points, more than {}: pass --yes to run it", source,
+                       count, max_points);
+  return fmt::format("{}: the sweep has {} points; a sweep may have at most {}", source, count,
+                     kMaxSweep);
+}
+
+void parse(const toml::table& root, const std::string& source, SweepSpec& spec, long max_points) {
   spec = {};
   spec.source = source;
   spec.name = std::filesystem::path(source).stem().string();
@@ -300,7 +270,7 @@ void parse(const toml::table& root, const std::string& source, SweepSpec& spec) 
         fail(source, node, k, fmt::format("must be grid, zip, random or lhs (got {})", m));
       }
     } else if (k == "samples") {
-      spec.samples = count_of(source, node, k, 1, kLargeSweep * 1000);
+      spec.samples = count_of(source, node, k, 1, kMaxSweep);
       has_samples = true;
     } else if (k == "seed") {
       spec.seed = static_cast<std::uint64_t>(count_of(source, node, k, 0, INT64_MAX));
@@ -343,6 +313,17 @@ void parse(const toml::table& root, const std::string& source, SweepSpec& spec) 
   if (montecarlo) spec.montecarlo = parse_montecarlo(source, *montecarlo);
 
   for (const Scenario& run : file.runs) spec.families.push_back({run, {}, 1, 0, {}});
+  if (spec.montecarlo) {
+    // The parameters of the base scenario's machine (every family has it) that are numbers.
+    MonteCarlo& mc = *spec.montecarlo;
+    const std::vector<std::string> allowed = perturbable_parameters(file.runs.front());
+    if (mc.parameters.empty()) mc.parameters = allowed;
+    for (const std::string& p : mc.parameters)
+      if (std::find(allowed.begin(), allowed.end(), p) == allowed.end())
+        fail(source, *montecarlo, "montecarlo.parameters",
+             fmt::format("'{}' is not a parameter of machine {} (allowed: {})", one_line(p),
+                         file.runs.front().machine.type, fmt::join(allowed, " ")));
+  }
   for (std::size_t i = 0; i < spec.axes.size(); ++i) {
     const SweepAxis& axis = spec.axes[i];
     const toml::table& table = *axes->get(i)->as_table();
@@ -355,7 +336,7 @@ void parse(const toml::table& root, const std::string& source, SweepSpec& spec) 
         if (!find_number(axis.key, family.base) && !find_choice(axis.key, family.base))
           fail(source, table, context + ".key",
                fmt::format("{} is not a key of controller '{}' (type {})", axis.key,
-                           family.base.label, controller_kind_name(family.base.controller_kind)));
+                           family.base.label, family.base.controller.type));
       } else if (!find_number(axis.key, family.base) && !find_choice(axis.key, family.base)) {
         continue;
       }
@@ -385,7 +366,7 @@ void parse(const toml::table& root, const std::string& source, SweepSpec& spec) 
   for (std::size_t f = 0; f < spec.families.size(); ++f) {
     SweepFamily& family = spec.families[f];
     if (random && !family.axes.empty()) {
-      draw_designs(spec, family, static_cast<int>(f));
+      family.designs = spec.samples;  // drawn below, once the size is known to be allowed
     } else if (spec.mode == SweepMode::kZip && !family.axes.empty()) {
       const auto size = [&](int a) {
         const SweepAxis& x = spec.axes[a];
@@ -407,10 +388,14 @@ void parse(const toml::table& root, const std::string& source, SweepSpec& spec) 
       }
     }
     family.first_id = total;
-    total = std::min(kLargeSweep * 1000 + 1,
-                     total + checked_product(family.designs, spec.samples_per_design()));
+    total =
+        std::min(kMaxSweep + 1, total + checked_product(family.designs, spec.samples_per_design()));
   }
   spec.points = total;
+  if (spec.points > max_points) throw Problem{too_many_points(source, spec.points, max_points)};
+  for (std::size_t f = 0; f < spec.families.size(); ++f)
+    if (random && !spec.families[f].axes.empty())
+      draw_designs(spec, spec.families[f], static_cast<int>(f));
 }
 
 AxisValue axis_value(const SweepSpec& spec, const SweepFamily& family, std::size_t slot,
@@ -446,35 +431,63 @@ AxisValue axis_value(const SweepSpec& spec, const SweepFamily& family, std::size
   return axis.values[index];
 }
 
+// "" or why point `id` cannot run (its scenario fails validate()).
+std::string check_point(const SweepSpec& spec, long id) {
+  SweepPoint point = sweep_point(spec, id);
+  if (spec.montecarlo) {
+    // Only the axes are the user's choice; an impossible draw is recorded, not refused.
+    point.scenario.plant = spec.families[point.family].base.plant;
+    for (std::size_t slot = 0; slot < spec.families[point.family].axes.size(); ++slot) {
+      const int a = spec.families[point.family].axes[slot];
+      if (const double* x = std::get_if<double>(&point.axis_values[a]))
+        if (std::string(spec.axes[a].key).starts_with("plant."))
+          find_number(spec.axes[a].key, point.scenario)->set(point.scenario, *x);
+    }
+  }
+  const std::string e = validate(point.scenario);
+  if (e.empty()) return {};
+  std::string values;
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+    const AxisValue& v = point.axis_values[a];
+    if (std::holds_alternative<std::monostate>(v)) continue;
+    values += fmt::format("{}{} = {}", values.empty() ? "" : ", ", spec.axes[a].key,
+                          std::holds_alternative<double>(v) ? fmt::format("{}", std::get<double>(v))
+                                                            : std::get<std::string>(v));
+  }
+  return one_line(fmt::format("{}: point {} ({}, {}): {}", spec.source, id,
+                              spec.families[point.family].base.label,
+                              values.empty() ? "base" : values, e));
+}
+
 }  // namespace
 
-const std::vector<std::string>& perturbable_parameters() {
-  static const std::vector<std::string> names = {"Rs", "Rr", "Ls", "Lr", "Lm", "h", "M", "D"};
+std::vector<std::string> perturbable_parameters(const Scenario& run) {
+  std::vector<std::string> names;
+  if (const MachineEntry* machine = find_machine(run.machine.type))
+    for (const Setting& s : machine->settings)
+      if (s.kind == SettingKind::kNumber && !s.integer) names.emplace_back(s.key);
   return names;
 }
 
 bool parse_sweep_spec(const std::string& text, const std::string& source, SweepSpec& spec,
-                      std::string& error) {
+                      std::string& error, long max_points) {
   toml::table root;
   if (!parse_toml(text, source, root, error)) return false;
   try {
-    parse(root, source, spec);
+    parse(root, source, spec, max_points);
   } catch (const Problem& p) {
     error = p.message;
     return false;
   }
+  spec.text = text;
   return true;
 }
 
-bool load_sweep_spec(const std::filesystem::path& path, SweepSpec& spec, std::string& error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = fmt::format("{}: cannot read the file", path.string());
-    return false;
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_sweep_spec(text.str(), path.string(), spec, error);
+bool load_sweep_spec(const std::filesystem::path& path, SweepSpec& spec, std::string& error,
+                     long max_points) {
+  std::string text;
+  if (!read_bounded_file(path, "sweep spec", kMaxSweepSpecBytes, text, error)) return false;
+  return parse_sweep_spec(text, path.string(), spec, error, max_points);
 }
 
 SweepPoint sweep_point(const SweepSpec& spec, long id) {
@@ -509,42 +522,31 @@ SweepPoint sweep_point(const SweepSpec& spec, long id) {
                                 ? 1.0 + mc.spread * random.normal()
                                 : 1.0 + mc.spread * (2.0 * random.uniform() - 1.0);
       point.factors.push_back(factor);
-      point.scenario.plant.*plant_member(name) *= factor;
+      // The plant's value of the parameter (nominal, or as [plant] or an axis set it).
+      point.scenario.plant.set(name, plant_json(point.scenario)[name].get<double>() * factor);
     }
     point.invalid = validate(point.scenario);
   }
   return point;
 }
 
-std::string check_points(const SweepSpec& spec) {
-  for (long id = 0; id < spec.points; ++id) {
-    SweepPoint point = sweep_point(spec, id);
-    if (spec.montecarlo) {
-      // Only the axes are the user's choice; an impossible draw is recorded, not refused.
-      if (point.sample != 0) continue;
-      point.scenario.plant = spec.families[point.family].base.plant;
-      for (std::size_t slot = 0; slot < spec.families[point.family].axes.size(); ++slot) {
-        const int a = spec.families[point.family].axes[slot];
-        if (const double* x = std::get_if<double>(&point.axis_values[a]))
-          if (std::string(spec.axes[a].key).starts_with("plant."))
-            find_number(spec.axes[a].key, point.scenario)->set(point.scenario, *x);
-      }
-    }
-    if (std::string e = validate(point.scenario); !e.empty()) {
-      std::string values;
-      for (std::size_t a = 0; a < spec.axes.size(); ++a) {
-        const AxisValue& v = point.axis_values[a];
-        if (std::holds_alternative<std::monostate>(v)) continue;
-        values +=
-            fmt::format("{}{} = {}", values.empty() ? "" : ", ", spec.axes[a].key,
-                        std::holds_alternative<double>(v) ? fmt::format("{}", std::get<double>(v))
-                                                          : std::get<std::string>(v));
-      }
-      return one_line(fmt::format("{}: point {} ({}, {}): {}", spec.source, id,
-                                  spec.families[point.family].base.label,
-                                  values.empty() ? "base" : values, e));
+std::string check_points(const SweepSpec& spec,
+                         const std::function<void(long checked, long to_check)>& progress) {
+  // With Monte-Carlo only each design's first sample is checked: the draws are not the user's.
+  const long per_design = spec.montecarlo ? spec.samples_per_design() : 1;
+  long to_check = 0;
+  for (const SweepFamily& family : spec.families)
+    to_check += spec.montecarlo ? family.designs : family.designs * spec.samples_per_design();
+  long checked = 0;
+  for (const SweepFamily& family : spec.families) {
+    const long count = spec.montecarlo ? family.designs : family.designs * per_design;
+    for (long k = 0; k < count; ++k, ++checked) {
+      if (progress && checked % 4096 == 0) progress(checked, to_check);
+      const long id = family.first_id + k * per_design;
+      if (std::string e = check_point(spec, id); !e.empty()) return e;
     }
   }
+  if (progress) progress(checked, to_check);
   return {};
 }
 

@@ -1,38 +1,25 @@
 #include "writers.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <cstring>
 #include <system_error>
 
 #include <fmt/format.h>
 
-#include "lmpc_settings.hpp"
+#include "controller_table.hpp"
 #include "plugin_registry.hpp"
 
 namespace enmpc::sim {
 
-nlohmann::json parameters_json(const LimParameters<double>& p) {
-  return {{"Rs", p.Rs}, {"Rr", p.Rr},         {"Ls", p.Ls},   {"Lr", p.Lr},
-          {"Lm", p.Lm}, {"h", p.h},           {"M", p.M},     {"D", p.D},
-          {"np", p.np}, {"sigma", p.sigma()}, {"Tr", p.Tr()}, {"kf", p.kf()}};
-}
-
 namespace {
-
-const char* integral_prediction_name(IntegralPrediction mode) {
-  switch (mode) {
-    case IntegralPrediction::kScaledByStepLength:
-      return "scaled";
-    case IntegralPrediction::kPerStep:
-      return "per-step";
-    case IntegralPrediction::kFrozen:
-      return "frozen";
-  }
-  return "unknown";
-}
 
 nlohmann::json breakpoints_json(const std::vector<Breakpoint>& points) {
   nlohmann::json list = nlohmann::json::array();
@@ -40,92 +27,20 @@ nlohmann::json breakpoints_json(const std::vector<Breakpoint>& points) {
   return list;
 }
 
-const char* force_limit_name(DtcForceLimit limit) {
-  return limit == DtcForceLimit::kReference ? "reference" : "mean";
-}
-
 }  // namespace
 
-nlohmann::json controller_json(const Scenario& s) {
-  switch (s.controller_kind) {
-    case ControllerKind::kDtc:
-      return {{"type", "dtc"},
-              {"Ts", s.dtc.Ts},
-              {"flux_reference", s.dtc.flux_reference},
-              {"flux_band", s.dtc.flux_band},
-              {"force_band", s.dtc.force_band},
-              {"speed_kp", s.dtc.speed_kp},
-              {"speed_ki", s.dtc.speed_ki},
-              {"force_max", s.dtc.force_max},
-              {"force_limit", force_limit_name(s.dtc.force_limit)},
-              {"model", parameters_json(s.dtc.model)}};
-    case ControllerKind::kFoc:
-      return {{"type", "foc"},
-              {"carrier_frequency", s.foc.carrier_frequency},
-              {"rotor_flux_reference", s.foc.rotor_flux_reference},
-              {"speed_kp", s.foc.speed_kp},
-              {"speed_ki", s.foc.speed_ki},
-              {"force_max", s.foc.force_max},
-              {"current_kp", s.foc.current_kp},
-              {"current_ki", s.foc.current_ki},
-              {"current_limit", s.foc.current_max},
-              {"decoupling", s.foc.decoupling},
-              {"model", parameters_json(s.foc.model)}};
-    case ControllerKind::kLmpc:
-      return lmpc_json(s.lmpc);
-    case ControllerKind::kEnmpc:
-      break;
-  }
-  const EnmpcParams<double>& c = s.controller;
-  nlohmann::json steps = nlohmann::json::array();
-  for (int j = 0; j < c.prediction_steps; ++j) steps.push_back(c.step_multiples[j]);
-  nlohmann::json weights = nlohmann::json::array();
-  for (int j = 0; j < c.control_horizon; ++j) weights.push_back(c.P[j]);
-  return {{"type", "enmpc"},
-          {"Ts", c.Ts},
-          {"Nu", c.control_horizon},
-          {"prediction_step_periods", steps},
-          {"prediction_interval_periods", c.horizon_periods()},
-          {"Q", c.Q},
-          {"Pi", c.Pi},
-          {"K", c.K},
-          {"P", weights},
-          {"integral_limit", c.integral_limit},
-          {"integral_prediction", integral_prediction_name(c.integral_prediction)},
-          {"load_knowledge", c.load_knowledge == LoadKnowledge::kMeasured ? "measured" : "none"},
-          {"reference_preview", c.reference_preview},
-          {"computation_delay_periods", c.computation_delay},
-          {"node_budget", c.node_budget ? static_cast<double>(*c.node_budget) : 0.0},
-          {"formulation", c.tradeoff() ? "tradeoff" : "paper"},
-          {"terminal_weight", c.terminal_weight},
-          {"flux_weight", c.flux_weight},
-          {"flux_reference", c.flux_reference},
-          {"flux_time", c.flux_time},
-          {"cost_to_go_time", c.cost_to_go_time},
-          {"load_observer_time", c.load_observer_time},
-          {"offset_time", c.offset_time},
-          {"current_weight", s.current_weight},
-          {"flux_source", s.flux_source == FluxSource::kTrue ? "true" : "estimated"},
-          {"model", parameters_json(c.model)}};
-}
-
 nlohmann::json scenario_json(const Scenario& s) {
-  nlohmann::json controller = controller_json(s);
-  controller["flux_estimator"] = flux_estimator_name(s.flux_estimator);
-  controller["flux_crossover"] = s.flux_crossover;
-  // Written for float runs only, so the summaries of double runs stay what they were.
-  if (s.controller_kind == ControllerKind::kEnmpc &&
-      s.controller_precision == ControllerPrecision::kFloat)
-    controller["precision"] = "float";
+  const ControllerEntry* controller = find_controller(s.controller.type);
+  const DriveLimits limits = effective_limits(s);
   return {
       {"name", s.name},
       {"label", s.label},
-      {"plant", parameters_json(s.plant)},
+      {"plant", plant_json(s)},
       {"vdc", s.vdc},
       {"machine", machine_json(s)},
       {"converter", converter_json(s)},
-      {"limits", {{"flux_max", s.controller.flux_max}, {"current_max", s.controller.current_max}}},
-      {"controller", controller},
+      {"limits", {{"flux_max", limits.flux_max}, {"current_max", limits.current_max}}},
+      {"controller", controller ? controller->settings_json(s) : nlohmann::json{}},
       {"reference_breakpoints", breakpoints_json(s.reference.points())},
       {"load", {{"initial", s.load.initial()}, {"steps", breakpoints_json(s.load.steps())}}},
       {"duration", s.duration},
@@ -160,6 +75,7 @@ nlohmann::json summary_json(const Scenario& scenario, const SimulationResult& re
   j["rms_current"] = m.rms_current;
   j["max_flux"] = m.max_flux;
   j["max_current"] = m.max_current;
+  j["max_neutral_point_voltage"] = m.max_neutral_point_voltage;
   j["max_flux_estimate_error"] = m.max_flux_estimate_error;
   j["constraint_violations"] = m.constraint_violations;
   j["infeasible_steps"] = m.infeasible_steps;
@@ -195,24 +111,43 @@ std::string folder_name(const std::string& label) {
 }
 
 std::string write_file_atomically(const std::filesystem::path& path, const std::string& text) {
-  std::filesystem::path temporary = path;
-  temporary += ".partial";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) return fmt::format("cannot write {}", temporary.string());
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(temporary, ignored);
-      return fmt::format("cannot write {}", temporary.string());
-    }
+  // A temporary of this process's own (O_EXCL: created here, never an existing file or a
+  // link someone planted), renamed over `path` (rename replaces a link, never follows it).
+  static std::atomic<unsigned> counter{0};
+  std::filesystem::path temporary;
+  int fd = -1;
+  for (int attempt = 0; fd < 0 && attempt < 100; ++attempt) {
+    temporary = path.parent_path() /
+                fmt::format(".{}.{}-{}.partial", path.filename().string(), ::getpid(), counter++);
+    fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd < 0 && errno != EEXIST) break;
   }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error)
+  if (fd < 0) return fmt::format("cannot write {}: {}", path.string(), std::strerror(errno));
+  const char* data = text.data();
+  std::size_t left = text.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int e = n < 0 ? errno : EIO;
+      ::close(fd);
+      ::unlink(temporary.c_str());
+      return fmt::format("cannot write {}: {}", path.string(), std::strerror(e));
+    }
+    data += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0) {
+    const int e = errno;
+    ::unlink(temporary.c_str());
+    return fmt::format("cannot write {}: {}", path.string(), std::strerror(e));
+  }
+  if (::rename(temporary.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    ::unlink(temporary.c_str());
     return fmt::format("cannot rename {} to {}: {}", temporary.string(), path.string(),
-                       error.message());
+                       std::strerror(e));
+  }
   return {};
 }
 

@@ -70,7 +70,7 @@ const Probe& probe_of(const Reproduction& r, const std::string& study, const std
 }
 
 std::string seconds(double t) {
-  return t < 0 ? "never" : fmt::format("{:.3f} s", t);
+  return !(t >= 0) ? "never" : fmt::format("{:.3f} s", t);  // never: NaN (sim::kNever)
 }
 std::string percent_less(double ours, double theirs) {
   if (!(theirs > 0)) return "n/a";
@@ -171,7 +171,7 @@ void set_claims(const Reproduction& r, PageValues& v) {
   for (const char* name :
        {"fig3_high_speed", "fig4_low_speed", "fig6_switching_weight", "fig7_constraints"})
     for (const app::RunOutcome& run : r.outcomes.at(name).runs)
-      if (run.scenario.controller_kind == sim::ControllerKind::kEnmpc) {
+      if (run.scenario.controller.type == "enmpc") {
         flux = std::max(flux, run.metrics.max_flux);
         current = std::max(current, run.metrics.max_current);
         violations += run.metrics.constraint_violations;
@@ -206,7 +206,7 @@ void set_rs_mismatch(const Reproduction& r, PageValues& v) {
   v.set("rs_minus_true_rms", metrics_of(r, "fig5_rs_minus50", "ENMPC true flux").rms_speed_error);
   double crossover = 0;
   for (const app::RunOutcome& run : r.outcomes.at("fig5_rs_plus50").runs)
-    if (run.scenario.label == "ENMPC drift-safe estimator") crossover = run.scenario.flux_crossover;
+    if (run.scenario.label == "ENMPC drift-safe estimator") crossover = run.scenario.controller.number_or("flux_crossover", 300);
   v.set("rs_safe_crossover", crossover);
 
   for (const auto& [key, label] :
