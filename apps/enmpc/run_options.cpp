@@ -58,7 +58,9 @@ sim::Scenario defaults_for(const sim::SettingScope& scope) {
 std::string owners_text(const std::vector<std::pair<std::string, std::string>>& key_owner) {
   std::vector<std::pair<std::string, std::vector<std::string>>> by_key;
   for (const auto& [key, owner] : key_owner) {
-    auto it = std::find_if(by_key.begin(), by_key.end(), [&](const auto& e) { return e.first == key; });
+    // Init-capture: clang 14 cannot capture a structured binding.
+    auto it = std::find_if(by_key.begin(), by_key.end(),
+                           [&wanted = key](const auto& e) { return e.first == wanted; });
     if (it == by_key.end()) {
       by_key.push_back({key, {}});
       it = by_key.end() - 1;
