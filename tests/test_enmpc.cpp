@@ -81,7 +81,8 @@ struct RandomCase {
   LimState<double> x;
   double E;
   int previous;
-  std::array<double, kMaxPredictionSteps + 2> w;
+  // Zeroed past reference_count() too: step() checks every entry is finite.
+  std::array<double, kMaxPredictionSteps + 2> w{};
 };
 
 RandomCase random_case(std::mt19937_64& rng, const Enmpc<double>& controller) {
