@@ -85,10 +85,17 @@ add_dependencies(test_sweep_cli enmpc)
 # The linearised MPC of [10] (issue 11): model, QP solvers, closed loop, settings.
 enmpc_add_test(test_lmpc test_lmpc.cpp)
 enmpc_add_test(test_lmpc_solvers test_lmpc_solvers.cpp)
-# 10,000 QPs through Ipopt, a few minutes: label "soak" (the sanitizer pass skips it).
+# The active-set solver against Ipopt: per commit every 25th recorded QP (400); all 10,000
+# (about 7 minutes) only in the long mode, ENMPC_LONG=1 (tools/test.sh --long), label "soak".
 add_executable(test_lmpc_agreement test_lmpc_agreement.cpp)
 target_link_libraries(test_lmpc_agreement PRIVATE enmpc::sim GTest::gtest_main)
-gtest_discover_tests(test_lmpc_agreement DISCOVERY_TIMEOUT 60 PROPERTIES LABELS soak TIMEOUT 1500)
+add_test(NAME LmpcAgreement.ActiveSetAgreesWithIpoptOnEvery25thRecordedQp
+  COMMAND test_lmpc_agreement --gtest_filter=LmpcAgreement.ActiveSetAgreesWithIpoptOnEvery25thRecordedQp)
+add_test(NAME LmpcAgreement.ActiveSetAgreesWithIpoptOnAllTenThousandRecordedQps
+  COMMAND test_lmpc_agreement
+    --gtest_filter=LmpcAgreement.ActiveSetAgreesWithIpoptOnAllTenThousandRecordedQps)
+set_tests_properties(LmpcAgreement.ActiveSetAgreesWithIpoptOnAllTenThousandRecordedQps PROPERTIES
+  LABELS soak TIMEOUT 1500 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 enmpc_add_test(test_lmpc_cli test_lmpc_cli.cpp)
 target_compile_definitions(test_lmpc_cli PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>")
 add_dependencies(test_lmpc_cli enmpc)
