@@ -123,11 +123,12 @@ target_include_directories(test_generic_search PRIVATE ${PROJECT_SOURCE_DIR}/ben
 # kPerStep, kFrozen, measured load and delay = 1 against an enumeration (issue 12 also-fix).
 enmpc_add_test(test_enmpc_variants test_enmpc_variants.cpp)
 
-# Issue 12: the one closed loop and the plug-ins change no result (pinned before the refactor).
-enmpc_add_test(test_default_run_pin test_default_run_pin.cpp)
-target_compile_definitions(test_default_run_pin PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
+# The one golden file, tests/data/golden.json: the default run, every scenario file's runs and the
+# bench's decisions as the built enmpc writes them. Regenerate: bash tools/update_goldens.sh.
+enmpc_add_test(test_golden test_golden.cpp)
+target_compile_definitions(test_golden PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
   ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(test_default_run_pin enmpc)
+add_dependencies(test_golden enmpc)
 enmpc_add_test(test_percentile test_percentile.cpp)
 enmpc_add_test(test_integral_error test_integral_error.cpp)
 enmpc_add_test(test_plugins test_plugins.cpp)

@@ -1,19 +1,14 @@
-// Streaming (issue 8): the simulation hands rows to sinks as they come and accumulates its
-// metrics online. Its outputs must be those of the former store-everything code to the byte:
-// tests/data/streaming_baseline.json holds summary.json (less the wall-time field
-// controller_ns) and the FNV-1a hash of trace.csv and switching.csv of the default run and of
-// every paper scenario, captured with main at dfa8df1 before the change (less the ENMPC key
-// integral_prediction, which left with the plug-ins).
+// Streaming: the simulation hands rows to sinks as they come and accumulates its metrics online.
+// Run in this process through the library's sinks, the default run and every paper scenario
+// (less the LMPC runs) give the summaries and traces `enmpc run` gave when tests/data/golden.json
+// was generated (tests/test_golden.cpp; regenerate with bash tools/update_goldens.sh); a
+// thinned trace is the rows of the full one; the duration histogram's quantiles are exact.
 
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
 #include <cstdint>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include <fmt/format.h>
@@ -40,12 +35,12 @@ std::string fnv1a64(const std::string& bytes) {
   return fmt::format("{:016x}", h);
 }
 
-nlohmann::json baseline() {
-  std::ifstream in(fs::path(ENMPC_SOURCE_DIR) / "tests/data/streaming_baseline.json");
-  return nlohmann::json::parse(in);
+nlohmann::json golden_runs() {
+  std::ifstream in(fs::path(ENMPC_SOURCE_DIR) / "tests/data/golden.json");
+  return nlohmann::json::parse(in).at("runs");
 }
 
-void expect_as_before(const nlohmann::json& expected, const Scenario& run) {
+void expect_as_command_line(const nlohmann::json& expected, const Scenario& run) {
   TraceCsvWriter trace;
   SwitchingCsvWriter switching(1e-3);
   TraceTee tee({&trace, &switching});
@@ -53,15 +48,6 @@ void expect_as_before(const nlohmann::json& expected, const Scenario& run) {
   const nlohmann::json summary = summary_json(run, result, compute_metrics(run, result));
   for (const auto& [key, value] : expected.at("summary").items()) {
     ASSERT_TRUE(summary.contains(key)) << run.label << ": " << key;
-    if (key == "controller") {
-      // Settings added since (the trade-off formulation's) are extra keys: compare the old ones.
-      for (const auto& [name, setting] : value.items()) {
-        EXPECT_TRUE(summary[key].contains(name)) << run.label << ": " << name;
-        if (summary[key].contains(name))
-          EXPECT_EQ(summary[key][name].dump(), setting.dump()) << run.label << ": " << name;
-      }
-      continue;
-    }
     EXPECT_EQ(summary[key].dump(), value.dump()) << run.label << ": " << key;
   }
   const std::string trace_text = trace.text(), switching_text = switching.text();
@@ -71,31 +57,26 @@ void expect_as_before(const nlohmann::json& expected, const Scenario& run) {
   EXPECT_EQ(fnv1a64(switching_text), expected["switching.csv"]["fnv1a64"]) << run.label;
 }
 
-TEST(Streaming, DefaultRunGivesTheSameSummaryAndTraceAsBefore) {
+TEST(Streaming, DefaultRunGivesTheSummaryAndTraceOfTheCommandLine) {
   Scenario s;
   s.name = "run";  // as `enmpc run` names the default experiment
-  // The baseline was recorded with objective (13), the default before the trade-off one.
-  s.controller.set("formulation", "paper");
-  expect_as_before(baseline().at("default"), s);
+  expect_as_command_line(golden_runs().at("run"), s);
 }
 
-TEST(Streaming, EveryPaperScenarioGivesTheSameSummariesAndTracesAsBefore) {
-  const nlohmann::json expected = baseline();
-  int runs = 0;
+TEST(Streaming, EveryPaperScenarioGivesTheSummariesAndTracesOfTheCommandLine) {
+  const nlohmann::json expected = golden_runs();
   for (const auto& entry : fs::directory_iterator(fs::path(ENMPC_SOURCE_DIR) / "scenarios")) {
     if (entry.path().extension() != ".toml") continue;
     ScenarioFile file;
     std::string error;
     ASSERT_TRUE(load_scenario_file(entry.path(), file, error)) << error;
     for (const Scenario& run : file.runs) {
-      if (run.controller.type == "lmpc") continue;  // added after the baseline
+      if (run.controller.type == "lmpc") continue;  // pinned through the command line only
       const std::string key = entry.path().stem().string() + "/" + folder_name(run.label);
       ASSERT_TRUE(expected.contains(key)) << key;
-      expect_as_before(expected[key], run);
-      ++runs;
+      expect_as_command_line(expected[key], run);
     }
   }
-  EXPECT_EQ(runs + 1, static_cast<int>(expected.size()));
 }
 
 TEST(Streaming, TraceEveryKeepsEveryNthStep) {
@@ -134,21 +115,6 @@ TEST(Streaming, HistogramQuantilesAreExactBelow2048NsAndWithinATenthOfAPercentAb
     }
   }
   EXPECT_EQ(h.max(), static_cast<double>(values.back()));
-}
-
-// `enmpc run` (the default experiment) writes the trace.csv it wrote before streaming.
-TEST(Streaming, CommandLineDefaultRunTraceIsByteIdentical) {
-  const fs::path out = fs::temp_directory_path() / fmt::format("enmpc_streaming_{}", ::getpid());
-  fs::remove_all(out);
-  const std::string command = fmt::format("'{}' run --quiet --formulation paper --out '{}'",
-                                          ENMPC_EXECUTABLE, out.string());
-  ASSERT_EQ(std::system(command.c_str()), 0);
-  std::ifstream in(out / "trace.csv", std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  const nlohmann::json expected = baseline().at("default");
-  EXPECT_EQ(fnv1a64(text.str()), expected["trace.csv"]["fnv1a64"]);
-  fs::remove_all(out);
 }
 
 }  // namespace
