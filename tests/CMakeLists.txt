@@ -145,3 +145,9 @@ enmpc_add_test(test_continuous_error test_continuous_error.cpp)
 # The plug-in tables enumerated: every allowed machine x converter x controller runs, every other
 # is refused; every key is read by the file reader and --set.
 enmpc_add_test(test_plugin_tables test_plugin_tables.cpp)
+# The generated part of docs/scenarios.md is what this tree's enmpc writes (tools/update_docs.sh;
+# run it without CHECK=1 to rewrite the page).
+add_test(NAME docs_generated_current
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tools/update_docs.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(docs_generated_current PROPERTIES ENVIRONMENT CHECK=1 REQUIRED_FILES
+  $<TARGET_FILE:enmpc>)
