@@ -7,10 +7,11 @@
 #   3. the Cortex-M images under QEMU (tools/embedded.sh);
 #   4. one clang build with AddressSanitizer + UndefinedBehaviorSanitizer (build/asan,
 #      tools/sanitized_build.sh) serving both the suite (soak tests skipped) and the libFuzzer
-#      targets, then a seeded fuzz pass of 300,000 executions per target (tools/fuzz.sh --ci).
+#      targets, then a seeded fuzz pass of 300,000 executions per target, fuzz_sweep 30,000
+#      (tools/fuzz.sh --ci).
 # ENMPC_QUICK_TEST=1 stops before the sanitizers. --long (or ENMPC_LONG=1) also runs the long
 # tests, which CI does not: LmpcAgreement over all 10,000 recorded QPs (about 7 minutes);
-# per commit it checks a sample of them (docs/HARDENING.md).
+# per commit it checks every 25th of them (docs/TESTING.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [ "${1:-}" = --long ] && export ENMPC_LONG=1
