@@ -21,4 +21,4 @@ golden=$PWD/tests/data/golden.json
 ENMPC_UPDATE_GOLDENS=$golden "$tree/tests/test_golden" --gtest_filter=Golden.Update --gtest_brief=1
 "$tree/tests/test_golden" --gtest_filter=-Golden.Update --gtest_brief=1
 "$tree/tests/test_streaming" --gtest_brief=1
-git --no-pager diff --stat -- tests/data/golden.json
+git --no-pager diff --stat -- tests/data/golden.json 2>/dev/null || true
