@@ -94,6 +94,10 @@ add_test(NAME LmpcAgreement.ActiveSetAgreesWithIpoptOnEvery25thRecordedQp
 add_test(NAME LmpcAgreement.ActiveSetAgreesWithIpoptOnAllTenThousandRecordedQps
   COMMAND test_lmpc_agreement
     --gtest_filter=LmpcAgreement.ActiveSetAgreesWithIpoptOnAllTenThousandRecordedQps)
+# The sample takes ~14 s in Release, ~74 s under the sanitizers, where it runs too: started first
+# (COST), it does not finish alone at the end of a -j2 pass.
+set_tests_properties(LmpcAgreement.ActiveSetAgreesWithIpoptOnEvery25thRecordedQp PROPERTIES
+  COST 100)
 set_tests_properties(LmpcAgreement.ActiveSetAgreesWithIpoptOnAllTenThousandRecordedQps PROPERTIES
   LABELS soak TIMEOUT 1500 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 enmpc_add_test(test_lmpc_cli test_lmpc_cli.cpp)
