@@ -12,7 +12,7 @@ cc=$(command -v clang-14 || command -v clang)
 sanitize="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 generator=()
 command -v ninja >/dev/null && generator=(-G Ninja)
-# -O1 with line tables: stack traces name the line, the build is a third faster than -O2 -g.
+# -O1 with line tables: stack traces name the line, at less build time than -O2 -g.
 # NDEBUG as in every other build: toml++'s internal assertions are not its checks of the input.
 # Configured every time (cheap when nothing changed), so a change of these flags takes effect.
 cmake -S . -B build/asan "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
