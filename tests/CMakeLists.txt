@@ -90,10 +90,21 @@ add_dependencies(test_sweep_cli enmpc)
 # The linearised MPC of [10]: model, QP solvers, closed loop, settings.
 enmpc_add_test(test_lmpc test_lmpc.cpp)
 enmpc_add_test(test_lmpc_solvers test_lmpc_solvers.cpp)
-# 10,000 QPs through Ipopt, a few minutes: label "soak" (the sanitizer pass skips it).
+# The active-set solver against Ipopt: per commit every 25th recorded QP (400); all 10,000
+# (about 7 minutes) only in the long mode, ENMPC_LONG=1 (tools/test.sh --long), label "soak".
 add_executable(test_lmpc_agreement test_lmpc_agreement.cpp)
 target_link_libraries(test_lmpc_agreement PRIVATE enmpc::sim GTest::gtest_main)
-gtest_discover_tests(test_lmpc_agreement DISCOVERY_TIMEOUT 60 PROPERTIES LABELS soak TIMEOUT 1500)
+add_test(NAME LmpcAgreement.ActiveSetAgreesWithIpoptOnEvery25thRecordedQp
+  COMMAND test_lmpc_agreement --gtest_filter=LmpcAgreement.ActiveSetAgreesWithIpoptOnEvery25thRecordedQp)
+add_test(NAME LmpcAgreement.ActiveSetAgreesWithIpoptOnAllTenThousandRecordedQps
+  COMMAND test_lmpc_agreement
+    --gtest_filter=LmpcAgreement.ActiveSetAgreesWithIpoptOnAllTenThousandRecordedQps)
+# The sample takes ~14 s in Release, ~74 s under the sanitizers, where it runs too: started first
+# (COST), it does not finish alone at the end of a -j2 pass.
+set_tests_properties(LmpcAgreement.ActiveSetAgreesWithIpoptOnEvery25thRecordedQp PROPERTIES
+  COST 100)
+set_tests_properties(LmpcAgreement.ActiveSetAgreesWithIpoptOnAllTenThousandRecordedQps PROPERTIES
+  LABELS soak TIMEOUT 1500 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 enmpc_add_test(test_lmpc_cli test_lmpc_cli.cpp)
 target_compile_definitions(test_lmpc_cli PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>")
 add_dependencies(test_lmpc_cli enmpc)
@@ -121,11 +132,12 @@ target_include_directories(test_generic_search PRIVATE ${PROJECT_SOURCE_DIR}/ben
 # The measured load and delay = 1 against an enumeration.
 enmpc_add_test(test_enmpc_variants test_enmpc_variants.cpp)
 
-# Issue 12: the one closed loop and the plug-ins change no result (pinned before the refactor).
-enmpc_add_test(test_default_run_pin test_default_run_pin.cpp)
-target_compile_definitions(test_default_run_pin PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
+# The one golden file, tests/data/golden.json: the default run, every scenario file's runs and the
+# bench's decisions as the built enmpc writes them. Regenerate: bash tools/update_goldens.sh.
+enmpc_add_test(test_golden test_golden.cpp)
+target_compile_definitions(test_golden PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
   ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(test_default_run_pin enmpc)
+add_dependencies(test_golden enmpc)
 enmpc_add_test(test_percentile test_percentile.cpp)
 enmpc_add_test(test_integral_error test_integral_error.cpp)
 enmpc_add_test(test_plugins test_plugins.cpp)
@@ -142,3 +154,9 @@ enmpc_add_test(test_continuous_error test_continuous_error.cpp)
 # The plug-in tables enumerated: every allowed machine x converter x controller runs, every other
 # is refused; every key is read by the file reader and --set.
 enmpc_add_test(test_plugin_tables test_plugin_tables.cpp)
+# The generated part of docs/scenarios.md is what this tree's enmpc writes (tools/update_docs.sh;
+# run it without CHECK=1 to rewrite the page).
+add_test(NAME docs_generated_current
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tools/update_docs.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(docs_generated_current PROPERTIES ENVIRONMENT CHECK=1 REQUIRED_FILES
+  $<TARGET_FILE:enmpc>)
