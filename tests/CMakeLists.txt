@@ -73,7 +73,7 @@ target_link_libraries(test_capi_estimator PRIVATE enmpc::c)
 enmpc_add_test(test_float_precision test_float_precision.cpp)
 target_include_directories(test_float_precision PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 
-# Reliability round 2 (issue 8): streaming simulation against outputs captured before it.
+# The streaming sinks against the golden file (tests/data/golden.json).
 enmpc_add_test(test_streaming test_streaming.cpp)
 target_compile_definitions(test_streaming PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
   ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
