@@ -361,9 +361,9 @@ int montecarlo(const ParetoOptions& o, const Table& t, Outputs& out) {
     if (m < 0) continue;
     for (std::size_t l = 0; l < labels.size(); ++l) {
       std::vector<double> v;
-      for (const auto& row : t.rows)
-        if (sim::cell_text(row[status]) == "ok" && sim::cell_text(row[label]) == labels[l])
-          if (auto x = number(row[m]); x && std::isfinite(*x)) v.push_back(*x);
+      for (const auto& point : t.rows)
+        if (sim::cell_text(point[status]) == "ok" && sim::cell_text(point[label]) == labels[l])
+          if (auto x = number(point[m]); x && std::isfinite(*x)) v.push_back(*x);
       // Only the values there are: a time that never came (null) is no percentile's input.
       const auto p = [&](double q, const char* none) {
         return v.empty() ? std::string(none) : fmt::format("{:.6g}", sim::percentile(v, q));
