@@ -26,6 +26,7 @@
 #include "enmpc/model/machine.hpp"
 #include "error_quadrature.hpp"
 #include "loop_controller.hpp"
+#include "plant_point.hpp"
 #include "profiles.hpp"
 #include "scenario.hpp"
 #include "trace_sink.hpp"
@@ -89,6 +90,8 @@ class ClosedLoop {
   const typename M::State& plant() const { return x_; }
   const typename C::State& converter_state() const { return c_; }
   const M& machine() const { return machine_; }
+  // Every sub-step point goes to `sink` from now on (nullptr: none); it must outlive the loop.
+  void set_point_sink(PlantPointSink* sink) { points_ = sink; }
   Controller& controller() { return *controller_; }
   const Controller& controller() const { return *controller_; }
 
@@ -128,8 +131,14 @@ class ClosedLoop {
                        peak_current, integrals);
       segment_start += segment.duration;
     }
-    o.row = {t_,         (*reference_)(t_),  drive_view(machine_, sampled_),    flux_estimate_,
-             leg_duty(), period_transitions, double(machine_.thrust(sampled_)), load_now_,
+    o.row = {t_,
+             (*reference_)(t_),
+             drive_view(machine_, sampled_),
+             flux_estimate_,
+             leg_duty(),
+             period_transitions,
+             double(machine_.thrust(sampled_)),
+             load_now_,
              sampled_neutral_point_};
     o.peak_neutral_point = peak_neutral_point_;
     o.peak_flux = peak_flux;
@@ -172,6 +181,7 @@ class ClosedLoop {
     peak_current = std::max(peak_current, double(machine_.current_magnitude(x_)));
     integrals.add(double(machine_.speed(x_)) - (*reference_)(start),
                   double(machine_.current_magnitude(x_)), 0, substeps, dt);
+    emit_point(u, start, 0, substeps, dt);
     for (int s = 0; s < substeps; ++s) {
       const AlphaBeta<double> voltage = converter_.voltage(u, c_);
       if constexpr (!std::is_empty_v<typename C::State>)
@@ -183,8 +193,30 @@ class ClosedLoop {
       const double point = start + static_cast<double>(s + 1) * dt;  // [s]
       integrals.add(double(machine_.speed(x_)) - (*reference_)(point),
                     double(machine_.current_magnitude(x_)), s + 1, substeps, dt);
+      emit_point(u, point, s + 1, substeps, dt);
     }
     return x_.is_finite();
+  }
+
+  // Hands the plant now, point j of n sub-steps of dt [s] at time t [s], to the point sink.
+  void emit_point(SwitchIndex u, double t, int j, int n, double dt) {
+    if (!points_) return;
+    PlantPoint p;
+    p.t = t;
+    p.j = j;
+    p.n = n;
+    p.dt = dt;
+    p.u = u;
+    const AlphaBeta<typename C::Scalar> v = converter_.voltage(u, c_);
+    p.voltage = {double(v.alpha), double(v.beta)};
+    const AlphaBeta<typename M::Scalar> i = machine_.primary_current(x_), flux = machine_.flux(x_);
+    p.primary_current = {double(i.alpha), double(i.beta)};
+    p.flux = {double(flux.alpha), double(flux.beta)};
+    p.speed = double(machine_.speed(x_));
+    p.reference = (*reference_)(t);
+    p.thrust = double(machine_.thrust(x_));
+    p.load = load_now_;
+    points_->point(p);
   }
 
   // Fraction of the period each leg spends at its upper level, weighted by the level: the
@@ -252,6 +284,7 @@ class ClosedLoop {
   AlphaBeta<double> flux_estimate_{};
   SwitchingPattern<double> pattern_{};
   StepOutcome outcome_{};
+  PlantPointSink* points_ = nullptr;
 };
 
 // The paper's pair: the LIM of Table 2 on the two-level inverter.
