@@ -20,6 +20,7 @@
 
 #include <fmt/format.h>
 
+#include "energy_ledger.hpp"
 #include "enmpc/inverter/converter.hpp"
 #include "enmpc/inverter/switching_pattern.hpp"
 #include "enmpc/model/integrators.hpp"
@@ -60,6 +61,7 @@ struct StepOutcome {
   double peak_error = 0;           // [m/s]
   double current_sq_integral = 0;  // integral of |i_s|^2 over the period, the same way [A^2 s]
   double peak_neutral_point = 0;   // largest |v_np| at any sub-step of the period [V] (NPC)
+  EnergyLedger energy;             // the drive's energy over the period (energy_ledger.hpp)
   bool violation = false;          // the plant exceeded a limit in the period
   bool failed = false;             // non-finite or diverged: the run stops here
   std::string failure;             // why, with the time (set only when failed)

@@ -7,20 +7,9 @@
 
 #include "enmpc/inverter/switch_state.hpp"
 #include "enmpc/model/lim_state.hpp"
+#include "enmpc/model/power_flows.hpp"
 
 namespace enmpc::sim {
-
-// Instantaneous power flows of the machine at a point, in the physical (three-phase) units of
-// docs/model.md [W]; filled by machines that model them, zero otherwise.
-struct PowerFlows {
-  double electrical_input = 0;   // p = sum over phases v_x i_x
-  double stator_copper = 0;      // primary copper loss
-  double secondary_copper = 0;   // secondary (rotor, reaction plate) copper loss
-  double other_loss = 0;         // any other loss the model has (e.g. end-effect eddy currents)
-  double magnetic_power = 0;     // rate of change of the stored magnetic energy
-  double mechanical_output = 0;  // F v (or T w): electromagnetic power to the mover
-  double friction = 0;           // viscous friction loss
-};
 
 struct PlantPoint {
   double t = 0;                       // the point's time [s]
@@ -35,7 +24,7 @@ struct PlantPoint {
   double reference = 0;                 // speed reference at t
   double thrust = 0;                    // [N] or [N m]
   double load = 0;                      // [N] or [N m]
-  PowerFlows power;
+  PowerFlows<double> power;             // zero for a machine that does not model its power flows
 };
 
 class PlantPointSink {
