@@ -21,6 +21,7 @@
 #include "enmpc/error.hpp"
 
 #include "enmpc/model/lim_dynamics.hpp"
+#include "enmpc/model/lim_power.hpp"
 #include "enmpc/model/machine.hpp"
 
 namespace enmpc {
@@ -112,6 +113,7 @@ class InductionMachine {
   constexpr void configure(const Parameters& p) {
     parameters_ = p;
     coefficients_ = induction_coefficients(p);
+    circuit_ = {p.Rs, p.Rr, Scalar(0), p.Lm, p.Lr, p.sigma() * p.Ls, p.B};
   }
   constexpr const Parameters& parameters() const { return parameters_; }
   constexpr const LimCoefficients<Scalar>& coefficients() const { return coefficients_; }
@@ -132,12 +134,33 @@ class InductionMachine {
   constexpr Scalar current_magnitude(const State& x) const { return x.current_magnitude(); }
   constexpr Scalar flux_magnitude(const State& x) const { return x.flux_magnitude(); }
 
+  /// Power flows in physical three-phase watts (lim_power.hpp; T_e omega_m the mechanical
+  /// output), dx the derivative at x.
+  constexpr PowerFlows<Scalar> power_flows(const State& x, AlphaBeta<Scalar> voltage, Scalar,
+                                           const State& dx) const {
+    return lim_power_flows(circuit_, coefficients_, x, voltage, dx);
+  }
+  constexpr PowerFlows<Scalar> power_flows(const State& x, AlphaBeta<Scalar> voltage,
+                                           Scalar load) const {
+    return power_flows(x, voltage, load, derivative(x, voltage, load));
+  }
+  /// (3/2)(sigma Ls |i_s|^2/2 + |psi_r|^2/(2 Lr)) [J].
+  constexpr Scalar magnetic_energy(const State& x) const {
+    return lim_magnetic_energy(circuit_, x);
+  }
+  /// Rotor current referred to the stator, (psi_r - Lm i_s)/Lr [A].
+  constexpr AlphaBeta<Scalar> secondary_current(const State& x) const {
+    return lim_secondary_current(circuit_, x);
+  }
+
  private:
   Parameters parameters_{};
   LimCoefficients<Scalar> coefficients_{};
+  LimCircuit<Scalar> circuit_{};
 };
 
 static_assert(Machine<InductionMachine<double>>);
 static_assert(Machine<InductionMachine<float>>);
+static_assert(HasPowerFlows<InductionMachine<double>>);
 
 }  // namespace enmpc

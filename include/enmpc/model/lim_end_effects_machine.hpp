@@ -31,6 +31,7 @@
 #include "enmpc/error.hpp"
 
 #include "enmpc/model/lim_dynamics.hpp"
+#include "enmpc/model/lim_power.hpp"
 #include "enmpc/model/machine.hpp"
 
 namespace enmpc {
@@ -176,6 +177,50 @@ class LimEndEffectsMachine {
   Scalar current_magnitude(const State& x) const { return x.current_magnitude(); }
   Scalar flux_magnitude(const State& x) const { return x.flux_magnitude(); }
 
+  /// The circuit at mover speed v [m/s]: Lm' = Lm (1 - f), Lr' = Llr + Lm', Rb = Rr f.
+  LimCircuit<Scalar> circuit_at(Scalar v) const {
+    const Parameters& p = parameters_;
+    const Scalar f = end_effect_factor_at(v);
+    const Scalar llr = p.secondary_leakage(), lm = p.lim.Lm * (Scalar(1) - f);
+    const Scalar lr = llr + lm;
+    return {p.lim.Rs, p.lim.Rr, p.lim.Rr * f, lm, lr, p.primary_leakage() + lm * llr / lr, p.lim.D};
+  }
+  /// df/dv [s/m] at mover speed v: (1 - e^-Q (1 + Q)) / (Q v), with 1/(Q v) = c sign(v) for
+  /// c = 1/(Q |v|); 0 at v = 0 (|v| has no derivative there; one point of measure zero).
+  Scalar end_effect_factor_slope(Scalar v) const {
+    if (!(v != 0)) return Scalar(0);
+    const Scalar q = Scalar(1) / (inverse_q_per_speed_ * std::fabs(v));
+    const Scalar g = std::isinf(q) ? Scalar(1) : -std::expm1(-q) - q * std::exp(-q);
+    return g * (v > 0 ? inverse_q_per_speed_ : -inverse_q_per_speed_);
+  }
+
+  /// Power flows in physical three-phase watts (lim_power.hpp) of the circuit at the state's
+  /// speed; Rb |i_m|^2 is other_loss (the end effect's eddy currents). The quasi-static f leaves
+  /// -(dW/dv)(dv/dt) out of the equations (docs/model.md): quasi_static_gap.
+  PowerFlows<Scalar> power_flows(const State& x, AlphaBeta<Scalar> voltage, Scalar,
+                                 const State& dx) const {
+    const LimCircuit<Scalar> k = circuit_at(x.v);
+    PowerFlows<Scalar> p = lim_power_flows(k, coefficients_at(x.v), x, voltage, dx);
+    // dW/dLm' = (3/2)(Llr^2 |i_s|^2 - |psi_r|^2) / (2 Lr'^2); dLm'/dv = -Lm df/dv.
+    const Scalar llr = k.secondary_leakage();
+    const Scalar i2 = x.i_alpha * x.i_alpha + x.i_beta * x.i_beta;
+    const Scalar psi2 = x.lambda_alpha * x.lambda_alpha + x.lambda_beta * x.lambda_beta;
+    const Scalar dw_dlm = kThreePhasePower<Scalar> * (llr * llr * i2 - psi2) / (2 * k.Lr * k.Lr);
+    const Scalar dw_dv = dw_dlm * (-parameters_.lim.Lm * end_effect_factor_slope(x.v));
+    p.magnetic_power += dw_dv * dx.v;  // the full dW/dt along the trajectory
+    p.quasi_static_gap = -dw_dv * dx.v;
+    return p;
+  }
+  PowerFlows<Scalar> power_flows(const State& x, AlphaBeta<Scalar> voltage, Scalar load) const {
+    return power_flows(x, voltage, load, derivative(x, voltage, load));
+  }
+  /// (3/2)(sigma'Ls' |i_s|^2/2 + |psi_r|^2/(2 Lr')) [J] at the state's speed.
+  Scalar magnetic_energy(const State& x) const { return lim_magnetic_energy(circuit_at(x.v), x); }
+  /// i_r = (psi_r - Lm' i_s)/Lr' [A].
+  AlphaBeta<Scalar> secondary_current(const State& x) const {
+    return lim_secondary_current(circuit_at(x.v), x);
+  }
+
  private:
   Parameters parameters_{};
   Scalar inverse_q_per_speed_{};  ///< (Lm + Llr)/(l Rr) [s/m]: 1/Q per unit |v|
@@ -183,5 +228,6 @@ class LimEndEffectsMachine {
 
 static_assert(Machine<LimEndEffectsMachine<double>>);
 static_assert(Machine<LimEndEffectsMachine<float>>);
+static_assert(HasPowerFlows<LimEndEffectsMachine<double>>);
 
 }  // namespace enmpc

@@ -12,6 +12,7 @@
 #include <concepts>
 
 #include "enmpc/model/lim_state.hpp"
+#include "enmpc/model/power_flows.hpp"
 
 namespace enmpc {
 
@@ -51,6 +52,22 @@ concept Machine = requires(const M m, const typename M::State x, typename M::Sca
   { m.flux(x) } -> std::same_as<AlphaBeta<typename M::Scalar>>;
   { m.current_magnitude(x) } -> std::same_as<typename M::Scalar>;
   { m.flux_magnitude(x) } -> std::same_as<typename M::Scalar>;
+};
+
+/// A machine that accounts for its power (power_flows.hpp), optional:
+///  - power_flows(x, V, load): where the electrical input goes at state x, in physical
+///    three-phase watts; power_flows(x, V, load, dx) the same given the derivative dx at x;
+///  - magnetic_energy(x): the stored magnetic energy [J] whose time derivative is
+///    magnetic_power (a constant magnet energy excluded);
+///  - secondary_current(x): secondary / rotor current [A] (alpha-beta), zero for a PMSM.
+template <typename M>
+concept HasPowerFlows = Machine<M> &&
+    requires(const M m, const typename M::State x, typename M::Scalar load,
+             AlphaBeta<typename M::Scalar> voltage) {
+  { m.power_flows(x, voltage, load) } -> std::same_as<PowerFlows<typename M::Scalar>>;
+  { m.power_flows(x, voltage, load, x) } -> std::same_as<PowerFlows<typename M::Scalar>>;
+  { m.magnetic_energy(x) } -> std::same_as<typename M::Scalar>;
+  { m.secondary_current(x) } -> std::same_as<AlphaBeta<typename M::Scalar>>;
 };
 
 }  // namespace enmpc

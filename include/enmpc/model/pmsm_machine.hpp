@@ -148,6 +148,34 @@ class PmsmMachine {
     return std::hypot(parameters_.Ld * x.i_d + parameters_.psi_pm, parameters_.Lq * x.i_q);
   }
 
+  /// Power flows in physical three-phase watts (power_flows.hpp): p = (3/2) v.i (Park is
+  /// orthonormal, so alpha-beta and d-q products agree) = (3/2) Rs |i|^2 + dW/dt + T_e omega_m
+  /// with the dq equations above; dx the derivative at x.
+  PowerFlows<Scalar> power_flows(const State& x, AlphaBeta<Scalar> voltage, Scalar,
+                                 const State& dx) const {
+    const Parameters& p = parameters_;
+    constexpr Scalar three_halves = kThreePhasePower<Scalar>;
+    const AlphaBeta<Scalar> i = primary_current(x);
+    PowerFlows<Scalar> f;
+    f.electrical_input = three_halves * (voltage.alpha * i.alpha + voltage.beta * i.beta);
+    f.stator_copper = three_halves * p.Rs * (x.i_d * x.i_d + x.i_q * x.i_q);
+    f.magnetic_power = three_halves * (p.Ld * x.i_d * dx.i_d + p.Lq * x.i_q * dx.i_q);
+    f.mechanical_output = torque(x) * x.omega_m;
+    f.friction = p.B * x.omega_m * x.omega_m;
+    return f;
+  }
+  PowerFlows<Scalar> power_flows(const State& x, AlphaBeta<Scalar> voltage, Scalar load) const {
+    return power_flows(x, voltage, load, derivative(x, voltage, load));
+  }
+  /// (3/4)(Ld i_d^2 + Lq i_q^2) [J]: the stator inductances' energy; the magnet's own is
+  /// constant and left out.
+  Scalar magnetic_energy(const State& x) const {
+    return kThreePhasePower<Scalar> *
+           (parameters_.Ld * x.i_d * x.i_d + parameters_.Lq * x.i_q * x.i_q) / Scalar(2);
+  }
+  /// No secondary winding: zero.
+  AlphaBeta<Scalar> secondary_current(const State&) const { return {}; }
+
  private:
   Scalar torque(const State& x) const {
     const Parameters& p = parameters_;
@@ -164,5 +192,6 @@ class PmsmMachine {
 
 static_assert(Machine<PmsmMachine<double>>);
 static_assert(Machine<PmsmMachine<float>>);
+static_assert(HasPowerFlows<PmsmMachine<double>>);
 
 }  // namespace enmpc
