@@ -53,7 +53,8 @@ TEST(ClosedLoopConverter, TheNeutralPointIntegratesTheClampedPhaseCurrent) {
   i_np.push_back(last.b + last.c);
   double charge = 0;  // integral of i_np over 20 ms, trapezoidal [A s]
   for (std::size_t k = 1; k < i_np.size(); ++k) charge += 0.5 * (i_np[k - 1] + i_np[k]) * 1e-4;
-  const double expected = -charge / (2 * C);
+  // dv_np/dt = -i_np/(2C) in physical volts, v_np on eq (9)'s scale (2/3 of it).
+  const double expected = -charge / (3 * C);
   ASSERT_GT(std::fabs(expected), 1.0);  // a measurable drift [V]
   EXPECT_NEAR(loop.converter_state().v_np, expected, 0.01 * std::fabs(expected));
 }

@@ -172,7 +172,8 @@ TEST(Npc3, NeutralPointCurrentIsTheSumOfTheClampedLegs) {
 
 TEST(Npc3, NeutralPointVoltageFollowsTheAnalyticSolutionForAConstantCurrent) {
   // Seen from O, the stiff source holds P and N, so C1 and C2 are in parallel: 2C. A constant
-  // current i_np drawn out of O for t gives v_np(t) = v_np(0) - i_np t / (2C).
+  // current i_np drawn out of O for t gives v_np(t) = v_np(0) - i_np t / (2C) in physical
+  // volts; v_np is on eq (9)'s scale, 2/3 of that (docs/model.md): - i_np t / (3C).
   const double C = 470e-6, dt = 100e-6;
   const Npc3Converter<double> npc({400, C});
   const ThreePhase<double> i{12, -5, -7};
@@ -181,12 +182,13 @@ TEST(Npc3, NeutralPointVoltageFollowsTheAnalyticSolutionForAConstantCurrent) {
   for (int k = 1; k <= 1000; ++k) {
     s = npc.advance(s, u, i, dt);
     const double t = k * dt;
-    ASSERT_NEAR(s.v_np, -2.0 - (-5.0) * t / (2 * C), 1e-9) << k;
+    ASSERT_NEAR(s.v_np, -2.0 - (-5.0) * t / (3 * C), 1e-9) << k;
   }
   // One long step is the same line.
-  EXPECT_NEAR(npc.advance({-2.0}, u, i, 0.1).v_np, -2.0 + 5 * 0.1 / (2 * C), 1e-9);
-  // C1's charge changes by i_C1 t = i_np t / 2 (negative here: C1 feeds O).
-  const double q1 = C * (npc.upper_capacitor_voltage(s) - npc.upper_capacitor_voltage({-2.0}));
+  EXPECT_NEAR(npc.advance({-2.0}, u, i, 0.1).v_np, -2.0 + 5 * 0.1 / (3 * C), 1e-9);
+  // C1's charge changes by i_C1 t = i_np t / 2 (negative here: C1 feeds O), in physical volts.
+  const double q1 =
+      1.5 * C * (npc.upper_capacitor_voltage(s) - npc.upper_capacitor_voltage({-2.0}));
   EXPECT_NEAR(q1, -5.0 * 0.1 / 2, 1e-12);  // i_C1 = i_np / 2
   // No current through O: nothing moves.
   EXPECT_EQ(npc.advance({1.5}, npc3_index({1, 1, -1}), i, dt).v_np, 1.5);

@@ -102,6 +102,10 @@ enum class Error : std::uint8_t {
   kLmpcPolygonRange,          ///< polygon sides outside 12..24
   kLmpcNonPositiveLimit,      ///< flux or current limit <= 0 or not finite
   kLmpcSolverLimits,          ///< iteration limit < 1 or tolerance not in (0, 1e-3]
+  // Converter devices (DeviceParameters)
+  kDeviceNegativeEnergy,        ///< a switching energy < 0 or not finite
+  kDeviceNonPositiveReference,  ///< reference current or voltage <= 0 or not finite
+  kDeviceNegativeConduction,    ///< a threshold voltage or slope resistance < 0 or not finite
 };
 
 /// Short text naming the violated condition and what is allowed.
@@ -264,6 +268,13 @@ constexpr const char* describe(Error error) {
       return "flux and current limits must be finite and > 0";
     case Error::kLmpcSolverLimits:
       return "LMPC iteration limit must be >= 1 and tolerance in (0, 1e-3]";
+    case Error::kDeviceNegativeEnergy:
+      return "converter device switching energies e_on, e_off, e_rr must be finite and >= 0 J";
+    case Error::kDeviceNonPositiveReference:
+      return "converter device reference_current and reference_voltage must be finite and > 0";
+    case Error::kDeviceNegativeConduction:
+      return "converter device threshold voltages (V) and slope resistances (ohm) must be "
+             "finite and >= 0";
   }
   return "unknown";
 }

@@ -27,7 +27,9 @@
 /// current positive out of the inverter into the machine), drawn out of O. KCL at O with
 /// C dv_C1/dt = i_C1 (P to O), C dv_C2/dt = i_C2 (O to N): i_C1 - i_C2 = i_np; the stiff
 /// source keeps v_C1 + v_C2 = Vdc, so i_C1 = -i_C2 = i_np/2 and
-///   dv_np/dt = -i_np / (2C).
+///   dv_np/dt = -i_np / (2C)
+/// in physical volts. v_np, like Vdc and every voltage here, is on eq (9)'s scale, 2/3 of the
+/// physical value (converter.hpp, docs/model.md), so the code integrates -i_np / (3C).
 /// A P-type small vector (one leg at +1, the others at 0) and its N-type twin (one leg at 0,
 /// the others at -1) give the same voltage with v_np = 0 but opposite i_np: the redundancy a
 /// balancing controller uses.
@@ -44,6 +46,7 @@
 #include "enmpc/error.hpp"
 
 #include "enmpc/inverter/converter.hpp"
+#include "enmpc/inverter/device_losses.hpp"
 #include "enmpc/inverter/switch_state.hpp"
 #include "enmpc/model/lim_state.hpp"
 
@@ -55,15 +58,19 @@ struct Npc3Parameters {
   /// the two-level active vectors and npc3 only adds the medium, small and extra zero ones.
   Scalar vdc = Scalar(400);
   /// Each dc-link capacitor, C1 = C2 [F]. 1 mF: at the 50 A current limit the neutral point
-  /// moves at most 50 A x 100 us / (2 x 1 mF) = 2.5 V per sampling period (1.25 % of Vdc/2),
+  /// moves at most 50 A x 100 us / (2 x 1 mF) = 2.5 V physical per sampling period (0.83 % of
+  /// the physical 300 V per capacitor),
   /// so an unbalanced sequence shows within a few periods, well inside any capacitor's rating
   /// (docs/converters.md).
   Scalar capacitance = Scalar(1e-3);
+  /// Each of the twelve switches and the six clamping diodes (device_losses.hpp; a clamping
+  /// diode conducts like a switch's diode).
+  DeviceParameters<Scalar> device{};
 
   Error validate() const {
     if (!(std::isfinite(vdc) && vdc > 0)) return Error::kNpc3NonPositiveVdc;
     if (!(std::isfinite(capacitance) && capacitance > 0)) return Error::kNpc3NonPositiveCapacitance;
-    return Error::kNone;
+    return device.validate();
   }
 };
 
@@ -106,7 +113,8 @@ class Npc3Converter {
   constexpr void configure(const Parameters& p) {
     parameters_ = p;
     half_vdc_ = p.vdc / Scalar(2);
-    np_rate_ = Scalar(-1) / (Scalar(2) * p.capacitance);
+    // Physically d(v_np)/dt = -i_np/(2C); v_np is on eq (9)'s scale, 1/kPhysicalPerEq9 of it.
+    np_rate_ = Scalar(-1) / (Scalar(2) * kPhysicalPerEq9<Scalar> * p.capacitance);
   }
   constexpr const Parameters& parameters() const { return parameters_; }
 
@@ -154,9 +162,66 @@ class Npc3Converter {
     return sum;
   }
 
-  /// dv_np/dt = -i_np/(2C) with u and i held over dt: exact for a constant current.
+  /// dv_np/dt [V/s] with phase currents i: -i_np/(2C) physically, -i_np/(3C) on eq (9)'s
+  /// scale (kPhysicalPerEq9).
+  constexpr Scalar neutral_point_rate(SwitchIndex u, ThreePhase<Scalar> i) const {
+    return np_rate_ * neutral_point_current(u, i);
+  }
+  /// v_np after dt with u and i held: exact for a constant current.
   constexpr State advance(const State& s, SwitchIndex u, ThreePhase<Scalar> i, Scalar dt) const {
-    return {s.v_np + dt * (np_rate_ * neutral_point_current(u, i))};
+    return {s.v_np + dt * neutral_point_rate(u, i)};
+  }
+
+  /// Physical dc-link voltage P-N, (3/2) Vdc [V] (converter.hpp, docs/model.md).
+  constexpr Scalar link_voltage() const { return kPhysicalPerEq9<Scalar> * parameters_.vdc; }
+  /// Current the stiff source delivers into P: the legs at P draw i_P, and the capacitors
+  /// split i_np so that C1 carries i_np/2 from P (KCL with v_C1 + v_C2 held): i_P + i_np/2 [A].
+  constexpr Scalar dc_link_current(SwitchIndex u, const State&, ThreePhase<Scalar> i) const {
+    const LegLevels l = npc3_levels(u);
+    Scalar upper = Scalar(0);
+    if (l.a > 0) upper += i.a;
+    if (l.b > 0) upper += i.b;
+    if (l.c > 0) upper += i.c;
+    return upper + neutral_point_current(u, i) / Scalar(2);
+  }
+  /// (C/2)(v_C1^2 + v_C2^2) in physical volts [J].
+  constexpr Scalar capacitor_energy(const State& s) const {
+    const Scalar upper = kPhysicalPerEq9<Scalar> * upper_capacitor_voltage(s);
+    const Scalar lower = kPhysicalPerEq9<Scalar> * lower_capacitor_voltage(s);
+    return parameters_.capacitance * (upper * upper + lower * lower) / Scalar(2);
+  }
+  /// Per leg two devices conduct: at +1 the two upper IGBTs (i > 0) or their diodes (i < 0),
+  /// at -1 the two lower ones (IGBTs for i < 0), at 0 a clamping diode and an inner IGBT [W].
+  constexpr Scalar conduction_loss(SwitchIndex u, ThreePhase<Scalar> i) const {
+    const LegLevels l = npc3_levels(u);
+    const int levels[] = {l.a, l.b, l.c};
+    const Scalar currents[] = {i.a, i.b, i.c};
+    const DeviceParameters<Scalar>& d = parameters_.device;
+    Scalar loss = Scalar(0);
+    for (int leg = 0; leg < 3; ++leg) {
+      const Scalar current = currents[leg];
+      const Scalar magnitude = current < 0 ? -current : current;
+      if (levels[leg] == 0) {
+        loss += igbt_conduction(d, magnitude) + diode_conduction(d, magnitude);
+      } else {
+        const bool igbt = (levels[leg] > 0) == (current > 0);
+        loss += Scalar(2) * (igbt ? igbt_conduction(d, magnitude) : diode_conduction(d, magnitude));
+      }
+    }
+    return loss;
+  }
+  /// Every level step of a leg commutates its phase current against one capacitor, Vdc/2
+  /// physical [J] (a forbidden -1 <-> +1 counts two steps).
+  constexpr Scalar switching_energy(SwitchIndex from, SwitchIndex to, ThreePhase<Scalar> i) const {
+    const LegLevels f = npc3_levels(from), t = npc3_levels(to);
+    const int steps[] = {t.a - f.a, t.b - f.b, t.c - f.c};
+    const Scalar currents[] = {i.a, i.b, i.c};
+    const Scalar half_link = link_voltage() / Scalar(2);
+    Scalar energy = Scalar(0);
+    for (int leg = 0; leg < 3; ++leg)
+      if (steps[leg] != 0)
+        energy += transition_energy(parameters_.device, steps[leg], currents[leg], half_link);
+    return energy;
   }
 
  private:
@@ -164,10 +229,11 @@ class Npc3Converter {
 
   Parameters parameters_{};
   Scalar half_vdc_{};  ///< Vdc/2 [V]
-  Scalar np_rate_{};   ///< -1/(2C) [V/(A s)]
+  Scalar np_rate_{};   ///< -1/(2 (3/2) C) [V/(A s)], eq (9)'s scale
 };
 
 static_assert(Converter<Npc3Converter<double>>);
 static_assert(Converter<Npc3Converter<float>>);
+static_assert(HasDcLink<Npc3Converter<double>>);
 
 }  // namespace enmpc
