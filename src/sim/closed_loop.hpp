@@ -20,6 +20,7 @@
 
 #include <fmt/format.h>
 
+#include "drive_rk4.hpp"
 #include "energy_ledger.hpp"
 #include "enmpc/inverter/converter.hpp"
 #include "enmpc/inverter/switching_pattern.hpp"
@@ -61,10 +62,12 @@ struct StepOutcome {
   double peak_error = 0;           // [m/s]
   double current_sq_integral = 0;  // integral of |i_s|^2 over the period, the same way [A^2 s]
   double peak_neutral_point = 0;   // largest |v_np| at any sub-step of the period [V] (NPC)
-  EnergyLedger energy;             // the drive's energy over the period (energy_ledger.hpp)
-  bool violation = false;          // the plant exceeded a limit in the period
-  bool failed = false;             // non-finite or diverged: the run stops here
-  std::string failure;             // why, with the time (set only when failed)
+  // The drive's energy over the period (energy_ledger.hpp, docs/model.md); all zero unless the
+  // machine has power flows, the converter a dc side and the loop accounts energy.
+  EnergyLedger energy;
+  bool violation = false;  // the plant exceeded a limit in the period
+  bool failed = false;     // non-finite or diverged: the run stops here
+  std::string failure;     // why, with the time (set only when failed)
 };
 
 template <Machine M, Converter C>
@@ -94,6 +97,11 @@ class ClosedLoop {
   const M& machine() const { return machine_; }
   // Every sub-step point goes to `sink` from now on (nullptr: none); it must outlive the loop.
   void set_point_sink(PlantPointSink* sink) { points_ = sink; }
+  // Whether apply() fills StepOutcome::energy (on by default where the machine and the
+  // converter model their power; off saves the stage evaluations when nobody reads it).
+  static constexpr bool kAccountsEnergy = HasPowerFlows<M> && HasDcLink<C>;
+  void set_energy_accounting(bool on) { account_energy_ = on && kAccountsEnergy; }
+  bool energy_accounting() const { return account_energy_; }
   Controller& controller() { return *controller_; }
   const Controller& controller() const { return *controller_; }
 
@@ -118,10 +126,13 @@ class ClosedLoop {
     double peak_flux = 0, peak_current = 0;
     peak_neutral_point_ = std::fabs(neutral_point_voltage());
     PeriodIntegrals integrals;
+    o.energy = {};
+    const StoredEnergy stored_at_start = account_energy_ ? stored_energy() : StoredEnergy{};
     double segment_start = t_;
     bool finite = true;
     for (int i = 0; i < pattern_.count && finite; ++i) {
       const SwitchSegment<double>& segment = pattern_.segments[i];
+      if (account_energy_) add_switching_energy(previous_, segment.state, o.energy);
       period_transitions += converter_.transitions(previous_, segment.state);
       o.state_changes += segment.state != previous_;
       previous_ = segment.state;
@@ -130,9 +141,10 @@ class ClosedLoop {
       const int substeps =
           std::max(1, static_cast<int>(std::ceil(substeps_ * segment.duration / period_ - 1e-9)));
       finite = advance(segment.state, segment_start, segment.duration, substeps, peak_flux,
-                       peak_current, integrals);
+                       peak_current, integrals, o.energy);
       segment_start += segment.duration;
     }
+    if (account_energy_) close_ledger(stored_at_start, o.energy);
     o.row = {t_,
              (*reference_)(t_),
              drive_view(machine_, sampled_),
@@ -177,7 +189,7 @@ class ClosedLoop {
   // sub-step point's state, the reference taken at that point's time; false if the state became
   // non-finite.
   bool advance(SwitchIndex u, double start, double duration, int substeps, double& peak_flux,
-               double& peak_current, PeriodIntegrals& integrals) {
+               double& peak_current, PeriodIntegrals& integrals, EnergyLedger& energy) {
     const double dt = duration / substeps;
     peak_flux = std::max(peak_flux, double(machine_.flux_magnitude(x_)));
     peak_current = std::max(peak_current, double(machine_.current_magnitude(x_)));
@@ -185,10 +197,18 @@ class ClosedLoop {
                   double(machine_.current_magnitude(x_)), 0, substeps, dt);
     emit_point(u, start, 0, substeps, dt);
     for (int s = 0; s < substeps; ++s) {
-      const AlphaBeta<double> voltage = converter_.voltage(u, c_);
-      if constexpr (!std::is_empty_v<typename C::State>)
-        c_ = converter_.advance(c_, u, to_three_phase(machine_.primary_current(x_)), dt);
-      x_ = rk4_step(machine_, x_, voltage, load_now_, dt);
+      if constexpr (kAccountsEnergy) {
+        if (account_energy_) {
+          drive_rk4_step(machine_, converter_, u, x_, c_, load_now_, dt,
+                         [&](const typename M::State& y, const typename C::State& c,
+                             const typename M::State& dy,
+                             double weight) { add_stage_power(u, y, c, dy, weight, energy); });
+        } else {
+          drive_rk4_step(machine_, converter_, u, x_, c_, load_now_, dt);
+        }
+      } else {
+        drive_rk4_step(machine_, converter_, u, x_, c_, load_now_, dt);
+      }
       peak_flux = std::max(peak_flux, double(machine_.flux_magnitude(x_)));
       peak_current = std::max(peak_current, double(machine_.current_magnitude(x_)));
       peak_neutral_point_ = std::max(peak_neutral_point_, std::fabs(neutral_point_voltage()));
@@ -198,6 +218,57 @@ class ClosedLoop {
       emit_point(u, point, s + 1, substeps, dt);
     }
     return x_.is_finite();
+  }
+
+  // Stored energy of machine and dc link now [J].
+  struct StoredEnergy {
+    double magnetic = 0, capacitor = 0;
+  };
+  StoredEnergy stored_energy() const {
+    if constexpr (kAccountsEnergy) {
+      return {double(machine_.magnetic_energy(x_)), double(converter_.capacitor_energy(c_))};
+    } else {
+      return {};
+    }
+  }
+
+  // The switching energy of the change from -> to at this instant, with the phase currents of
+  // the plant now (the transition entering the period and every segment boundary).
+  void add_switching_energy(SwitchIndex from, SwitchIndex to, EnergyLedger& energy) const {
+    if constexpr (kAccountsEnergy) {
+      if (from == to) return;
+      energy.switching_loss += double(
+          converter_.switching_energy(from, to, to_three_phase(machine_.primary_current(x_))));
+    }
+  }
+
+  // One RK4 stage's powers times its weight [s] (drive_rk4.hpp).
+  void add_stage_power(SwitchIndex u, const typename M::State& y, const typename C::State& c,
+                       const typename M::State& dy, double weight, EnergyLedger& energy) const {
+    if constexpr (kAccountsEnergy) {
+      const PowerFlows<typename M::Scalar> p =
+          machine_.power_flows(y, converter_.voltage(u, c), load_now_, dy);
+      const ThreePhase<typename C::Scalar> i = to_three_phase(machine_.primary_current(y));
+      energy.dc_input +=
+          weight * double(converter_.link_voltage() * converter_.dc_link_current(u, c, i));
+      energy.conduction_loss += weight * double(converter_.conduction_loss(u, i));
+      energy.stator_copper += weight * double(p.stator_copper);
+      energy.secondary_copper += weight * double(p.secondary_copper);
+      energy.other_loss += weight * double(p.other_loss);
+      energy.mechanical_output += weight * double(p.mechanical_output);
+      energy.friction += weight * double(p.friction);
+      energy.quasi_static_gap += weight * double(p.quasi_static_gap);
+    }
+  }
+
+  // The period's ledger: stored energies as exact differences, end minus start, split into
+  // machine and dc link; the dc link supplies the device losses besides the ideal
+  // converter's power (the plant sees ideal switches, device_losses.hpp).
+  void close_ledger(const StoredEnergy& start, EnergyLedger& energy) const {
+    const StoredEnergy end = stored_energy();
+    energy.magnetic_energy = end.magnetic - start.magnetic;
+    energy.capacitor_energy = end.capacitor - start.capacitor;
+    energy.dc_input += energy.switching_loss + energy.conduction_loss;
   }
 
   // Hands the plant now, point j of n sub-steps of dt [s] at time t [s], to the point sink.
@@ -218,6 +289,14 @@ class ClosedLoop {
     p.reference = (*reference_)(t);
     p.thrust = double(machine_.thrust(x_));
     p.load = load_now_;
+    if constexpr (HasPowerFlows<M>) {
+      const AlphaBeta<typename M::Scalar> ir = machine_.secondary_current(x_);
+      p.secondary_current = {double(ir.alpha), double(ir.beta)};
+      const PowerFlows<typename M::Scalar> f = machine_.power_flows(x_, v, load_now_);
+      p.power = {double(f.electrical_input), double(f.stator_copper),   double(f.secondary_copper),
+                 double(f.other_loss),       double(f.magnetic_power),  double(f.mechanical_output),
+                 double(f.friction),         double(f.quasi_static_gap)};
+    }
     points_->point(p);
   }
 
@@ -279,6 +358,7 @@ class ClosedLoop {
   typename M::State x_{};
   typename C::State c_{};
   SwitchIndex previous_ = C::kInitialState;
+  bool account_energy_ = kAccountsEnergy;
   long k_ = 0;
   double t_ = 0, load_now_ = 0;
   typename M::State sampled_{};

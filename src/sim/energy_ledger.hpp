@@ -9,7 +9,9 @@
 namespace enmpc::sim {
 
 struct EnergyLedger {
-  double dc_input = 0;           // integral of v_dc i_dc: from the DC link into the converter [J]
+  // Integral of v_dc i_dc: from the DC link into the converter [J]. The plant sees ideal
+  // switches, so the link supplies the ideal converter's power plus the device losses.
+  double dc_input = 0;
   double switching_loss = 0;     // device switching energy of the transitions in the interval [J]
   double conduction_loss = 0;    // IGBT and diode conduction loss [J]
   double capacitor_energy = 0;   // change of the DC-link capacitors' stored energy (NPC) [J]
@@ -19,13 +21,16 @@ struct EnergyLedger {
   double magnetic_energy = 0;    // change of the machine's stored magnetic energy [J]
   double mechanical_output = 0;  // electromagnetic work on the mover, friction included [J]
   double friction = 0;           // viscous friction loss, part of mechanical_output [J]
+  // Energy the end-effect model's quasi-static f(Q(v)) leaves out of its equations,
+  // -integral (dW/dv)(dv/dt) dt (power_flows.hpp); 0 for every other machine [J].
+  double quasi_static_gap = 0;
 
   double inverter_loss() const { return switching_loss + conduction_loss; }
   double machine_loss() const { return stator_copper + secondary_copper + other_loss + friction; }
   // dc_input minus everything it went to; 0 for an exact model and integration [J].
   double residual() const {
     return dc_input - (inverter_loss() + capacitor_energy + stator_copper + secondary_copper +
-                       other_loss + magnetic_energy + mechanical_output);
+                       other_loss + magnetic_energy + mechanical_output + quasi_static_gap);
   }
   EnergyLedger& operator+=(const EnergyLedger& o) {
     dc_input += o.dc_input;
@@ -38,6 +43,7 @@ struct EnergyLedger {
     magnetic_energy += o.magnetic_energy;
     mechanical_output += o.mechanical_output;
     friction += o.friction;
+    quasi_static_gap += o.quasi_static_gap;
     return *this;
   }
 };
