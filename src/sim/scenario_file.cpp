@@ -11,9 +11,9 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "controller_table.hpp"
 #include "input_limits.hpp"
 #include "one_line.hpp"
-#include "controller_table.hpp"
 #include "plugin_registry.hpp"
 #include "scenario_table.hpp"
 #include "settings.hpp"
@@ -181,6 +181,15 @@ void apply_section(const std::string& source, const std::string& section, const 
   }
   for (auto&& [name, node] : table) {
     const std::string own(name.str());
+    // [converter.device]: the converter's device keys, "device.<key>" of its table.
+    if (section == "converter" && own == "device" && node.is_table()) {
+      for (auto&& [device_key, device_node] : *node.as_table()) {
+        const std::string key = "device." + std::string(device_key.str());
+        if (device_node.is_table()) fail(source, device_node, section + "." + key, "unknown table");
+        apply_key(source, section, key, device_node, base);
+      }
+      continue;
+    }
     if (node.is_table()) fail(source, node, section + "." + own, "unknown table");
     if ((section == "machine" || section == "converter") && own == "type") continue;
     apply_key(source, section, own, node, base);

@@ -120,9 +120,18 @@ SettingValue plugin_value(const Scenario& s, SettingTable t, const std::string& 
                            : t == SettingTable::kPlant ? plant_json(s)
                                                        : converter_json(s)["parameters"];
   if (t == SettingTable::kPlant && key == "rs_scale") return s.plant.number_or("rs_scale", 1.0);
-  if (!j.contains(key)) return 0.0;
-  if (j[key].is_number()) return j[key].get<double>();
-  if (j[key].is_string()) return j[key].get<std::string>();
+  // "device.e_on" names e_on of the object "device" (a converter's [converter.device]).
+  const nlohmann::json* value = &j;
+  for (std::size_t from = 0;;) {
+    const std::size_t dot = key.find('.', from);
+    const std::string part = key.substr(from, dot == std::string::npos ? dot : dot - from);
+    if (!value->is_object() || !value->contains(part)) return 0.0;
+    value = &(*value)[part];
+    if (dot == std::string::npos) break;
+    from = dot + 1;
+  }
+  if (value->is_number()) return value->get<double>();
+  if (value->is_string()) return value->get<std::string>();
   return 0.0;
 }
 
