@@ -23,3 +23,7 @@ target_link_libraries(cost_terms PRIVATE enmpc::sim fmt::fmt)
 add_executable(bench_generic_search bench_generic_search.cpp)
 target_include_directories(bench_generic_search PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bench_generic_search PRIVATE enmpc::sim benchmark::benchmark)
+
+# The closed loop with and without the energy ledger.
+add_executable(bench_closed_loop bench_closed_loop.cpp)
+target_link_libraries(bench_closed_loop PRIVATE enmpc::sim benchmark::benchmark)

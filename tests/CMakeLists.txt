@@ -128,6 +128,8 @@ add_subdirectory(headers)  # core headers stand alone; the umbrella <enmpc/enmpc
 # Converters and the generic ENMPC search.
 enmpc_add_test(test_npc3 test_npc3.cpp)
 enmpc_add_test(test_generic_search test_generic_search.cpp)
+# The drive's energy balance per machine x converter pair, device losses by hand.
+enmpc_add_test(test_energy_balance test_energy_balance.cpp)
 target_include_directories(test_generic_search PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 # The measured load and delay = 1 against an enumeration.
 enmpc_add_test(test_enmpc_variants test_enmpc_variants.cpp)

@@ -63,7 +63,7 @@ struct StepOutcome {
   double current_sq_integral = 0;  // integral of |i_s|^2 over the period, the same way [A^2 s]
   double peak_neutral_point = 0;   // largest |v_np| at any sub-step of the period [V] (NPC)
   // The drive's energy over the period (energy_ledger.hpp, docs/model.md); all zero unless the
-  // machine has power flows, the converter a dc side and the loop accounts energy.
+  // loop accounts energy (set_energy_accounting).
   EnergyLedger energy;
   bool violation = false;  // the plant exceeded a limit in the period
   bool failed = false;     // non-finite or diverged: the run stops here
@@ -97,8 +97,10 @@ class ClosedLoop {
   const M& machine() const { return machine_; }
   // Every sub-step point goes to `sink` from now on (nullptr: none); it must outlive the loop.
   void set_point_sink(PlantPointSink* sink) { points_ = sink; }
-  // Whether apply() fills StepOutcome::energy (on by default where the machine and the
-  // converter model their power; off saves the stage evaluations when nobody reads it).
+  // Whether apply() fills StepOutcome::energy (docs/model.md): off by default, since the four
+  // RK4 stages' powers cost about a third of the paper's loop (bench/bench_closed_loop.cpp);
+  // a caller that reads the ledger turns it on. Possible where the machine and the converter
+  // model their power (every pair today).
   static constexpr bool kAccountsEnergy = HasPowerFlows<M> && HasDcLink<C>;
   void set_energy_accounting(bool on) { account_energy_ = on && kAccountsEnergy; }
   bool energy_accounting() const { return account_energy_; }
@@ -358,7 +360,7 @@ class ClosedLoop {
   typename M::State x_{};
   typename C::State c_{};
   SwitchIndex previous_ = C::kInitialState;
-  bool account_energy_ = kAccountsEnergy;
+  bool account_energy_ = false;
   long k_ = 0;
   double t_ = 0, load_now_ = 0;
   typename M::State sampled_{};
