@@ -245,6 +245,9 @@ TEST(EnergyBalance, EveryAllowedPairClosesItsLedgerAndItsDcSide) {
   for (const auto& [machine, converter] : pairs) {
     const BalanceRun r = run_pair(machine, converter, 0.05);
     print(r);
+    std::printf("%-22s Simpson over the sub-step points vs the RK4 stages: %.2g of the input\n",
+                r.what.c_str(),
+                (r.total.dc_input - r.total.inverter_loss() - r.sink_dc) / r.total.dc_input);
     ASSERT_FALSE(r.failed) << r.what << ": " << r.failure;
     const EnergyLedger& e = r.total;
     ASSERT_GT(e.dc_input, 1.0) << r.what;  // the run moves energy
