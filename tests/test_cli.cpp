@@ -80,7 +80,8 @@ TEST(Cli, RejectsOutOfRangeAndMalformedFlags) {
   expect_rejected("--formulation tradeoff --pi 3",
                   "controller.Pi is read with formulation = \"paper\" only");
   expect_rejected("--set controller.flux_weight=3e6",
-                  "controller.flux_weight is read with formulation = \"tradeoff\" only");
+                  "controller.flux_weight is read with formulation = \"tradeoff\" or "
+                  "flux_reference_rule = \"loss-minimising\" only");
   expect_rejected("--terminal-weight 0.5", "--terminal-weight");
   expect_rejected("--integral-prediction frozen", "--integral-prediction");
   expect_rejected("--flux-estimator low-pass", "--flux-estimator");

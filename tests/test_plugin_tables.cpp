@@ -395,7 +395,8 @@ TEST(PluginTables, AKeyAPlugInDoesNotReadIsRefusedInOneLine) {
       {"lim", "2l", "enmpc", "tradeoff", "controller.Pi", "1",
        "controller.Pi is read with formulation = \"paper\" only"},
       {"lim", "2l", "enmpc", nullptr, "controller.flux_weight", "1",
-       "controller.flux_weight is read with formulation = \"tradeoff\" only"},
+       "controller.flux_weight is read with formulation = \"tradeoff\" or "
+       "flux_reference_rule = \"loss-minimising\" only"},
       {"pmsm", "2l", "enmpc", nullptr, "controller.flux_estimator", "current-model-blend",
        "controller.flux_estimator is read on a machine with a flux estimator (the LIM family, "
        "induction) only"},

@@ -111,7 +111,7 @@ TEST(ScenarioFile, ASettingOfTheOtherFormulationIsRefused) {
             "bad.toml:1: controller[0]: controller.Pi is read with formulation = \"paper\" only");
   EXPECT_EQ(error_of("[[controller]]\ntype = \"enmpc\"\nflux_weight = 3\n"),
             "bad.toml:1: controller[0]: controller.flux_weight is read with formulation = "
-            "\"tradeoff\" only");
+            "\"tradeoff\" or flux_reference_rule = \"loss-minimising\" only");
   // flux_weight sorts before formulation: the objective is still applied first.
   const std::string late = error_of(
       "[[controller]]\ntype = \"enmpc\"\nflux_weight = 3e6\nformulation = "

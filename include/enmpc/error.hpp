@@ -102,6 +102,10 @@ enum class Error : std::uint8_t {
   kLmpcPolygonRange,          ///< polygon sides outside 12..24
   kLmpcNonPositiveLimit,      ///< flux or current limit <= 0 or not finite
   kLmpcSolverLimits,          ///< iteration limit < 1 or tolerance not in (0, 1e-3]
+  // Loss-minimising flux reference (LossMinimisingFluxParams)
+  kFluxRuleMinimum,  ///< minimum flux <= 0 or not finite
+  kFluxRuleRange,    ///< minimum flux above the flux limit, or the limit not finite
+  kFluxRuleTime,     ///< filter time constant < 0 or not finite
 };
 
 /// Short text naming the violated condition and what is allowed.
@@ -264,6 +268,13 @@ constexpr const char* describe(Error error) {
       return "flux and current limits must be finite and > 0";
     case Error::kLmpcSolverLimits:
       return "LMPC iteration limit must be >= 1 and tolerance in (0, 1e-3]";
+    case Error::kFluxRuleMinimum:
+      return "loss-minimising flux: flux_reference_min must be a finite number > 0 Wb";
+    case Error::kFluxRuleRange:
+      return "loss-minimising flux: flux_reference_min must not exceed the flux limit (finite)";
+    case Error::kFluxRuleTime:
+      return "loss-minimising flux: flux_reference_time must be a finite number >= 0 s "
+             "(0 = the secondary time constant Lr/Rr)";
   }
   return "unknown";
 }

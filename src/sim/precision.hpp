@@ -26,7 +26,7 @@ LimParameters<Scalar> with_scalar(const LimParameters<double>& p) {
 
 // Every field is copied by name below (and in src/capi/enmpc_c.cpp): a field added to
 // EnmpcParams or to an objective changes its size and stops the build here until it is copied.
-static_assert(sizeof(EnmpcParams<double>) == 176 && sizeof(PaperObjective<double>) == 24 &&
+static_assert(sizeof(EnmpcParams<double>) == 208 && sizeof(PaperObjective<double>) == 32 &&
                   sizeof(TradeoffObjective<double>) == 32,
               "EnmpcParams changed: copy the new fields in with_scalar() and in the C interface "
               "(include/enmpc/enmpc.h, src/capi/enmpc_c.cpp), then update these sizes");
@@ -49,10 +49,15 @@ EnmpcParams<Scalar> with_scalar(const EnmpcParams<double>& p) {
   q.current_weight = Scalar(p.current_weight);
   q.neutral_point_weight = Scalar(p.neutral_point_weight);
   if (const PaperObjective<double>* o = p.paper_objective())
-    q.objective = PaperObjective<Scalar>{Scalar(o->Pi), Scalar(o->K), Scalar(o->integral_limit)};
+    q.objective = PaperObjective<Scalar>{Scalar(o->Pi), Scalar(o->K), Scalar(o->integral_limit),
+                                         Scalar(o->flux_weight)};
   if (const TradeoffObjective<double>* o = p.tradeoff_objective())
     q.objective = TradeoffObjective<Scalar>{Scalar(o->flux_weight), Scalar(o->flux_reference),
                                             Scalar(o->load_observer_time), Scalar(o->offset_time)};
+  q.flux_reference_rule = p.flux_reference_rule;
+  q.loss_minimising_flux = {Scalar(p.loss_minimising_flux.flux_min),
+                            Scalar(p.loss_minimising_flux.flux_max),
+                            Scalar(p.loss_minimising_flux.time_constant)};
   return q;
 }
 

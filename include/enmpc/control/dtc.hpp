@@ -47,6 +47,7 @@
 #include "enmpc/error.hpp"
 
 #include "enmpc/control/lim_measurement.hpp"
+#include "enmpc/control/loss_minimising_flux.hpp"
 #include "enmpc/control/pi_controller.hpp"
 #include "enmpc/estimation/stator_flux_estimator.hpp"
 #include "enmpc/inverter/switch_state.hpp"
@@ -113,6 +114,14 @@ struct DtcParams {
   Scalar speed_ki = Scalar(173750);      ///< speed PI integral gain [N/m]
   Scalar force_max = Scalar(700);        ///< force limit [N], on the mean force or on F*
   DtcForceLimit force_limit = DtcForceLimit::kMeanForce;  ///< what force_max bounds
+  /// kFixed: |lambda_s|* = flux_reference; kLossMinimising: the secondary flux lambda_r*(F) of
+  /// loss_minimising_flux.hpp from the DTC's own force estimate F = kf_s (lambda_s x i_s), lagged
+  /// by the rule (the speed PI's F* sits ~force_band/2 above the mean force the comparator
+  /// gives, which overshot the flux by 9 %), turned into the primary-flux magnitude of that
+  /// steady state, |lambda_s|* = |(Ls/Lm) lambda_r*, sigma Ls iq|, iq = F*/(kf lambda_r*) (the
+  /// smooth F* here: the estimate's ripple would enter the flux reference unfiltered).
+  FluxReferenceRule flux_reference_rule = FluxReferenceRule::kFixed;
+  LossMinimisingFluxParams<Scalar> loss_minimising_flux{};  ///< read with kLossMinimising
 
   Error validate() const {
     const auto finite_pos = [](Scalar x) { return std::isfinite(x) && x > 0; };
@@ -125,6 +134,8 @@ struct DtcParams {
     if (!finite_nonneg(speed_kp) || !finite_nonneg(speed_ki)) return Error::kDtcSpeedLoop;
     if (!finite_pos(force_max)) return Error::kDtcNonPositiveForceMax;
     if (!std::isfinite(force_reference_max())) return Error::kDtcNonPositiveForceMax;
+    if (flux_reference_rule == FluxReferenceRule::kLossMinimising)
+      return loss_minimising_flux.validate();
     return Error::kNone;
   }
 
@@ -142,6 +153,7 @@ struct DtcDecision : Decision<Scalar> {
   Scalar force_reference{};             ///< F* from the speed PI [N]
   Scalar force_estimate{};              ///< kf_s (lambda_s x i_s) [N]
   Scalar flux_estimate{};               ///< |lambda_s| [Wb]
+  Scalar flux_reference{};              ///< |lambda_s|* the comparator used [Wb]
   int sector = 0;                       ///< sector of lambda_s, 0..5
   FluxDemand flux_demand = FluxDemand::kIncrease;
   ForceDemand force_demand = ForceDemand::kHold;
@@ -172,6 +184,8 @@ class Dtc {
     pi.output_min = -params.force_reference_max();
     pi.output_max = params.force_reference_max();
     speed_loop_.configure(pi);
+    loss_minimising_ = params.flux_reference_rule == FluxReferenceRule::kLossMinimising;
+    if (loss_minimising_) error_ = flux_rule_.configure(params.model, params.loss_minimising_flux);
     reset();
     return error_;
   }
@@ -182,6 +196,7 @@ class Dtc {
     applied_ = applied < kSwitchStateCount ? applied : kZeroLow;
     estimator_.reset({}, stator_flux);
     speed_loop_.reset();
+    flux_rule_.reset();
     flux_demand_ = FluxDemand::kIncrease;
     force_demand_ = ForceDemand::kHold;
     started_ = false;
@@ -211,8 +226,14 @@ class Dtc {
     decision.force_reference =
         speed_loop_.step(speed_reference - speed, params_.Ts);  // PI speed loop
 
+    decision.flux_reference = params_.flux_reference;
+    if (loss_minimising_) {
+      const Scalar rotor_flux = flux_rule_.step(decision.force_estimate, params_.Ts);
+      decision.flux_reference =
+          steady_primary_flux(params_.model, rotor_flux, decision.force_reference);
+    }
     // Two-level flux comparator: hold the demand inside +-flux_band.
-    const Scalar flux_error = params_.flux_reference - decision.flux_estimate;
+    const Scalar flux_error = decision.flux_reference - decision.flux_estimate;
     if (flux_error >= params_.flux_band) flux_demand_ = FluxDemand::kIncrease;
     if (flux_error <= -params_.flux_band) flux_demand_ = FluxDemand::kDecrease;
     // Three-level force comparator: +-1 beyond +-force_band, back to 0 when the error
@@ -273,6 +294,8 @@ class Dtc {
   StatorFluxEstimator<Scalar> estimator_{};
   PiController<Scalar> speed_loop_{};
   std::array<AlphaBeta<Scalar>, kSwitchStateCount> voltages_{};
+  bool loss_minimising_ = false;
+  LossMinimisingFlux<Scalar> flux_rule_{};
   SwitchIndex applied_ = kZeroLow;
   FluxDemand flux_demand_ = FluxDemand::kIncrease;
   ForceDemand force_demand_ = ForceDemand::kHold;

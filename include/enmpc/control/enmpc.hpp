@@ -78,6 +78,9 @@ class Enmpc {
     if constexpr (requires { converter.parameters().validate(); })
       if (error_ == Error::kNone) error_ = converter.parameters().validate();
     if (error_ == Error::kNone) error_ = search_.configure(params, machine, converter);
+    if constexpr (kTradeoffCapable)
+      if (error_ == Error::kNone && params.loss_minimising())
+        error_ = flux_rule_.configure(machine.parameters(), params.loss_minimising_flux);
     node_budget_ = params.node_budget ? *params.node_budget : kUnlimitedNodes;
     reset();
     return error_;
@@ -94,6 +97,7 @@ class Enmpc {
     load_estimate_ = Scalar(0);
     has_observation_ = false;
     reference_offset_ = Scalar(0);
+    flux_rule_.reset();
   }
 
   Error error() const { return error_; }
@@ -133,6 +137,13 @@ class Enmpc {
     load_ = params_.load_knowledge == LoadKnowledge::kMeasured ? input.load
             : params_.tradeoff()                               ? load_estimate_
                                                                : Scalar(0);
+    if constexpr (kTradeoffCapable && requires(Search & search) { search.set_flux_reference(0); })
+      if (params_.loss_minimising()) {
+        // The thrust of eq (6) at the measured current and the flux the controller is given
+        // (never the plant's load), through the rule's clamp and lag.
+        const Scalar thrust = electromagnetic_force(machine_.coefficients(), input.measured);
+        search_.set_flux_reference(flux_rule_.step(thrust, params_.Ts));
+      }
     for (int j = 0; j <= params_.prediction_steps; ++j)
       reference_[j] = (params_.reference_preview ? input.w[j + params_.computation_delay] : w_now) +
                       reference_offset_;
@@ -223,6 +234,8 @@ class Enmpc {
   Scalar load_estimate() const { return load_estimate_; }
   /// Reference shift s [m/s] of the trade-off formulation added to every w(k+j).
   Scalar reference_offset() const { return reference_offset_; }
+  /// lambda_r* [Wb] the terminal flux term aims at with the loss-minimising rule.
+  Scalar loss_minimising_flux_reference() const { return flux_rule_.reference(); }
 
  private:
   /// The trade-off formulation (load observer, reference shift) is the LIM's on two levels.
@@ -356,6 +369,8 @@ class Enmpc {
   typename M::State observed_{};  ///< the state measured at k-1 (load observer)
   bool has_observation_ = false;
   Scalar reference_offset_{};  ///< s of the trade-off formulation [m/s]
+  LossMinimisingFlux<Scalar>
+      flux_rule_{};  ///< lambda_r*(F) with FluxReferenceRule::kLossMinimising
 
   // Scratch of one step.
   std::array<Scalar, kMaxPredictionSteps + 1> reference_{};  ///< w over the prediction

@@ -8,6 +8,7 @@
 #include <optional>
 #include <variant>
 
+#include "enmpc/control/loss_minimising_flux.hpp"
 #include "enmpc/error.hpp"
 
 namespace enmpc {
@@ -45,6 +46,10 @@ struct PaperObjective {
   Scalar K = Scalar(150);   ///< integral gain [1/(m/s)] per period (eq 14)
   /// |E| beyond which eq (14) stops integrating (Section III); the paper gives no value.
   Scalar integral_limit = Scalar(1000);
+  /// Q_lambda of the terminal flux term Q_lambda (|lambda(k+N)| - lambda_r*)^2 [1/Wb^2], added
+  /// to objective (13) only with FluxReferenceRule::kLossMinimising (objective 13 as printed
+  /// has no flux reference: the flux is free within its limit).
+  Scalar flux_weight = Scalar(1e6);
 };
 
 /// The switching/tracking trade-off of studies/tradeoff/README.md: Q e^2 per predicted instant plus
@@ -104,6 +109,23 @@ struct EnmpcParams {
   /// The objective with its own settings; the paper's by default, here and in the simulator
   /// (docs/controller.md says why).
   EnmpcObjective<Scalar> objective{};
+  /// kFixed (default): the trade-off formulation holds TradeoffObjective::flux_reference and
+  /// objective (13) has no flux term, as printed. kLossMinimising: the terminal flux term of
+  /// either objective aims at lambda_r*(F) of loss_minimising_flux.hpp, F the thrust of eq (6)
+  /// at the measured current and the flux the controller is given; the LIM family on the
+  /// two-level inverter (the fast search) only.
+  FluxReferenceRule flux_reference_rule = FluxReferenceRule::kFixed;
+  LossMinimisingFluxParams<Scalar> loss_minimising_flux{};  ///< read with kLossMinimising
+
+  constexpr bool loss_minimising() const {
+    return flux_reference_rule == FluxReferenceRule::kLossMinimising;
+  }
+  /// Q_lambda of the terminal flux term, 0 where the objective has none.
+  constexpr Scalar terminal_flux_weight() const {
+    if (const auto* o = std::get_if<TradeoffObjective<Scalar>>(&objective)) return o->flux_weight;
+    const auto* paper = std::get_if<PaperObjective<Scalar>>(&objective);
+    return paper && loss_minimising() ? paper->flux_weight : Scalar(0);
+  }
 
   constexpr bool tradeoff() const {
     return std::holds_alternative<TradeoffObjective<Scalar>>(objective);
@@ -169,6 +191,9 @@ struct EnmpcParams {
       if (!finite_nonneg(o->flux_weight) || !finite_nonneg(o->flux_reference) ||
           !finite_nonneg(o->offset_time) || !finite_pos(o->load_observer_time))
         return Error::kEnmpcTradeoffSetting;
+    if (paper && !finite_nonneg(paper->flux_weight)) return Error::kEnmpcNegativeWeight;
+    if (loss_minimising())
+      if (const Error e = loss_minimising_flux.validate(); e != Error::kNone) return e;
     if (!finite_nonneg(current_weight)) return Error::kEnmpcCurrentWeight;
     if (!finite_nonneg(neutral_point_weight)) return Error::kEnmpcNeutralPointWeight;
     return Error::kNone;

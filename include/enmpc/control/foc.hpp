@@ -19,15 +19,22 @@
 ///   vq = Rs iq + sigma Ls diq/dt + omega_e sigma Ls id + omega_e (Lm/Lr) lambda_r.
 /// The current PIs are limited to the linear range sqrt(3)/2 Vdc, d axis first, q axis the rest
 /// of the circle; both use conditional integration.
+/// With FluxReferenceRule::kLossMinimising lambda_r* is not fixed: each period the rule of
+/// loss_minimising_flux.hpp turns F* into a lagged reference lambda_r*(k), and
+///   id* = (lambda_r*(k) + (lambda_r*(k+1) - lambda_r*(k)) / g) / Lm,  g = 1 - exp(-Tc/Tr)
+/// is the d current that carries the flux (eqs 3-4: a first-order lag at Tr in the rotor frame)
+/// from lambda_r*(k) to lambda_r*(k+1) over the period; iq* and omega_slip use lambda_r*(k), the
+/// feed-forward adds the (Lm/Lr) dlambda_r/dt and omega_e (Lm/Lr) lambda_r terms of the
+/// voltage equations above, and |iq*| <= sqrt(current_max^2 - id*^2) every period.
 
 #include <cmath>
 #include <cstdint>
 #include <numbers>
 
 #include "enmpc/control/foc_params.hpp"
+#include "enmpc/control/lim_measurement.hpp"
 #include "enmpc/control/pi_controller.hpp"
 #include "enmpc/inverter/space_vector_pwm.hpp"
-#include "enmpc/control/lim_measurement.hpp"
 #include "enmpc/inverter/switching_pattern.hpp"
 #include "enmpc/model/lim_state.hpp"
 
@@ -52,6 +59,7 @@ struct FocDecision : Decision<Scalar> {
   DirectQuadrature<Scalar> voltage_dq{};         ///< (vd, vq) [V]
   Scalar angle{};                                ///< rotor-flux angle theta at the sample [rad]
   Scalar slip_speed{};                           ///< omega_slip [rad/s]
+  Scalar rotor_flux_reference{};                 ///< lambda_r* the period was computed with [Wb]
   bool overmodulated = false;                    ///< V* was outside the hexagon and was scaled
 };
 
@@ -81,6 +89,12 @@ class Foc {
     id_reference_ = params.rotor_flux_reference / m.Lm;
     iq_max_ = std::sqrt(params.current_max * params.current_max - id_reference_ * id_reference_);
     voltage_max_ = std::numbers::sqrt3_v<Scalar> / Scalar(2) * params.vdc;
+    loss_minimising_ = params.flux_reference_rule == FluxReferenceRule::kLossMinimising;
+    if (loss_minimising_) {
+      error_ = flux_rule_.configure(m, params.loss_minimising_flux);
+      if (error_ != Error::kNone) return error_;
+      flux_gain_ = -std::expm1(-period_ / m.Tr());  // eqs 3-4 over one period at constant id
+    }
 
     PiParams<Scalar> speed;
     speed.kp = params.speed_kp;
@@ -105,6 +119,7 @@ class Foc {
     speed_loop_.reset();
     d_loop_.reset();
     q_loop_.reset();
+    flux_rule_.reset();
     fault_steps_ = 0;
   }
 
@@ -119,19 +134,34 @@ class Foc {
                         -s * current.alpha + c * current.beta};  // Park
 
     decision.force_reference = speed_loop_.step(speed_reference - speed, period_);
-    Scalar iq_reference = decision.force_reference / (kf_ * params_.rotor_flux_reference);
-    iq_reference = std::fmax(-iq_max_, std::fmin(iq_max_, iq_reference));  // |i*| <= current_max
-    decision.current_reference = {id_reference_, iq_reference};
-    decision.slip_speed = slip_gain_ * iq_reference;  // omega_slip = Lm iq*/(Tr lambda_r*)
-    const Scalar electrical_speed =
-        electrical_rad_per_m_ * speed + decision.slip_speed;  // eqs 3-4
+    Scalar flux = params_.rotor_flux_reference, id_reference = id_reference_, iq_max = iq_max_;
+    Scalar slip_gain = slip_gain_, flux_rate = 0;
+    if (loss_minimising_) {
+      flux = flux_rule_.reference();  // lambda_r*(k): the flux the machine has if it followed
+      const Scalar next = flux_rule_.step(decision.force_reference, period_);
+      id_reference = (flux + (next - flux) / flux_gain_) / params_.model.Lm;  // eqs 3-4
+      flux_rate = (next - flux) / period_;
+      iq_max = std::sqrt(
+          std::fmax(params_.current_max * params_.current_max - id_reference * id_reference, 0));
+      slip_gain = params_.model.Lm / (params_.model.Tr() * flux);
+    }
+    decision.rotor_flux_reference = flux;
+    Scalar iq_reference = decision.force_reference / (kf_ * flux);       // eq 6
+    iq_reference = std::fmax(-iq_max, std::fmin(iq_max, iq_reference));  // |i*| <= current_max
+    decision.current_reference = {id_reference, iq_reference};
+    decision.slip_speed = slip_gain * iq_reference;  // omega_slip = Lm iq*/(Tr lambda_r*)
+    const Scalar electrical_speed = electrical_rad_per_m_ * speed + decision.slip_speed;  // eqs 3-4
 
     Scalar feedforward_d = 0, feedforward_q = 0;
-    if (params_.decoupling) {
+    if (params_.decoupling && loss_minimising_) {
+      const Scalar coupling = params_.model.Lm / params_.model.Lr;
+      feedforward_d = -electrical_speed * leakage_inductance_ * iq_reference + coupling * flux_rate;
+      feedforward_q = electrical_speed * (leakage_inductance_ * id_reference + coupling * flux);
+    } else if (params_.decoupling) {
       feedforward_d = -electrical_speed * leakage_inductance_ * iq_reference;
       feedforward_q = electrical_speed * params_.model.Ls * id_reference_;
     }
-    const Scalar vd = d_loop_.step(id_reference_ - decision.current.d, period_, feedforward_d);
+    const Scalar vd = d_loop_.step(id_reference - decision.current.d, period_, feedforward_d);
     const Scalar vq_max = std::sqrt(std::fmax(voltage_max_ * voltage_max_ - vd * vd, Scalar(0)));
     q_loop_.set_output_limits(-vq_max, vq_max);
     const Scalar vq = q_loop_.step(iq_reference - decision.current.q, period_, feedforward_q);
@@ -158,6 +188,10 @@ class Foc {
   const FocParams<Scalar>& params() const { return params_; }
   Error error() const { return error_; }
   Scalar angle() const { return angle_; }
+  /// lambda_r* for the coming period [Wb] (the fixed setting, or the rule's lagged reference).
+  Scalar rotor_flux_reference() const {
+    return loss_minimising_ ? flux_rule_.reference() : params_.rotor_flux_reference;
+  }
   Scalar carrier_period() const { return period_; }
   Scalar period() const { return period_; }
   int reference_count() const { return 1; }  // w(k) only
@@ -191,6 +225,9 @@ class Foc {
   Error error_ = Error::kNone;
   Scalar period_{}, kf_{}, electrical_rad_per_m_{}, slip_gain_{}, leakage_inductance_{};
   Scalar id_reference_{}, iq_max_{}, voltage_max_{};
+  bool loss_minimising_ = false;
+  LossMinimisingFlux<Scalar> flux_rule_{};
+  Scalar flux_gain_ = Scalar(1);  ///< 1 - exp(-Tc/Tr)
   PiController<Scalar> speed_loop_{}, d_loop_{}, q_loop_{};
   Scalar angle_{};
   std::uint32_t fault_steps_ = 0;

@@ -17,6 +17,7 @@
 
 #include "enmpc/error.hpp"
 
+#include "enmpc/control/loss_minimising_flux.hpp"
 #include "enmpc/model/lim_parameters.hpp"
 
 namespace enmpc {
@@ -34,6 +35,10 @@ struct FocParams {
   Scalar current_ki = Scalar(15840);          ///< d/q current PI [V/(A s)]
   Scalar current_max = Scalar(50);            ///< |i*| limit [A] (Section II-C)
   bool decoupling = true;  ///< add the speed-voltage feed-forward to the current loops
+  /// kFixed: |lambda_r|* = rotor_flux_reference; kLossMinimising: lambda_r*(F*) of
+  /// loss_minimising_flux.hpp from the speed PI's output F*.
+  FluxReferenceRule flux_reference_rule = FluxReferenceRule::kFixed;
+  LossMinimisingFluxParams<Scalar> loss_minimising_flux{};  ///< read with kLossMinimising
 
   constexpr Scalar carrier_period() const { return Scalar(1) / carrier_frequency; }
 
@@ -51,6 +56,11 @@ struct FocParams {
       return Error::kFocNegativeGain;
     if (!finite_pos(force_max) || !finite_pos(current_max)) return Error::kFocNonPositiveLimit;
     if (!(rotor_flux_reference / model.Lm < current_max)) return Error::kFocFluxNeedsTooMuchCurrent;
+    if (flux_reference_rule == FluxReferenceRule::kLossMinimising) {
+      if (const Error e = loss_minimising_flux.validate(); e != Error::kNone) return e;
+      if (!(loss_minimising_flux.flux_max / model.Lm < current_max))
+        return Error::kFocFluxNeedsTooMuchCurrent;
+    }
     return Error::kNone;
   }
 };

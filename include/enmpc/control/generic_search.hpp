@@ -130,7 +130,7 @@ class GenericSearch {
 
   static Error check(const EnmpcParams<Scalar>& p) {
     if (const Error e = p.validate(); e != Error::kNone) return e;
-    if (p.tradeoff()) return Error::kSearchFormulation;
+    if (p.tradeoff() || p.loss_minimising()) return Error::kSearchFormulation;
     std::uint64_t count = 1;
     for (int j = 0; j < p.control_horizon; ++j) count *= kStates;
     if (count > 0xFFFFFFFFull) return Error::kSearchControlHorizonRange;

@@ -92,7 +92,8 @@ class LimTwoLevelSearch {
     // The trade-off formulation replaces E-hat by an estimated load (enmpc.hpp): no Pi term.
     Pi_ = p.integral_weight();
     const TradeoffObjective<Scalar>* tradeoff = p.tradeoff_objective();
-    flux_weight_ = tradeoff ? tradeoff->flux_weight : Scalar(0);
+    // Objective (13) has a terminal flux term only with the loss-minimising flux reference.
+    flux_weight_ = p.terminal_flux_weight();
     flux_reference_ = tradeoff ? tradeoff->flux_reference : Scalar(0);
     // Both objectives; skipped at Q_i = 0, so those costs keep their bits (and their speed).
     current_weight_ = p.current_weight;
@@ -111,6 +112,9 @@ class LimTwoLevelSearch {
     for (int j = nu_ - 2; j >= 0; --j) index_weight_[j] = index_weight_[j + 1] * kLanes;
     return Error::kNone;
   }
+
+  /// lambda* of the terminal flux term from now on [Wb] (the loss-minimising reference).
+  void set_flux_reference(Scalar flux) { flux_reference_ = flux; }
 
   /// Prediction steps an exhaustive, from-scratch enumeration spends: 8^Nu sequences of N.
   std::uint64_t exhaustive_nodes() const {
@@ -196,8 +200,8 @@ class LimTwoLevelSearch {
 
   bool has_terminal_cost() const { return flux_weight_ > Scalar(0); }
 
-  /// The terminal flux term of the trade-off formulation at x(k+N):
-  /// Q_lambda (|lambda(k+N)| - lambda*)^2.
+  /// The terminal flux term at x(k+N) (trade-off formulation, or either objective with the
+  /// loss-minimising flux reference): Q_lambda (|lambda(k+N)| - lambda*)^2.
   Scalar terminal_cost(Scalar lambda_alpha, Scalar lambda_beta) const {
     const Scalar flux_error =
         std::sqrt(lambda_alpha * lambda_alpha + lambda_beta * lambda_beta) - flux_reference_;

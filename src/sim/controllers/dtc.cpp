@@ -2,9 +2,10 @@
 // include/enmpc/control/dtc.hpp), on the LIM family and the induction machine with the
 // two-level inverter.
 
+#include "enmpc/control/dtc.hpp"
 #include "enmpc/control/induction_tuning.hpp"
 #include "estimator_fields.hpp"
-#include "enmpc/control/dtc.hpp"
+#include "flux_rule_fields.hpp"
 #include "sim/controller_loop.hpp"
 
 namespace enmpc::sim {
@@ -27,15 +28,24 @@ struct DtcPlugin {
   using Settings = DtcSettings;
   using S = DtcSettings;
   using P = DtcParams<double>;
+  using FluxRule = FluxRuleFields<S, &S::params>;
 
   static constexpr ControllerField<S> kFields[] = {
       number_field<S, &S::params, &P::Ts>(
           number_setting("period", "--ts", 1e-6, 1e-2, false, false, "s", "DTC sampling period"),
           "Ts"),
-      number_field<S, &S::params, &P::flux_reference>(
-          number_setting("flux_reference", nullptr, 0, 2, true, false, "Wb",
-                         "DTC primary-flux reference"),
-          "flux_reference"),
+      [] {
+        ControllerField<S> f = number_field<S, &S::params, &P::flux_reference>(
+            number_setting("flux_reference", nullptr, 0, 2, true, false, "Wb",
+                           "DTC primary-flux reference (flux_reference_rule = fixed)"),
+            "flux_reference");
+        f.setting.condition = "with flux_reference_rule = \"fixed\"";
+        f.read = [](const Scenario&, const S& x) { return !FluxRule::loss_minimising(x); };
+        return f;
+      }(),
+      FluxRule::rule(),
+      FluxRule::minimum(),
+      FluxRule::time(),
       number_field<S, &S::params, &P::flux_band>(
           number_setting("flux_band", "--flux-band", 0, 1, false, false, "Wb",
                          "DTC flux comparator half-width"),
@@ -80,18 +90,22 @@ struct DtcPlugin {
     settings.params.vdc = s.vdc;  // the controller knows the DC link
     return settings;
   }
-  static void finish(S&, const Scenario&) {}
+  // The loss-minimising rule's ceiling is the drive's flux limit.
+  static void finish(S& s, const Scenario& scenario) {
+    s.params.loss_minimising_flux.flux_max = effective_limits(scenario).flux_max;
+  }
   static std::string check(const S& s, const Scenario&) {
     const Error e = s.params.validate();
     return e == Error::kNone ? std::string() : fmt::format("DTC: {}", describe(e));
   }
   static void json(const S& s, const Scenario&, nlohmann::json& j) {
     j["model"] = lim_parameters_json(s.params.model);
+    FluxRule::json(s, j);
   }
   static double period(const S& s) { return s.params.Ts; }
 
   template <class MP, class CP>
-  static constexpr bool kRunsOn = LimStructuredPlugin<MP> && std::is_same_v<CP, TwoLevelPlugin>;
+  static constexpr bool kRunsOn = LimStructuredPlugin<MP>&& std::is_same_v<CP, TwoLevelPlugin>;
 
   // DTC measures currents and speed only (it integrates its own primary flux, eq 15); the
   // run's secondary-flux estimator runs beside it for the trace.
@@ -100,12 +114,11 @@ struct DtcPlugin {
                    const typename CP::Model& converter) {
     using M = typename MP::Model;
     using C = typename CP::Model;
-    FluxObserver<M, C> observer(converter, s.estimator, s.params.model, s.params.Ts,
-                                s.params.vdc, FluxSource::kEstimated);
+    FluxObserver<M, C> observer(converter, s.estimator, s.params.model, s.params.Ts, s.params.vdc,
+                                FluxSource::kEstimated);
     return std::unique_ptr<BasicLoopController<M, C>>(
-        std::make_unique<ControllerLoop<M, C, Dtc<double>>>(Dtc<double>(s.params),
-                                                             std::move(observer),
-                                                             scenario.reference));
+        std::make_unique<ControllerLoop<M, C, Dtc<double>>>(
+            Dtc<double>(s.params), std::move(observer), scenario.reference));
   }
 };
 

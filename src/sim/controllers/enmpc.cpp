@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "enmpc/control/induction_tuning.hpp"
+#include "flux_rule_fields.hpp"
 #include "flux_source_field.hpp"
 #include "sim/enmpc_loop.hpp"
 
@@ -23,6 +24,7 @@ constexpr const char* kFormulations[] = {"paper", "tradeoff"};
 constexpr Named<LoadKnowledge> kLoadKnowledge[] = {{"none", LoadKnowledge::kNone},
                                                    {"measured", LoadKnowledge::kMeasured}};
 constexpr const char* kPrecisions[] = {"double", "float"};
+using FluxRule = FluxRuleFields<S, &S::params>;
 
 template <auto Member>
 constexpr ControllerField<S> number(Setting setting, const char* summary) {
@@ -186,14 +188,44 @@ struct EnmpcPlugin {
        [](S& s, const SettingValue& v) { s.params.neutral_point_weight = number_of(v); },
        [](const S& s) -> SettingValue { return s.params.neutral_point_weight; },
        "neutral_point_weight", [](const Scenario& s, const S&) { return has_neutral_point(s); }},
-      objective_number<Tradeoff, &Tradeoff::flux_weight>(
-          number_setting("flux_weight", nullptr, 0, kBig, false, false, "1/Wb^2",
-                         "ENMPC trade-off formulation: terminal flux-magnitude weight Q_lambda"),
-          "flux_weight"),
-      objective_number<Tradeoff, &Tradeoff::flux_reference>(
-          number_setting("flux_reference", nullptr, 0, 10, false, false, "Wb",
-                         "ENMPC trade-off formulation: secondary-flux magnitude lambda* to hold"),
-          "flux_reference"),
+      // Q_lambda: the trade-off formulation's, or objective (13)'s with the loss-minimising rule.
+      {[] {
+         Setting s = number_setting(
+             "flux_weight", nullptr, 0, kBig, false, false, "1/Wb^2",
+             "ENMPC terminal flux-magnitude weight Q_lambda: the trade-off formulation's, or "
+             "objective (13)'s with flux_reference_rule = loss-minimising (default 1e6)");
+         s.condition =
+             "with formulation = \"tradeoff\" or flux_reference_rule = \"loss-minimising\"";
+         return s;
+       }(),
+       [](S& s, const SettingValue& v) {
+         if (Tradeoff* o = objective_of<Tradeoff>(s.params)) o->flux_weight = number_of(v);
+         if (Paper* o = objective_of<Paper>(s.params)) o->flux_weight = number_of(v);
+       },
+       [](const S& s) -> SettingValue {
+         if (const Tradeoff* o = objective_of<Tradeoff>(s.params)) return o->flux_weight;
+         if (const Paper* o = objective_of<Paper>(s.params)) return o->flux_weight;
+         return Tradeoff{}.flux_weight;
+       },
+       "flux_weight",
+       [](const Scenario&, const S& s) {
+         return s.params.tradeoff() || s.params.loss_minimising();
+       }},
+      [] {
+        ControllerField<S> f = objective_number<Tradeoff, &Tradeoff::flux_reference>(
+            number_setting("flux_reference", nullptr, 0, 10, false, false, "Wb",
+                           "ENMPC trade-off formulation: secondary-flux magnitude lambda* to hold "
+                           "(flux_reference_rule = fixed)"),
+            "flux_reference");
+        f.setting.condition = "with formulation = \"tradeoff\" and flux_reference_rule = \"fixed\"";
+        f.read = [](const Scenario&, const S& s) {
+          return s.params.tradeoff() && !s.params.loss_minimising();
+        };
+        return f;
+      }(),
+      FluxRule::rule(),
+      FluxRule::minimum(),
+      FluxRule::time(),
       objective_number<Tradeoff, &Tradeoff::offset_time>(
           number_setting("offset_time", nullptr, 0, 100, false, false, "s",
                          "ENMPC trade-off formulation: time constant of the offset-removing "
@@ -293,6 +325,7 @@ struct EnmpcPlugin {
     const DriveLimits limits = effective_limits(s);
     settings.params.flux_max = limits.flux_max;
     settings.params.current_max = limits.current_max;
+    settings.params.loss_minimising_flux.flux_max = limits.flux_max;  // the rule's ceiling
   }
   static std::string check(const S& s, const Scenario& scenario) {
     if (s.params.prediction_steps < s.params.control_horizon)
@@ -300,6 +333,14 @@ struct EnmpcPlugin {
                          s.params.control_horizon, kMaxPredictionSteps, kMaxStepMultiple);
     if (const Error e = s.params.validate(); e != Error::kNone)
       return fmt::format("controller: {}", describe(e));
+    if (!fast_search(scenario) && s.params.loss_minimising())
+      return fmt::format(
+          "{} {}: controller.flux_reference_rule = \"loss-minimising\" needs ENMPC's fast search "
+          "(the LIM family and induction on 2l){}",
+          scenario.machine.type == "lim" ? "converter" : "machine",
+          scenario.machine.type == "lim" ? scenario.converter.type : scenario.machine.type,
+          scenario.machine.type == "pmsm" ? ": the PMSM's flux is its magnet's, not a reference"
+                                          : "");
     if (!fast_search(scenario) && s.params.tradeoff())
       return fmt::format(
           "{} {}: ENMPC's generic search has objective (13) only: give controller.formulation = "
@@ -330,6 +371,7 @@ struct EnmpcPlugin {
         [] { return nlohmann::json(); });
     // Written for float runs only, so a double run's summary has no precision key.
     if (s.precision == ControllerPrecision::kFloat) j["precision"] = "float";
+    FluxRule::json(s, j);
   }
   static double period(const S& s) { return s.params.Ts; }
 

@@ -2,17 +2,18 @@
 // rotor-flux orientation on the LIM family and the induction machine (control/foc.hpp), rotor
 // orientation from a position sensor on the PMSM (control/pmsm_foc.hpp); two-level inverter.
 
-#include "enmpc/control/induction_tuning.hpp"
-#include "estimator_fields.hpp"
 #include "enmpc/control/foc.hpp"
+#include "enmpc/control/induction_tuning.hpp"
 #include "enmpc/control/pmsm_foc.hpp"
+#include "estimator_fields.hpp"
+#include "flux_rule_fields.hpp"
 #include "sim/controller_loop.hpp"
 
 namespace enmpc::sim {
 namespace {
 
 struct FocSettings {
-  FocParams<double> lim;      // the LIM family
+  FocParams<double> lim;       // the LIM family
   PmsmFocParams<double> pmsm;  // the PMSM
   bool on_pmsm = false;
   EstimatorSettings estimator;
@@ -46,17 +47,23 @@ constexpr ControllerField<S> pmsm_number(Setting setting, const char* summary) {
 // A key both read: the LIM family's member and the PMSM's.
 template <auto LimMember, auto PmsmMember>
 constexpr ControllerField<S> both_number(Setting setting, const char* summary) {
-  return {setting,
-          [](S& s, const SettingValue& v) {
-            s.lim.*LimMember = number_of(v);
-            s.pmsm.*PmsmMember = number_of(v);
-          },
-          [](const S& s) -> SettingValue { return s.on_pmsm ? s.pmsm.*PmsmMember : s.lim.*LimMember; },
-          summary};
+  return {
+      setting,
+      [](S& s, const SettingValue& v) {
+        s.lim.*LimMember = number_of(v);
+        s.pmsm.*PmsmMember = number_of(v);
+      },
+      [](const S& s) -> SettingValue { return s.on_pmsm ? s.pmsm.*PmsmMember : s.lim.*LimMember; },
+      summary};
 }
 
 using L = FocParams<double>;
 using Q = PmsmFocParams<double>;
+using FluxRule = FluxRuleFields<S, &S::lim>;
+
+bool fixed_flux(const Scenario& s, const S& x) {
+  return on_lim_family(s, x) && !FluxRule::loss_minimising(x);
+}
 
 struct FocPlugin {
   static constexpr const char* kType = "foc";
@@ -71,22 +78,31 @@ struct FocPlugin {
           number_setting("carrier_frequency", "--carrier", 10, 1e6, false, false, "Hz",
                          "FOC PWM carrier (and sampling) frequency"),
           "carrier_frequency"),
-      lim_number<&L::rotor_flux_reference>(
-          number_setting("rotor_flux_reference", nullptr, 0, 2, true, false, "Wb",
-                         "FOC secondary-flux reference"),
-          "rotor_flux_reference"),
+      [] {
+        ControllerField<S> f = lim_number<&L::rotor_flux_reference>(
+            number_setting("rotor_flux_reference", nullptr, 0, 2, true, false, "Wb",
+                           "FOC secondary-flux reference (flux_reference_rule = fixed)"),
+            "rotor_flux_reference");
+        f.setting.condition =
+            "on the LIM family and the induction machine, with flux_reference_rule = \"fixed\"";
+        f.read = fixed_flux;
+        return f;
+      }(),
+      FluxRule::rule("on the LIM family and the induction machine", on_lim_family),
+      FluxRule::minimum(),
+      FluxRule::time(),
       lim_number<&L::speed_kp>(number_setting("speed_kp", "--speed-kp", 0, 1e7, false, false,
                                               "N/(m/s)", "FOC speed PI proportional gain"),
                                "speed_kp"),
-      lim_number<&L::speed_ki>(number_setting("speed_ki", "--speed-ki", 0, 1e9, false, false,
-                                              "N/m", "FOC speed PI integral gain"),
+      lim_number<&L::speed_ki>(number_setting("speed_ki", "--speed-ki", 0, 1e9, false, false, "N/m",
+                                              "FOC speed PI integral gain"),
                                "speed_ki"),
       both_number<&L::force_max, &Q::torque_max>(
           number_setting("force_max", nullptr, 0, 1e5, true, false, "N",
                          "FOC force (torque) reference limit"),
           "force_max"),
-      lim_number<&L::current_kp>(number_setting("current_kp", nullptr, 0, 1e5, false, false,
-                                                "V/A", "FOC d/q current PI proportional gain"),
+      lim_number<&L::current_kp>(number_setting("current_kp", nullptr, 0, 1e5, false, false, "V/A",
+                                                "FOC d/q current PI proportional gain"),
                                  "current_kp"),
       lim_number<&L::current_ki>(number_setting("current_ki", nullptr, 0, 1e9, false, false,
                                                 "V/(A s)", "FOC d/q current PI integral gain"),
@@ -106,10 +122,10 @@ struct FocPlugin {
           number_setting("current_bandwidth", nullptr, 0, 1e6, true, false, "rad/s",
                          "PMSM FOC current-loop bandwidth omega_c"),
           "current_bandwidth"),
-      pmsm_number<&Q::speed_bandwidth>(number_setting("speed_bandwidth", nullptr, 0, 1e5, true,
-                                                      false, "rad/s",
-                                                      "PMSM FOC speed-loop bandwidth omega_s"),
-                                       "speed_bandwidth"),
+      pmsm_number<&Q::speed_bandwidth>(
+          number_setting("speed_bandwidth", nullptr, 0, 1e5, true, false, "rad/s",
+                         "PMSM FOC speed-loop bandwidth omega_s"),
+          "speed_bandwidth"),
       EstimatorFields<S, &S::estimator>::kind(),
       EstimatorFields<S, &S::estimator>::crossover(),
   };
@@ -131,7 +147,10 @@ struct FocPlugin {
     settings.lim.vdc = settings.pmsm.vdc = s.vdc;  // the controller knows the DC link
     return settings;
   }
-  static void finish(S&, const Scenario&) {}
+  // The loss-minimising rule's ceiling is the drive's flux limit.
+  static void finish(S& s, const Scenario& scenario) {
+    s.lim.loss_minimising_flux.flux_max = effective_limits(scenario).flux_max;
+  }
   static std::string check(const S& s, const Scenario&) {
     if (s.on_pmsm) {
       const Error e = s.pmsm.validate();
@@ -143,14 +162,16 @@ struct FocPlugin {
   static void json(const S& s, const Scenario& scenario, nlohmann::json& j) {
     j["model"] = s.on_pmsm ? PmsmPlugin::parameters_json(scenario.machine, s.pmsm.model)
                            : lim_parameters_json(s.lim.model);
+    if (!s.on_pmsm) FluxRule::json(s, j);
   }
   static double period(const S& s) {
     return s.on_pmsm ? s.pmsm.carrier_period() : s.lim.carrier_period();
   }
 
   template <class MP, class CP>
-  static constexpr bool kRunsOn = (LimStructuredPlugin<MP> || std::is_same_v<MP, PmsmPlugin>) &&
-                                  std::is_same_v<CP, TwoLevelPlugin>;
+  static constexpr bool kRunsOn =
+      (LimStructuredPlugin<MP> ||
+       std::is_same_v<MP, PmsmPlugin>)&&std::is_same_v<CP, TwoLevelPlugin>;
 
   // FOC measures currents and speed (and on the PMSM the rotor angle); on the LIM family the
   // run's secondary-flux estimator runs beside it for the trace.
