@@ -18,6 +18,7 @@
 #include "sim/plant_point.hpp"
 #include "sim/scenario.hpp"
 #include "sim/simulate_loop.hpp"
+#include "sim/simulation.hpp"
 #include "sim/trace_sink.hpp"
 
 namespace enmpc {
@@ -218,6 +219,51 @@ TEST(LossMinimisingFlux, DtcDrawsLessCopperLossAtTwoMetresPerSecond) {
   // Measured 0.1288 -> 0.1484 Wb, 660 -> 641 W (the optimum at 422 N: 0.1446 Wb).
   EXPECT_NEAR(lossmin.flux, 0.1446, 0.008);
   EXPECT_LT(lossmin.loss, 0.985 * fixed.loss);
+}
+
+// ENMPC through the product's run (the key path), copper loss from the plant state at the
+// control instants (Ts = 100 us). Measured, 0.5..1.0 s, 2 m/s, 350 N: objective (13) 1049 ->
+// 794 W (|lambda_r| 0.168 -> 0.127 Wb); trade-off 2643 -> 687 W (0.049 -> 0.114 Wb).
+struct SampledLoss {
+  double loss = 0, flux = 0;
+};
+SampledLoss enmpc_run(const char* formulation, bool loss_minimising) {
+  sim::Scenario s;
+  s.controller = {"enmpc", {}};
+  s.controller.set("formulation", std::string(formulation));
+  if (loss_minimising) s.controller.set("flux_reference_rule", std::string("loss-minimising"));
+  s.load = sim::StepProfile{350.0, {}};
+  EXPECT_EQ(sim::validate(s), "");
+  sim::TraceRecorder rows;
+  const sim::SimulationResult r = sim::simulate(s, &rows);
+  EXPECT_FALSE(r.failed) << r.failure;
+  const LimParameters<double> m{};
+  SampledLoss out;
+  int n = 0;
+  for (const sim::TraceRow& row : rows.rows) {
+    if (row.t < 0.5) continue;
+    const LimState<double>& x = row.x;
+    const double ira = (x.lambda_alpha - m.Lm * x.i_alpha) / m.Lr;
+    const double irb = (x.lambda_beta - m.Lm * x.i_beta) / m.Lr;
+    out.loss += 1.5 * (m.Rs * (x.i_alpha * x.i_alpha + x.i_beta * x.i_beta) +
+                       m.Rr * (ira * ira + irb * irb));
+    out.flux += x.flux_magnitude();
+    ++n;
+  }
+  out.loss /= n;
+  out.flux /= n;
+  std::printf("ENMPC %s, %s flux: |lambda_r| %.4f Wb, copper loss %.0f W\n", formulation,
+              loss_minimising ? "loss-minimising" : "fixed", out.flux, out.loss);
+  return out;
+}
+
+TEST(LossMinimisingFlux, EnmpcDrawsLessCopperLossWithEitherObjective) {
+  for (const char* formulation : {"paper", "tradeoff"}) {
+    const SampledLoss fixed = enmpc_run(formulation, false);
+    const SampledLoss lossmin = enmpc_run(formulation, true);
+    EXPECT_LT(lossmin.loss, 0.85 * fixed.loss) << formulation;
+    EXPECT_NEAR(lossmin.flux, 0.12, 0.02) << formulation;  // towards the 0.1446 Wb optimum
+  }
 }
 
 // The keys reach a run: given in a scenario, resolved into summary.json's controller block; the

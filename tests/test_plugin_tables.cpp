@@ -238,6 +238,10 @@ std::vector<Scenario> contexts_of(const Key& key) {
       runs.back().controller.set("formulation", "tradeoff");
       if (validate(runs.back()) != "") runs.pop_back();  // the generic search: objective 13 only
     }
+    // The keys of the loss-minimising flux reference are read with that rule only.
+    runs.push_back(run_of(t));
+    runs.back().controller.set("flux_reference_rule", std::string("loss-minimising"));
+    if (validate(runs.back()) != "") runs.pop_back();  // no flux reference (the PMSM)
   }
   return runs;
 }
@@ -307,6 +311,9 @@ std::string file_of(const Scenario& run, const Key& key, const SettingValue& val
   if (const auto formulation = run.controller.choice("formulation"))
     if (key.row->key != std::string("formulation"))
       text += fmt::format("formulation = \"{}\"\n", *formulation);
+  if (const auto rule = run.controller.choice("flux_reference_rule"))
+    if (key.row->key != std::string("flux_reference_rule"))
+      text += fmt::format("flux_reference_rule = \"{}\"\n", *rule);
   if (key.table == "controller") text += line;
   return text;
 }
@@ -431,8 +438,9 @@ TEST(PluginTables, AKeyAPlugInDoesNotReadIsRefusedInOneLine) {
        "parameters: capacitance)"},
       {"[[controller]]\ntype = \"dtc\"\nQ = 1\n",
        "keys.toml:3: controller[0].Q: is not a parameter of controller dtc (its parameters: "
-       "period, flux_reference, flux_band, force_band, speed_kp, speed_ki, force_max, "
-       "force_limit, flux_estimator, flux_crossover)"},
+       "period, flux_reference, flux_reference_rule, flux_reference_min, flux_reference_time, "
+       "flux_band, force_band, speed_kp, speed_ki, force_max, force_limit, flux_estimator, "
+       "flux_crossover)"},
   };
   for (const auto& [text, expected] : files) {
     ScenarioFile file;

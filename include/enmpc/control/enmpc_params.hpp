@@ -35,6 +35,12 @@ enum class CostFormulation : std::uint8_t {
   kTradeoff,  ///< TradeoffObjective
 };
 
+/// Q_lambda of the terminal flux term with the loss-minimising flux reference [1/Wb^2]: at the
+/// trade-off formulation's 1e6 the term does not hold lambda_r* at 2 m/s, 350 N (objective 13:
+/// 0.168 -> 0.171 Wb; trade-off: 0.049 -> 0.040 Wb at 1.5 x the copper loss); at 1e8 it holds
+/// 0.127 and 0.114 Wb at 76 % and 26 % of their fixed-flux copper loss (docs/controller.md).
+inline constexpr double kLossMinimisingFluxWeight = 1e8;
+
 /// Objective (13) as printed: Q e^2 + Pi E-hat^2 per predicted instant plus P_j T_j, with the
 /// load absorbed by the integrated error of eq (14); the input is held after the control
 /// horizon. E-hat is carried over a prediction step of m_j Ts as E += m_j K (w - v), integrating
@@ -49,7 +55,7 @@ struct PaperObjective {
   /// Q_lambda of the terminal flux term Q_lambda (|lambda(k+N)| - lambda_r*)^2 [1/Wb^2], added
   /// to objective (13) only with FluxReferenceRule::kLossMinimising (objective 13 as printed
   /// has no flux reference: the flux is free within its limit).
-  Scalar flux_weight = Scalar(1e6);
+  Scalar flux_weight = Scalar(kLossMinimisingFluxWeight);
 };
 
 /// The switching/tracking trade-off of studies/tradeoff/README.md: Q e^2 per predicted instant plus

@@ -188,12 +188,24 @@ struct EnmpcPlugin {
        [](S& s, const SettingValue& v) { s.params.neutral_point_weight = number_of(v); },
        [](const S& s) -> SettingValue { return s.params.neutral_point_weight; },
        "neutral_point_weight", [](const Scenario& s, const S&) { return has_neutral_point(s); }},
+      // Before flux_weight: choosing the loss-minimising rule sets Q_lambda to the rule's
+      // default, kLossMinimisingFluxWeight, for both objectives; a given flux_weight overrides it.
+      [] {
+        ControllerField<S> f = FluxRule::rule();
+        f.apply = [](S& s, const SettingValue& v) {
+          FluxRule::rule().apply(s, v);
+          if (Tradeoff* o = objective_of<Tradeoff>(s.params); o && s.params.loss_minimising())
+            o->flux_weight = kLossMinimisingFluxWeight;
+        };
+        return f;
+      }(),
       // Q_lambda: the trade-off formulation's, or objective (13)'s with the loss-minimising rule.
       {[] {
          Setting s = number_setting(
              "flux_weight", nullptr, 0, kBig, false, false, "1/Wb^2",
              "ENMPC terminal flux-magnitude weight Q_lambda: the trade-off formulation's, or "
-             "objective (13)'s with flux_reference_rule = loss-minimising (default 1e6)");
+             "objective (13)'s with flux_reference_rule = loss-minimising (default 1e6; 1e8 with "
+             "loss-minimising)");
          s.condition =
              "with formulation = \"tradeoff\" or flux_reference_rule = \"loss-minimising\"";
          return s;
@@ -204,8 +216,8 @@ struct EnmpcPlugin {
        },
        [](const S& s) -> SettingValue {
          if (const Tradeoff* o = objective_of<Tradeoff>(s.params)) return o->flux_weight;
-         if (const Paper* o = objective_of<Paper>(s.params)) return o->flux_weight;
-         return Tradeoff{}.flux_weight;
+         const Paper* o = objective_of<Paper>(s.params);
+         return o && s.params.loss_minimising() ? o->flux_weight : Tradeoff{}.flux_weight;
        },
        "flux_weight",
        [](const Scenario&, const S& s) {
@@ -223,7 +235,6 @@ struct EnmpcPlugin {
         };
         return f;
       }(),
-      FluxRule::rule(),
       FluxRule::minimum(),
       FluxRule::time(),
       objective_number<Tradeoff, &Tradeoff::offset_time>(

@@ -32,8 +32,9 @@ struct FluxRuleFields {
             "flux_reference_rule", "--flux-reference-rule", kNamesOf<kFluxReferenceRules>,
             "Where the flux reference comes from: fixed (the controller's flux setting, "
             "the default) or loss-minimising (lambda_r*(F) minimising the copper loss at "
-            "the controller's own thrust reference, clamped to [flux_reference_min, the "
-            "flux limit] and lagged at Lr/Rr; docs/controller.md)"),
+            "the controller's own thrust: FOC's speed-PI output, DTC's and ENMPC's force "
+            "estimate; clamped to [flux_reference_min, the flux limit] and lagged at Lr/Rr; "
+            "docs/controller.md)"),
         [](Settings& x, const SettingValue& v) {
           for (const auto& n : kFluxReferenceRules)
             if (choice_of(v) == n.name) (x.*Outer).flux_reference_rule = n.value;
