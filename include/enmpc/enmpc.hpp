@@ -43,6 +43,7 @@
 #include "enmpc/control/lmpc_params.hpp"
 #include "enmpc/control/lim_measurement.hpp"
 #include "enmpc/control/lmpc_qp.hpp"
+#include "enmpc/control/loss_minimising_flux.hpp"
 #include "enmpc/control/pi_controller.hpp"
 #include "enmpc/control/pmsm_foc.hpp"
 #include "enmpc/control/search_incumbent.hpp"
