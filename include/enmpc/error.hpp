@@ -106,6 +106,10 @@ enum class Error : std::uint8_t {
   kDeviceNegativeEnergy,        ///< a switching energy < 0 or not finite
   kDeviceNonPositiveReference,  ///< reference current or voltage <= 0 or not finite
   kDeviceNegativeConduction,    ///< a threshold voltage or slope resistance < 0 or not finite
+  // Loss-minimising flux reference (LossMinimisingFluxParams)
+  kFluxRuleMinimum,  ///< minimum flux <= 0 or not finite
+  kFluxRuleRange,    ///< minimum flux above the flux limit, or the limit not finite
+  kFluxRuleTime,     ///< filter time constant < 0 or not finite
 };
 
 /// Short text naming the violated condition and what is allowed.
@@ -275,6 +279,13 @@ constexpr const char* describe(Error error) {
     case Error::kDeviceNegativeConduction:
       return "converter device threshold voltages (V) and slope resistances (ohm) must be "
              "finite and >= 0";
+    case Error::kFluxRuleMinimum:
+      return "loss-minimising flux: flux_reference_min must be a finite number > 0 Wb";
+    case Error::kFluxRuleRange:
+      return "loss-minimising flux: flux_reference_min must not exceed the flux limit (finite)";
+    case Error::kFluxRuleTime:
+      return "loss-minimising flux: flux_reference_time must be a finite number >= 0 s "
+             "(0 = the secondary time constant Lr/Rr)";
   }
   return "unknown";
 }
