@@ -65,3 +65,7 @@ endif()
 # The linearised MPC's QP solver: Ipopt from Debian (coinor-libipopt-dev), via pkg-config.
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 target_link_libraries(enmpc_sim PRIVATE PkgConfig::IPOPT)
+# Optimal pulse patterns and the ideal-SVPWM curve (docs/opp.md); the OPP solver uses Ipopt.
+target_sources(enmpc_sim PRIVATE opp/pulse_pattern.cpp opp/harmonic_flux.cpp opp/carrier_pwm.cpp
+  opp/svpwm_flux.cpp opp/opp_solver.cpp opp/opp_search.cpp opp/opp_table.cpp
+  opp/opp_bound.cpp)
