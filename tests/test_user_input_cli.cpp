@@ -248,7 +248,7 @@ TEST(Messages, EveryMessageIsOneLineNamingTheFlagAndItsRange) {
   expect_refused({"run", "--duration", "1e-300"}, {"--duration", "[0.0001, 3600] s"}, dir);
   expect_refused({"run", "--duration", "abc"}, {"--duration", "(0, 3600] s", "abc"}, dir);
   expect_refused({"frobnicate"},
-                 {"unknown subcommand 'frobnicate'", "run, sweep, pareto, settings, bench or rt"}, dir);
+                 {"unknown subcommand 'frobnicate'", "run, sweep, pareto, opp, settings, bench or rt"}, dir);
   expect_refused({"run", "--out", "/proc/x\ny"}, {"--out /proc/x\\ny"}, dir);
   write(dir / "nl.toml", "[[controller]]\ntype = \"enmpc\"\nlabel = \"two\\nlines\"\n");
   expect_refused({"run", (dir / "nl.toml").string()}, {"controller[0].label", "one line"}, dir);

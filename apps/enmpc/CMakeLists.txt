@@ -9,3 +9,5 @@ add_executable(enmpc main.cpp run_options.cpp run_command.cpp settings_command.c
 target_link_libraries(enmpc PRIVATE enmpc::sim enmpc_cli_support CLI11::CLI11 fmt::fmt)
 # Sweeps and Pareto fronts.
 target_sources(enmpc PRIVATE sweep_command.cpp sweep_progress.cpp pareto_command.cpp)
+# Optimal pulse patterns.
+target_sources(enmpc PRIVATE opp_command.cpp)

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bench_command.hpp"
+#include "opp_command.hpp"
 #include "pareto_command.hpp"
 #include "rt_command.hpp"
 #include "run_command.hpp"
@@ -61,6 +62,12 @@ int main(int argc, char** argv) {
                          "Pareto fronts of a sweep per controller (pareto.csv, .png, .svg), or the "
                          "distributions of a Monte-Carlo sweep");
   enmpc::app::add_pareto_options(*pareto, pareto_options);
+  enmpc::app::OppOptions opp_options;
+  CLI::App* opp = app.add_subcommand(
+      "opp",
+      "Optimal pulse patterns of the two-level inverter (the harmonic-flux floor at pulse number "
+      "2d + 1) over d switching angles and a grid of modulation indices, as a .inc or .csv table");
+  enmpc::app::add_opp_options(*opp, opp_options);
 
   try {
     app.parse(argc, argv);
@@ -75,12 +82,12 @@ int main(int argc, char** argv) {
       std::string first;
       for (int i = 1; i < argc && first.empty(); ++i)
         if (argv[i][0] != '-') first = argv[i];
-      message =
-          first.empty()
-              ? "a subcommand is required: run, sweep, pareto, settings, bench or rt"
-              : fmt::format(
-                    "unknown subcommand '{}': must be run, sweep, pareto, settings, bench or rt",
-                            first);
+      message = first.empty()
+                    ? "a subcommand is required: run, sweep, pareto, opp, settings, bench or rt"
+                    : fmt::format(
+                          "unknown subcommand '{}': must be run, sweep, pareto, opp, settings, "
+                          "bench or rt",
+                          first);
     }
     fmt::print(stderr, "enmpc: error: {} (see enmpc --help)\n", enmpc::sim::one_line(message));
     return 2;
@@ -90,6 +97,7 @@ int main(int argc, char** argv) {
     if (run->parsed()) return enmpc::app::run_command(run_options);
     if (sweep->parsed()) return enmpc::app::sweep_command(sweep_options);
     if (pareto->parsed()) return enmpc::app::pareto_command(pareto_options);
+    if (opp->parsed()) return enmpc::app::opp_command(opp_options);
     if (settings->parsed()) return enmpc::app::settings_command(settings_options);
     for (auto [command, error] : {std::pair{bench, enmpc::app::check_bench_options(bench_options)},
                                   std::pair{rt, enmpc::app::check_rt_options(rt_options)}}) {
