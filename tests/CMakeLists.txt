@@ -160,3 +160,8 @@ add_test(NAME docs_generated_current
   COMMAND bash ${PROJECT_SOURCE_DIR}/tools/update_docs.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(docs_generated_current PROPERTIES ENVIRONMENT CHECK=1 REQUIRED_FILES
   $<TARGET_FILE:enmpc>)
+# Optimal pulse patterns and the ideal-SVPWM curve (docs/opp.md).
+enmpc_add_test(test_opp test_opp.cpp)
+enmpc_add_test(test_opp_cli test_opp_cli.cpp)
+target_compile_definitions(test_opp_cli PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>")
+add_dependencies(test_opp_cli enmpc)
