@@ -164,3 +164,8 @@ set_tests_properties(docs_generated_current PROPERTIES ENVIRONMENT CHECK=1 REQUI
   $<TARGET_FILE:enmpc>)
 # The loss-minimising flux reference: closed form, clamp, lag, closed-loop copper loss, keys.
 enmpc_add_test(test_loss_minimising_flux test_loss_minimising_flux.cpp)
+# Optimal pulse patterns and the ideal-SVPWM curve (docs/opp.md).
+enmpc_add_test(test_opp test_opp.cpp)
+enmpc_add_test(test_opp_cli test_opp_cli.cpp)
+target_compile_definitions(test_opp_cli PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>")
+add_dependencies(test_opp_cli enmpc)
