@@ -427,7 +427,9 @@ TEST(PluginTables, AKeyAPlugInDoesNotReadIsRefusedInOneLine) {
       {"[converter]\ntype = \"npc3\"\nneutral_point_weight = 100\n[[controller]]\ntype = "
        "\"enmpc\"\n",
        "keys.toml:3: converter.neutral_point_weight: is not a parameter of converter npc3 (its "
-       "parameters: capacitance)"},
+       "parameters: capacitance, device.e_on, device.e_off, device.e_rr, "
+       "device.reference_current, device.reference_voltage, device.igbt_threshold, "
+       "device.igbt_resistance, device.diode_threshold, device.diode_resistance)"},
       {"[[controller]]\ntype = \"dtc\"\nQ = 1\n",
        "keys.toml:3: controller[0].Q: is not a parameter of controller dtc (its parameters: "
        "period, flux_reference, flux_band, force_band, speed_kp, speed_ki, force_max, "
