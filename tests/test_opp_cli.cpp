@@ -34,6 +34,14 @@ TEST(OppCli, WritesASmallCsvTable) {
   EXPECT_TRUE(r.err.empty()) << r.err;
 }
 
+TEST(OppCli, CompareGivesTheRatioAgainstSvpwm) {
+  const fs::path dir = scratch("compare");
+  const auto r = run_enmpc({"opp", "--compare", "15,31"}, dir / "log");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("SVPWM / OPP, N = 31"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| 0.50 |"), std::string::npos) << r.out;
+}
+
 TEST(OppCli, BadFlagsAreOneLineExitTwoAndWriteNothing) {
   const fs::path dir = scratch("bad");
   const std::string out = (dir / "t.csv").string();
@@ -45,7 +53,8 @@ TEST(OppCli, BadFlagsAreOneLineExitTwoAndWriteNothing) {
       {"--min-angles", "5", "--max-angles", "3", "--out", out},
       {"--out", (dir / "t.txt").string()},
       {"--out", (dir / "missing" / "t.csv").string()},
-      {"--out", dir.string() + "/"}};
+      {"--out", dir.string() + "/"},
+      {"--compare", "2", "--out", out}};
   for (const auto& flags : cases) {
     std::vector<std::string> args{"opp"};
     args.insert(args.end(), flags.begin(), flags.end());

@@ -9,8 +9,10 @@
 #include "flag_checks.hpp"
 #include "sim/one_line.hpp"
 #include "sim/opp/harmonic_flux.hpp"
+#include "sim/opp/opp_bound.hpp"
 #include "sim/opp/opp_search.hpp"
 #include "sim/opp/opp_table.hpp"
+#include "sim/opp/svpwm_flux.hpp"
 #include "sim/writers.hpp"
 
 namespace enmpc::app {
@@ -35,6 +37,30 @@ std::vector<double> m_grid(const OppOptions& o) {
   return grid;
 }
 
+// The committed table's floor against ideal SVPWM: σ·N of both and SVPWM / OPP.
+int compare(const OppOptions& o) {
+  std::string text = "| m |";
+  std::string rule = "|---|";
+  for (double n : o.compare) {
+    text += fmt::format(" OPP σ·N, N = {0:g} | SVPWM σ·N, N = {0:g} | SVPWM / OPP, N = {0:g} |", n);
+    rule += "---|---|---|";
+  }
+  text += "\n" + rule + "\n";
+  for (const sim::opp::OppTableEntry& e : sim::opp::opp_table_entries()) {
+    if (e.switching_angles != 1 || e.modulation_index > sim::opp::kSvpwmLinearLimit) continue;
+    const double m = e.modulation_index;
+    text += fmt::format("| {:.2f} |", m);
+    for (double n : o.compare) {
+      const double opp = sim::opp::opp_harmonic_flux(m, n),
+                   svpwm = sim::opp::svpwm_harmonic_flux(m, n);
+      text += fmt::format(" {:.4f} | {:.4f} | {:.3f} |", opp * n, svpwm * n, svpwm / opp);
+    }
+    text += "\n";
+  }
+  fmt::print("{}", text);
+  return 0;
+}
+
 }  // namespace
 
 void add_opp_options(CLI::App& cmd, OppOptions& o) {
@@ -56,9 +82,15 @@ void add_opp_options(CLI::App& cmd, OppOptions& o) {
                  "src/sim/opp/opp_2l_table.inc) or NAME.csv")
       ->capture_default_str();
   cmd.add_flag("--quiet", o.quiet, "No progress lines on stderr");
+  cmd.add_option("--compare", o.compare,
+                 "Pulse numbers N in [3, 1000]: print sigma*N of the committed OPP table and of "
+                 "ideal SVPWM and their ratio on the table's m grid (Markdown), write nothing")
+      ->delimiter(',');
 }
 
 std::string check_opp_options(const OppOptions& o) {
+  for (double n : o.compare)
+    if (!(n >= 3 && n <= 1000)) return fmt::format("--compare: N must be in [3, 1000] (got {})", n);
   if (o.max_angles < o.min_angles)
     return fmt::format("--max-angles must be at least --min-angles (got {} < {})", o.max_angles,
                        o.min_angles);
@@ -82,6 +114,7 @@ int opp_command(const OppOptions& o) {
     fmt::print(stderr, "enmpc opp: error: {}\n", sim::one_line(e));
     return 2;
   }
+  if (!o.compare.empty()) return compare(o);
   const std::vector<double> grid = m_grid(o);
   sim::opp::OppSolver solver;
   std::vector<sim::opp::OppTableRow> rows;

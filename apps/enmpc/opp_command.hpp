@@ -1,9 +1,11 @@
 #pragma once
 // `enmpc opp`: the table of two-level optimal pulse patterns (docs/opp.md) over d switching
 // angles per quarter period and a grid of modulation indices, written as the C++ source the
-// library compiles in (.inc) or as CSV (.csv).
+// library compiles in (.inc) or as CSV (.csv); or, with --compare, the compiled-in table's
+// floor against ideal SVPWM at given pulse numbers, as a Markdown table on stdout.
 
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -16,6 +18,7 @@ struct OppOptions {
   double m_step = 0.05;
   std::string out = "opp_2l.csv";
   bool quiet = false;
+  std::vector<double> compare;  // pulse numbers: print the committed table against SVPWM
 };
 
 void add_opp_options(CLI::App& command, OppOptions& options);
