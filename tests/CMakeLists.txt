@@ -139,6 +139,7 @@ target_compile_definitions(test_golden PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:e
   ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_golden enmpc)
 enmpc_add_test(test_percentile test_percentile.cpp)
+enmpc_add_test(test_drive_quality test_drive_quality.cpp)
 enmpc_add_test(test_integral_error test_integral_error.cpp)
 enmpc_add_test(test_plugins test_plugins.cpp)
 target_compile_definitions(test_plugins PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"

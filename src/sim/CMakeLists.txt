@@ -24,6 +24,7 @@ add_library(enmpc_sim STATIC
   duration_histogram.cpp
   run_statistics.cpp
   disturbance_metrics.cpp
+  drive_quality.cpp
   csv_stream.cpp
   trace_writers.cpp
   run_writer.cpp

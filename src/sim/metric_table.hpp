@@ -24,6 +24,8 @@ struct MetricRow {
   // NaN is a time that never came, an empty window or a quantity the converter lacks: null
   // in summary.json, "–" in comparison.md and empty in CSV ("Never", "Empty window").
   bool may_be_null = false;
+  // Why it is null when Metrics::null_reasons does not say (summary.json's null_reasons).
+  std::string_view null_reason{};
   bool in_comparison = false;           // a column of comparison.csv, in table order
   std::string_view markdown_heading{};  // its column in comparison.md; empty: not there
   int markdown_decimals = 0;            // of a real number in comparison.md
@@ -39,6 +41,9 @@ std::span<const MetricRow> metric_table();
 const MetricRow* find_metric(std::string_view key);
 
 MetricValue metric_value(const MetricRow& row, const Metrics& metrics);
+
+// Why `row` is null in `metrics` ("" when it is not): Metrics::null_reasons, else the row's.
+std::string null_reason(const MetricRow& row, const Metrics& metrics);
 
 // `key [unit]`, or the key alone when it has no unit or no row (an axis label).
 std::string metric_label(std::string_view key);

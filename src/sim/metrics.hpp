@@ -3,6 +3,9 @@
 
 #include <cstdint>
 #include <limits>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "scenario.hpp"
 #include "simulation.hpp"
@@ -42,6 +45,38 @@ struct Metrics {
   // rms of the primary current's magnitude |i_s| over rms_speed_error's window, between the
   // instants too [A]; NaN when the window is empty.
   double rms_current = std::numeric_limits<double>::quiet_NaN();
+  // Drive quality over the steady window and the run's travel (drive_quality.hpp,
+  // docs/metrics.md "Drive quality"); NaN (null) with the reason in null_reasons.
+  double steady_from = std::numeric_limits<double>::quiet_NaN();
+  double steady_until = std::numeric_limits<double>::quiet_NaN();
+  double electrical_periods = std::numeric_limits<double>::quiet_NaN();
+  double fundamental_frequency = std::numeric_limits<double>::quiet_NaN();
+  double modulation_index = std::numeric_limits<double>::quiet_NaN();
+  double steady_switching_hz = std::numeric_limits<double>::quiet_NaN();
+  double pulse_number = std::numeric_limits<double>::quiet_NaN();
+  double fundamental_current = std::numeric_limits<double>::quiet_NaN();
+  double phase_current_rms = std::numeric_limits<double>::quiet_NaN();
+  double harmonic_current = std::numeric_limits<double>::quiet_NaN();
+  double current_thd = std::numeric_limits<double>::quiet_NaN();
+  double current_tdd = std::numeric_limits<double>::quiet_NaN();
+  double rated_current = std::numeric_limits<double>::quiet_NaN();
+  double stator_copper_loss = std::numeric_limits<double>::quiet_NaN();
+  double stator_copper_fundamental = std::numeric_limits<double>::quiet_NaN();
+  double stator_copper_harmonic = std::numeric_limits<double>::quiet_NaN();
+  double secondary_copper_loss = std::numeric_limits<double>::quiet_NaN();
+  double secondary_copper_fundamental = std::numeric_limits<double>::quiet_NaN();
+  double secondary_copper_harmonic = std::numeric_limits<double>::quiet_NaN();
+  double harmonic_copper_loss = std::numeric_limits<double>::quiet_NaN();
+  double inverter_loss = std::numeric_limits<double>::quiet_NaN();
+  double total_loss = std::numeric_limits<double>::quiet_NaN();
+  double mechanical_output_power = std::numeric_limits<double>::quiet_NaN();
+  double efficiency = std::numeric_limits<double>::quiet_NaN();
+  double min_speed = std::numeric_limits<double>::quiet_NaN();
+  double max_reverse_excursion = std::numeric_limits<double>::quiet_NaN();
+  // Reserved: harmonic_current over the optimal pulse pattern's at the run's m and f1.
+  // (metric key, why it is null) for the keys above that are; a null key without an entry
+  // takes its metric row's null_reason (metric_table.hpp).
+  std::vector<std::pair<std::string, std::string>> null_reasons;
   double largest_speed_error = 0;  // max |v - w| over the whole run, ramp included [m/s]
   // False when the inverter never switched although the speed error left the settling band:
   // the controller did nothing (Ts too short, Vdc or the limits out of reach), so the figures

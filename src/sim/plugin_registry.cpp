@@ -32,7 +32,8 @@ constexpr MachineEntry machine_entry() {
           },
           [](const Scenario& s) { return P::parameters_json(s.machine, plant_parameters<P>(s)); },
           [](const Scenario& s) { return P::parameters_json(s.machine, nominal_parameters<P>(s)); },
-          P::experiment};
+          P::experiment,
+          [](const Scenario& s) { return P::rated_current(nominal_parameters<P>(s)); }};
 }
 
 template <ConverterPlugin P>

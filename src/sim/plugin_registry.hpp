@@ -32,6 +32,8 @@ struct MachineEntry {
   nlohmann::json (*nominal_json)(const Scenario&);
   // The machine's own experiment (reference, load, limits), applied when a run selects it.
   void (*experiment)(Scenario&);
+  // The nominal machine's rated current, phase rms [A]: the base of current_tdd.
+  double (*rated_current)(const Scenario&);
 };
 
 struct ConverterEntry {

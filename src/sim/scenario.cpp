@@ -1,6 +1,8 @@
 #include "scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -27,6 +29,21 @@ long step_count(const Scenario& scenario) {
   return period > 0 ? std::lround(scenario.duration / period) : 0;
 }
 
+SteadyWindow steady_window(const Scenario& s) {
+  SteadyWindow w;
+  const double end = static_cast<double>(step_count(s)) * control_period(s);
+  w.from_given = std::isfinite(s.analysis.steady_from);
+  if (w.from_given) {
+    w.from = s.analysis.steady_from;
+  } else {
+    double last_change = s.reference.settled_from();
+    for (const Breakpoint& b : s.load.steps()) last_change = std::max(last_change, b.t);
+    w.from = last_change + kSteadyMargin;
+  }
+  w.until = std::isfinite(s.analysis.steady_until) ? std::min(s.analysis.steady_until, end) : end;
+  return w;
+}
+
 std::string validate(const Scenario& s) {
   if (!std::isfinite(s.vdc) || s.vdc <= 0) return "Vdc must be a finite number > 0 V";
   // Machine x converter x controller and their keys.
@@ -50,6 +67,15 @@ std::string validate(const Scenario& s) {
     return "settling band must be a finite number > 0 m/s";
   if (!std::isfinite(s.settle_window) || s.settle_window < 0)
     return "settling window must be a finite number >= 0 s";
+  // NaN is "not given"; a given value is checked by its setting's range where it is read.
+  for (const auto& [key, value] : {std::pair{"analysis.steady_from", s.analysis.steady_from},
+                                   std::pair{"analysis.steady_until", s.analysis.steady_until}})
+    if (std::isinf(value) || value < 0 || value > 3600)
+      return fmt::format("{} must be a time in [0, 3600] s (got {})", key, value);
+  if (s.analysis.steady_until <= s.analysis.steady_from)
+    return fmt::format(
+        "analysis.steady_until ({} s) must be later than analysis.steady_from ({} s)",
+        s.analysis.steady_until, s.analysis.steady_from);
   return {};
 }
 

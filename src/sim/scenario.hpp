@@ -5,6 +5,7 @@
 // plug-in's keys mean is the plug-in's (plugin_registry.hpp, controller_table.hpp); a
 // Scenario holds what the user said, and each plug-in resolves its typed parameters from it.
 
+#include <limits>
 #include <string>
 
 #include "profiles.hpp"
@@ -19,6 +20,18 @@ struct DriveLimits {
   double flux_max = 0.45;   // secondary flux [Wb]
   double current_max = 50;  // primary current [A]
 };
+
+// The steady window of the drive-quality figures ([analysis], docs/scenarios.md): NaN means
+// "not given": from then defaults to kSteadyMargin after the later of the last reference
+// change and the last load step, until to the end of the run (steady_window()).
+struct AnalysisSettings {
+  double steady_from = std::numeric_limits<double>::quiet_NaN();   // [s]
+  double steady_until = std::numeric_limits<double>::quiet_NaN();  // [s]
+};
+
+// What the mover needs after the last reference change or load step before its figures are
+// steady: 0.1 s, 1.3 mechanical time constants M/D = 77 ms of the paper's LIM (docs/metrics.md).
+inline constexpr double kSteadyMargin = 0.1;  // [s]
 
 struct Scenario {
   std::string name = "high-speed";
@@ -47,7 +60,16 @@ struct Scenario {
   // (docs/metrics.md).
   double settle_band = 0.003;
   double settle_window = 5e-3;
+  AnalysisSettings analysis{};
 };
+
+// The steady window a run's drive-quality figures are taken over, resolved from its
+// [analysis] keys and defaults; from >= until when it is empty.
+struct SteadyWindow {
+  double from = 0, until = 0;  // [s]
+  bool from_given = false;     // steady_from was given, not derived
+};
+SteadyWindow steady_window(const Scenario& scenario);
 
 // The limits the run's plant is checked against and its controller constrains.
 DriveLimits effective_limits(const Scenario& scenario);

@@ -294,13 +294,13 @@ bool parse_scenario_table(const toml::table& root, const std::string& source, Sc
         if (!controllers || !controllers->is_array_of_tables())
           fail(source, node, key, "must be [[controller]] tables");
       } else if (key == "reference" || key == "load" || key == "plant" || key == "limits" ||
-                 key == "metrics") {
+                 key == "metrics" || key == "analysis") {
         const toml::table* table = node.as_table();
         if (!table) fail(source, node, key, "must be a table");
         apply_section(source, key, *table, base);
       } else if (node.is_table()) {
         fail(source, node, key,
-             "unknown table (allowed: reference, load, plant, limits, metrics, machine, "
+             "unknown table (allowed: reference, load, plant, limits, metrics, analysis, machine, "
              "converter, [[controller]])");
       } else {
         apply_key(source, "", key, node, base);

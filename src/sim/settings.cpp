@@ -79,6 +79,15 @@ const RunNumber kRunNumbers[] = {
     {"metrics.settle_window", nullptr, 0, 1, false, false, "s",
      "Window over which the speed error is averaged for settling",
      [](S& s, double x) { s.settle_window = x; }, [](const S& s) { return s.settle_window; }},
+    {"analysis.steady_from", "--steady-from", 0, 3600, false, false, "s",
+     "Start of the steady window of the drive-quality figures; default 0.1 s after the later of "
+     "the last reference change and the last load step",
+     [](S& s, double x) { s.analysis.steady_from = x; },
+     [](const S& s) { return steady_window(s).from; }},
+    {"analysis.steady_until", "--steady-until", 0, 3600, false, false, "s",
+     "End of the steady window of the drive-quality figures; default the end of the run",
+     [](S& s, double x) { s.analysis.steady_until = x; },
+     [](const S& s) { return steady_window(s).until; }},
 };
 
 const char* table_name(SettingTable t) {

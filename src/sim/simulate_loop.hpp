@@ -1,7 +1,7 @@
 #pragma once
 // simulate() for any Machine x Converter: steps a ClosedLoop through a scenario's duration,
-// timing each decision, accumulating the figures of docs/metrics.md and handing each row to a
-// sink as it is produced.
+// timing each decision, accumulating the figures of docs/metrics.md (the drive-quality ones
+// from every plant sub-step point) and handing each row to a sink as it is produced.
 
 #include <chrono>
 #include <cstdint>
@@ -17,6 +17,8 @@ SimulationResult simulate_loop(ClosedLoop<M, C>& loop, const Scenario& scenario,
   const long steps = step_count(scenario);
   SimulationResult result;
   StatisticsAccumulator statistics(scenario);
+  DriveQualityAccumulator quality(drive_quality_setup(scenario));
+  loop.set_point_sink(&quality);
   for (long k = 0; k < steps; ++k) {
     const auto started = std::chrono::steady_clock::now();
     loop.decide();
@@ -28,6 +30,7 @@ SimulationResult simulate_loop(ClosedLoop<M, C>& loop, const Scenario& scenario,
     result.state_changes += step.state_changes;
     statistics.add(step.row, controller_ns,
                    {step.error_sq_integral, step.peak_error, step.current_sq_integral});
+    quality.period(step.row.t, loop.period(), step.row.transitions, step.energy);
     if (sink) sink->row(step.row);
     if (step.failed) {
       result.failed = true;
@@ -39,7 +42,9 @@ SimulationResult simulate_loop(ClosedLoop<M, C>& loop, const Scenario& scenario,
     result.peak_neutral_point = std::max(result.peak_neutral_point, step.peak_neutral_point);
     result.constraint_violations += step.violation;
   }
+  loop.set_point_sink(nullptr);
   result.statistics = statistics.finish();
+  result.drive_quality = quality.finish();
   const LoopCounters counters = loop.controller().counters();
   result.infeasible_steps = counters.infeasible_steps;
   result.fault_steps = counters.fault_steps;

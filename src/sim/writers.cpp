@@ -48,6 +48,8 @@ nlohmann::json scenario_json(const Scenario& s) {
       {"plant_substeps", s.plant_substeps},
       {"settle_band", s.settle_band},
       {"settle_window", s.settle_window},
+      {"analysis",
+       {{"steady_from", steady_window(s).from}, {"steady_until", steady_window(s).until}}},
   };
 }
 
@@ -61,8 +63,12 @@ nlohmann::json summary_json(const Scenario& scenario, const SimulationResult& re
   j["status"] = result.failed ? "failed" : "ok";
   if (result.failed) j["failure"] = result.failure;
   // A NaN (a row that may be null) is written as null by nlohmann::json.
-  for (const MetricRow& row : metric_table())
+  nlohmann::json reasons = nlohmann::json::object();
+  for (const MetricRow& row : metric_table()) {
     std::visit([&](auto value) { j[std::string(row.key)] = value; }, metric_value(row, m));
+    if (std::string why = null_reason(row, m); !why.empty()) reasons[std::string(row.key)] = why;
+  }
+  j["null_reasons"] = reasons;  // why each null metric is null
   // The only field that differs between identical runs: the wall time of controller steps.
   j["controller_ns"] = timing_json(m.controller_ns);
   return j;

@@ -63,6 +63,9 @@ struct InductionPlugin {
     return j;
   }
   static LimParameters<double> lim_model(const Parameters& p) { return p.as_lim_parameters(); }
+  // Krause's 3 hp machine at its rating (220 V line, 60 Hz, 1710 r/min, slip 0.05): the
+  // per-phase equivalent circuit of the default parameters draws 8.84 A rms.
+  static double rated_current(const Parameters&) { return 8.84; }
   // scenarios/machines/induction.toml's experiment: 0 -> 100 rad/s in 0.5 s, load 5 -> 10 N m
   // at 0.7 s, rotor flux limit 0.6 Wb, current limit 30 A (control/induction_tuning.hpp).
   static void experiment(Scenario& s) {

@@ -39,6 +39,9 @@ inline nlohmann::json lim_parameters_json(const LimParameters<double>& p) {
           {"np", p.np}, {"sigma", p.sigma()}, {"Tr", p.Tr()}, {"kf", p.kf()}};
 }
 
+// The paper's LIM nameplate current, phase rms [A] (Section V: 3-phase, 8-pole, 3 kW, 180 V, 14.2 A).
+inline constexpr double kLimRatedCurrent = 14.2;
+
 struct LimPlugin {
   static constexpr const char* kType = "lim";
   static constexpr const char* kDescription =
@@ -74,6 +77,8 @@ struct LimPlugin {
   }
   static nlohmann::json parameters_json(const PluginSettings&, const Parameters& p) { return lim_parameters_json(p); }
   static LimParameters<double> lim_model(const Parameters& p) { return p; }
+  // The nameplate's 14.2 A (Section V of the paper: 3 kW, 180 V, 14.2 A), phase rms.
+  static double rated_current(const Parameters&) { return kLimRatedCurrent; }
   static void experiment(Scenario&) {}  // the paper's: Scenario's defaults
 };
 

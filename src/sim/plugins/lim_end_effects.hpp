@@ -62,6 +62,7 @@ struct LimEndEffectsPlugin {
   }
   // The controllers' model: the LIM part as it is (the leakage split is the plant's).
   static LimParameters<double> lim_model(const Parameters& p) { return p.lim; }
+  static double rated_current(const Parameters&) { return kLimRatedCurrent; }  // the LIM's
   static void experiment(Scenario&) {}  // the paper's
 };
 

@@ -51,6 +51,8 @@ concept MachinePlugin =
       { P::scale_rs(p, 1.0) } -> std::same_as<typename P::Parameters>;
       { P::model(p) } -> std::same_as<typename P::Model>;
       { P::check(p) } -> std::same_as<std::string>;  // "" or what is not physical
+      // Rated current, phase rms [A] (docs/metrics.md, current_tdd), with its source.
+      { P::rated_current(p) } -> std::same_as<double>;
       { P::parameters_json(s.machine, p) } -> std::same_as<nlohmann::json>;
       // The machine's own experiment (reference, load, limits), applied when a run selects it.
       P::experiment(m);

@@ -65,6 +65,11 @@ struct PmsmPlugin {
     return p;
   }
   static Model model(const Parameters& p) { return Model(p); }
+  // The nominal current of each variant's source, phase rms: the Modelica SM_PermanentMagnetData
+  // 100 A rms (surface); GEM's nominal i = 240 A, a dq amplitude, 240/sqrt 2 A rms (interior).
+  static double rated_current(const Parameters& p) {
+    return p.surface() ? 100.0 : 240.0 / std::numbers::sqrt2;
+  }
   static std::string check(const Parameters& p) {
     return message_of(p.validate());
   }
