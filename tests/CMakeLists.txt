@@ -161,3 +161,17 @@ add_test(NAME docs_generated_current
   COMMAND bash ${PROJECT_SOURCE_DIR}/tools/update_docs.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(docs_generated_current PROPERTIES ENVIRONMENT CHECK=1 REQUIRED_FILES
   $<TARGET_FILE:enmpc>)
+# Every plant sub-step point of one run as CSV, for the independent FFT reference of the
+# harmonic current (tools/harmonic_reference.py), run as a test where Debian's numpy is.
+add_executable(plant_points plant_points.cpp)
+target_link_libraries(plant_points PRIVATE enmpc::sim)
+if(EXISTS /usr/bin/python3)
+  execute_process(COMMAND /usr/bin/python3 -c "import numpy" RESULT_VARIABLE enmpc_no_numpy
+    OUTPUT_QUIET ERROR_QUIET)
+  if(enmpc_no_numpy EQUAL 0)
+    add_test(NAME harmonic_reference
+      COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/harmonic_reference.py
+        --points-tool $<TARGET_FILE:plant_points> --check 0.03)
+    set_tests_properties(harmonic_reference PROPERTIES TIMEOUT 600)
+  endif()
+endif()

@@ -27,8 +27,8 @@ AlphaBeta<double> ab(C z) {
 // A trajectory at f1: flux along angle theta = 2 pi f1 t, current, secondary current and
 // voltage given as functions of theta.
 struct Synthetic {
-  double f1 = 20;                                // [Hz]
-  double duration = 1.0, segment = 50e-6;        // [s]
+  double f1 = 20;                          // [Hz]
+  double duration = 1.0, segment = 50e-6;  // [s]
   int substeps = 10;
   std::function<C(double)> current = [](double) { return C{}; };
   std::function<C(double)> secondary = [](double) { return C{}; };
@@ -113,8 +113,8 @@ TEST(DriveQuality, KnownHarmonicsGiveTheirPhaseRmsAndCopperSplit) {
   DriveQualityAccumulator q(window(0.5, 1.0));
   harmonic_drive().feed(q);
   const DriveQuality r = q.finish();
-  EXPECT_TRUE(r.null_reasons.empty()) << r.null_reasons.front().first << ": "
-                                      << r.null_reasons.front().second;
+  EXPECT_TRUE(r.null_reasons.empty())
+      << r.null_reasons.front().first << ": " << r.null_reasons.front().second;
   const double tol = 1e-5;  // relative
   EXPECT_EQ(r.electrical_periods, 10);
   EXPECT_NEAR(r.fundamental_frequency, 20, 20 * tol);
@@ -191,8 +191,7 @@ TEST(DriveQuality, AnEmptyWindowIsNullWithTheReason) {
   Scenario s;  // load step at 0.5 s: the default window starts at 0.6 s
   s.duration = 0.55;
   const DriveQualitySetup setup = drive_quality_setup(s);
-  EXPECT_NE(setup.window_reason.find("no steady window"), std::string::npos)
-      << setup.window_reason;
+  EXPECT_NE(setup.window_reason.find("no steady window"), std::string::npos) << setup.window_reason;
   DriveQualityAccumulator q(setup);
   Synthetic syn = harmonic_drive();
   syn.duration = 0.55;
@@ -210,8 +209,7 @@ TEST(DriveQuality, AnEmptyWindowIsNullWithTheReason) {
       << drive_quality_setup(s).window_reason;
   s.analysis.steady_from = 0.1;  // the ramp to 0.2 s is inside
   s.analysis.steady_until = 0.45;
-  EXPECT_NE(drive_quality_setup(s).window_reason.find("the reference changes"),
-            std::string::npos)
+  EXPECT_NE(drive_quality_setup(s).window_reason.find("the reference changes"), std::string::npos)
       << drive_quality_setup(s).window_reason;
 }
 

@@ -41,7 +41,7 @@ std::set<std::string> summary_metric_keys(const nlohmann::json& summary) {
   std::set<std::string> keys;
   for (auto it = summary.begin(); it != summary.end(); ++it)
     if (!settings.contains(it.key()) && it.key() != "status" && it.key() != "failure" &&
-        it.key() != "controller_ns")
+        it.key() != "controller_ns" && it.key() != "null_reasons")
       keys.insert(it.key());
   return keys;
 }
@@ -112,10 +112,21 @@ TEST(MetricTable, SummaryJsonIsTheTable) {
   }
   EXPECT_EQ(summary_metric_keys(summary), rows);
   // The default run tracks and settles: none of its metrics is null but the neutral point's
-  // (the two-level inverter has none).
-  for (const MetricRow& row : metric_table())
-    EXPECT_EQ(summary[std::string(row.key)].is_null(), row.key == "max_neutral_point_voltage")
-        << row.key;
+  // (the two-level inverter has none) and the losses while the models report no energy flows.
+  // Every null metric has its reason in null_reasons, and only those.
+  const nlohmann::json& reasons = summary["null_reasons"];
+  for (const MetricRow& row : metric_table()) {
+    const std::string key(row.key);
+    const bool null = summary[key].is_null();
+    EXPECT_EQ(reasons.contains(key), null) << key;
+    const bool no_ledger =
+        null && reasons[key].get<std::string>().find("energy ledger is empty") != std::string::npos;
+    EXPECT_EQ(null, row.key == "max_neutral_point_voltage" || no_ledger)
+        << key << ": " << (null ? reasons[key].dump() : "");
+  }
+  EXPECT_EQ(reasons.size(), static_cast<std::size_t>(std::count_if(
+                                summary.begin(), summary.end(),
+                                [](const nlohmann::json& v) { return v.is_null(); })));
 }
 
 TEST(MetricTable, ComparisonColumnsFollowTheTable) {

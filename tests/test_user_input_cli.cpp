@@ -195,6 +195,21 @@ TEST(Keys, KeysThatSetTheSameThingTwiceAreRefusedAndBreakpointsAreRanged) {
   fs::remove_all(dir);
 }
 
+TEST(Keys, TheSteadyWindowIsCheckedByKeyAndFlag) {
+  const fs::path dir = scratch("steady");
+  expect_refused({"run", scenario(dir, "[analysis]\nsteady_from = -1\n").string()},
+                 {"analysis.steady_from", "[0, 3600] s"}, dir);
+  expect_refused(
+      {"run", scenario(dir, "[analysis]\nsteady_from = 0.5\nsteady_until = 0.4\n").string()},
+      {"analysis.steady_until", "later than analysis.steady_from"}, dir);
+  expect_refused({"run", "--steady-until", "nan"}, {"--steady-until", "[0, 3600] s"}, dir);
+  expect_refused({"run", "--set", "analysis.steady_from=1e9"},
+                 {"analysis.steady_from", "[0, 3600] s"}, dir);
+  expect_refused({"run", scenario(dir, "[analysis]\nsteady = 0.5\n").string()},
+                 {"analysis.steady", "unknown key"}, dir);
+  fs::remove_all(dir);
+}
+
 // --- 10: figures follow the run and failures are loud -------------------------------------------
 
 TEST(Plots, ShortRunsGetEveryFigureAndAFailedGnuplotIsAnError) {
@@ -248,7 +263,8 @@ TEST(Messages, EveryMessageIsOneLineNamingTheFlagAndItsRange) {
   expect_refused({"run", "--duration", "1e-300"}, {"--duration", "[0.0001, 3600] s"}, dir);
   expect_refused({"run", "--duration", "abc"}, {"--duration", "(0, 3600] s", "abc"}, dir);
   expect_refused({"frobnicate"},
-                 {"unknown subcommand 'frobnicate'", "run, sweep, pareto, settings, bench or rt"}, dir);
+                 {"unknown subcommand 'frobnicate'", "run, sweep, pareto, settings, bench or rt"},
+                 dir);
   expect_refused({"run", "--out", "/proc/x\ny"}, {"--out /proc/x\\ny"}, dir);
   write(dir / "nl.toml", "[[controller]]\ntype = \"enmpc\"\nlabel = \"two\\nlines\"\n");
   expect_refused({"run", (dir / "nl.toml").string()}, {"controller[0].label", "one line"}, dir);

@@ -93,7 +93,7 @@ int settings_command(const SettingsOptions& o) {
     return o.markdown ? fmt::format("\n### {}\n\n", text) : fmt::format("\n{}\n", text);
   };
   std::string out;
-  out += heading("The run (top level, [reference], [load], [plant] substeps, [limits], [metrics])");
+  out += heading("The run (top level, [reference], [load], [plant] substeps, [limits], [metrics], [analysis])");
   std::vector<Row> run = rows_of(sim::SettingTable::kRun, nullptr, sim::Scenario{});
   run.push_back({"reference.breakpoints", "", "times in [0, 3600] non-decreasing", "s, m/s", "",
                  "Piecewise-linear reference [[t, w], ...]; not with reference.speed or "

@@ -22,8 +22,8 @@ std::string changes_inside(const Profile& profile, const std::vector<Breakpoint>
   const double at_start = profile(from);
   for (const Breakpoint& b : points)
     if (b.t > from && b.t < until && (b.value != at_start || profile(b.t) != at_start))
-      return fmt::format("{} changes inside the steady window (at {} s, window {}-{} s)", what,
-                         b.t, from, until);
+      return fmt::format("{} changes inside the steady window (at {} s, window {}-{} s)", what, b.t,
+                         from, until);
   if (profile(until) != at_start)
     return fmt::format("{} changes inside the steady window ({}-{} s)", what, from, until);
   return {};
@@ -42,15 +42,16 @@ DriveQualitySetup drive_quality_setup(const Scenario& s) {
   setup.settle_band = s.settle_band;
   if (!(w.from < w.until)) {
     setup.window_reason =
-        w.from_given
-            ? fmt::format("the steady window is empty: analysis.steady_from = {} s is not "
-                          "before its end {} s",
-                          w.from, w.until)
-            : fmt::format("no steady window: the last reference change or load step plus "
-                          "{} s is {} s, not before the run's end {} s (set analysis.steady_from)",
-                          kSteadyMargin, w.from, w.until);
-  } else if (std::string e =
-                 changes_inside(s.reference, s.reference.points(), w.from, w.until, "the reference");
+        w.from_given ? fmt::format(
+                           "the steady window is empty: analysis.steady_from = {} s is not "
+                           "before its end {} s",
+                           w.from, w.until)
+                     : fmt::format(
+                           "no steady window: the last reference change or load step plus "
+                           "{} s is {} s, not before the run's end {} s (set analysis.steady_from)",
+                           kSteadyMargin, w.from, w.until);
+  } else if (std::string e = changes_inside(s.reference, s.reference.points(), w.from, w.until,
+                                            "the reference");
              !e.empty()) {
     setup.window_reason = e;
   } else if (std::string e2 = changes_inside(s.load, s.load.steps(), w.from, w.until, "the load");
@@ -125,10 +126,12 @@ void DriveQualityAccumulator::segment_end(const PlantPoint& p) {
   flux_x_ = p.flux.alpha;
   flux_y_ = p.flux.beta;
   const Mark end{p.t, last_end_.angle + turned, total_};
-  const double before = std::floor(last_end_.angle / kTwoPi), after = std::floor(end.angle / kTwoPi);
+  const double before = std::floor(last_end_.angle / kTwoPi),
+               after = std::floor(end.angle / kTwoPi);
   if (before != after) {
     const long k = static_cast<long>(end.angle > last_end_.angle ? after : before);
-    const double a = (static_cast<double>(k) * kTwoPi - last_end_.angle) / (end.angle - last_end_.angle);
+    const double a =
+        (static_cast<double>(k) * kTwoPi - last_end_.angle) / (end.angle - last_end_.angle);
     Mark crossing{last_end_.t + a * (end.t - last_end_.t), static_cast<double>(k) * kTwoPi, {}};
     for (std::size_t j = 0; j < kIntegrals; ++j)
       crossing.sums.v[j] = last_end_.sums.v[j] + a * (end.sums.v[j] - last_end_.sums.v[j]);

@@ -47,26 +47,26 @@ DriveQualitySetup drive_quality_setup(const Scenario& scenario);
 // The figures; NaN where null, with the reason in null_reasons under the metric's key.
 struct DriveQuality {
   double steady_from = kNoValue, steady_until = kNoValue;  // the window asked for [s]
-  double electrical_periods = kNoValue;      // whole periods of the flux angle used
-  double fundamental_frequency = kNoValue;   // f1 [Hz]
-  double modulation_index = kNoValue;        // v1 / (V_link / 2), V_link = 3/2 eq (9)'s Vdc
-  double steady_switching_hz = kNoValue;     // device switching frequency in the window [Hz]
-  double pulse_number = kNoValue;            // steady_switching_hz / f1
-  double fundamental_current = kNoValue;     // I_1, phase rms [A]
-  double phase_current_rms = kNoValue;       // I_rms, phase rms [A]
-  double harmonic_current = kNoValue;        // I_h = sqrt(I_rms^2 - I_1^2) [A]
-  double current_thd = kNoValue;             // I_h / I_1 [%]
-  double current_tdd = kNoValue;             // I_h / I_rated [%]
-  double rated_current = kNoValue;           // I_rated, phase rms [A]
-  double stator_copper_loss = kNoValue;      // mean over the window [W]
+  double electrical_periods = kNoValue;                    // whole periods of the flux angle used
+  double fundamental_frequency = kNoValue;                 // f1 [Hz]
+  double modulation_index = kNoValue;     // v1 / (V_link / 2), V_link = 3/2 eq (9)'s Vdc
+  double steady_switching_hz = kNoValue;  // device switching frequency in the window [Hz]
+  double pulse_number = kNoValue;         // steady_switching_hz / f1
+  double fundamental_current = kNoValue;  // I_1, phase rms [A]
+  double phase_current_rms = kNoValue;    // I_rms, phase rms [A]
+  double harmonic_current = kNoValue;     // I_h = sqrt(I_rms^2 - I_1^2) [A]
+  double current_thd = kNoValue;          // I_h / I_1 [%]
+  double current_tdd = kNoValue;          // I_h / I_rated [%]
+  double rated_current = kNoValue;        // I_rated, phase rms [A]
+  double stator_copper_loss = kNoValue;   // mean over the window [W]
   double stator_copper_fundamental = kNoValue;
   double stator_copper_harmonic = kNoValue;
   double secondary_copper_loss = kNoValue;
   double secondary_copper_fundamental = kNoValue;
   double secondary_copper_harmonic = kNoValue;
-  double harmonic_copper_loss = kNoValue;  // stator + secondary harmonic parts [W]
-  double inverter_loss = kNoValue;         // switching + conduction [W]
-  double total_loss = kNoValue;            // machine + inverter losses [W]
+  double harmonic_copper_loss = kNoValue;     // stator + secondary harmonic parts [W]
+  double inverter_loss = kNoValue;            // switching + conduction [W]
+  double total_loss = kNoValue;               // machine + inverter losses [W]
   double mechanical_output_power = kNoValue;  // force x speed less friction: to the load [W]
   double efficiency = kNoValue;               // output / (output + total loss) [%]
   double min_speed = kNoValue;                // lowest speed at any point of the run
@@ -118,16 +118,16 @@ class DriveQualityAccumulator final : public PlantPointSink {
   Sums segment_{};
   double segment_speed_integral_ = 0;
   // Window.
-  bool started_ = false;        // the first segment end in the window has been seen
-  bool ended_ = false;          // a segment end beyond the window has been seen
-  double origin_t_ = 0;         // the window's first segment end [s]
-  Mark last_end_{};             // the last segment end in the window (angle from the origin)
-  Sums total_{};                // cumulative from the origin
+  bool started_ = false;            // the first segment end in the window has been seen
+  bool ended_ = false;              // a segment end beyond the window has been seen
+  double origin_t_ = 0;             // the window's first segment end [s]
+  Mark last_end_{};                 // the last segment end in the window (angle from the origin)
+  Sums total_{};                    // cumulative from the origin
   double flux_x_ = 0, flux_y_ = 0;  // flux at the last segment end [Wb]
   Mark last_crossing_{};            // the last crossing of a multiple of 2 pi, if any
   long revolutions_ = 0;            // that multiple (signed); 0: none yet
-  double window_periods_ = 0;    // control periods in the window [s]
-  long window_transitions_ = 0;  // their leg transitions
+  double window_periods_ = 0;       // control periods in the window [s]
+  long window_transitions_ = 0;     // their leg transitions
   EnergyLedger window_energy_{};
 };
 

@@ -13,18 +13,18 @@
 namespace enmpc::sim {
 
 struct Metrics {
-  double simulated_time = 0;           // [s]
-  double transitions_per_s = 0;        // leg position changes summed over the 3 legs, per second
-  double state_changes_per_s = 0;      // switch-state changes per second (any number of legs)
-  double device_switching_hz = 0;      // on-off cycles per second of one device, on average
-  double rms_speed_error = 0;          // after the reference stops changing [m/s]
-  double max_speed_error = 0;          // after the reference stops changing [m/s]
-  double evaluation_start = 0;         // where the two errors above start [s]
-  double settle_band = 0;              // half-width of the settling band [m/s]
-  double settling_time_start = 0;      // [s] from t = 0; NaN (kNever) if never settled
-  double settling_time_load = 0;       // [s] after the first load step; NaN if never; 0 if no step
-  double max_flux = 0;                 // [Wb]
-  double max_current = 0;              // [A]
+  double simulated_time = 0;       // [s]
+  double transitions_per_s = 0;    // leg position changes summed over the 3 legs, per second
+  double state_changes_per_s = 0;  // switch-state changes per second (any number of legs)
+  double device_switching_hz = 0;  // on-off cycles per second of one device, on average
+  double rms_speed_error = 0;      // after the reference stops changing [m/s]
+  double max_speed_error = 0;      // after the reference stops changing [m/s]
+  double evaluation_start = 0;     // where the two errors above start [s]
+  double settle_band = 0;          // half-width of the settling band [m/s]
+  double settling_time_start = 0;  // [s] from t = 0; NaN (kNever) if never settled
+  double settling_time_load = 0;   // [s] after the first load step; NaN if never; 0 if no step
+  double max_flux = 0;             // [Wb]
+  double max_current = 0;          // [A]
   // Largest |v_np| of a converter with a neutral point [V]; NaN (null) without one.
   double max_neutral_point_voltage = std::numeric_limits<double>::quiet_NaN();
   double max_flux_estimate_error = 0;  // largest |lambda_r estimate - true lambda_r| [Wb]

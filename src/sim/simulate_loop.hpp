@@ -12,13 +12,27 @@
 
 namespace enmpc::sim {
 
+// Every plant point to the drive-quality figures and to the trace sink's, if it wants them.
+class PointTee final : public PlantPointSink {
+ public:
+  PointTee(PlantPointSink* first, PlantPointSink* second) : first_(first), second_(second) {}
+  void point(const PlantPoint& p) override {
+    first_->point(p);
+    if (second_) second_->point(p);
+  }
+
+ private:
+  PlantPointSink *first_, *second_;
+};
+
 template <Machine M, Converter C>
 SimulationResult simulate_loop(ClosedLoop<M, C>& loop, const Scenario& scenario, TraceSink* sink) {
   const long steps = step_count(scenario);
   SimulationResult result;
   StatisticsAccumulator statistics(scenario);
   DriveQualityAccumulator quality(drive_quality_setup(scenario));
-  loop.set_point_sink(&quality);
+  PointTee points(&quality, sink ? sink->plant_points() : nullptr);
+  loop.set_point_sink(&points);
   for (long k = 0; k < steps; ++k) {
     const auto started = std::chrono::steady_clock::now();
     loop.decide();

@@ -15,7 +15,7 @@ struct SimulationResult {
   // The figures of docs/metrics.md, accumulated row by row (the rows themselves went to the
   // sink, if any: memory does not grow with the duration).
   RunStatistics statistics;
-  DriveQuality drive_quality;  // over the steady window, from every plant sub-step point
+  DriveQuality drive_quality;       // over the steady window, from every plant sub-step point
   long leg_transitions = 0;         // sum over the 3 legs of position changes (Table 1 count)
   long state_changes = 0;           // periods whose switch state differs from the previous one
   double peak_flux = 0.0;           // largest |lambda_r| at any plant sub-step [Wb]

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "enmpc/model/lim_state.hpp"
+#include "plant_point.hpp"
 
 namespace enmpc::sim {
 
@@ -31,6 +32,8 @@ class TraceSink {
  public:
   virtual ~TraceSink() = default;
   virtual void row(const TraceRow& row) = 0;
+  // A sink that also wants every plant sub-step point (plant_point.hpp) returns where they go.
+  virtual PlantPointSink* plant_points() { return nullptr; }
 };
 
 // Keeps every row in memory: for tests and short runs only (memory grows with duration).
