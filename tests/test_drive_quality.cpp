@@ -82,8 +82,8 @@ DriveQualitySetup window(double from, double until) {
 }
 
 std::string reason_of(const DriveQuality& q, const std::string& key) {
-  for (const auto& [k, why] : q.null_reasons)
-    if (k == key) return why;
+  for (const NullReason& r : q.null_reasons)
+    if (r.key == key) return *r.why;
   return {};
 }
 
@@ -114,7 +114,7 @@ TEST(DriveQuality, KnownHarmonicsGiveTheirPhaseRmsAndCopperSplit) {
   harmonic_drive().feed(q);
   const DriveQuality r = q.finish();
   EXPECT_TRUE(r.null_reasons.empty())
-      << r.null_reasons.front().first << ": " << r.null_reasons.front().second;
+      << r.null_reasons.front().key << ": " << *r.null_reasons.front().why;
   const double tol = 1e-5;  // relative
   EXPECT_EQ(r.electrical_periods, 10);
   EXPECT_NEAR(r.fundamental_frequency, 20, 20 * tol);

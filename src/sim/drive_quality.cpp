@@ -155,20 +155,23 @@ void DriveQualityAccumulator::period(double t, double period, int transitions,
 
 DriveQuality DriveQualityAccumulator::finish() const {
   DriveQuality q;
+  q.null_reasons.reserve(32);  // one allocation for every reason the figures can have
   q.steady_from = setup_.steady_from;
   q.steady_until = setup_.steady_until;
   q.rated_current = setup_.rated_current;
-  auto null = [&](double DriveQuality::*field, const char* key, const std::string& why) {
+  auto shared = [](std::string why) { return std::make_shared<const std::string>(std::move(why)); };
+  auto null = [&](double DriveQuality::*field, const char* key,
+                  const std::shared_ptr<const std::string>& why) {
     q.*field = kNoValue;
-    q.null_reasons.emplace_back(key, why);
+    q.null_reasons.push_back({key, why});
   };
   if (any_point_) {
     q.min_speed = min_speed_;
     q.max_reverse_excursion = max_reverse_;
   } else {
-    null(&DriveQuality::min_speed, "min_speed", "the run produced no plant state");
-    null(&DriveQuality::max_reverse_excursion, "max_reverse_excursion",
-         "the run produced no plant state");
+    const auto none = shared("the run produced no plant state");
+    null(&DriveQuality::min_speed, "min_speed", none);
+    null(&DriveQuality::max_reverse_excursion, "max_reverse_excursion", none);
   }
 
   // One reason for every steady-state figure.
@@ -216,7 +219,8 @@ DriveQuality DriveQualityAccumulator::finish() const {
       {&DriveQuality::efficiency, "efficiency"},
   };
   if (!why.empty()) {
-    for (const auto& [field, key] : kSteady) null(field, key, why);
+    const auto reason = shared(why);
+    for (const auto& [field, key] : kSteady) null(field, key, reason);
     return q;
   }
 
@@ -237,22 +241,21 @@ DriveQuality DriveQualityAccumulator::finish() const {
   if (q.fundamental_current > 0) {
     q.current_thd = 100 * q.harmonic_current / q.fundamental_current;
   } else {
-    null(&DriveQuality::current_thd, "current_thd", "no fundamental current");
+    null(&DriveQuality::current_thd, "current_thd", shared("no fundamental current"));
   }
   if (setup_.rated_current > 0) {
     q.current_tdd = 100 * q.harmonic_current / setup_.rated_current;
   } else {
-    null(&DriveQuality::current_tdd, "current_tdd", "the machine has no rated current");
+    null(&DriveQuality::current_tdd, "current_tdd", shared("the machine has no rated current"));
   }
   if (window_periods_ > 0) {
     // One on-off cycle of a device per two transitions of its leg (docs/metrics.md).
     q.steady_switching_hz = static_cast<double>(window_transitions_) / 3.0 / 2.0 / window_periods_;
     q.pulse_number = q.steady_switching_hz / q.fundamental_frequency;
   } else {
-    null(&DriveQuality::steady_switching_hz, "steady_switching_hz",
-         "no control period lies inside the steady window");
-    null(&DriveQuality::pulse_number, "pulse_number",
-         "no control period lies inside the steady window");
+    const auto none = shared("no control period lies inside the steady window");
+    null(&DriveQuality::steady_switching_hz, "steady_switching_hz", none);
+    null(&DriveQuality::pulse_number, "pulse_number", none);
   }
 
   // Losses: the ledger's means over the window's control periods, the copper split by the
@@ -272,13 +275,14 @@ DriveQuality DriveQualityAccumulator::finish() const {
       {&DriveQuality::efficiency, "efficiency"},
   };
   if (!(window_periods_ > 0)) {
-    for (const auto& [field, key] : kLosses)
-      null(field, key, "no control period lies inside the steady window");
+    const auto none = shared("no control period lies inside the steady window");
+    for (const auto& [field, key] : kLosses) null(field, key, none);
     return q;
   }
   if (e.dc_input == 0 && e.stator_copper == 0 && e.mechanical_output == 0) {
-    for (const auto& [field, key] : kLosses)
-      null(field, key, "the run's models report no energy flows (the energy ledger is empty)");
+    const auto none =
+        shared("the run's models report no energy flows (the energy ledger is empty)");
+    for (const auto& [field, key] : kLosses) null(field, key, none);
     return q;
   }
   const double Tw = window_periods_;
@@ -293,14 +297,14 @@ DriveQuality DriveQualityAccumulator::finish() const {
     q.secondary_copper_fundamental = q.secondary_copper_loss - q.secondary_copper_harmonic;
     q.harmonic_copper_loss = q.stator_copper_harmonic + q.secondary_copper_harmonic;
   } else {
-    const std::string none = "the machine reports no secondary current";
+    const auto none = shared("the machine reports no secondary current");
     null(&DriveQuality::secondary_copper_fundamental, "secondary_copper_fundamental", none);
     null(&DriveQuality::secondary_copper_harmonic, "secondary_copper_harmonic", none);
     if (q.secondary_copper_loss == 0) {
       q.harmonic_copper_loss = q.stator_copper_harmonic;  // no secondary, no secondary loss
     } else {
       null(&DriveQuality::harmonic_copper_loss, "harmonic_copper_loss",
-           "secondary copper loss without a secondary current to split it by");
+           shared("secondary copper loss without a secondary current to split it by"));
     }
   }
   q.inverter_loss = e.inverter_loss() / Tw;
@@ -310,7 +314,7 @@ DriveQuality DriveQualityAccumulator::finish() const {
     q.efficiency = 100 * q.mechanical_output_power / (q.mechanical_output_power + q.total_loss);
   } else {
     null(&DriveQuality::efficiency, "efficiency",
-         "no mechanical output power (the load takes none: braking or standstill)");
+         shared("no mechanical output power (the load takes none: braking or standstill)"));
   }
   return q;
 }

@@ -17,7 +17,9 @@
 
 #include <cstddef>
 #include <limits>
+#include <memory>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -28,6 +30,13 @@
 namespace enmpc::sim {
 
 inline constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
+
+// Why a metric is null: its key (a literal of the metric table) and the reason, shared by the
+// keys one cause nulls together (copied without allocating).
+struct NullReason {
+  std::string_view key;
+  std::shared_ptr<const std::string> why;
+};
 
 // What the accumulator needs to know of the run.
 struct DriveQualitySetup {
@@ -71,7 +80,7 @@ struct DriveQuality {
   double efficiency = kNoValue;               // output / (output + total loss) [%]
   double min_speed = kNoValue;                // lowest speed at any point of the run
   double max_reverse_excursion = kNoValue;    // furthest position behind the start, >= 0
-  std::vector<std::pair<std::string, std::string>> null_reasons;  // (metric key, why)
+  std::vector<NullReason> null_reasons;
 };
 
 class DriveQualityAccumulator final : public PlantPointSink {

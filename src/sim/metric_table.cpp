@@ -407,8 +407,8 @@ std::string null_reason(const MetricRow& row, const Metrics& metrics) {
   const MetricValue value = metric_value(row, metrics);
   const double* x = std::get_if<double>(&value);
   if (x == nullptr || !std::isnan(*x)) return {};
-  for (const auto& [key, why] : metrics.null_reasons)
-    if (key == row.key) return why;
+  for (const NullReason& r : metrics.null_reasons)
+    if (r.key == row.key && r.why) return *r.why;
   return row.null_reason.empty() ? std::string("not computed") : std::string(row.null_reason);
 }
 

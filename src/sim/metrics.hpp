@@ -4,9 +4,11 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
+#include "drive_quality.hpp"
 #include "scenario.hpp"
 #include "simulation.hpp"
 
@@ -76,7 +78,7 @@ struct Metrics {
   // Reserved: harmonic_current over the optimal pulse pattern's at the run's m and f1.
   // (metric key, why it is null) for the keys above that are; a null key without an entry
   // takes its metric row's null_reason (metric_table.hpp).
-  std::vector<std::pair<std::string, std::string>> null_reasons;
+  std::vector<NullReason> null_reasons;
   double largest_speed_error = 0;  // max |v - w| over the whole run, ramp included [m/s]
   // False when the inverter never switched although the speed error left the settling band:
   // the controller did nothing (Ts too short, Vdc or the limits out of reach), so the figures
