@@ -89,7 +89,7 @@ void DriveQualityAccumulator::point(const PlantPoint& p) {
   if (ended_) return;
   if (started_) {
     // The point in the flux frame: d along the flux (cos = lambda_alpha/|lambda|).
-    const double flux = std::hypot(p.flux.alpha, p.flux.beta);
+    const double flux = std::sqrt(p.flux.alpha * p.flux.alpha + p.flux.beta * p.flux.beta);
     const double c = flux > 0 ? p.flux.alpha / flux : 1.0, s = flux > 0 ? p.flux.beta / flux : 0.0;
     const AlphaBeta<double>& i = p.primary_current;
     const AlphaBeta<double>& i2 = p.secondary_current;
