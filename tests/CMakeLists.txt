@@ -141,6 +141,7 @@ target_compile_definitions(test_golden PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:e
   ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_golden enmpc)
 enmpc_add_test(test_percentile test_percentile.cpp)
+enmpc_add_test(test_drive_quality test_drive_quality.cpp)
 enmpc_add_test(test_integral_error test_integral_error.cpp)
 enmpc_add_test(test_plugins test_plugins.cpp)
 target_compile_definitions(test_plugins PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
@@ -169,3 +170,17 @@ enmpc_add_test(test_opp test_opp.cpp)
 enmpc_add_test(test_opp_cli test_opp_cli.cpp)
 target_compile_definitions(test_opp_cli PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>")
 add_dependencies(test_opp_cli enmpc)
+# Every plant sub-step point of one run as CSV, for the independent FFT reference of the
+# harmonic current (tools/harmonic_reference.py), run as a test where Debian's numpy is.
+add_executable(plant_points plant_points.cpp)
+target_link_libraries(plant_points PRIVATE enmpc::sim)
+if(EXISTS /usr/bin/python3)
+  execute_process(COMMAND /usr/bin/python3 -c "import numpy" RESULT_VARIABLE enmpc_no_numpy
+    OUTPUT_QUIET ERROR_QUIET)
+  if(enmpc_no_numpy EQUAL 0)
+    add_test(NAME harmonic_reference
+      COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/harmonic_reference.py
+        --points-tool $<TARGET_FILE:plant_points> --check 0.03)
+    set_tests_properties(harmonic_reference PROPERTIES TIMEOUT 600)
+  endif()
+endif()
