@@ -76,6 +76,7 @@ DriveQualitySetup window(double from, double until) {
   s.steady_from = from;
   s.steady_until = until;
   s.rated_current = 14.2;
+  s.harmonic_inductance = 7.9e-3;  // about sigma Ls of Table 2 [H]
   s.vdc = 400;
   s.settle_band = 0.003;
   return s;

@@ -177,8 +177,12 @@ SteadyRun run_steady(Params p, const char* label) {
   sim::LimClosedLoop loop(LimMachine<double>(LimParameters<double>{}),
                           TwoLevelConverter<double>({s.vdc}), std::move(adapter), s);
   CopperLoss sink(0.5);
-  loop.set_point_sink(&sink);
-  sim::TraceRecorder rows;
+  // simulate_loop hands the plant points to the trace sink's plant_points().
+  struct Rows : sim::TraceRecorder {
+    sim::PlantPointSink* points = nullptr;
+    sim::PlantPointSink* plant_points() override { return points; }
+  } rows;
+  rows.points = &sink;
   const sim::SimulationResult r = sim::simulate_loop(loop, s, &rows);
   EXPECT_FALSE(r.failed) << r.failure;
   EXPECT_EQ(core.faults, 0);

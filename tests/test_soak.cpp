@@ -106,9 +106,12 @@ void soak_with(FluxEstimatorKind estimator, bool tracks, double rms_bound, doubl
   ASSERT_EQ(sink.rows, 600000);
   ASSERT_EQ(result.statistics.steps, 600000);
   // All the run's heap is setup (the rows stream to the sink): no more allocations and no
-  // more bytes than a 6 s run, and less than 2 MB in all.
-  EXPECT_EQ(heap.allocations, short_heap.allocations);
-  EXPECT_EQ(heap.bytes, short_heap.bytes);
+  // more bytes than a 6 s run but its result's strings, and less than 2 MB in all.
+  // The two runs' results may differ by a few strings (a metric null in one with its reason,
+  // summary.json's null_reasons); anything per step or per second would be thousands.
+  constexpr std::size_t kResultAllocations = 64, kResultBytes = 64u << 10;
+  EXPECT_LE(heap.allocations, short_heap.allocations + kResultAllocations);
+  EXPECT_LE(heap.bytes, short_heap.bytes + kResultBytes);
   EXPECT_LE(heap.bytes, 2u << 20);
   const SoakFigures f = sink.figures();
   std::printf(

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "error_quadrature.hpp"
+#include "opp/opp_bound.hpp"
 #include "plugin_registry.hpp"
 
 namespace enmpc::sim {
@@ -38,6 +39,7 @@ DriveQualitySetup drive_quality_setup(const Scenario& s) {
   setup.steady_until = w.until;
   const MachineEntry* machine = find_machine(s.machine.type);
   setup.rated_current = machine ? machine->rated_current(s) : kNoValue;
+  setup.harmonic_inductance = machine ? machine->harmonic_inductance(s) : kNoValue;
   setup.vdc = s.vdc;
   setup.settle_band = s.settle_band;
   if (!(w.from < w.until)) {
@@ -206,6 +208,8 @@ DriveQuality DriveQualityAccumulator::finish() const {
       {&DriveQuality::harmonic_current, "harmonic_current"},
       {&DriveQuality::current_thd, "current_thd"},
       {&DriveQuality::current_tdd, "current_tdd"},
+      {&DriveQuality::harmonic_current_opp, "harmonic_current_opp"},
+      {&DriveQuality::harmonic_current_vs_opp, "harmonic_current_vs_opp"},
       {&DriveQuality::stator_copper_loss, "stator_copper_loss"},
       {&DriveQuality::stator_copper_fundamental, "stator_copper_fundamental"},
       {&DriveQuality::stator_copper_harmonic, "stator_copper_harmonic"},
@@ -256,6 +260,25 @@ DriveQuality DriveQualityAccumulator::finish() const {
     const auto none = shared("no control period lies inside the steady window");
     null(&DriveQuality::steady_switching_hz, "steady_switching_hz", none);
     null(&DriveQuality::pulse_number, "pulse_number", none);
+  }
+  // The physical floor at this run's m, f1 and N through the machine's leakage (docs/opp.md):
+  // harmonic_current_opp is the optimal pulse pattern's harmonic current, the ratio how far
+  // above it the run is. The link the patterns switch is the physical one, 3/2 Vdc.
+  {
+    const double omega1 = 2 * std::numbers::pi * q.fundamental_frequency;
+    const double bound = opp::opp_harmonic_current(
+        q.modulation_index, q.pulse_number, 1.5 * setup_.vdc, omega1, setup_.harmonic_inductance);
+    if (std::isfinite(bound) && bound > 0) {
+      q.harmonic_current_opp = bound;
+      q.harmonic_current_vs_opp = q.harmonic_current / bound;
+    } else {
+      std::string domain = opp::flux_bound_domain_error(false, q.modulation_index, q.pulse_number);
+      const auto none = shared(
+          domain.empty() ? std::string("the machine has no leakage inductance for the OPP floor")
+                         : "no optimal-pulse-pattern floor here: " + domain);
+      null(&DriveQuality::harmonic_current_opp, "harmonic_current_opp", none);
+      null(&DriveQuality::harmonic_current_vs_opp, "harmonic_current_vs_opp", none);
+    }
   }
 
   // Losses: the ledger's means over the window's control periods, the copper split by the

@@ -44,9 +44,10 @@ struct DriveQualitySetup {
   // "" or why the window cannot be steady whatever the run does (empty; the reference or the
   // load changes inside it): every steady-state figure is then null with this reason.
   std::string window_reason;
-  double rated_current = 0;  // phase rms [A] (the machine plug-in's)
-  double vdc = 0;            // eq (9)'s Vdc, the active-vector amplitude [V]
-  double settle_band = 0;    // the speed error's window mean must stay within +- this [m/s]
+  double rated_current = 0;        // phase rms [A] (the machine plug-in's)
+  double harmonic_inductance = 0;  // the machine's leakage for the OPP floor [H]
+  double vdc = 0;                  // eq (9)'s Vdc, the active-vector amplitude [V]
+  double settle_band = 0;          // the speed error's window mean must stay within +- this [m/s]
 };
 
 // The setup of a validated scenario: its steady window (steady_window()), the nominal
@@ -58,16 +59,18 @@ struct DriveQuality {
   double steady_from = kNoValue, steady_until = kNoValue;  // the window asked for [s]
   double electrical_periods = kNoValue;                    // whole periods of the flux angle used
   double fundamental_frequency = kNoValue;                 // f1 [Hz]
-  double modulation_index = kNoValue;     // v1 / (V_link / 2), V_link = 3/2 eq (9)'s Vdc
-  double steady_switching_hz = kNoValue;  // device switching frequency in the window [Hz]
-  double pulse_number = kNoValue;         // steady_switching_hz / f1
-  double fundamental_current = kNoValue;  // I_1, phase rms [A]
-  double phase_current_rms = kNoValue;    // I_rms, phase rms [A]
-  double harmonic_current = kNoValue;     // I_h = sqrt(I_rms^2 - I_1^2) [A]
-  double current_thd = kNoValue;          // I_h / I_1 [%]
-  double current_tdd = kNoValue;          // I_h / I_rated [%]
-  double rated_current = kNoValue;        // I_rated, phase rms [A]
-  double stator_copper_loss = kNoValue;   // mean over the window [W]
+  double modulation_index = kNoValue;         // v1 / (V_link / 2), V_link = 3/2 eq (9)'s Vdc
+  double steady_switching_hz = kNoValue;      // device switching frequency in the window [Hz]
+  double pulse_number = kNoValue;             // steady_switching_hz / f1
+  double fundamental_current = kNoValue;      // I_1, phase rms [A]
+  double phase_current_rms = kNoValue;        // I_rms, phase rms [A]
+  double harmonic_current = kNoValue;         // I_h = sqrt(I_rms^2 - I_1^2) [A]
+  double current_thd = kNoValue;              // I_h / I_1 [%]
+  double current_tdd = kNoValue;              // I_h / I_rated [%]
+  double rated_current = kNoValue;            // I_rated, phase rms [A]
+  double harmonic_current_opp = kNoValue;     // the OPP floor's I_h at m, f1, N [A]
+  double harmonic_current_vs_opp = kNoValue;  // harmonic_current / harmonic_current_opp
+  double stator_copper_loss = kNoValue;       // mean over the window [W]
   double stator_copper_fundamental = kNoValue;
   double stator_copper_harmonic = kNoValue;
   double secondary_copper_loss = kNoValue;

@@ -383,8 +383,21 @@ constexpr MetricRow kMetrics[] = {
      .field = &Metrics::max_reverse_excursion,
      .may_be_null = true,
      .lower_is_better = true},
-    // Reserved for harmonic_current_vs_opp: I_h over the optimal pulse pattern's at the run's
-    // modulation_index, fundamental_frequency and machine leakage.
+    {.key = "harmonic_current_opp",
+     .unit = "A",
+     .help = "the optimal pulse pattern's harmonic current at the run's modulation_index, "
+             "fundamental_frequency and pulse_number through the machine's leakage (docs/opp.md)",
+     .field = &Metrics::harmonic_current_opp,
+     .may_be_null = true},
+    {.key = "harmonic_current_vs_opp",
+     .unit = "-",
+     .help = "harmonic_current / harmonic_current_opp: how far above the physical floor",
+     .field = &Metrics::harmonic_current_vs_opp,
+     .may_be_null = true,
+     .in_comparison = true,
+     .markdown_heading = "I_h / OPP",
+     .markdown_decimals = 2,
+     .lower_is_better = true},
 };
 
 }  // namespace

@@ -62,6 +62,8 @@ Metrics compute_metrics(const Scenario& scenario, const SimulationResult& result
   m.current_thd = q.current_thd;
   m.current_tdd = q.current_tdd;
   m.rated_current = q.rated_current;
+  m.harmonic_current_opp = q.harmonic_current_opp;
+  m.harmonic_current_vs_opp = q.harmonic_current_vs_opp;
   m.stator_copper_loss = q.stator_copper_loss;
   m.stator_copper_fundamental = q.stator_copper_fundamental;
   m.stator_copper_harmonic = q.stator_copper_harmonic;

@@ -75,7 +75,10 @@ struct Metrics {
   double efficiency = std::numeric_limits<double>::quiet_NaN();
   double min_speed = std::numeric_limits<double>::quiet_NaN();
   double max_reverse_excursion = std::numeric_limits<double>::quiet_NaN();
-  // Reserved: harmonic_current over the optimal pulse pattern's at the run's m and f1.
+  // The optimal pulse pattern's harmonic current at the run's m, f1 and N [A], and
+  // harmonic_current over it (docs/opp.md).
+  double harmonic_current_opp = std::numeric_limits<double>::quiet_NaN();
+  double harmonic_current_vs_opp = std::numeric_limits<double>::quiet_NaN();
   // (metric key, why it is null) for the keys above that are; a null key without an entry
   // takes its metric row's null_reason (metric_table.hpp).
   std::vector<NullReason> null_reasons;

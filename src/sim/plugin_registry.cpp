@@ -33,12 +33,16 @@ constexpr MachineEntry machine_entry() {
           [](const Scenario& s) { return P::parameters_json(s.machine, plant_parameters<P>(s)); },
           [](const Scenario& s) { return P::parameters_json(s.machine, nominal_parameters<P>(s)); },
           P::experiment,
-          [](const Scenario& s) { return P::rated_current(nominal_parameters<P>(s)); }};
+          [](const Scenario& s) { return P::rated_current(nominal_parameters<P>(s)); },
+          [](const Scenario& s) { return P::harmonic_inductance(nominal_parameters<P>(s)); }};
 }
 
 template <ConverterPlugin P>
 constexpr ConverterEntry converter_entry() {
-  return {P::kType, P::kDescription, HasNeutralPoint<typename P::Model>, P::settings(),
+  return {P::kType,
+          P::kDescription,
+          HasNeutralPoint<typename P::Model>,
+          P::settings(),
           [](const Scenario& s) -> std::string {
             if (std::string e = P::check(P::parameters(s)); !e.empty())
               return fmt::format("converter {}: {}", P::kType, e);

@@ -34,6 +34,9 @@ struct MachineEntry {
   void (*experiment)(Scenario&);
   // The nominal machine's rated current, phase rms [A]: the base of current_tdd.
   double (*rated_current)(const Scenario&);
+  // The nominal machine's leakage that the harmonic voltages drive current through [H]: the
+  // inductance of the optimal-pulse-pattern floor (sim/opp/opp_bound.hpp).
+  double (*harmonic_inductance)(const Scenario&);
 };
 
 struct ConverterEntry {

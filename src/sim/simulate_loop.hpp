@@ -33,6 +33,7 @@ SimulationResult simulate_loop(ClosedLoop<M, C>& loop, const Scenario& scenario,
   DriveQualityAccumulator quality(drive_quality_setup(scenario));
   PointTee points(&quality, sink ? sink->plant_points() : nullptr);
   loop.set_point_sink(&points);
+  loop.set_energy_accounting(true);  // the losses of the drive-quality figures
   for (long k = 0; k < steps; ++k) {
     const auto started = std::chrono::steady_clock::now();
     loop.decide();

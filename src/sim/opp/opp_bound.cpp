@@ -77,8 +77,10 @@ std::string flux_bound_domain_error(bool svpwm, double m, double n) {
   return "";
 }
 
-double opp_harmonic_flux(double m, double n) {
-  if (!flux_bound_domain_error(false, m, n).empty()) return kNaN;
+namespace {
+
+// The committed table alone (see opp_harmonic_flux).
+double table_harmonic_flux(double m, double n) {
   const FloorTable& t = floor_table();
   const std::size_t most = t.sigma.size();
   const double largest = pulse_number(static_cast<int>(most));
@@ -87,6 +89,17 @@ double opp_harmonic_flux(double m, double n) {
   const double n0 = pulse_number(static_cast<int>(d));
   if (n == n0) return at_m(t, d, m);
   return power_law(n, n0, at_m(t, d, m), n0 + 2, at_m(t, d + 1, m));
+}
+
+}  // namespace
+
+double opp_harmonic_flux(double m, double n) {
+  if (!flux_bound_domain_error(false, m, n).empty()) return kNaN;
+  const double table = table_harmonic_flux(m, n);
+  // Ideal SVPWM is a pattern of the same pulse number too: where the table's multi-start found
+  // nothing better (large N at low m, docs/opp.md) the floor is SVPWM's, never above it.
+  const double svpwm = svpwm_harmonic_flux(m, n);
+  return std::isfinite(svpwm) ? std::min(table, svpwm) : table;
 }
 
 double svpwm_harmonic_flux(double m, double n) {

@@ -8,7 +8,8 @@
 
 namespace enmpc::sim::opp {
 
-// σ_OPP(m, N): the committed table (opp_table.hpp) taken as a floor over d (a pattern allowed
+// σ_OPP(m, N): the committed table (opp_table.hpp), never above ideal SVPWM at the same N (a
+// floor: where the multi-start found nothing better SVPWM is the best pattern known), taken as a floor over d (a pattern allowed
 // more switchings may repeat one with fewer), linear in m between its grid points and a power
 // law in N between neighbouring pulse numbers 2d + 1 (log σ linear in log N), σ ∝ 1/N above the
 // table's largest pulse number. Domain: the table's first m ≤ m ≤ 4/π, N ≥ 3.

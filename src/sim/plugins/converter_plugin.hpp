@@ -28,7 +28,9 @@ concept ConverterPlugin = requires(const Scenario& s, const typename P::Paramete
   { P::check(p) } -> std::same_as<std::string>;
   { P::parameters_json(p) } -> std::same_as<nlohmann::json>;
   // The converter's own state by name (empty for a stiff dc link).
-  { P::state_values(typename P::Model::State{}) } -> std::same_as<std::vector<std::pair<std::string, double>>>;
+  {
+    P::state_values(typename P::Model::State{})
+    } -> std::same_as<std::vector<std::pair<std::string, double>>>;
 };
 
 }  // namespace enmpc::sim

@@ -16,29 +16,32 @@ struct InductionPlugin {
   static constexpr MachineUnits kUnits = kRotaryUnits;
   using Parameters = InductionParameters<double>;
   // The names of the state's entries (Model::State::to_array()), in the machine's units.
-  static constexpr const char* kStateNames[] = {"i_alpha", "i_beta", "lambda_alpha", "lambda_beta", "omega_m"};
+  static constexpr const char* kStateNames[] = {"i_alpha", "i_beta", "lambda_alpha", "lambda_beta",
+                                                "omega_m"};
   using Model = InductionMachine<double>;
 
   static constexpr PluginField<Parameters> kFields[] = {
-      {number_setting("Rs", nullptr, 0, 100, true, false, "ohm", "Stator resistance; default 0.435 (Krause's 3 hp)"),
+      {number_setting("Rs", nullptr, 0, 100, true, false, "ohm",
+                      "Stator resistance; default 0.435 (Krause's 3 hp)"),
        &Parameters::Rs},
       {number_setting("Rr", nullptr, 0, 100, true, false, "ohm",
-                  "Rotor resistance referred to the stator; default 0.816"),
+                      "Rotor resistance referred to the stator; default 0.816"),
        &Parameters::Rr},
       {number_setting("Ls", nullptr, 0, 10, true, false, "H",
-                  "Stator inductance Lls + Lm; default (0.754 + 26.13)/(120 pi)"),
+                      "Stator inductance Lls + Lm; default (0.754 + 26.13)/(120 pi)"),
        &Parameters::Ls},
       {number_setting("Lr", nullptr, 0, 10, true, false, "H",
-                  "Rotor inductance Llr + Lm; default (0.754 + 26.13)/(120 pi)"),
+                      "Rotor inductance Llr + Lm; default (0.754 + 26.13)/(120 pi)"),
        &Parameters::Lr},
-      {number_setting("Lm", nullptr, 0, 10, true, false, "H", "Magnetising inductance; default 26.13/(120 pi)"),
+      {number_setting("Lm", nullptr, 0, 10, true, false, "H",
+                      "Magnetising inductance; default 26.13/(120 pi)"),
        &Parameters::Lm},
       {number_setting("pole_pairs", nullptr, 1, 50, false, true, "-", "Pole pairs p; default 2"),
        &Parameters::pole_pairs},
       {number_setting("J", nullptr, 0, 1e4, true, false, "kg m^2", "Rotor inertia; default 0.089"),
        &Parameters::J},
       {number_setting("B", nullptr, 0, 1e4, false, false, "N m s",
-                  "Viscous friction; default 0 (not given by Krause)"),
+                      "Viscous friction; default 0 (not given by Krause)"),
        &Parameters::B},
   };
   static constexpr auto kSettings = field_settings(kFields);
@@ -54,9 +57,7 @@ struct InductionPlugin {
     return p;
   }
   static Model model(const Parameters& p) { return Model(p); }
-  static std::string check(const Parameters& p) {
-    return message_of(p.validate());
-  }
+  static std::string check(const Parameters& p) { return message_of(p.validate()); }
   static nlohmann::json parameters_json(const PluginSettings&, const Parameters& p) {
     nlohmann::json j = nlohmann::json::object();
     write_fields(p, kFields, j);
@@ -66,6 +67,8 @@ struct InductionPlugin {
   // Krause's 3 hp machine at its rating (220 V line, 60 Hz, 1710 r/min, slip 0.05): the
   // per-phase equivalent circuit of the default parameters draws 8.84 A rms.
   static double rated_current(const Parameters&) { return 8.84; }
+  // The total leakage sigma Ls: the harmonic current's inductance.
+  static double harmonic_inductance(const Parameters& p) { return p.sigma() * p.Ls; }
   // scenarios/machines/induction.toml's experiment: 0 -> 100 rad/s in 0.5 s, load 5 -> 10 N m
   // at 0.7 s, rotor flux limit 0.6 Wb, current limit 30 A (control/induction_tuning.hpp).
   static void experiment(Scenario& s) {

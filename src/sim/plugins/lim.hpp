@@ -19,15 +19,20 @@ struct LimFields {
   }
   using L = LimParameters<double>;
   static constexpr PluginField<Parameters> kFields[] = {
-      field<&L::Rs>(number_setting("Rs", nullptr, 0, 1e3, true, false, "ohm", "Primary resistance Rs")),
-      field<&L::Rr>(number_setting("Rr", nullptr, 0, 1e3, true, false, "ohm", "Secondary resistance Rr")),
-      field<&L::Ls>(number_setting("Ls", nullptr, 0, 10, true, false, "H", "Primary inductance Ls")),
-      field<&L::Lr>(number_setting("Lr", nullptr, 0, 10, true, false, "H", "Secondary inductance Lr")),
-      field<&L::Lm>(number_setting("Lm", nullptr, 0, 10, true, false, "H", "Magnetizing inductance Lm")),
+      field<&L::Rs>(
+          number_setting("Rs", nullptr, 0, 1e3, true, false, "ohm", "Primary resistance Rs")),
+      field<&L::Rr>(
+          number_setting("Rr", nullptr, 0, 1e3, true, false, "ohm", "Secondary resistance Rr")),
+      field<&L::Ls>(
+          number_setting("Ls", nullptr, 0, 10, true, false, "H", "Primary inductance Ls")),
+      field<&L::Lr>(
+          number_setting("Lr", nullptr, 0, 10, true, false, "H", "Secondary inductance Lr")),
+      field<&L::Lm>(
+          number_setting("Lm", nullptr, 0, 10, true, false, "H", "Magnetizing inductance Lm")),
       field<&L::h>(number_setting("h", nullptr, 0, 10, true, false, "m", "Pole pitch h")),
       field<&L::M>(number_setting("M", nullptr, 0, 1e6, true, false, "kg", "Mover mass M")),
       field<&L::D>(number_setting("D", nullptr, 0, 1e6, false, false, "kg/s",
-                              "Viscous friction and iron-loss coefficient D")),
+                                  "Viscous friction and iron-loss coefficient D")),
       field<&L::np>(number_setting("np", nullptr, 1, 100, false, true, "-", "Pole pairs np")),
   };
 };
@@ -39,7 +44,8 @@ inline nlohmann::json lim_parameters_json(const LimParameters<double>& p) {
           {"np", p.np}, {"sigma", p.sigma()}, {"Tr", p.Tr()}, {"kf", p.kf()}};
 }
 
-// The paper's LIM nameplate current, phase rms [A] (Section V: 3-phase, 8-pole, 3 kW, 180 V, 14.2 A).
+// The paper's LIM nameplate current, phase rms [A] (Section V: 3-phase, 8-pole, 3 kW, 180 V, 14.2
+// A).
 inline constexpr double kLimRatedCurrent = 14.2;
 
 struct LimPlugin {
@@ -50,7 +56,8 @@ struct LimPlugin {
   static constexpr MachineUnits kUnits = kLinearUnits;
   using Parameters = LimParameters<double>;
   // The names of the state's entries (Model::State::to_array()), in the machine's units.
-  static constexpr const char* kStateNames[] = {"i_alpha", "i_beta", "lambda_alpha", "lambda_beta", "v"};
+  static constexpr const char* kStateNames[] = {"i_alpha", "i_beta", "lambda_alpha", "lambda_beta",
+                                                "v"};
   using Model = LimMachine<double>;
 
   // Parameters seen as a struct with one LimParameters member: the LIM itself.
@@ -72,13 +79,15 @@ struct LimPlugin {
     return p;
   }
   static Model model(const Parameters& p) { return Model(p); }
-  static std::string check(const Parameters& p) {
-    return message_of(p.validate());
+  static std::string check(const Parameters& p) { return message_of(p.validate()); }
+  static nlohmann::json parameters_json(const PluginSettings&, const Parameters& p) {
+    return lim_parameters_json(p);
   }
-  static nlohmann::json parameters_json(const PluginSettings&, const Parameters& p) { return lim_parameters_json(p); }
   static LimParameters<double> lim_model(const Parameters& p) { return p; }
   // The nameplate's 14.2 A (Section V of the paper: 3 kW, 180 V, 14.2 A), phase rms.
   static double rated_current(const Parameters&) { return kLimRatedCurrent; }
+  // What the harmonic voltages drive the harmonic current through: the total leakage sigma Ls.
+  static double harmonic_inductance(const Parameters& p) { return p.sigma() * p.Ls; }
   static void experiment(Scenario&) {}  // the paper's: Scenario's defaults
 };
 

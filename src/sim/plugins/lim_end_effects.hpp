@@ -16,17 +16,20 @@ struct LimEndEffectsPlugin {
   static constexpr MachineUnits kUnits = kLinearUnits;
   using Parameters = LimEndEffectsParameters<double>;
   // The names of the state's entries (Model::State::to_array()), in the machine's units.
-  static constexpr const char* kStateNames[] = {"i_alpha", "i_beta", "lambda_alpha", "lambda_beta", "v"};
+  static constexpr const char* kStateNames[] = {"i_alpha", "i_beta", "lambda_alpha", "lambda_beta",
+                                                "v"};
   using Model = LimEndEffectsMachine<double>;
 
   using Lim = LimFields<Parameters, &Parameters::lim>;
   static constexpr PluginField<Parameters> kOwnFields[] = {
-      {number_setting("primary_length", nullptr, 0, 100, true, false, "m",
-                  "Primary length l of Duncan's Q = l Rr / ((Lm + Llr) v); default 0.216 = 2 np h"),
+      {number_setting(
+           "primary_length", nullptr, 0, 100, true, false, "m",
+           "Primary length l of Duncan's Q = l Rr / ((Lm + Llr) v); default 0.216 = 2 np h"),
        &Parameters::primary_length},
-      {number_setting("secondary_leakage_share", nullptr, 0, 1, false, false, "-",
-                  "Share of Ls + Lr - 2 Lm that is secondary leakage Llr; default: Lr - Lm (the "
-                  "split of the LIM keys)"),
+      {number_setting(
+           "secondary_leakage_share", nullptr, 0, 1, false, false, "-",
+           "Share of Ls + Lr - 2 Lm that is secondary leakage Llr; default: Lr - Lm (the "
+           "split of the LIM keys)"),
        nullptr, [](Parameters& p, double x) { p.secondary_leakage_share = x; },
        [](const Parameters& p) { return p.secondary_leakage_share.value_or(0.0); }},
   };
@@ -50,9 +53,7 @@ struct LimEndEffectsPlugin {
     return p;
   }
   static Model model(const Parameters& p) { return Model(p); }
-  static std::string check(const Parameters& p) {
-    return message_of(p.validate());
-  }
+  static std::string check(const Parameters& p) { return message_of(p.validate()); }
   static nlohmann::json parameters_json(const PluginSettings&, const Parameters& p) {
     nlohmann::json j = lim_parameters_json(p.lim);
     j["primary_length"] = p.primary_length;
@@ -63,6 +64,7 @@ struct LimEndEffectsPlugin {
   // The controllers' model: the LIM part as it is (the leakage split is the plant's).
   static LimParameters<double> lim_model(const Parameters& p) { return p.lim; }
   static double rated_current(const Parameters&) { return kLimRatedCurrent; }  // the LIM's
+  static double harmonic_inductance(const Parameters& p) { return p.lim.sigma() * p.lim.Ls; }
   static void experiment(Scenario&) {}  // the paper's
 };
 

@@ -34,29 +34,30 @@ inline constexpr Setting kRsScale = number_setting(
     "Plant Rs = scale x the machine's Rs; the controllers keep the machine's (nominal) Rs");
 
 template <class P>
-concept MachinePlugin =
-    requires(const Scenario& s, const typename P::Parameters& p, Scenario& m) {
-      { P::kType } -> std::convertible_to<const char*>;
-      { P::kDescription } -> std::convertible_to<const char*>;
-      { P::kUnits } -> std::convertible_to<MachineUnits>;
-      typename P::Parameters;
-      requires Machine<typename P::Model>;
-      requires std::size(P::kStateNames) == P::Model::State::kSize;
-      // Keys of [machine] and [plant] (with kRsScale besides) and of the choices among them.
-      { P::settings() } -> std::convertible_to<std::span<const Setting>>;
-      // The parameters before any key of the run (a choice among the keys may pick them).
-      { P::defaults(s.machine) } -> std::same_as<typename P::Parameters>;
-      // `table`'s keys (the machine's or the plant's) applied over p.
-      { P::apply(s.machine, p) } -> std::same_as<typename P::Parameters>;
-      { P::scale_rs(p, 1.0) } -> std::same_as<typename P::Parameters>;
-      { P::model(p) } -> std::same_as<typename P::Model>;
-      { P::check(p) } -> std::same_as<std::string>;  // "" or what is not physical
-      // Rated current, phase rms [A] (docs/metrics.md, current_tdd), with its source.
-      { P::rated_current(p) } -> std::same_as<double>;
-      { P::parameters_json(s.machine, p) } -> std::same_as<nlohmann::json>;
-      // The machine's own experiment (reference, load, limits), applied when a run selects it.
-      P::experiment(m);
-    };
+concept MachinePlugin = requires(const Scenario& s, const typename P::Parameters& p, Scenario& m) {
+  { P::kType } -> std::convertible_to<const char*>;
+  { P::kDescription } -> std::convertible_to<const char*>;
+  { P::kUnits } -> std::convertible_to<MachineUnits>;
+  typename P::Parameters;
+  requires Machine<typename P::Model>;
+  requires std::size(P::kStateNames)
+  == P::Model::State::kSize;
+  // Keys of [machine] and [plant] (with kRsScale besides) and of the choices among them.
+  { P::settings() } -> std::convertible_to<std::span<const Setting>>;
+  // The parameters before any key of the run (a choice among the keys may pick them).
+  { P::defaults(s.machine) } -> std::same_as<typename P::Parameters>;
+  // `table`'s keys (the machine's or the plant's) applied over p.
+  { P::apply(s.machine, p) } -> std::same_as<typename P::Parameters>;
+  { P::scale_rs(p, 1.0) } -> std::same_as<typename P::Parameters>;
+  { P::model(p) } -> std::same_as<typename P::Model>;
+  { P::check(p) } -> std::same_as<std::string>;  // "" or what is not physical
+  // Rated current, phase rms [A] (docs/metrics.md, current_tdd), with its source.
+  { P::rated_current(p) } -> std::same_as<double>;
+  { P::harmonic_inductance(p) } -> std::same_as<double>;
+  { P::parameters_json(s.machine, p) } -> std::same_as<nlohmann::json>;
+  // The machine's own experiment (reference, load, limits), applied when a run selects it.
+  P::experiment(m);
+};
 
 // The nominal machine: the plug-in's defaults with the [machine] keys.
 template <MachinePlugin P>

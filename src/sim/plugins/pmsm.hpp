@@ -20,14 +20,19 @@ struct PmsmPlugin {
 
   static constexpr PluginField<Parameters> kFields[] = {
       {number_setting("Rs", nullptr, 0, 100, true, false, "ohm",
-                  "Stator resistance; default per variant (docs/machines.md)"),
+                      "Stator resistance; default per variant (docs/machines.md)"),
        &Parameters::Rs},
-      {number_setting("Ld", nullptr, 0, 10, true, false, "H", "d-axis inductance"), &Parameters::Ld},
-      {number_setting("Lq", nullptr, 0, 10, true, false, "H", "q-axis inductance"), &Parameters::Lq},
-      {number_setting("psi_pm", nullptr, 0, 100, false, false, "Wb", "Magnet flux linkage (peak per phase)"),
+      {number_setting("Ld", nullptr, 0, 10, true, false, "H", "d-axis inductance"),
+       &Parameters::Ld},
+      {number_setting("Lq", nullptr, 0, 10, true, false, "H", "q-axis inductance"),
+       &Parameters::Lq},
+      {number_setting("psi_pm", nullptr, 0, 100, false, false, "Wb",
+                      "Magnet flux linkage (peak per phase)"),
        &Parameters::psi_pm},
-      {number_setting("pole_pairs", nullptr, 1, 50, false, true, "-", "Pole pairs p"), &Parameters::pole_pairs},
-      {number_setting("J", nullptr, 0, 1e4, true, false, "kg m^2", "Rotor inertia"), &Parameters::J},
+      {number_setting("pole_pairs", nullptr, 1, 50, false, true, "-", "Pole pairs p"),
+       &Parameters::pole_pairs},
+      {number_setting("J", nullptr, 0, 1e4, true, false, "kg m^2", "Rotor inertia"),
+       &Parameters::J},
       {number_setting("B", nullptr, 0, 1e4, false, false, "N m s", "Viscous friction; default 0"),
        &Parameters::B},
   };
@@ -67,12 +72,13 @@ struct PmsmPlugin {
   static Model model(const Parameters& p) { return Model(p); }
   // The nominal current of each variant's source, phase rms: the Modelica SM_PermanentMagnetData
   // 100 A rms (surface); GEM's nominal i = 240 A, a dq amplitude, 240/sqrt 2 A rms (interior).
+  // The harmonic current flows through the stator inductances; their mean for an interior
+  // machine (the floor is then an approximation: docs/DRIVE_QUALITY.md).
+  static double harmonic_inductance(const Parameters& p) { return 0.5 * (p.Ld + p.Lq); }
   static double rated_current(const Parameters& p) {
     return p.surface() ? 100.0 : 240.0 / std::numbers::sqrt2;
   }
-  static std::string check(const Parameters& p) {
-    return message_of(p.validate());
-  }
+  static std::string check(const Parameters& p) { return message_of(p.validate()); }
   static nlohmann::json parameters_json(const PluginSettings& machine, const Parameters& p) {
     nlohmann::json j = {{"variant", variant(machine)}};
     write_fields(p, kFields, j);
