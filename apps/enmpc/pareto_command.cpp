@@ -15,6 +15,7 @@
 #include "gnuplot_run.hpp"
 #include "sim/metric_table.hpp"
 #include "sim/one_line.hpp"
+#include "sim/opp/opp_bound.hpp"
 #include "sim/result_folder.hpp"
 #include "sim/sweep_folder.hpp"
 #include "sim/sweep_pareto.hpp"
@@ -218,6 +219,60 @@ struct MetricPointRow {
   double x, y;
 };
 
+// The physical floor drawn beside a harmonic-current figure (docs/DRIVE_QUALITY.md): with the
+// device switching frequency on x and the harmonic current (or its TDD) on y, the optimal
+// pulse pattern's and ideal SVPWM's harmonic current at the sweep's operating point, over the
+// figure's range of f_sw. Each point's own bound I_h / harmonic_current_vs_opp =
+// K sigma_OPP(m, N) gives K = (Vdc/2)(4/pi) / (sqrt 2 omega1 L_sigma) (sim/opp/opp_bound.hpp);
+// the curves take the median K, m and f1 of the points, and y's unit from the median of
+// y / harmonic_current. Empty when the sweep lacks those figures.
+struct ReferenceCurves {
+  std::string opp, svpwm;  // "x\ty" rows
+  double m = 0, f1 = 0;    // the operating point drawn [-], [Hz]
+};
+
+ReferenceCurves reference_curves(const ParetoOptions& o, const Table& t, double x_min,
+                                 double x_max) {
+  ReferenceCurves c;
+  const bool harmonic_y = o.y == "harmonic_current" || o.y == "current_tdd";
+  const bool switching_x = o.x == "steady_switching_hz" || o.x == "device_switching_hz";
+  const int mi = t.col("modulation_index"), ni = t.col("pulse_number"),
+            fi = t.col("fundamental_frequency"), hi = t.col("harmonic_current"),
+            ri = t.col("harmonic_current_vs_opp"), yi = t.col(o.y), si = t.col("status");
+  if (!harmonic_y || !switching_x || mi < 0 || ni < 0 || fi < 0 || hi < 0 || ri < 0 ||
+      !(x_min > 0) || !(x_max > x_min))
+    return c;
+  std::vector<double> ks, ms, f1s, scales;
+  for (const auto& row : t.rows) {
+    if (sim::cell_text(row[si]) != "ok") continue;
+    const auto m = number(row[mi]), n = number(row[ni]), f1 = number(row[fi]), h = number(row[hi]),
+               r = number(row[ri]), y = number(row[yi]);
+    if (!m || !n || !f1 || !h || !r || !y) continue;
+    const double sigma = sim::opp::opp_harmonic_flux(*m, *n);
+    if (!std::isfinite(sigma) || !(sigma > 0) || !(*r > 0) || !std::isfinite(*h) || !(*h > 0))
+      continue;
+    ks.push_back(*h / *r / sigma);
+    ms.push_back(*m);
+    f1s.push_back(*f1);
+    scales.push_back(*y / *h);
+  }
+  if (ks.empty()) return c;
+  const double k = sim::percentile(ks, 0.5), scale = sim::percentile(scales, 0.5);
+  c.m = sim::percentile(ms, 0.5);
+  c.f1 = sim::percentile(f1s, 0.5);
+  c.opp = c.svpwm = "x\ty\n";
+  constexpr int kSamples = 80;
+  for (int i = 0; i <= kSamples; ++i) {
+    const double f = x_min * std::pow(x_max / x_min, static_cast<double>(i) / kSamples);
+    const double n = f / c.f1;
+    if (const double s = sim::opp::opp_harmonic_flux(c.m, n); std::isfinite(s))
+      c.opp += fmt::format("{}\t{}\n", f, scale * k * s);
+    if (const double s = sim::opp::svpwm_harmonic_flux(c.m, n); std::isfinite(s))
+      c.svpwm += fmt::format("{}\t{}\n", f, scale * k * s);
+  }
+  return c;
+}
+
 int pareto_fronts(const ParetoOptions& o, const Table& t, Outputs& out) {
   const int xi = t.col(o.x), yi = t.col(o.y), label = t.col("label"), status = t.col("status");
   struct Family {
@@ -307,6 +362,24 @@ int pareto_fronts(const ParetoOptions& o, const Table& t, Outputs& out) {
         ", 'pareto_front_{}.dat' using 1:2 with linespoints lw 2 pt 7 ps 0.8 "
         "title columnheader(1)",
         f);
+  }
+  double x_min = 0, x_max = 0;
+  for (const Family& f : families)
+    for (const sim::MetricPoint& p : f.points)
+      if (drawable(p.x, p.y) && p.x > 0) {
+        x_min = x_min > 0 ? std::min(x_min, p.x) : p.x;
+        x_max = std::max(x_max, p.x);
+      }
+  const ReferenceCurves curves = reference_curves(o, t, x_min, x_max);
+  if (!curves.opp.empty()) {
+    out.write("pareto_opp.dat", curves.opp);
+    out.write("pareto_svpwm.dat", curves.svpwm);
+    plot_cmd += fmt::format(
+        ", 'pareto_opp.dat' using 1:2 with lines lw 2 dt 1 lc rgb 'black' "
+        "title 'optimal pulse pattern (floor), m = {0:.3f}, f1 = {1:.1f} Hz'"
+        ", 'pareto_svpwm.dat' using 1:2 with lines lw 2 dt 2 lc rgb 'black' "
+        "title 'ideal SVPWM, m = {0:.3f}, f1 = {1:.1f} Hz'",
+        curves.m, curves.f1);
   }
   if (ops > 0)
     plot_cmd +=
