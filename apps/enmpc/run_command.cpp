@@ -1,6 +1,8 @@
 #include "run_command.hpp"
 
+#include <cmath>
 #include <filesystem>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -9,12 +11,41 @@
 #include "scenario_runner.hpp"
 #include "sim/comparison.hpp"
 #include "sim/metrics.hpp"
+#include "sim/one_line.hpp"
 #include "sim/output_set.hpp"
 
 namespace enmpc::app {
 namespace {
 
 namespace fs = std::filesystem;
+
+// The drive-quality figures over the steady window (docs/metrics.md), or why there are none.
+void print_drive_quality(const sim::Metrics& m) {
+  const auto reason = [&](std::string_view key) {
+    for (const auto& [k, why] : m.null_reasons)
+      if (k == key && why) return sim::one_line(*why);
+    return std::string("null");
+  };
+  fmt::print("  steady window            {:.3f}-{:.3f} s", m.steady_from, m.steady_until);
+  if (!std::isfinite(m.harmonic_current)) {
+    fmt::print(": {}\n", reason("harmonic_current"));
+    return;
+  }
+  fmt::print(", f1 {:.1f} Hz, m {:.3f}, N {:.1f}\n", m.fundamental_frequency, m.modulation_index,
+             m.pulse_number);
+  fmt::print("  harmonic current         {:10.3f} A  (TDD {:.1f} %, ", m.harmonic_current,
+             m.current_tdd);
+  if (std::isfinite(m.harmonic_current_vs_opp)) {
+    fmt::print("{:.2f} x the OPP floor)\n", m.harmonic_current_vs_opp);
+  } else {
+    fmt::print("OPP floor: {})\n", reason("harmonic_current_vs_opp"));
+  }
+  if (std::isfinite(m.total_loss))
+    fmt::print(
+        "  losses                   {:10.0f} W total ({:.0f} W harmonic copper, {:.0f} W "
+        "inverter), efficiency {:.1f} %\n",
+        m.total_loss, m.harmonic_copper_loss, m.inverter_loss, m.efficiency);
+}
 
 void print_figures(const sim::Scenario& run, const sim::Metrics& m) {
   fmt::print("{}: Vdc = {} V, {:.3f} s simulated\n", sim::one_line(run.label), run.vdc,
@@ -32,10 +63,12 @@ void print_figures(const sim::Scenario& run, const sim::Metrics& m) {
              limits.flux_max, m.max_current, limits.current_max);
   fmt::print("  constraint violations    {:10d}   infeasible steps {}   fault steps {}\n",
              m.constraint_violations, m.infeasible_steps, m.fault_steps);
-  if (const std::optional<double> budget = run.controller.number("node_budget"); budget && *budget > 0)
+  if (const std::optional<double> budget = run.controller.number("node_budget");
+      budget && *budget > 0)
     fmt::print("  node budget {} ran out in {} steps\n", *budget, m.budget_exhausted_steps);
   fmt::print("  controller step          {:10.0f} ns mean, {:.0f} ns p99, {:.0f} ns max\n",
              m.controller_ns.mean_ns, m.controller_ns.p99_ns, m.controller_ns.max_ns);
+  print_drive_quality(m);
 }
 
 }  // namespace
