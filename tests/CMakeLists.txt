@@ -184,3 +184,7 @@ if(EXISTS /usr/bin/python3)
     set_tests_properties(harmonic_reference PROPERTIES TIMEOUT 600)
   endif()
 endif()
+# Drive-quality figures of closed-loop runs against the literature's SVPWM/OPP ratio and the
+# floor (docs/DRIVE_QUALITY.md).
+enmpc_add_test(test_drive_quality_runs test_drive_quality_runs.cpp)
+target_compile_definitions(test_drive_quality_runs PRIVATE ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Rewrites the generated parts of the reference docs from the code (the tables of
-# docs/scenarios.md from `enmpc settings --markdown`). The test docs_generated_current fails
-# when a committed page differs from what this writes. Usage: bash tools/update_docs.sh [BUILD_DIR]
+# Rewrites the generated parts of the docs from the code: the tables of docs/scenarios.md from
+# `enmpc settings --markdown`, and docs/DRIVE_QUALITY.md's from studies/drive_quality/regenerate.sh.
+# The test docs_generated_current fails when a committed page differs from what this writes.
+# Usage: bash tools/update_docs.sh [BUILD_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/test}
@@ -27,3 +28,5 @@ if check == "1":
 else:
     open(page, "w", encoding="utf-8").write(new)
 PY
+# docs/DRIVE_QUALITY.md's tables: every operating point and sweep rerun (about 10 s).
+CHECK=${CHECK:-0} bash studies/drive_quality/regenerate.sh "$enmpc"

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates docs/DRIVE_QUALITY.md's tables and figures: runs the steady-state scenarios of
 # scenarios/drive_quality/ and sweeps the specs of this folder in a temporary folder, draws each
-# sweep with `enmpc pareto --x device_switching_hz --y harmonic_current` (the OPP floor and
+# sweep with `enmpc pareto --x steady_switching_hz --y harmonic_current` (the OPP floor and
 # ideal SVPWM drawn in), copies the figures to docs/figures/drive_quality/ and rewrites the
 # generated blocks of docs/DRIVE_QUALITY.md (tables.py). With CHECK=1 it rewrites nothing and
 # fails when a committed table differs (the ctest docs_generated_current). Deterministic: no
@@ -22,7 +22,7 @@ done
 sweeps=()
 for spec in drive_quality_2ms drive_quality_light_load drive_quality_0p1ms; do
   "$enmpc" sweep "studies/drive_quality/$spec.toml" --quiet --no-trace --out "$work/$spec"
-  "$enmpc" pareto "$work/$spec" --quiet --x device_switching_hz --y harmonic_current
+  "$enmpc" pareto "$work/$spec" --quiet --x steady_switching_hz --y harmonic_current
   sweeps+=("$work/$spec/results.csv")
   if [ "$check" != 1 ]; then
     mkdir -p docs/figures/drive_quality

@@ -16,7 +16,11 @@ import sys
 
 FEASIBLE_RMS = 0.01  # [m/s] speed tracking as the constraint of the yardstick
 PULSE_NUMBERS = (5, 9, 15, 30)
-PULSE_BAND = 1.25  # a point counts for N when N / 1.25 <= its pulse number <= 1.25 N
+# A point counts for the N whose band holds its pulse number: the bands meet at the geometric
+# means of neighbouring N and reach as far again beyond the first and the last.
+EDGES = ([PULSE_NUMBERS[0] ** 1.5 / PULSE_NUMBERS[1] ** 0.5] +
+         [math.sqrt(a * b) for a, b in zip(PULSE_NUMBERS, PULSE_NUMBERS[1:])] +
+         [PULSE_NUMBERS[-1] ** 1.5 / PULSE_NUMBERS[-2] ** 0.5])
 
 
 def num(value):
@@ -55,10 +59,10 @@ def points(run_dirs):
         rows.append(
             f"| {point} | {label} | {fmt(num(m.get('steady_switching_hz')), 0)} "
             f"| {fmt(num(m.get('pulse_number')), 1)} | {fmt(num(m.get('fundamental_current')), 2)} "
-            f"| {fmt(num(m.get('harmonic_current')), 2)} | {fmt(100 * num(m.get('current_tdd')), 1)} "
+            f"| {fmt(num(m.get('harmonic_current')), 2)} | {fmt(num(m.get('current_tdd')), 1)} "
             f"| {fmt(num(m.get('harmonic_copper_loss')), 0)} "
             f"| {fmt(num(m.get('harmonic_current_vs_opp')), 2)} | {fmt(num(m.get('total_loss')), 0)} "
-            f"| {fmt(100 * num(m.get('efficiency')), 1)} "
+            f"| {fmt(num(m.get('efficiency')), 1)} "
             f"| {fmt(num(m.get('rms_speed_error_continuous')), 4)} |")
     return "\n".join(rows) + "\n"
 
@@ -82,9 +86,9 @@ def pulse(sweep_csvs):
                 families.append(row["label"])
         for family in families:
             cells = []
-            for n in PULSE_NUMBERS:
+            for i, n in enumerate(PULSE_NUMBERS):
                 near = [r for r in data if r["label"] == family and feasible(r)
-                        and n / PULSE_BAND <= num(r["pulse_number"]) <= n * PULSE_BAND]
+                        and EDGES[i] <= num(r["pulse_number"]) < EDGES[i + 1]]
                 if not near:
                     cells.append("–")
                     continue
