@@ -1,5 +1,5 @@
 // How large the terms of the trade-off cost are, and how much each separates the candidates
-// (studies/tradeoff/README.md, section 8): replays the recorded closed loop of each paper
+// (studies/tradeoff/sweep_tables.md): replays the recorded closed loop of each paper
 // experiment (trade-off formulation, Nu = 1) and, at every step, evaluates the 8 candidates term by
 // term from the definitions of studies/tradeoff/README.md (written out here, as in
 // tests/test_tradeoff.cpp).

@@ -416,7 +416,7 @@ TEST(TradeoffFront, RecommendedSettingKeepsItsRatioAgainstDtc100us) {
   expect_ratio(enmpc, dtc, 0.353);
 }
 
-// ENMPC's sampling period as a front variable (studies/tradeoff/README.md, section 8): at Ts = 10
+// ENMPC's sampling period as a front variable (studies/tradeoff/sweep_tables.md): at Ts = 10
 // us with the schedule scaled to keep the prediction interval (1,1,40,40,80 Ts = 1.62 ms), no flux
 // term and a 10 ms offset time, against DTC at the same 10 us. Reported: 2241 transitions/s against
 // 13430 (16.7 %), rms 0.0024 against 0.0079 m/s, ripple 0.0008 against 0.0014 m/s.
@@ -431,11 +431,11 @@ TEST(TradeoffFront, TenMicrosecondSettingKeepsItsRatioAgainstDtc10us) {
   expect_ratio(enmpc, dtc, 0.167);
 }
 
-// The low-speed front (studies/tradeoff/README.md, section 9): the secondary flux held at 0.04 Wb
+// The low-speed front (studies/tradeoff/sweep_tables.md): the secondary flux held at 0.04 Wb
 // (weight 1e7 /Wb^2) with a 1 ms load observer, at Ts = 25 us (schedule 1,1,16,16,32 = 1.65 ms), Nu
 // = 2, Pj = 3000, against the tuned DTC at 100 us at 0.1 m/s. Reported: 1899 transitions/s against
 // 4232 (44.9 %), rms and ripple at or below DTC's. (It runs six-step at high slip, at about
-// 2.5 x DTC's rms current: section 9.3.)
+// 2.5 x DTC's rms current: studies/tradeoff/README.md, section 5.)
 TEST(TradeoffFront, LowSpeedFluxHoldKeepsItsRatioAgainstDtc100us) {
   const Figures dtc = run(dtc_at(0.1, 100e-6));
   sim::Scenario s = enmpc_at(0.1, 2, 3000);

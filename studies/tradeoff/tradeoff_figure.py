@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The figures of studies/tradeoff/README.md section 9 from the trade-off sweeps' stores.
+"""The figures of studies/tradeoff/README.md section 4 from the trade-off sweeps' stores.
 
   /usr/bin/python3 studies/tradeoff/tradeoff_figure.py --store out/tradeoff_high_speed --out studies/tradeoff/figures/high_speed_loss.png
   /usr/bin/python3 studies/tradeoff/tradeoff_figure.py --store out/tradeoff_low_speed --out studies/tradeoff/figures/low_speed_loss.png
