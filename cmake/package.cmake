@@ -37,7 +37,8 @@ set(ENMPC_SIM_INTERFACE_HEADERS
     controller_table.hpp metric_table.hpp
     # what it includes
     csv_stream.hpp disturbance_metrics.hpp duration_histogram.hpp error_quadrature.hpp
-    file_digest.hpp profiles.hpp run_statistics.hpp setting.hpp)
+    drive_quality.hpp energy_ledger.hpp file_digest.hpp plant_point.hpp profiles.hpp
+    run_statistics.hpp setting.hpp)
 list(TRANSFORM ENMPC_SIM_INTERFACE_HEADERS PREPEND src/sim/)
 install(FILES ${ENMPC_SIM_INTERFACE_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/enmpc/sim)
 # The tool links with the run path of its shared dependencies (hdf5, openmpi); built with it
