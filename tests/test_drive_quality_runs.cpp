@@ -78,3 +78,19 @@ TEST(DriveQualityRuns, LossesAndEfficiencyCloseOnTheLoad) {
 }
 
 }  // namespace
+
+namespace {
+
+// The energy balance closes on every product run, not only in the ledger's own tests.
+TEST(DriveQualityRuns, EveryRunOfTheOperatingPointClosesItsEnergyBalance) {
+  for (const Scenario& s : steady_2ms().runs) {
+    const SimulationResult r = simulate(s);
+    ASSERT_FALSE(r.failed) << r.failure;
+    const Metrics m = compute_metrics(s, r);
+    ASSERT_TRUE(std::isfinite(m.energy_balance_residual)) << s.label;
+    EXPECT_LE(std::fabs(m.energy_balance_residual), 1e-6) << s.label;
+    EXPECT_GT(r.energy.dc_input, 0) << s.label;
+  }
+}
+
+}  // namespace

@@ -78,6 +78,13 @@ Metrics compute_metrics(const Scenario& scenario, const SimulationResult& result
   m.min_speed = q.min_speed;
   m.max_reverse_excursion = q.max_reverse_excursion;
   m.null_reasons = q.null_reasons;
+  if (result.energy.dc_input != 0) {
+    m.energy_balance_residual = result.energy.residual() / result.energy.dc_input;
+  } else {
+    static const auto none = std::make_shared<const std::string>(
+        "the run's models report no energy flows (the energy ledger is empty)");
+    m.null_reasons.push_back({"energy_balance_residual", none});
+  }
   m.largest_speed_error = s.max_any_error;
   m.tracking = !(result.leg_transitions == 0 && s.max_any_error > scenario.settle_band);
   return m;

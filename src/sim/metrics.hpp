@@ -78,6 +78,9 @@ struct Metrics {
   // The optimal pulse pattern's harmonic current at the run's m, f1 and N [A], and
   // harmonic_current over it (docs/opp.md).
   double harmonic_current_opp = std::numeric_limits<double>::quiet_NaN();
+  // The whole run's energy balance: (DC input - losses - stored-energy changes - mechanical
+  // work) / DC input (docs/model.md); NaN when the models report no energy flows.
+  double energy_balance_residual = std::numeric_limits<double>::quiet_NaN();
   double harmonic_current_vs_opp = std::numeric_limits<double>::quiet_NaN();
   // (metric key, why it is null) for the keys above that are; a null key without an entry
   // takes its metric row's null_reason (metric_table.hpp).

@@ -46,6 +46,7 @@ SimulationResult simulate_loop(ClosedLoop<M, C>& loop, const Scenario& scenario,
     statistics.add(step.row, controller_ns,
                    {step.error_sq_integral, step.peak_error, step.current_sq_integral});
     quality.period(step.row.t, loop.period(), step.row.transitions, step.energy);
+    result.energy += step.energy;
     if (sink) sink->row(step.row);
     if (step.failed) {
       result.failed = true;

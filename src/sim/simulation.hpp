@@ -5,6 +5,7 @@
 #include <string>
 
 #include "drive_quality.hpp"
+#include "energy_ledger.hpp"
 #include "run_statistics.hpp"
 #include "scenario.hpp"
 #include "trace_sink.hpp"
@@ -16,6 +17,7 @@ struct SimulationResult {
   // sink, if any: memory does not grow with the duration).
   RunStatistics statistics;
   DriveQuality drive_quality;       // over the steady window, from every plant sub-step point
+  EnergyLedger energy;              // the whole run's energy (energy_ledger.hpp)
   long leg_transitions = 0;         // sum over the 3 legs of position changes (Table 1 count)
   long state_changes = 0;           // periods whose switch state differs from the previous one
   double peak_flux = 0.0;           // largest |lambda_r| at any plant sub-step [Wb]
