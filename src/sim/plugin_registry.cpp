@@ -21,6 +21,9 @@ constexpr MachineEntry machine_entry() {
           P::kUnits.speed_max,
           P::kUnits.load,
           P::kUnits.load_max,
+          P::kUnits.load_name,
+          P::kUnits.position,
+          P::kFluxName,
           true,
           P::settings(),
           [](const Scenario& s) -> std::string {

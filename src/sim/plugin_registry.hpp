@@ -16,13 +16,16 @@
 namespace enmpc::sim {
 
 struct MachineEntry {
-  const char* type;         // machine.type value: "lim", "pmsm", ...
-  const char* description;  // one line for --help and docs
-  const char* speed_unit;   // "m/s" or "rad/s"
-  double speed_max;         // |reference| allowed, in speed_unit
-  const char* load_unit;    // "N" or "N m"
-  double load_max;          // |load| allowed, in load_unit
-  bool has_rs_scale;        // [plant] takes rs_scale
+  const char* type;           // machine.type value: "lim", "pmsm", ...
+  const char* description;    // one line for --help and docs
+  const char* speed_unit;     // "m/s" or "rad/s"
+  double speed_max;           // |reference| allowed, in speed_unit
+  const char* load_unit;      // "N" or "N m"
+  double load_max;            // |load| allowed, in load_unit
+  const char* load_name;      // "force" or "torque"
+  const char* position_unit;  // "m" or "rad"
+  const char* flux_name;      // "secondary flux", "rotor flux", "stator flux"
+  bool has_rs_scale;          // [plant] takes rs_scale
   // Its [machine] keys; [plant] takes the same keys (and rs_scale).
   std::span<const Setting> settings;
   // "" if the nominal machine and the plant of a run are physical, else one line.

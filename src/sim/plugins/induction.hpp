@@ -14,6 +14,7 @@ struct InductionPlugin {
   static constexpr const char* kDescription =
       "rotary squirrel-cage induction machine (Krause's 3 hp; docs/machines.md): rad/s, N m";
   static constexpr MachineUnits kUnits = kRotaryUnits;
+  static constexpr const char* kFluxName = "rotor flux";
   using Parameters = InductionParameters<double>;
   // The names of the state's entries (Model::State::to_array()), in the machine's units.
   static constexpr const char* kStateNames[] = {"i_alpha", "i_beta", "lambda_alpha", "lambda_beta",

@@ -54,6 +54,7 @@ struct LimPlugin {
       "the paper's linear induction motor (eqs 1-7), Table 2 unless [machine] or [plant] says "
       "otherwise";
   static constexpr MachineUnits kUnits = kLinearUnits;
+  static constexpr const char* kFluxName = "secondary flux";
   using Parameters = LimParameters<double>;
   // The names of the state's entries (Model::State::to_array()), in the machine's units.
   static constexpr const char* kStateNames[] = {"i_alpha", "i_beta", "lambda_alpha", "lambda_beta",

@@ -14,6 +14,7 @@ struct LimEndEffectsPlugin {
   static constexpr const char* kDescription =
       "the LIM with Duncan's end effects (docs/machines.md); controllers keep the plain LIM model";
   static constexpr MachineUnits kUnits = kLinearUnits;
+  static constexpr const char* kFluxName = "secondary flux";
   using Parameters = LimEndEffectsParameters<double>;
   // The names of the state's entries (Model::State::to_array()), in the machine's units.
   static constexpr const char* kStateNames[] = {"i_alpha", "i_beta", "lambda_alpha", "lambda_beta",

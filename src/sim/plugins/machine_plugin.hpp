@@ -18,15 +18,18 @@
 
 namespace enmpc::sim {
 
-// The units of a machine's speed and load, and the range a reference or load may take.
+// The units of a machine's speed and load, the range a reference or load may take, and the
+// words a report uses for them.
 struct MachineUnits {
   const char* speed;  // "m/s" or "rad/s"
   double speed_max;
   const char* load;  // "N" or "N m"
   double load_max;
+  const char* load_name;  // "force" or "torque": the thrust / torque and the load
+  const char* position;   // "m" or "rad"
 };
-inline constexpr MachineUnits kLinearUnits{"m/s", 10, "N", 5000};
-inline constexpr MachineUnits kRotaryUnits{"rad/s", 1e4, "N m", 1e5};
+inline constexpr MachineUnits kLinearUnits{"m/s", 10, "N", 5000, "force", "m"};
+inline constexpr MachineUnits kRotaryUnits{"rad/s", 1e4, "N m", 1e5, "torque", "rad"};
 
 // The [plant] key every machine with a primary resistance has beside its own keys.
 inline constexpr Setting kRsScale = number_setting(
@@ -38,6 +41,9 @@ concept MachinePlugin = requires(const Scenario& s, const typename P::Parameters
   { P::kType } -> std::convertible_to<const char*>;
   { P::kDescription } -> std::convertible_to<const char*>;
   { P::kUnits } -> std::convertible_to<MachineUnits>;
+  // What the flux the controllers limit and the reports show is called: "secondary flux",
+  // "rotor flux", "stator flux".
+  { P::kFluxName } -> std::convertible_to<const char*>;
   typename P::Parameters;
   requires Machine<typename P::Model>;
   requires std::size(P::kStateNames)

@@ -13,6 +13,7 @@ struct PmsmPlugin {
   static constexpr const char* kDescription =
       "permanent-magnet synchronous machine, surface or interior (docs/machines.md): rad/s, N m";
   static constexpr MachineUnits kUnits = kRotaryUnits;
+  static constexpr const char* kFluxName = "stator flux";
   using Parameters = PmsmParameters<double>;
   // The names of the state's entries (Model::State::to_array()), in the machine's units.
   static constexpr const char* kStateNames[] = {"i_d", "i_q", "omega_m", "theta_e"};
