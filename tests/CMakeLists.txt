@@ -10,6 +10,7 @@ endfunction()
 
 enmpc_add_test(test_inverter test_inverter.cpp)
 enmpc_add_test(test_model test_model.cpp)
+enmpc_add_test(test_suggest test_suggest.cpp)
 enmpc_add_test(test_enmpc test_enmpc.cpp)
 enmpc_add_test(test_estimator test_estimator.cpp)
 enmpc_add_test(test_profiles_metrics test_profiles_metrics.cpp)
@@ -110,7 +111,7 @@ target_compile_definitions(test_lmpc_cli PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE
 add_dependencies(test_lmpc_cli enmpc)
 
 # The executable under hostile use: flags, files, paths, signals.
-foreach(name test_reliability_cli test_user_input_cli)
+foreach(name test_reliability_cli test_user_input_cli test_machine_statements)
   enmpc_add_test(${name} ${name}.cpp)
   target_compile_definitions(${name} PRIVATE ENMPC_EXECUTABLE="$<TARGET_FILE:enmpc>"
     ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -144,9 +144,29 @@ TEST(ScenarioFile, ErrorsNameFileLineAndKey) {
   EXPECT_EQ(error_of("duration = -1\n[[controller]]\ntype = \"enmpc\"\n"),
             "bad.toml:1: duration: must be a finite number in (0, 3600] s (got -1)");
   EXPECT_EQ(error_of("[reference]\nspeeed = 2\n[[controller]]\ntype = \"enmpc\"\n"),
-            "bad.toml:2: reference.speeed: unknown key (see docs/scenarios.md)");
+            "bad.toml:2: reference.speeed: unknown key (did you mean reference.speed?) (see "
+            "docs/scenarios.md)");
+  EXPECT_EQ(error_of("duraton = 1\n[[controller]]\ntype = \"enmpc\"\n"),
+            "bad.toml:1: duraton: unknown key (did you mean duration?) (see docs/scenarios.md)");
+  EXPECT_EQ(error_of("[reference]\nbogus = 2\n[[controller]]\ntype = \"enmpc\"\n"),
+            "bad.toml:2: reference.bogus: unknown key (see docs/scenarios.md)");  // nothing near
+  EXPECT_EQ(error_of("[[controller]]\ntype = \"enmpc\"\nschedul = [1, 1]\n"),
+            "bad.toml:3: controller[0].schedul: is not a parameter of controller enmpc (did you "
+            "mean schedule?) (its parameters: formulation, nu, Ts, Q, Pi, K, pj, integral_limit, "
+            "node_budget, delay, current_weight, neutral_point_weight, flux_reference_rule, "
+            "flux_weight, flux_reference, flux_reference_min, flux_reference_time, offset_time, "
+            "load_observer_time, flux_max, current_max, load_knowledge, preview, flux_source, "
+            "flux_estimator, flux_crossover, precision, schedule)");
+  // A number with its unit written in: the message names the unit and the range.
+  EXPECT_EQ(error_of("duration = \"1 s\"\n[[controller]]\ntype = \"enmpc\"\n"),
+            "bad.toml:1: duration: must be a finite number in (0, 3600] s, without quotes (got the "
+            "string \"1 s\")");
+  EXPECT_EQ(error_of("[[controller]]\ntype = \"enmpc\"\nnu = \"2\"\n"),
+            "bad.toml:3: controller[0].nu: must be an integer in 1..6, without quotes (got the "
+            "string \"2\")");
   EXPECT_EQ(error_of("vdc = \"400\"\n[[controller]]\ntype = \"enmpc\"\n"),
-            "bad.toml:1: vdc: must be a number");
+            "bad.toml:1: vdc: must be a finite number in (0, 10000] V, without quotes (got the "
+            "string \"400\")");
   EXPECT_EQ(error_of("[[controller]]\ntype = \"enmpc\"\nnu = 1.5\n"),
             "bad.toml:3: controller[0].nu: must be an integer");
   EXPECT_EQ(error_of("[[controller]]\ntype = \"mpc\"\n"),

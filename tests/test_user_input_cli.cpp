@@ -262,9 +262,9 @@ TEST(Messages, EveryMessageIsOneLineNamingTheFlagAndItsRange) {
   const fs::path dir = scratch("messages");
   expect_refused({"run", "--duration", "1e-300"}, {"--duration", "[0.0001, 3600] s"}, dir);
   expect_refused({"run", "--duration", "abc"}, {"--duration", "(0, 3600] s", "abc"}, dir);
-  expect_refused({"frobnicate"},
-                 {"unknown subcommand 'frobnicate'", "run, sweep, pareto, opp, settings, bench or rt"},
-                 dir);
+  expect_refused(
+      {"frobnicate"},
+      {"unknown subcommand 'frobnicate'", "run, sweep, pareto, opp, settings, bench or rt"}, dir);
   expect_refused({"run", "--out", "/proc/x\ny"}, {"--out /proc/x\\ny"}, dir);
   write(dir / "nl.toml", "[[controller]]\ntype = \"enmpc\"\nlabel = \"two\\nlines\"\n");
   expect_refused({"run", (dir / "nl.toml").string()}, {"controller[0].label", "one line"}, dir);
@@ -362,6 +362,35 @@ TEST(MatFormat, ATraceTooLongForMemoryIsRefusedUpFront) {
                  "--out", (dir / "ok").string()},
                 dir / "ok-log");
   EXPECT_EQ(thinned.exit_code, 0) << thinned.err;
+}
+
+// A mistyped flag, subcommand or key is answered with the closest valid one (src/sim/suggest.hpp);
+// a name with nothing near gets no guess.
+TEST(DidYouMean, MistypedFlagsSubcommandsAndKeysGetTheClosestValidName) {
+  const fs::path dir = scratch("did_you_mean");
+  expect_refused({"run", "--sped", "1"}, {"--sped", "(did you mean --speed?)"}, dir);
+  expect_refused({"run", "--duraton=1"}, {"--duraton", "(did you mean --duration?)"}, dir);
+  expect_refused({"sweep", "--ot", "x"}, {"--ot", "(did you mean --out?)"}, dir);
+  expect_refused({"rnu"}, {"unknown subcommand 'rnu'", "(did you mean run?)"}, dir);
+  expect_refused({"run", "--set", "reference.sped=1"},
+                 {"reference.sped", "(did you mean reference.speed?)"}, dir);
+  expect_refused({"run", "--set", "controller.schedul=1"},
+                 {"controller.schedul", "(did you mean controller.schedule?)"}, dir);
+  expect_refused({"run", scenario(dir, "[load]\ninital = 1\n").string()},
+                 {"load.inital", "(did you mean load.initial?)"}, dir);
+  expect_refused({"run", scenario(dir, "[machine]\ntype = \"pmsm\"\nphi_pm = 0.5\n").string()},
+                 {"machine.phi_pm", "(did you mean psi_pm?)"}, dir);
+  const Finished none =
+      run_enmpc({"run", "--temperature", "1", "--out", (dir / "out").string()}, dir / "log");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_EQ(none.err.find("did you mean"), std::string::npos) << none.err;
+  // A unit written into a number: named with the range.
+  expect_refused({"run", scenario(dir, "").string(), "--duration", "1 s"},
+                 {"--duration", "(0, 3600] s"}, dir);
+  write(dir / "unit.toml", "duration = \"1 s\"\n[[controller]]\ntype = \"enmpc\"\n");
+  expect_refused({"run", (dir / "unit.toml").string()},
+                 {"duration", "(0, 3600] s", "without quotes", "\"1 s\""}, dir);
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -1,7 +1,10 @@
 // enmpc: speed control of a linear induction motor by enumerative nonlinear MPC.
 
+#include <algorithm>
 #include <exception>
 #include <new>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
@@ -14,7 +17,28 @@
 #include "run_options.hpp"
 #include "settings_command.hpp"
 #include "sim/one_line.hpp"
+#include "sim/suggest.hpp"
 #include "sweep_command.hpp"
+
+namespace {
+
+// " (did you mean --speed?)" for the first --word of argv that is no long flag of `command`.
+std::string flag_suggestion(const CLI::App& command, int argc, char** argv) {
+  std::vector<std::string> flags;
+  for (const CLI::Option* option : command.get_options())
+    for (const std::string& name : option->get_lnames()) flags.push_back("--" + name);
+  for (int i = 1; i < argc; ++i) {
+    const std::string word(argv[i]);
+    if (word == "--") break;  // what follows is not a flag
+    if (word.rfind("--", 0) != 0) continue;
+    const std::string flag = word.substr(0, word.find('='));
+    if (std::find(flags.begin(), flags.end(), flag) != flags.end()) continue;
+    return enmpc::sim::did_you_mean(flag, flags);
+  }
+  return {};
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -78,16 +102,21 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // CLI11 says "A subcommand is required" also for a misspelt one: name it.
     std::string message = e.what();
-    if (app.get_subcommands().empty()) {
+    if (!app.get_subcommands().empty()) {
+      message += flag_suggestion(*app.get_subcommands().front(), argc, argv);
+    } else {
       std::string first;
       for (int i = 1; i < argc && first.empty(); ++i)
         if (argv[i][0] != '-') first = argv[i];
+      std::vector<std::string> names;
+      for (const CLI::App* command : {run, sweep, pareto, opp, settings, bench, rt})
+        names.push_back(command->get_name());
       message = first.empty()
                     ? "a subcommand is required: run, sweep, pareto, opp, settings, bench or rt"
                     : fmt::format(
                           "unknown subcommand '{}': must be run, sweep, pareto, opp, settings, "
-                          "bench or rt",
-                          first);
+                          "bench or rt{}",
+                          first, enmpc::sim::did_you_mean(first, names));
     }
     fmt::print(stderr, "enmpc: error: {} (see enmpc --help)\n", enmpc::sim::one_line(message));
     return 2;

@@ -10,6 +10,7 @@ add_library(enmpc_sim STATIC
   overrides.cpp
   external_loop.cpp
   one_line.cpp
+  suggest.cpp
   scenario_file.cpp
   comparison.cpp
   metrics.cpp

@@ -7,6 +7,7 @@
 #include <fmt/ranges.h>
 
 #include "one_line.hpp"
+#include "suggest.hpp"
 
 namespace enmpc::sim {
 namespace {
@@ -26,6 +27,22 @@ bool parse_list(const std::string& text, std::vector<double>& values) {
 }
 
 }  // namespace
+
+std::vector<std::string> keys_of_run(const Scenario& run) {
+  std::vector<std::string> keys = {"reference.breakpoints", "load.steps"};
+  for (const NumberSetting& s : number_settings())
+    if (in_scope(run, s.scope)) keys.push_back(s.key);
+  for (const ChoiceSetting& s : choice_settings())
+    if (in_scope(run, s.scope)) keys.push_back(s.key);
+  return keys;
+}
+
+std::vector<std::string> every_key() {
+  std::vector<std::string> keys = {"reference.breakpoints", "load.steps"};
+  for (const NumberSetting& s : number_settings()) keys.push_back(s.key);
+  for (const ChoiceSetting& s : choice_settings()) keys.push_back(s.key);
+  return keys;
+}
 
 std::vector<const NumberSetting*> numbers_with_flag(const std::string& flag) {
   std::vector<const NumberSetting*> all;
@@ -55,8 +72,7 @@ std::string set_number(Scenario& run, const NumberSetting& s, const std::string&
       return fmt::format("{} must list 1..{} values (got {})", what, s.row->max_entries,
                          values.size());
     for (double x : values)
-      if (std::string e = check_number(range, x); !e.empty())
-        return fmt::format("{} {}", what, e);
+      if (std::string e = check_number(range, x); !e.empty()) return fmt::format("{} {}", what, e);
     s.set_list(run, values);
     return {};
   }
@@ -120,12 +136,17 @@ std::string apply_setting_text(std::vector<Scenario>& runs, const std::string& k
   }
   if (applied) return {};
   known = known_key(key);
-  if (!known)
-    return fmt::format("{}: {} is no key of any table (docs/scenarios.md lists them)", what,
-                       one_line(key));
+  if (!known) {
+    // The closest key of the runs' own tables first, else of any plug-in.
+    std::string hint;
+    for (const Scenario& run : runs)
+      if (hint.empty()) hint = did_you_mean(key, keys_of_run(run));
+    if (hint.empty()) hint = did_you_mean(key, every_key());
+    return fmt::format("{}: {} is no key of any table{} (docs/scenarios.md lists them)", what,
+                       one_line(key), hint);
+  }
   return fmt::format("{}: {} is not a key of this run's machine, converter or controller", what,
                      one_line(key));
 }
-
 
 }  // namespace enmpc::sim

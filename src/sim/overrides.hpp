@@ -15,6 +15,12 @@ namespace enmpc::sim {
 std::vector<const NumberSetting*> numbers_with_flag(const std::string& flag);
 std::vector<const ChoiceSetting*> choices_with_flag(const std::string& flag);
 
+// The full keys `run` has (its own and its plug-ins'), and every key of any plug-in: the
+// candidates of "did you mean" (suggest.hpp). The list keys reference.breakpoints and load.steps
+// are among them.
+std::vector<std::string> keys_of_run(const Scenario& run);
+std::vector<std::string> every_key();
+
 // Applies the text of `flag` to every run that has a setting with it; "" or one line (also when
 // no run has one).
 std::string apply_flag(std::vector<Scenario>& runs, const std::string& flag,

@@ -9,6 +9,7 @@
 #include "one_line.hpp"
 #include "plugins/converter_list.hpp"
 #include "plugins/machine_list.hpp"
+#include "suggest.hpp"
 
 namespace enmpc::sim {
 namespace {
@@ -84,8 +85,12 @@ std::string check_table(const char* table, const char* type, std::span<const Set
     if (!s && with_rs_scale && key == kRsScale.key) s = &kRsScale;
     if (!s) {
       const std::string keys = key_list(settings, with_rs_scale);
-      return fmt::format("{}.{} is not a parameter of {} {} ({})", table, one_line(key),
+      std::vector<std::string> names;
+      for (const Setting& row : settings) names.emplace_back(row.key);
+      if (with_rs_scale) names.emplace_back(kRsScale.key);
+      return fmt::format("{}.{} is not a parameter of {} {}{} ({})", table, one_line(key),
                          std::string(table) == "plant" ? "machine" : table, type,
+                         did_you_mean(key, names),
                          keys.empty() ? "it has none" : fmt::format("its parameters: {}", keys));
     }
     if (std::string e = check_value(*s, value); !e.empty())

@@ -14,9 +14,11 @@
 #include "controller_table.hpp"
 #include "input_limits.hpp"
 #include "one_line.hpp"
+#include "overrides.hpp"
 #include "plugin_registry.hpp"
 #include "scenario_table.hpp"
 #include "settings.hpp"
+#include "suggest.hpp"
 #include "writers.hpp"
 
 namespace enmpc::sim {
@@ -50,12 +52,23 @@ double number_of(const std::string& source, const toml::node& node, const std::s
   fail(source, node, key, "must be a number");
 }
 
+// `duration = "1 s"`: the unit is implied; say which, and the range, as --set does.
+[[noreturn]] void not_a_number(const std::string& source, const toml::node& node,
+                               const std::string& key, bool integer, const std::string& range) {
+  const auto text = node.value_exact<std::string>();
+  fail(source, node, key,
+       fmt::format("must be {} in {}, without quotes (got {})",
+                   integer ? "an integer" : "a finite number", range,
+                   text ? fmt::format("the string \"{}\"", *text) : "a non-number"));
+}
+
 // A value of a plug-in key as the file gives it: a number, a string (true/false for a
 // yes/no key), or a list of numbers where the key takes one.
 SettingValue plugin_value_of(const std::string& source, const toml::node& node,
                              const std::string& key, const Setting& row) {
   switch (row.kind) {
     case SettingKind::kNumber: {
+      if (!node.is_number()) not_a_number(source, node, key, row.integer, range_text(row));
       if (row.integer && !node.is_integer()) fail(source, node, key, "must be an integer");
       return number_of(source, node, key);
     }
@@ -125,10 +138,11 @@ void apply_key(const std::string& source, const std::string& table, const std::s
   }
   // A run setting ([plant] holds the plant's sub-steps besides the machine's deviations).
   if (const NumberSetting* s = find_number(key, run); s && s->scope.table == SettingTable::kRun) {
+    const NumberSetting range = range_for_machine(*s, run.machine.type);
+    if (!node.is_number()) not_a_number(source, node, key, s->integer, range_text(range));
     if (s->integer && !node.is_integer()) fail(source, node, key, "must be an integer");
     const double value = number_of(source, node, key);
-    if (std::string e = check_number(range_for_machine(*s, run.machine.type), value); !e.empty())
-      fail(source, node, key, e);
+    if (std::string e = check_number(range, value); !e.empty()) fail(source, node, key, e);
     s->set(run, value);
     return;
   }
@@ -153,9 +167,11 @@ void apply_key(const std::string& source, const std::string& table, const std::s
     if (std::string e = check_plugin_tables(named); !e.empty())
       fail(source, node, key, e.rfind(key + " ", 0) == 0 ? e.substr(key.size() + 1) : e);
   }
+  const std::string hint = did_you_mean(key, keys_of_run(run));
   fail(source, node, key,
-       table == "controller" ? "unknown key for this controller type (see docs/scenarios.md)"
-                             : "unknown key (see docs/scenarios.md)");
+       table == "controller"
+           ? fmt::format("unknown key for this controller type{} (see docs/scenarios.md)", hint)
+           : fmt::format("unknown key{} (see docs/scenarios.md)", hint));
 }
 
 // Keys that set the same thing two ways: one would silently win over the other.

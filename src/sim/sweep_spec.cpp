@@ -10,9 +10,11 @@
 
 #include "bounded_file.hpp"
 #include "one_line.hpp"
+#include "overrides.hpp"
 #include "plugin_registry.hpp"
 #include "scenario_file.hpp"
 #include "scenario_table.hpp"
+#include "suggest.hpp"
 #include "sweep_random.hpp"
 
 namespace enmpc::sim {
@@ -71,7 +73,8 @@ SweepAxis parse_axis(const std::string& source, const toml::table& table, int in
   axis.key = string_of(source, *key, context + ".key");
   if (!known_key(axis.key))
     fail(source, *key, context + ".key",
-         fmt::format("unknown key '{}' (keys of docs/scenarios.md)", one_line(axis.key)));
+         fmt::format("unknown key '{}'{} (keys of docs/scenarios.md)", one_line(axis.key),
+                     did_you_mean(axis.key, every_key())));
   const bool random = mode == SweepMode::kRandom || mode == SweepMode::kLhs;
   int forms = 0;
   for (auto&& [name, node] : table) {

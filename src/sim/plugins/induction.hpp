@@ -2,7 +2,8 @@
 // Machine plug-in: the rotary squirrel-cage induction machine (machine.type = "induction",
 // include/enmpc/model/induction_machine.hpp, docs/machines.md): speeds in rad/s (mechanical),
 // loads in N m. The LIM's controllers control it through InductionParameters::as_lim_parameters(),
-// starting from control/induction_tuning.hpp's settings (their plug-ins pick them).
+// starting from control/induction_tuning.hpp's settings, which their plug-ins evaluate on the
+// run's nominal machine (the [machine] keys over these defaults), not on Krause's.
 
 #include "enmpc/model/induction_machine.hpp"
 #include "lim.hpp"
