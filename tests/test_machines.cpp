@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <memory>
 #include <numbers>
 #include <vector>
@@ -203,6 +204,46 @@ TEST(EndEffects, SteadyStateThrustMatchesTheCircuit) {
   }
 }
 
+// Across slips, motoring and generating: the plant's steady state is the phasor solution of its
+// own meshes (2e-4), and departs from Duncan's printed circuit by the Rb/s of its secondary mesh
+// alone (docs/machines.md, "The secondary mesh"): always less thrust magnitude, most as s -> 0,
+// within the bounds docs/machines.md states for each speed (the largest departure measured there
+// rounded up: 3.4, 4.8, 6.6, 8.6 % at 1, 2, 3, 4 m/s).
+TEST(EndEffects, DepartureFromThePrintedCircuitAcrossSlips) {
+  struct Speed {
+    double v;      // [m/s]
+    double bound;  // largest |model - printed| / |printed| allowed
+  };
+  for (const Speed& at :
+       {Speed{1.0, 0.035}, Speed{2.0, 0.05}, Speed{3.0, 0.07}, Speed{4.0, 0.09}}) {
+    LimEndEffectsParameters<double> p;
+    p.lim.M = 1e12;  // the speed stays at v
+    p.lim.D = 0;
+    const LimEndEffectsMachine<double> plant(p);
+    double previous = 1.0;  // the departure grows as the slip falls towards 0
+    for (double slip_frequency : {300.0, 100.0, 30.0, 10.0, 2.0, -30.0}) {  // [rad/s]
+      const double omega = p.lim.electrical_rad_per_m() * at.v + slip_frequency;
+      LimState<double> x{};
+      x.v = at.v;
+      x = settle_at_speed(plant, x, omega, 150.0, 0.25);
+      const EndEffectsPhasor model = end_effects_phasor(p, at.v, omega, 150.0, false);
+      const EndEffectsPhasor printed = end_effects_phasor(p, at.v, omega, 150.0, true);
+      EXPECT_NEAR(plant.thrust(x), model.thrust, 2e-4 * std::fabs(model.thrust))
+          << at.v << " m/s, " << slip_frequency << " rad/s";
+      const double departure = (plant.thrust(x) - printed.thrust) / printed.thrust;
+      EXPECT_LT(departure, 0) << at.v << " m/s, " << slip_frequency << " rad/s";
+      EXPECT_LT(-departure, at.bound) << at.v << " m/s, " << slip_frequency << " rad/s";
+      if (slip_frequency > 0) {
+        EXPECT_LT(departure, previous) << at.v << " m/s, " << slip_frequency << " rad/s";
+        previous = departure;
+      }
+      std::printf(
+          "v = %.0f m/s, slip frequency %5.0f rad/s: model %9.3f N, printed %9.3f N, %+.1f %%\n",
+          at.v, slip_frequency, plant.thrust(x), printed.thrust, 100 * departure);
+    }
+  }
+}
+
 // ---------------------------------------------------------------- RK4 vs adaptive RK45
 
 template <typename M>
@@ -381,7 +422,8 @@ LoopFigures foc_lim_loop(const M& plant, const FocParams<double>& params, Refere
   int count = 0;
   for (int k = 0; k < int(std::lround(duration / tc)); ++k) {
     const double t = k * tc;
-    const FocDecision<double> d = foc.step(measured_current_and_speed<double>({x.i_alpha, x.i_beta}, x.v, w(t)));
+    const FocDecision<double> d =
+        foc.step(measured_current_and_speed<double>({x.i_alpha, x.i_beta}, x.v, w(t)));
     for (int s = 0; s < d.pattern.count; ++s) {
       const auto& seg = d.pattern.segments[s];
       const AlphaBeta<double> v = primary_voltage(kSwitchStates[seg.state], params.vdc);
@@ -412,7 +454,8 @@ LoopFigures dtc_lim_loop(const M& plant, const DtcParams<double>& params, Refere
   SwitchIndex previous = kZeroLow;
   for (int k = 0; k < int(std::lround(duration / params.Ts)); ++k) {
     const double t = k * params.Ts;
-    const DtcDecision<double> d = dtc.step(measured_current_and_speed<double>({x.i_alpha, x.i_beta}, x.v, w(t)));
+    const DtcDecision<double> d =
+        dtc.step(measured_current_and_speed<double>({x.i_alpha, x.i_beta}, x.v, w(t)));
     transitions_total += transitions(previous, d.switch_state);
     previous = d.switch_state;
     const AlphaBeta<double> v = primary_voltage(kSwitchStates[d.switch_state], params.vdc);

@@ -5,7 +5,8 @@
 /// InductionParameters::as_lim_parameters(): speeds in rad/s, "forces" in N m. The LIM's
 /// defaults are tuned for a 2.78 kg mover in m/s; these derive the gains from the machine's data
 /// and loop bandwidths the same way foc_params.hpp and dtc.hpp document for the LIM.
-/// tests/test_machines.cpp runs each in closed loop on Krause's 3-hp machine.
+/// tests/test_machines.cpp runs each in closed loop on Krause's 3-hp machine; the simulator
+/// evaluates them on the machine a run configures (tests/test_machine_statements.cpp).
 
 #include "enmpc/control/dtc.hpp"
 #include "enmpc/control/enmpc_params.hpp"
