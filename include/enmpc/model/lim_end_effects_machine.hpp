@@ -24,8 +24,9 @@
 /// Rb is a resistor carrying i_m in both loops; in steady state at slip s the secondary mesh sees
 /// it as Rb/s, where Duncan's printed (supply-frequency) circuit has Rb: less thrust than the
 /// printed circuit, up to 4.8 % at 2 m/s and 8.6 % at 4 m/s, most near synchronous speed. The
-/// printed form would need the flux Lm' i_m + Rb * integral(i_m dt), two more states with no
-/// physical flux behind them (docs/machines.md, "The secondary mesh").
+/// printed form would need the flux Lm' i_m + Rb * integral(i_m dt): two more states, unbounded
+/// under a DC component of i_m, and no flux of the machine (docs/machines.md, "The secondary
+/// mesh").
 ///
 /// This is a plant model: a controller may keep predicting with the plain LIM
 /// (LimEndEffectsParameters::without_end_effects()).
