@@ -22,6 +22,8 @@ set_target_properties(enmpc_python PROPERTIES OUTPUT_NAME enmpc
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(enmpc_python PRIVATE enmpc::sim enmpc::c enmpc_toml fmt::fmt)
 target_compile_options(enmpc_python PRIVATE -Wno-shadow -Wno-conversion)
+# enmpc.__version__: the project's version, the one `enmpc --version` prints (src/sim).
+target_compile_definitions(enmpc_python PRIVATE ENMPC_VERSION="${enmpc_VERSION}")
 configure_file(enmpc.pyi ${CMAKE_CURRENT_BINARY_DIR}/enmpc.pyi COPYONLY)
 set(ENMPC_PYTHON_DIR ${CMAKE_CURRENT_BINARY_DIR} PARENT_SCOPE)
 

@@ -5,6 +5,9 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, TypedDic
 import numpy as np
 import numpy.typing as npt
 
+__version__: str
+"""The project version, e.g. "0.1.0": the number `enmpc --version` prints."""
+
 Scenario = Union[None, str, "os.PathLike[str]", Mapping[str, Any]]
 
 class RunResult(TypedDict):
@@ -25,8 +28,9 @@ class Decision(TypedDict):
 # settings={KEY: VALUE} for any key of a scenario file ({"controller.node_budget": 4000}).
 Override = Union[float, int, str, bool, Sequence[float], Mapping[str, Union[float, int, str, bool, Sequence[float]]]]
 
-def run(scenario: Scenario = None, **overrides: Override) -> Union[RunResult, List[RunResult]]:
-    """Simulate a scenario as `enmpc run` does, without writing files (ValueError on bad input)."""
+def run(scenario: Scenario = None, **overrides: Override) -> List[RunResult]:
+    """Simulate a scenario as `enmpc run` does, without writing files (ValueError on bad input).
+    Always a list: one RunResult per controller, in the scenario's order (run()[0] for one)."""
 
 class Controller:
     """ENMPC through the C interface; params are enmpc_params fields (defaults: the paper's)."""
@@ -48,8 +52,10 @@ class Plant:
     def __init__(self, scenario: Scenario = None, **overrides: Override) -> None: ...
     @property
     def state(self) -> Dict[str, float]:
-        """By name in the machine's units: LIM i_alpha, i_beta, lambda_alpha, lambda_beta, v;
-        PMSM i_d, i_q, omega_m, theta_e; induction i_alpha, ..., omega_m; NPC adds v_np."""
+        """The machine's own state by name, in its units: LIM i_alpha, i_beta [A], lambda_alpha,
+        lambda_beta [Wb] (secondary flux), v [m/s]; induction machine i_alpha, i_beta,
+        lambda_alpha, lambda_beta (rotor flux), omega_m [rad/s]; PMSM i_d, i_q [A], omega_m
+        [rad/s], theta_e [rad] (its flux, psi_pm + L i, is not a state); NPC adds v_np [V]."""
     def advance(self, switch_state: int) -> bool:
         """Hold a switch state of the converter over one period under the scenario's load."""
     def reference(self, t: float) -> float: ...

@@ -1,8 +1,8 @@
-// The Python module `enmpc` (pybind11): enmpc.run() simulates a scenario and returns its
-// summary (the summary.json of `enmpc run`, as a dict) and its trace (NumPy arrays), with no
-// file written; enmpc.Controller wraps the C interface (include/enmpc/enmpc.h) for closed
-// loops written in Python; enmpc.Plant gives such loops the scenario's own closed loop.
-// Bad input raises ValueError with the one-line message the CLI prints.
+// The Python module `enmpc` (pybind11): enmpc.run() simulates a scenario and returns, for each
+// of its controllers, a list entry with the summary (the summary.json of `enmpc run`, as a dict)
+// and the trace (NumPy arrays), with no file written; enmpc.Controller wraps the C interface
+// (include/enmpc/enmpc.h) for closed loops written in Python; enmpc.Plant gives such loops the
+// scenario's own closed loop. Bad input raises ValueError with the one-line message the CLI prints.
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -226,7 +226,8 @@ py::dict arrays_of(sim::ColumnTraceSink& trace) {
   return arrays;
 }
 
-py::object run(const py::object& scenario, const py::kwargs& overrides) {
+// One entry per controller, in the scenario's order, also for one controller: one return type.
+py::list run(const py::object& scenario, const py::kwargs& overrides) {
   sim::ScenarioFile file = scenario_from(scenario);
   apply(file, overrides);
   const py::module_ json = py::module_::import("json");
@@ -245,7 +246,6 @@ py::object run(const py::object& scenario, const py::kwargs& overrides) {
     out["trace"] = arrays_of(trace);
     results.append(out);
   }
-  if (results.size() == 1) return results[0];
   return results;
 }
 
@@ -474,6 +474,8 @@ PYBIND11_MODULE(enmpc, m) {
   m.doc() =
       "Speed control of linear induction motors by enumerative nonlinear MPC (Thomas & Hansson).\n"
       "run() simulates a scenario; Controller and Plant build closed loops in Python.";
+  // The version of CMakeLists.txt's project(), the number `enmpc --version` prints.
+  m.attr("__version__") = ENMPC_VERSION;
   m.def("run", &run, py::arg("scenario") = py::none(),
         R"(Simulate a scenario as `enmpc run` does, without writing files.
 
@@ -482,10 +484,12 @@ dict with the keys of a scenario file. Keyword overrides are `enmpc run` flags w
 dashes ('-' written '_'), and settings={KEY: VALUE} sets any key of a scenario file:
 run(None, speed=0.1, nu=2, precision="float", settings={"controller.node_budget": 4000}).
 
-Returns {"label", "summary", "trace"}: summary is the dict of summary.json, trace a dict of
-NumPy arrays (t, w, v, i_alpha, i_beta, lambda_alpha, lambda_beta, lambda_alpha_est,
-lambda_beta_est, u1, u2, u3, F_e, F_L, transitions), one entry per control step. A scenario
-with several controllers gives a list of these. Raises ValueError with the CLI's message.)");
+Returns a list with one {"label", "summary", "trace"} per controller of the scenario, in its
+order (one entry for one controller: enmpc.run()[0]). summary is the dict of summary.json,
+trace a dict of NumPy arrays (t, w, v, i_alpha, i_beta, lambda_alpha, lambda_beta,
+lambda_alpha_est, lambda_beta_est, u1, u2, u3, F_e, F_L, transitions; v_np with a neutral
+point), one entry per control step, named as trace.csv's columns. Raises ValueError with the
+CLI's message.)");
 
   py::class_<Controller>(m, "Controller", R"(ENMPC through the C interface (include/enmpc/enmpc.h).
 
@@ -522,7 +526,9 @@ the same arguments as run(), one controller (its period is the loop's).)")
       .def(py::init<const py::object&, const py::kwargs&>(), py::arg("scenario") = py::none())
       .def_property_readonly("state", &PlantLoop::state,
                              "True plant state by name, in the machine's units: the LIM's "
-                             "i_alpha, i_beta [A], lambda_alpha, lambda_beta [Wb], v [m/s]; the "
+                             "i_alpha, i_beta [A], lambda_alpha, lambda_beta [Wb] (secondary "
+                             "flux), v [m/s]; the induction machine's i_alpha, i_beta, "
+                             "lambda_alpha, lambda_beta (rotor flux), omega_m [rad/s]; the "
                              "PMSM's i_d, i_q [A], omega_m [rad/s], theta_e [rad]; the NPC's "
                              "v_np [V].")
       .def("advance", &PlantLoop::advance, py::arg("switch_state"),

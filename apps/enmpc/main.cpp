@@ -14,6 +14,7 @@
 #include "run_options.hpp"
 #include "settings_command.hpp"
 #include "sim/one_line.hpp"
+#include "sim/program_version.hpp"
 #include "sweep_command.hpp"
 
 int main(int argc, char** argv) {
@@ -22,6 +23,10 @@ int main(int argc, char** argv) {
       "(Thomas & Hansson). Run `enmpc run --help` for the experiment flags."};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Show the help of every subcommand");
+  // The project version (CMakeLists.txt's project(), as Python's enmpc.__version__) and the build.
+  app.set_version_flag(
+      "--version", [] { return enmpc::sim::program_version(); },
+      "Print the version and build id, then exit");
 
   enmpc::app::RunOptions run_options;
   CLI::App* run = app.add_subcommand(
@@ -74,6 +79,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     // CLI11 says "A subcommand is required" also for a misspelt one: name it.

@@ -2,10 +2,12 @@
 import csv
 import json
 import os
+import re
 import subprocess
 import sys
 import tempfile
 import textwrap
+import tomllib
 
 import numpy as np
 import pytest
@@ -33,7 +35,10 @@ def test_summary_identical_to_cli_for_a_scenario_file():
     result, out = cli_run(path, "--duration", "0.3")
     assert result.returncode == 0, result.stderr
     runs = enmpc.run(path, duration=0.3)
-    runs = runs if isinstance(runs, list) else [runs]
+    with open(path, "rb") as f:
+        labels = [c["label"] for c in tomllib.load(f)["controller"]]
+    assert len(labels) > 1
+    assert [r["label"] for r in runs] == labels  # a list, in the file's order
     folders = sorted(d for d in os.listdir(out) if os.path.isdir(os.path.join(out, d)))
     assert len(folders) == len(runs)
     by_label = {r["label"]: r for r in runs}
@@ -43,10 +48,28 @@ def test_summary_identical_to_cli_for_a_scenario_file():
         assert without_timings(by_label[cli["label"]]["summary"]) == without_timings(cli)
 
 
+def test_version_is_the_projects_and_the_clis():
+    with open(os.path.join(SOURCE, "CMakeLists.txt")) as f:
+        project = re.search(r"project\(enmpc VERSION ([0-9.]+)", f.read()).group(1)
+    assert enmpc.__version__ == project
+    result = subprocess.run([EXECUTABLE, "--version"], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert re.fullmatch(r"enmpc ([0-9.]+) \(build [0-9a-f]+\)\n", result.stdout), result.stdout
+    assert result.stdout.split()[1] == enmpc.__version__
+
+
+def test_run_returns_a_list_also_for_one_controller():
+    for scenario in (None, 'duration = 0.01\n[[controller]]\ntype = "dtc"\n'):
+        runs = enmpc.run(scenario, duration=0.01)
+        assert isinstance(runs, list) and len(runs) == 1, scenario
+        assert set(runs[0]) == {"label", "summary", "trace"}
+    assert runs[0]["label"] == runs[0]["summary"]["label"] == "DTC"
+
+
 def test_trace_equals_cli_trace_csv_and_inputs_agree():
     result, out = cli_run("--duration", "0.05", "--speed", "0.5")
     assert result.returncode == 0, result.stderr
-    r = enmpc.run(None, duration=0.05, speed=0.5)
+    r, = enmpc.run(None, duration=0.05, speed=0.5)
     with open(os.path.join(out, "trace.csv")) as f:
         rows = list(csv.DictReader(f))
     assert len(rows) == len(r["trace"]["t"]) == 500
@@ -57,9 +80,9 @@ def test_trace_equals_cli_trace_csv_and_inputs_agree():
     assert isinstance(r["trace"]["v"], np.ndarray)
     # The same scenario as TOML text and as a dict.
     text = 'duration = 0.05\n[reference]\nspeed = 0.5\n[[controller]]\ntype = "enmpc"\n'
-    np.testing.assert_array_equal(enmpc.run(text)["trace"]["v"], r["trace"]["v"])
+    np.testing.assert_array_equal(enmpc.run(text)[0]["trace"]["v"], r["trace"]["v"])
     as_dict = enmpc.run({"duration": 0.05, "reference": {"speed": 0.5},
-                         "controller": [{"type": "enmpc"}]})
+                         "controller": [{"type": "enmpc"}]})[0]
     np.testing.assert_array_equal(as_dict["trace"]["v"], r["trace"]["v"])
 
 
@@ -132,7 +155,7 @@ def test_python_closed_loop_matches_enmpc_run_step_for_step(nu):
     assert first_difference is None, f"step {first_difference}: {legs[first_difference]} vs CLI"
     np.testing.assert_allclose(speeds, [float(r["v"]) for r in rows], rtol=1e-8, atol=1e-12)
     # and bit for bit against the same run in full precision
-    same = enmpc.run(None, duration=duration, nu=nu, formulation="paper")
+    same, = enmpc.run(None, duration=duration, nu=nu, formulation="paper")
     np.testing.assert_array_equal(np.array(speeds), same["trace"]["v"])
 
 
@@ -149,7 +172,7 @@ TRADEOFF_PARAMS = {"formulation": "tradeoff", "Ts": 25e-6, "control_horizon": 2,
 
 def test_python_closed_loop_matches_enmpc_run_for_the_tradeoff_formulation():
     duration = 0.05
-    same = enmpc.run(None, duration=duration, **TRADEOFF_RUN)
+    same, = enmpc.run(None, duration=duration, **TRADEOFF_RUN)
     plant = enmpc.Plant(None, duration=duration, ts=25e-6)
     controller = enmpc.Controller(TRADEOFF_PARAMS)
     assert controller.reference_times == [0, 1, 2, 18, 34, 66]  # 1, 1, 16, 16, 32 periods
@@ -161,8 +184,8 @@ def test_python_closed_loop_matches_enmpc_run_for_the_tradeoff_formulation():
     np.testing.assert_array_equal(np.array(speeds), same["trace"]["v"])
     # and it is not objective (13) under another name (whose run takes none of the trade-off
     # objective's keys)
-    paper = enmpc.run(None, duration=duration, formulation="paper", ts=25e-6, nu=2, pj=3000.0,
-                      settings={"controller.current_weight": 30.0})
+    paper, = enmpc.run(None, duration=duration, formulation="paper", ts=25e-6, nu=2, pj=3000.0,
+                       settings={"controller.current_weight": 30.0})
     assert not np.array_equal(paper["trace"]["v"], same["trace"]["v"])
 
 
@@ -186,8 +209,8 @@ def test_controller_refuses_bad_tradeoff_params_naming_the_field():
 
 
 def test_settings_set_any_key_and_are_checked_as_the_cli_checks_set():
-    default = enmpc.run(None, duration=0.02)["summary"]["controller"]
-    budget = enmpc.run(None, duration=0.02, settings={"controller.node_budget": 4000})
+    default = enmpc.run(None, duration=0.02)[0]["summary"]["controller"]
+    budget, = enmpc.run(None, duration=0.02, settings={"controller.node_budget": 4000})
     assert default["node_budget"] == 0
     assert budget["summary"]["controller"]["node_budget"] == 4000
     result, _ = cli_run("--set", "controller.speed_kp=300")
@@ -214,7 +237,7 @@ def test_plant_steps_the_runs_own_machine_pmsm():
     """Plant on the PMSM is the PMSM (not the LIM under its reference): driven with the switch
     states the run applied, its speed is the run's trace step for step, bit for bit."""
     duration = 0.02
-    run = enmpc.run(None, machine="pmsm", duration=duration)
+    run, = enmpc.run(None, machine="pmsm", duration=duration)
     assert run["summary"]["machine"]["type"] == "pmsm"
     plant = enmpc.Plant(None, machine="pmsm", duration=duration)
     assert set(plant.state) == {"i_d", "i_q", "omega_m", "theta_e"}
@@ -229,6 +252,21 @@ def test_plant_steps_the_runs_own_machine_pmsm():
     np.testing.assert_array_equal(np.array(speeds), run["trace"]["v"])
     assert plant.load(0.0) == 100.0  # the PMSM's own experiment: 100 N m, then 200 N m
     assert max(abs(v) for v in speeds) > 1.0  # it moved: rad/s
+
+
+def test_flux_at_rest_is_the_machines():
+    """At rest with no current the PMSM's stator flux is its magnet's, psi_pm along the d axis at
+    theta_e = 0 (Modelica's surface machine: 0.51 Wb); the LIM's secondary flux is 0."""
+    pmsm, = enmpc.run(None, machine="pmsm", duration=0.001)
+    psi_pm = pmsm["summary"]["machine"]["parameters"]["psi_pm"]
+    assert psi_pm == pytest.approx(0.5055, abs=1e-4)
+    trace = pmsm["trace"]
+    assert (trace["i_alpha"][0], trace["i_beta"][0], trace["v"][0]) == (0.0, 0.0, 0.0)
+    assert trace["lambda_alpha"][0] == pytest.approx(psi_pm, rel=1e-12)
+    assert trace["lambda_beta"][0] == pytest.approx(0.0, abs=1e-12)
+    assert pmsm["summary"]["max_flux"] >= psi_pm
+    lim, = enmpc.run(None, duration=0.001)
+    assert (lim["trace"]["lambda_alpha"][0], lim["trace"]["lambda_beta"][0]) == (0.0, 0.0)
 
 
 def test_plant_names_the_state_of_every_machine_and_converter():
@@ -264,7 +302,7 @@ def test_run_from_two_threads_at_first_use_does_not_deadlock():
         results, errors = [], []
         def one():
             try:
-                results.append(enmpc.run(None, duration=0.01)["summary"]["status"])
+                results.append(enmpc.run(None, duration=0.01)[0]["summary"]["status"])
             except Exception as e:
                 errors.append(repr(e))
         threads = [threading.Thread(target=one, daemon=True) for _ in range(2)]
