@@ -163,6 +163,10 @@ add_test(NAME docs_generated_current
   COMMAND bash ${PROJECT_SOURCE_DIR}/tools/update_docs.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(docs_generated_current PROPERTIES ENVIRONMENT CHECK=1 REQUIRED_FILES
   $<TARGET_FILE:enmpc>)
+# The paper's values beside ours at the end of tools/run.sh (tools/beside_paper.sh): the
+# summary.json keys it reads exist.
+add_test(NAME run_sh_beside_paper
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/beside_paper_test.sh $<TARGET_FILE:enmpc>)
 # The loss-minimising flux reference: closed form, clamp, lag, closed-loop copper loss, keys.
 enmpc_add_test(test_loss_minimising_flux test_loss_minimising_flux.cpp)
 # Optimal pulse patterns and the ideal-SVPWM curve (docs/opp.md).
