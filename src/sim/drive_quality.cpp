@@ -30,6 +30,36 @@ std::string changes_inside(const Profile& profile, const std::vector<Breakpoint>
   return {};
 }
 
+// The steady window's metrics, in summary order: the signal ones, then the losses (the
+// ledger's), which can be null on their own.
+constexpr std::pair<double DriveQuality::*, const char*> kSignal[] = {
+    {&DriveQuality::electrical_periods, "electrical_periods"},
+    {&DriveQuality::fundamental_frequency, "fundamental_frequency"},
+    {&DriveQuality::modulation_index, "modulation_index"},
+    {&DriveQuality::steady_switching_hz, "steady_switching_hz"},
+    {&DriveQuality::pulse_number, "pulse_number"},
+    {&DriveQuality::fundamental_current, "fundamental_current"},
+    {&DriveQuality::phase_current_rms, "phase_current_rms"},
+    {&DriveQuality::harmonic_current, "harmonic_current"},
+    {&DriveQuality::current_thd, "current_thd"},
+    {&DriveQuality::current_tdd, "current_tdd"},
+    {&DriveQuality::harmonic_current_opp, "harmonic_current_opp"},
+    {&DriveQuality::harmonic_current_vs_opp, "harmonic_current_vs_opp"},
+};
+constexpr std::pair<double DriveQuality::*, const char*> kLosses[] = {
+    {&DriveQuality::stator_copper_loss, "stator_copper_loss"},
+    {&DriveQuality::stator_copper_fundamental, "stator_copper_fundamental"},
+    {&DriveQuality::stator_copper_harmonic, "stator_copper_harmonic"},
+    {&DriveQuality::secondary_copper_loss, "secondary_copper_loss"},
+    {&DriveQuality::secondary_copper_fundamental, "secondary_copper_fundamental"},
+    {&DriveQuality::secondary_copper_harmonic, "secondary_copper_harmonic"},
+    {&DriveQuality::harmonic_copper_loss, "harmonic_copper_loss"},
+    {&DriveQuality::inverter_loss, "inverter_loss"},
+    {&DriveQuality::total_loss, "total_loss"},
+    {&DriveQuality::mechanical_output_power, "mechanical_output_power"},
+    {&DriveQuality::efficiency, "efficiency"},
+};
+
 }  // namespace
 
 DriveQualitySetup drive_quality_setup(const Scenario& s) {
@@ -197,34 +227,10 @@ DriveQuality DriveQualityAccumulator::finish() const {
           "settling band +-{}",
           mean_error, setup_.settle_band);
   }
-  static constexpr std::pair<double DriveQuality::*, const char*> kSteady[] = {
-      {&DriveQuality::electrical_periods, "electrical_periods"},
-      {&DriveQuality::fundamental_frequency, "fundamental_frequency"},
-      {&DriveQuality::modulation_index, "modulation_index"},
-      {&DriveQuality::steady_switching_hz, "steady_switching_hz"},
-      {&DriveQuality::pulse_number, "pulse_number"},
-      {&DriveQuality::fundamental_current, "fundamental_current"},
-      {&DriveQuality::phase_current_rms, "phase_current_rms"},
-      {&DriveQuality::harmonic_current, "harmonic_current"},
-      {&DriveQuality::current_thd, "current_thd"},
-      {&DriveQuality::current_tdd, "current_tdd"},
-      {&DriveQuality::harmonic_current_opp, "harmonic_current_opp"},
-      {&DriveQuality::harmonic_current_vs_opp, "harmonic_current_vs_opp"},
-      {&DriveQuality::stator_copper_loss, "stator_copper_loss"},
-      {&DriveQuality::stator_copper_fundamental, "stator_copper_fundamental"},
-      {&DriveQuality::stator_copper_harmonic, "stator_copper_harmonic"},
-      {&DriveQuality::secondary_copper_loss, "secondary_copper_loss"},
-      {&DriveQuality::secondary_copper_fundamental, "secondary_copper_fundamental"},
-      {&DriveQuality::secondary_copper_harmonic, "secondary_copper_harmonic"},
-      {&DriveQuality::harmonic_copper_loss, "harmonic_copper_loss"},
-      {&DriveQuality::inverter_loss, "inverter_loss"},
-      {&DriveQuality::total_loss, "total_loss"},
-      {&DriveQuality::mechanical_output_power, "mechanical_output_power"},
-      {&DriveQuality::efficiency, "efficiency"},
-  };
   if (!why.empty()) {
     const auto reason = shared(why);
-    for (const auto& [field, key] : kSteady) null(field, key, reason);
+    for (const auto& [field, key] : kSignal) null(field, key, reason);
+    for (const auto& [field, key] : kLosses) null(field, key, reason);
     return q;
   }
 
@@ -284,19 +290,6 @@ DriveQuality DriveQualityAccumulator::finish() const {
   // Losses: the ledger's means over the window's control periods, the copper split by the
   // share of the harmonic current in the mean square current of the whole periods.
   const EnergyLedger& e = window_energy_;
-  static constexpr std::pair<double DriveQuality::*, const char*> kLosses[] = {
-      {&DriveQuality::stator_copper_loss, "stator_copper_loss"},
-      {&DriveQuality::stator_copper_fundamental, "stator_copper_fundamental"},
-      {&DriveQuality::stator_copper_harmonic, "stator_copper_harmonic"},
-      {&DriveQuality::secondary_copper_loss, "secondary_copper_loss"},
-      {&DriveQuality::secondary_copper_fundamental, "secondary_copper_fundamental"},
-      {&DriveQuality::secondary_copper_harmonic, "secondary_copper_harmonic"},
-      {&DriveQuality::harmonic_copper_loss, "harmonic_copper_loss"},
-      {&DriveQuality::inverter_loss, "inverter_loss"},
-      {&DriveQuality::total_loss, "total_loss"},
-      {&DriveQuality::mechanical_output_power, "mechanical_output_power"},
-      {&DriveQuality::efficiency, "efficiency"},
-  };
   if (!(window_periods_ > 0)) {
     const auto none = shared("no control period lies inside the steady window");
     for (const auto& [field, key] : kLosses) null(field, key, none);

@@ -21,7 +21,7 @@
 #include "enmpc/error.hpp"
 
 #include "enmpc/model/lim_dynamics.hpp"
-#include "enmpc/model/lim_power.hpp"
+#include "enmpc/model/lim_structured_model.hpp"
 #include "enmpc/model/machine.hpp"
 
 namespace enmpc {
@@ -99,7 +99,7 @@ constexpr LimCoefficients<Scalar> induction_coefficients(const InductionParamete
 }
 
 template <typename ScalarT>
-class InductionMachine {
+class InductionMachine : public LimStructuredModel<ScalarT> {
  public:
   using Scalar = ScalarT;
   using Parameters = InductionParameters<Scalar>;
@@ -112,51 +112,13 @@ class InductionMachine {
   constexpr explicit InductionMachine(const Parameters& p) { configure(p); }
   constexpr void configure(const Parameters& p) {
     parameters_ = p;
-    coefficients_ = induction_coefficients(p);
-    circuit_ = {p.Rs, p.Rr, Scalar(0), p.Lm, p.Lr, p.sigma() * p.Ls, p.B};
+    this->set_structure(induction_coefficients(p), LimCircuit<Scalar>{p.Rs, p.Rr, Scalar(0), p.Lm,
+                                                                      p.Lr, p.sigma() * p.Ls, p.B});
   }
   constexpr const Parameters& parameters() const { return parameters_; }
-  constexpr const LimCoefficients<Scalar>& coefficients() const { return coefficients_; }
-
-  /// dx/dt for stator voltage V [V] and load torque T_L [N m].
-  constexpr State derivative(const State& x, AlphaBeta<Scalar> voltage, Scalar load) const {
-    return enmpc::derivative(coefficients_, x, voltage, load);
-  }
-  /// omega_m [rad/s].
-  constexpr Scalar speed(const State& x) const { return x.v; }
-  /// T_e = (3/2) p (Lm/Lr)(psi_ra i_sb - psi_rb i_sa) [N m].
-  constexpr Scalar thrust(const State& x) const { return electromagnetic_force(coefficients_, x); }
-  constexpr AlphaBeta<Scalar> primary_current(const State& x) const {
-    return {x.i_alpha, x.i_beta};
-  }
-  /// Rotor flux psi_r [Wb].
-  constexpr AlphaBeta<Scalar> flux(const State& x) const { return {x.lambda_alpha, x.lambda_beta}; }
-  constexpr Scalar current_magnitude(const State& x) const { return x.current_magnitude(); }
-  constexpr Scalar flux_magnitude(const State& x) const { return x.flux_magnitude(); }
-
-  /// Power flows in physical three-phase watts (lim_power.hpp; T_e omega_m the mechanical
-  /// output), dx the derivative at x.
-  constexpr PowerFlows<Scalar> power_flows(const State& x, AlphaBeta<Scalar> voltage, Scalar,
-                                           const State& dx) const {
-    return lim_power_flows(circuit_, coefficients_, x, voltage, dx);
-  }
-  constexpr PowerFlows<Scalar> power_flows(const State& x, AlphaBeta<Scalar> voltage,
-                                           Scalar load) const {
-    return power_flows(x, voltage, load, derivative(x, voltage, load));
-  }
-  /// (3/2)(sigma Ls |i_s|^2/2 + |psi_r|^2/(2 Lr)) [J].
-  constexpr Scalar magnetic_energy(const State& x) const {
-    return lim_magnetic_energy(circuit_, x);
-  }
-  /// Rotor current referred to the stator, (psi_r - Lm i_s)/Lr [A].
-  constexpr AlphaBeta<Scalar> secondary_current(const State& x) const {
-    return lim_secondary_current(circuit_, x);
-  }
 
  private:
   Parameters parameters_{};
-  LimCoefficients<Scalar> coefficients_{};
-  LimCircuit<Scalar> circuit_{};
 };
 
 static_assert(Machine<InductionMachine<double>>);
