@@ -32,6 +32,8 @@ add_dependencies(test_reproduce enmpc-reproduce)
 enmpc_add_test(test_search_exact test_search_exact.cpp)
 target_include_directories(test_search_exact PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 enmpc_add_test(test_tradeoff test_tradeoff.cpp)
+# The sphere decoder of the long-horizon current MPC against exhaustive enumeration.
+enmpc_add_test(test_sphere_decoder test_sphere_decoder.cpp)
 target_include_directories(test_tradeoff PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 
 # Baselines: DTC, FOC with SVPWM, flux estimators.
