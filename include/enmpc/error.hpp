@@ -110,6 +110,19 @@ enum class Error : std::uint8_t {
   kFluxRuleMinimum,  ///< minimum flux <= 0 or not finite
   kFluxRuleRange,    ///< minimum flux above the flux limit, or the limit not finite
   kFluxRuleTime,     ///< filter time constant < 0 or not finite
+  // Long-horizon current FCS-MPC (FcsMpcParams)
+  kFcsMpcModel,                    ///< the controller's motor model is not physical
+  kFcsMpcNonPositiveVdc,           ///< Vdc <= 0 or not finite
+  kFcsMpcPeriodRange,              ///< sampling period outside [1e-6, 1e-2] s or not finite
+  kFcsMpcHorizonRange,             ///< N outside 1..kFcsMpcMaxHorizon
+  kFcsMpcNonPositiveWeight,        ///< switching weight <= 0 or not finite
+  kFcsMpcSubstepRange,             ///< prediction sub-steps outside 1..16
+  kFcsMpcNonPositiveFlux,          ///< flux reference <= 0 or not finite
+  kFcsMpcNegativeGain,             ///< a speed PI gain negative or not finite
+  kFcsMpcNonPositiveLimit,         ///< force or current limit <= 0 or not finite
+  kFcsMpcFluxNeedsTooMuchCurrent,  ///< id* = flux/Lm is not below the current limit
+  kFcsMpcNegativeBudget,           ///< node budget < 0
+  kFcsMpcDelayRange,               ///< computation delay not 0 or 1
 };
 
 /// Short text naming the violated condition and what is allowed.
@@ -286,6 +299,30 @@ constexpr const char* describe(Error error) {
     case Error::kFluxRuleTime:
       return "loss-minimising flux: flux_reference_time must be a finite number >= 0 s "
              "(0 = the secondary time constant Lr/Rr)";
+    case Error::kFcsMpcModel:
+      return "FCS-MPC motor model is not physical";
+    case Error::kFcsMpcNonPositiveVdc:
+      return "FCS-MPC Vdc must be finite and > 0";
+    case Error::kFcsMpcPeriodRange:
+      return "FCS-MPC sampling period must be in [1e-6, 1e-2] s";
+    case Error::kFcsMpcHorizonRange:
+      return "FCS-MPC horizon N must be in 1..12";
+    case Error::kFcsMpcNonPositiveWeight:
+      return "FCS-MPC switching weight lambda_u must be finite and > 0 A^2";
+    case Error::kFcsMpcSubstepRange:
+      return "FCS-MPC prediction sub-steps must be in 1..16";
+    case Error::kFcsMpcNonPositiveFlux:
+      return "FCS-MPC flux reference must be finite and > 0";
+    case Error::kFcsMpcNegativeGain:
+      return "FCS-MPC speed PI gains must be finite and >= 0";
+    case Error::kFcsMpcNonPositiveLimit:
+      return "FCS-MPC force and current limits must be finite and > 0";
+    case Error::kFcsMpcFluxNeedsTooMuchCurrent:
+      return "FCS-MPC flux reference needs id* = flux/Lm at or above the current limit";
+    case Error::kFcsMpcNegativeBudget:
+      return "FCS-MPC node budget must be >= 0 (0 = none)";
+    case Error::kFcsMpcDelayRange:
+      return "FCS-MPC computation delay must be 0 or 1 periods";
   }
   return "unknown";
 }

@@ -7,12 +7,13 @@ extern const ControllerEntry kEnmpcController;
 extern const ControllerEntry kDtcController;
 extern const ControllerEntry kFocController;
 extern const ControllerEntry kLmpcController;
+extern const ControllerEntry kFcsMpcController;
 
 namespace {
 
 // The table: a controller is one line here, the default first.
-constinit const ControllerEntry* const kControllers[] = {&kEnmpcController, &kDtcController,
-                                                         &kFocController, &kLmpcController};
+constinit const ControllerEntry* const kControllers[] = {
+    &kEnmpcController, &kDtcController, &kFocController, &kLmpcController, &kFcsMpcController};
 
 }  // namespace
 
