@@ -34,6 +34,7 @@ target_include_directories(test_search_exact PRIVATE ${PROJECT_SOURCE_DIR}/bench
 enmpc_add_test(test_tradeoff test_tradeoff.cpp)
 # The sphere decoder of the long-horizon current MPC against exhaustive enumeration.
 enmpc_add_test(test_sphere_decoder test_sphere_decoder.cpp)
+enmpc_add_test(test_fcs_mpc test_fcs_mpc.cpp)
 target_include_directories(test_tradeoff PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 
 # Baselines: DTC, FOC with SVPWM, flux estimators.

@@ -144,6 +144,7 @@ struct Case {
   Input in;
   double speed = 0;
   int substeps = 1;
+  std::array<int, kHorizon> periods{};  // step l's length in Ts
 };
 
 Case random_case(std::mt19937_64& rng, int horizon) {
@@ -153,7 +154,7 @@ Case random_case(std::mt19937_64& rng, int horizon) {
   Case k;
   k.speed = -0.5 + 3 * unit(rng);
   k.substeps = 1 + static_cast<int>(rng() % 4);
-  k.in.prediction = enmpc::current_prediction(c, k.speed, kVdc, kTs, k.substeps);
+  const bool multi_rate = rng() % 2 == 1;  // the later half of the steps 4 Ts long
   const double angle = 2 * std::numbers::pi * unit(rng);
   const double flux = 0.2 + 0.3 * unit(rng), current = 20 * unit(rng);
   k.in.x = {current * std::cos(angle + 1), current * std::sin(angle + 1), flux * std::cos(angle),
@@ -161,9 +162,16 @@ Case random_case(std::mt19937_64& rng, int horizon) {
   k.in.previous = enmpc::kSwitchStates[rng() % 8];
   k.in.horizon = horizon;
   const double amplitude = 25 * unit(rng), step = 0.05 + 0.2 * unit(rng);
-  for (int l = 0; l < horizon; ++l)
-    k.in.reference[l] = {amplitude * std::cos(angle + 1.2 + step * (l + 1)),
-                         amplitude * std::sin(angle + 1.2 + step * (l + 1))};
+  double elapsed = 0;  // [Ts]
+  for (int l = 0; l < horizon; ++l) {
+    k.periods[l] = multi_rate && 2 * l >= horizon ? 4 : 1;
+    k.in.prediction[l] =
+        enmpc::current_prediction(c, k.speed, kVdc, kTs * k.periods[l], k.substeps * k.periods[l]);
+    k.in.error_weight[l] = k.periods[l];
+    elapsed += k.periods[l];
+    k.in.reference[l] = {amplitude * std::cos(angle + 1.2 + step * elapsed),
+                         amplitude * std::sin(angle + 1.2 + step * elapsed)};
+  }
   k.in.switching_weight = std::pow(10.0, -3 + 4 * unit(rng));  // 1e-3 .. 10 A^2
   return k;
 }
@@ -178,9 +186,11 @@ double simulated_cost(const Case& k, const P24& U) {
   for (int l = 0; l < k.in.horizon; ++l) {
     const enmpc::SwitchVector u{U[3 * l], U[3 * l + 1], U[3 * l + 2]};
     const enmpc::AlphaBeta<double> v = enmpc::primary_voltage(u, kVdc);
-    for (int s = 0; s < k.substeps; ++s) x = rk4_frozen(c, x, k.speed, v, kTs / k.substeps);
+    for (int s = 0; s < k.substeps * k.periods[l]; ++s)
+      x = rk4_frozen(c, x, k.speed, v, kTs / k.substeps);
     const double ea = k.in.reference[l].alpha - x[0], eb = k.in.reference[l].beta - x[1];
-    cost += ea * ea + eb * eb + k.in.switching_weight * enmpc::transitions(last, u);
+    cost +=
+        k.periods[l] * (ea * ea + eb * eb) + k.in.switching_weight * enmpc::transitions(last, u);
     last = u;
   }
   return cost;
@@ -204,9 +214,9 @@ TEST(CurrentMpcLattice, PredictionEqualsRk4OfTheModel) {
     const Case k = random_case(rng, 1);
     const enmpc::SwitchVector u = enmpc::kSwitchStates[trial % 8];
     std::array<double, 4> want = k.in.x;
-    for (int s = 0; s < k.substeps; ++s)
+    for (int s = 0; s < k.substeps * k.periods[0]; ++s)
       want = rk4_frozen(c, want, k.speed, enmpc::primary_voltage(u, kVdc), kTs / k.substeps);
-    const auto& P = k.in.prediction;
+    const auto& P = k.in.prediction[0];
     const double legs[3] = {double(u.u1), double(u.u2), double(u.u3)};
     for (int i = 0; i < 4; ++i) {
       double got = 0;

@@ -115,6 +115,7 @@ enum class Error : std::uint8_t {
   kFcsMpcNonPositiveVdc,           ///< Vdc <= 0 or not finite
   kFcsMpcPeriodRange,              ///< sampling period outside [1e-6, 1e-2] s or not finite
   kFcsMpcHorizonRange,             ///< N outside 1..kFcsMpcMaxHorizon
+  kFcsMpcScheduleRange,            ///< long steps outside 0..N or their length outside 1..64
   kFcsMpcNonPositiveWeight,        ///< switching weight <= 0 or not finite
   kFcsMpcSubstepRange,             ///< prediction sub-steps outside 1..16
   kFcsMpcNonPositiveFlux,          ///< flux reference <= 0 or not finite
@@ -307,6 +308,8 @@ constexpr const char* describe(Error error) {
       return "FCS-MPC sampling period must be in [1e-6, 1e-2] s";
     case Error::kFcsMpcHorizonRange:
       return "FCS-MPC horizon N must be in 1..12";
+    case Error::kFcsMpcScheduleRange:
+      return "FCS-MPC long_steps must be in 0..horizon and long_step_periods in 1..64";
     case Error::kFcsMpcNonPositiveWeight:
       return "FCS-MPC switching weight lambda_u must be finite and > 0 A^2";
     case Error::kFcsMpcSubstepRange:

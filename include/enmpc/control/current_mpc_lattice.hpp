@@ -8,7 +8,8 @@
 /// over the leg positions u(k+l) in {0,1}^3, U = (u(k), ..., u(k+N-1)), with the speed frozen
 /// over the horizon (the mover's mass makes it the slow state), so the prediction is linear:
 ///   x(l+1) = A x(l) + B u(l),  x = (i_alpha, i_beta, lambda_alpha, lambda_beta).
-/// Stacked, i = Gamma x(k) + Upsilon U and J = U' H U - 2 g' U + c0 with
+/// Stacked (rows of step l scaled by sqrt(w_l)), i = Gamma x(k) + Upsilon U and
+/// J = U' H U - 2 g' U + c0 with
 ///   H = Upsilon' Upsilon + lambda_u S' S,   g = Upsilon' (I* - Gamma x(k)) + lambda_u E u(k-1),
 /// S the block difference (I on the diagonal, -I below it) and E u(k-1) = (u(k-1), 0, ..., 0).
 /// With H = V' V (Cholesky, V upper triangular) and t = V'^-1 g,
@@ -110,15 +111,18 @@ constexpr CurrentPrediction<Scalar> current_prediction(const LimCoefficients<Sca
   return out;
 }
 
-/// One step's problem: the prediction, the state, the previous leg positions, the current
-/// reference i*(k+1..k+N) [A] in alpha-beta and the switching weight lambda_u [A^2].
+/// One step's problem: the prediction of every horizon step, the state, the previous leg
+/// positions, the current reference at the end of every step [A] in alpha-beta, the weight of
+/// each step's error (its length in periods: the sum then approximates the integral of the
+/// squared error over the horizon) and the switching weight lambda_u [A^2].
 template <typename Scalar, int kMaxHorizon>
 struct CurrentMpcInput {
-  CurrentPrediction<Scalar> prediction;
+  std::array<CurrentPrediction<Scalar>, kMaxHorizon> prediction{};  ///< step l: x(l+1) from x(l)
   std::array<Scalar, 4> x{};  ///< (i_alpha, i_beta, lambda_alpha, lambda_beta) at k
   SwitchVector previous{};    ///< u(k-1)
   int horizon = 1;            ///< N, 1..kMaxHorizon
-  std::array<AlphaBeta<Scalar>, kMaxHorizon> reference{};  ///< i*(k+l), l = 1..N
+  std::array<AlphaBeta<Scalar>, kMaxHorizon> reference{};  ///< i* at the end of step l
+  std::array<Scalar, kMaxHorizon> error_weight{};          ///< w_l > 0 of ||i* - i||^2
   Scalar switching_weight = 1;                             ///< lambda_u > 0
 };
 
@@ -138,8 +142,6 @@ constexpr CurrentMpcLattice<Scalar, kMaxHorizon> current_mpc_lattice(
   const int N = in.horizon;
   if (N < 1 || N > kMaxHorizon || !(in.switching_weight > 0)) return out;
   const int n = 3 * N;
-  const auto& A = in.prediction.A;
-  const auto& B = in.prediction.B;
   // Gamma x(k) and Upsilon, two rows (the current) per step: row 2(l-1) + {0, 1} is i(k+l).
   std::array<std::array<Scalar, kMaxDim>, 2 * kMaxHorizon> up{};
   std::array<Scalar, 2 * kMaxHorizon> residual{};  // I* - Gamma x(k)
@@ -147,6 +149,11 @@ constexpr CurrentMpcLattice<Scalar, kMaxHorizon> current_mpc_lattice(
   // response[m]: A^(l-1-m) B for the current l, updated as l grows (A times every block).
   std::array<std::array<std::array<Scalar, 3>, 4>, kMaxHorizon> response{};
   for (int l = 1; l <= N; ++l) {
+    const auto& A = in.prediction[l - 1].A;
+    const auto& B = in.prediction[l - 1].B;
+    const Scalar w = in.error_weight[l - 1];
+    if (!(w > 0)) return out;
+    const Scalar root_w = std::sqrt(w);  // the rows of step l scaled: w ||r - Upsilon U||^2
     std::array<Scalar, 4> next{};
     for (int i = 0; i < 4; ++i) {
       Scalar s = 0;
@@ -158,9 +165,10 @@ constexpr CurrentMpcLattice<Scalar, kMaxHorizon> current_mpc_lattice(
     response[l - 1] = B;
     for (int r = 0; r < 2; ++r) {
       const int row = 2 * (l - 1) + r;
-      residual[row] = (r == 0 ? in.reference[l - 1].alpha : in.reference[l - 1].beta) - free[r];
+      residual[row] =
+          root_w * ((r == 0 ? in.reference[l - 1].alpha : in.reference[l - 1].beta) - free[r]);
       for (int m = 0; m < l; ++m)
-        for (int leg = 0; leg < 3; ++leg) up[row][3 * m + leg] = response[m][r][leg];
+        for (int leg = 0; leg < 3; ++leg) up[row][3 * m + leg] = root_w * response[m][r][leg];
     }
   }
   const Scalar lambda = in.switching_weight;

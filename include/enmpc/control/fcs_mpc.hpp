@@ -94,23 +94,34 @@ class FcsMpc {
     const RotorFluxReferences<Scalar>& r = decision.references;
 
     CurrentMpcInput<Scalar, kFcsMpcMaxHorizon> problem;
-    problem.prediction =
-        current_prediction(coefficients_, speed, params_.vdc, Ts, params_.prediction_substeps);
+    const int m = params_.long_step_periods, substeps = params_.prediction_substeps;
+    const CurrentPrediction<Scalar> one =
+        current_prediction(coefficients_, speed, params_.vdc, Ts, substeps);
+    CurrentPrediction<Scalar> long_step = one;
+    if (params_.long_steps > 0 && m > 1)
+      long_step =
+          current_prediction(coefficients_, speed, params_.vdc, Ts * Scalar(m), substeps * m);
     problem.x = {input.measured.i_alpha, input.measured.i_beta, input.measured.lambda_alpha,
                  input.measured.lambda_beta};
     const int delay = params_.computation_delay;
     if (delay == 1) {  // the state at k+1, reached under the state committed a period ago
-      problem.x = advance(problem.prediction, problem.x, committed_);
+      problem.x = advance(one, problem.x, committed_);
       problem.previous = committed_;
     } else {
       problem.previous = applied_;
     }
     problem.horizon = params_.horizon;
     problem.switching_weight = params_.switching_weight;
-    for (int l = 1; l <= params_.horizon; ++l) {
-      const Scalar angle = r.angle + r.electrical_speed * Ts * Scalar(l + delay);
+    const int first_long = params_.horizon - params_.long_steps;
+    int elapsed = delay;  // [Ts] from the sample to the end of the step
+    for (int l = 0; l < params_.horizon; ++l) {
+      const bool is_long = l >= first_long;
+      problem.prediction[l] = is_long ? long_step : one;
+      problem.error_weight[l] = is_long ? Scalar(m) : Scalar(1);
+      elapsed += is_long ? m : 1;
+      const Scalar angle = r.angle + r.electrical_speed * Ts * Scalar(elapsed);
       const Scalar c = std::cos(angle), s = std::sin(angle);
-      problem.reference[l - 1] = {c * r.id - s * r.iq, s * r.id + c * r.iq};
+      problem.reference[l] = {c * r.id - s * r.iq, s * r.id + c * r.iq};
     }
     const CurrentMpcLattice<Scalar, kFcsMpcMaxHorizon> lattice = current_mpc_lattice(problem);
     if (!lattice.valid) return fault();

@@ -27,7 +27,9 @@ struct FcsMpcParams {
   LimParameters<Scalar> model{};              ///< nominal motor model (Table 2)
   Scalar vdc = Scalar(400);                   ///< DC-link voltage of eq (9) [V]
   Scalar sampling_period = Scalar(25e-6);     ///< Ts of the current controller [s]
-  int horizon = 5;                            ///< N, prediction steps of Ts
+  int horizon = 5;                            ///< N, prediction steps
+  int long_steps = 0;                         ///< the last long_steps of the N are long ones
+  int long_step_periods = 4;                  ///< a long step's length in Ts
   Scalar switching_weight = Scalar(0.05);     ///< lambda_u [A^2 per leg transition]
   int prediction_substeps = 1;                ///< RK4 steps per Ts in the prediction
   Scalar rotor_flux_reference = Scalar(0.2);  ///< |lambda_r|* [Wb] (fixed rule)
@@ -48,6 +50,8 @@ struct FcsMpcParams {
     if (!(sampling_period >= Scalar(1e-6) && sampling_period <= Scalar(1e-2)))
       return Error::kFcsMpcPeriodRange;
     if (horizon < 1 || horizon > kFcsMpcMaxHorizon) return Error::kFcsMpcHorizonRange;
+    if (long_steps < 0 || long_steps > horizon || long_step_periods < 1 || long_step_periods > 64)
+      return Error::kFcsMpcScheduleRange;
     if (!finite_pos(switching_weight)) return Error::kFcsMpcNonPositiveWeight;
     if (prediction_substeps < 1 || prediction_substeps > 16) return Error::kFcsMpcSubstepRange;
     if (!finite_pos(rotor_flux_reference)) return Error::kFcsMpcNonPositiveFlux;

@@ -29,9 +29,9 @@
 
 #include "enmpc/control/controller.hpp"
 #include "enmpc/control/pi_controller.hpp"
-#include "enmpc/inverter/two_level_converter.hpp"
 #include "enmpc/inverter/space_vector_pwm.hpp"
 #include "enmpc/inverter/switching_pattern.hpp"
+#include "enmpc/inverter/two_level_converter.hpp"
 #include "enmpc/model/pmsm_machine.hpp"
 
 namespace enmpc {
@@ -82,8 +82,7 @@ class PmsmFoc {
   using Scalar = ScalarType;
   /// It measures the stator current at the start of the period, the shaft speed and the rotor
   /// angle (a position sensor): the PMSM state itself; it reads w(k).
-  using Input =
-      Measurement<Scalar, PmsmState<Scalar>, typename TwoLevelConverter<Scalar>::State>;
+  using Input = Measurement<Scalar, PmsmState<Scalar>, typename TwoLevelConverter<Scalar>::State>;
   using Output = PmsmFocDecision<Scalar>;
 
   PmsmFoc() = default;

@@ -47,6 +47,15 @@ struct FcsMpcPlugin {
       number<&P::horizon>(number_setting("horizon", nullptr, 1, kFcsMpcMaxHorizon, false, true,
                                          "periods", "FCS-MPC prediction horizon N"),
                           "horizon"),
+      number<&P::long_steps>(
+          number_setting("long_steps", nullptr, 0, kFcsMpcMaxHorizon, false, true, "steps",
+                         "FCS-MPC multi-rate horizon: how many of the N steps, the last ones, "
+                         "are long_step_periods Ts long"),
+          "long_steps"),
+      number<&P::long_step_periods>(
+          number_setting("long_step_periods", nullptr, 1, 64, false, true, "periods",
+                         "FCS-MPC length of a long horizon step in Ts"),
+          "long_step_periods"),
       number<&P::switching_weight>(
           number_setting("switching_weight", nullptr, 0, 1e6, true, false, "A^2",
                          "FCS-MPC weight lambda_u of one leg transition against the squared "
