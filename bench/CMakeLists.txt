@@ -27,3 +27,7 @@ target_link_libraries(bench_generic_search PRIVATE enmpc::sim benchmark::benchma
 # The closed loop with and without the energy ledger.
 add_executable(bench_closed_loop bench_closed_loop.cpp)
 target_link_libraries(bench_closed_loop PRIVATE enmpc::sim benchmark::benchmark)
+
+# The long-horizon current FCS-MPC's step time on recorded states (sphere decoder).
+add_executable(bench_fcs_mpc bench_fcs_mpc.cpp)
+target_link_libraries(bench_fcs_mpc PRIVATE enmpc::sim benchmark::benchmark)

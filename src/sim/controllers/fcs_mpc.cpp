@@ -9,6 +9,7 @@
 #include "flux_rule_fields.hpp"
 #include "flux_source_field.hpp"
 #include "sim/controller_loop.hpp"
+#include "sim/fcs_mpc_loop.hpp"
 
 namespace enmpc::sim {
 namespace {
@@ -155,7 +156,45 @@ struct FcsMpcPlugin {
   }
 };
 
+class Recorder final : public StepProbe<FcsMpc<double>> {
+ public:
+  explicit Recorder(std::vector<LimMeasurement<double>>& inputs) : inputs_(inputs) {}
+  void before_step(const LimMeasurement<double>& input, const FcsMpc<double>&) override {
+    inputs_.push_back(input);
+  }
+
+ private:
+  std::vector<LimMeasurement<double>>& inputs_;
+};
+
 }  // namespace
+
+FcsMpcParams<double> fcs_mpc_params(const Scenario& scenario) {
+  return resolve<FcsMpcPlugin>(scenario).params;
+}
+
+std::vector<LimMeasurement<double>> record_fcs_mpc_inputs(const Scenario& scenario) {
+  using M = LimMachine<double>;
+  using C = TwoLevelConverter<double>;
+  const S s = resolve<FcsMpcPlugin>(scenario);
+  const C converter(TwoLevelPlugin::parameters(scenario));
+  std::vector<LimMeasurement<double>> inputs;
+  Recorder recorder(inputs);
+  auto controller = std::make_unique<ControllerLoop<M, C, FcsMpc<double>>>(
+      FcsMpc<double>(s.params),
+      FluxObserver<M, C>(converter, s.estimator, s.params.model, s.params.sampling_period,
+                         s.params.vdc, s.flux_source),
+      scenario.reference);
+  controller->set_probe(&recorder);
+  ClosedLoop<M, C> loop(LimPlugin::model(plant_parameters<LimPlugin>(scenario)),
+                        TwoLevelPlugin::model(TwoLevelPlugin::parameters(scenario)),
+                        std::move(controller), scenario);
+  const long steps = step_count(scenario);
+  inputs.reserve(static_cast<std::size_t>(steps));
+  for (long k = 0; k < steps; ++k)
+    if (loop.step().failed) break;
+  return inputs;
+}
 
 extern constinit const ControllerEntry kFcsMpcController =
     controller_entry<FcsMpcPlugin>(FcsMpcPlugin::kSettings);
