@@ -12,7 +12,9 @@
 #include <fmt/format.h>
 
 #include "enmpc/control/fcs_mpc.hpp"
+#include "sim/fcs_mpc_loop.hpp"
 #include "sim/metrics.hpp"
+#include "sim/profiles.hpp"
 #include "sim/scenario_file.hpp"
 #include "sim/simulation.hpp"
 
@@ -114,6 +116,40 @@ TEST(FcsMpc, DecisionMinimisesTheSimulatedCostOverAllSequences) {
     }
     EXPECT_EQ(d.pattern.segments[0].state, best_first) << "trial " << trial;
     EXPECT_NEAR(d.cost, best, 1e-7 * (1 + best));
+  }
+}
+
+// On recorded states of the paper's 2 m/s experiment (ramp, load step): the controller's
+// decision is the first state of the least-cost sequence of exhaustive enumeration of its own
+// lattice, bit for bit, at every 400th step.
+TEST(FcsMpc, DecisionEqualsExhaustiveEnumerationOnRecordedStates) {
+  using namespace enmpc::sim;
+  for (int horizon : {1, 3, 4}) {
+    Scenario s;
+    s.reference = ramp_then_hold(2.0, 0.2);
+    s.controller.type = "fcs-mpc";
+    s.controller.set("horizon", static_cast<double>(horizon));
+    s.controller.set("switching_weight", 3.0);
+    s.duration = 0.6;
+    const std::vector<enmpc::LimMeasurement<double>> inputs = record_fcs_mpc_inputs(s);
+    ASSERT_EQ(inputs.size(), 24000U);
+    FcsMpc<double> mpc(fcs_mpc_params(s));
+    for (std::size_t k = 0; k < inputs.size(); ++k) {
+      const auto d = mpc.step(inputs[k]);
+      if (k % 400 != 0) continue;
+      const auto& L = mpc.last_lattice().lattice;
+      ASSERT_EQ(L.n, 3 * horizon);
+      enmpc::LatticePoint<FcsMpc<double>::kMaxDim> u{}, best{};
+      double best_cost = INFINITY;
+      for (int code = 0; code < (1 << L.n); ++code) {
+        for (int j = 0; j < L.n; ++j) u[j] = static_cast<std::uint8_t>((code >> j) & 1);
+        const double c = enmpc::lattice_cost(L, u);
+        if (c < best_cost) best_cost = c, best = u;
+      }
+      const enmpc::SwitchVector first{best[0], best[1], best[2]};
+      EXPECT_EQ(enmpc::kSwitchStates[d.pattern.segments[0].state], first) << "step " << k;
+      EXPECT_EQ(d.cost, best_cost + mpc.last_lattice().offset) << "step " << k;
+    }
   }
 }
 

@@ -19,7 +19,8 @@
 ///      8^N sequences by the sphere decoder (sphere_decoder.hpp), its radius started at the
 ///      previous solution shifted by one period;
 ///   5. u(k), the first element, is applied for the period (receding horizon).
-/// No heap, no exceptions, no I/O: the lattice lives on the stack (about 30 kB at N = 12).
+/// No heap, no exceptions, no I/O: the lattice is a member (about 11 kB at kFcsMpcMaxHorizon =
+/// 12), its construction's work arrays on the stack (about 20 kB).
 
 #include <cmath>
 #include <cstdint>
@@ -123,7 +124,8 @@ class FcsMpc {
       const Scalar c = std::cos(angle), s = std::sin(angle);
       problem.reference[l] = {c * r.id - s * r.iq, s * r.id + c * r.iq};
     }
-    const CurrentMpcLattice<Scalar, kFcsMpcMaxHorizon> lattice = current_mpc_lattice(problem);
+    lattice_ = current_mpc_lattice(problem);
+    const CurrentMpcLattice<Scalar, kFcsMpcMaxHorizon>& lattice = lattice_;
     if (!lattice.valid) return fault();
 
     // The previous solution shifted by one period (its last step repeated) starts the radius.
@@ -159,6 +161,8 @@ class FcsMpc {
   int reference_count() const { return 1; }  // w(k) only
   int reference_time(int) const { return 0; }
   StepCounters counters() const { return counters_; }
+  /// The lattice problem of the last step (tests compare its solution with enumeration).
+  const CurrentMpcLattice<Scalar, kFcsMpcMaxHorizon>& last_lattice() const { return lattice_; }
 
  private:
   static SwitchIndex index_of(SwitchVector u) {
@@ -202,6 +206,7 @@ class FcsMpc {
   SwitchVector applied_{0, 0, 0}, committed_{0, 0, 0};
   LatticePoint<kMaxDim> previous_{};
   bool have_previous_ = false;
+  CurrentMpcLattice<Scalar, kFcsMpcMaxHorizon> lattice_{};  // a member: no 20 kB stack frame
   StepCounters counters_{};
 };
 
