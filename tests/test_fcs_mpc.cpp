@@ -172,8 +172,8 @@ enmpc::sim::Metrics run_at_2ms(double switching_weight, int horizon) {
 }
 
 // lambda_u = 10 A^2, N = 5: pulse number about 11 at 2 m/s. The figures docs/controller.md
-// reports (enmpc run scenarios/drive_quality/fcs_mpc_2ms.toml) within 10 %: I_h 0.846 A,
-// 1.147 x the OPP floor, device switching 1786 Hz; started from rest, no limit broken.
+// reports (enmpc run scenarios/drive_quality/fcs_mpc_2ms.toml) within 10 %: I_h 0.843 A,
+// 1.140 x the OPP floor, device switching 1782 Hz; started from rest, no limit broken.
 TEST(FcsMpcRuns, StartsFromRestAndHoldsItsDistortionAtPulseNumberEleven) {
   const enmpc::sim::Metrics m = run_at_2ms(10, 5);
   EXPECT_TRUE(m.tracking);
@@ -181,9 +181,9 @@ TEST(FcsMpcRuns, StartsFromRestAndHoldsItsDistortionAtPulseNumberEleven) {
   EXPECT_LE(m.max_current, 50);
   EXPECT_LE(m.max_flux, 0.45);
   EXPECT_LT(m.rms_speed_error, 0.01);
-  EXPECT_NEAR(m.harmonic_current, 0.846, 0.1 * 0.846);
-  EXPECT_NEAR(m.harmonic_current_vs_opp, 1.147, 0.1 * 1.147);
-  EXPECT_NEAR(m.steady_switching_hz, 1786, 0.1 * 1786);
+  EXPECT_NEAR(m.harmonic_current, 0.843, 0.1 * 0.843);
+  EXPECT_NEAR(m.harmonic_current_vs_opp, 1.140, 0.1 * 1.140);
+  EXPECT_NEAR(m.steady_switching_hz, 1782, 0.1 * 1782);
   EXPECT_GE(m.harmonic_current_vs_opp, 1.0);  // never below the physical floor
 }
 

@@ -7,7 +7,11 @@
 ///  * secondary-flux reference 0.2 Wb and the speed PI of FOC (foc_params.hpp): the outer loop
 ///    is FOC's, only the inner current loop differs;
 ///  * sampling period 25 us (Geyer & Quevedo's), horizon N = 5, one RK4 sub-step per period in
-///    the prediction (the plant's integrator; more change nothing measurable at 25 us);
+///    the prediction (classical RK4, the plant's integrator);
+///  * the speed PI's output limit 5000 N, not FOC's 700 N: this current loop tolerates a current
+///    error that grows with lambda_u, and the speed loop must be free to ask for more current
+///    than the ideal to get the thrust; the current limit (iq* clipped to sqrt(Imax^2 - id*^2))
+///    is what binds. At FOC's 700 N a lambda_u of 100 A^2 and more locks the drive out at start;
 ///  * switching weight lambda_u in A^2 per leg transition: the knob that moves the controller
 ///    along its distortion-switching front (docs/controller.md).
 
@@ -35,7 +39,7 @@ struct FcsMpcParams {
   Scalar rotor_flux_reference = Scalar(0.2);  ///< |lambda_r|* [Wb] (fixed rule)
   Scalar speed_kp = Scalar(5524);             ///< speed PI [N/(m/s)], FOC's
   Scalar speed_ki = Scalar(2780000);          ///< speed PI [N/m], FOC's
-  Scalar force_max = Scalar(700);             ///< |F*| limit [N]
+  Scalar force_max = Scalar(5000);            ///< |F*| limit [N]: above what 50 A can make
   Scalar current_max = Scalar(50);            ///< |i*| limit [A] (Section II-C)
   long node_budget = 0;                       ///< nodes per step after the first leaf; 0: none
   int computation_delay = 0;                  ///< 0 or 1 period between sample and switching
