@@ -72,6 +72,8 @@ endforeach()
 # The C interface's estimator under bad current samples, in a closed loop on the simulated LIM.
 enmpc_add_test(test_capi_estimator test_capi_estimator.cpp)
 target_link_libraries(test_capi_estimator PRIVATE enmpc::c)
+enmpc_add_test(test_capi_fcs_mpc test_capi_fcs_mpc.cpp)
+target_link_libraries(test_capi_fcs_mpc PRIVATE enmpc::c)
 # float32 decisions and closed loop against double.
 enmpc_add_test(test_float_precision test_float_precision.cpp)
 target_include_directories(test_float_precision PRIVATE ${PROJECT_SOURCE_DIR}/bench)

@@ -1,11 +1,11 @@
-# The C interface (include/enmpc/enmpc.h): a static library of the core in double, and one in
-# float (ENMPC_C_FLOAT). Built without exceptions or RTTI, as on a microcontroller.
+# The C interfaces (include/enmpc/enmpc.h, include/enmpc/fcs_mpc.h): a static library of the
+# core in double, and one in float (ENMPC_C_FLOAT). Built without exceptions or RTTI, as on a microcontroller.
 foreach(precision double float)
   set(target enmpc_c)
   if(precision STREQUAL "float")
     set(target enmpc_c_float)
   endif()
-  add_library(${target} STATIC enmpc_c.cpp)
+  add_library(${target} STATIC enmpc_c.cpp fcs_mpc_c.cpp)
   target_link_libraries(${target} PUBLIC enmpc::core)
   target_compile_options(${target} PRIVATE -fno-exceptions -fno-rtti)
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -11,8 +11,9 @@
 #include <new>
 
 #include "enmpc/control/enmpc.hpp"
-#include "enmpc/estimation/voltage_model_flux_estimator.hpp"
 #include "enmpc/inverter/switching_pattern.hpp"
+#include "message.hpp"
+#include "sampled_flux_estimator.hpp"
 
 namespace {
 
@@ -25,28 +26,17 @@ constexpr std::uint32_t kLiveTag = 0x454e4d50u;  // "ENMP": set by enmpc_init
 struct enmpc_controller {
   std::uint32_t tag = kLiveTag;
   bool configured = false;
-  bool estimator_started = false;  // the estimator has seen its first current
   enmpc_flux_source flux_source = ENMPC_FLUX_ESTIMATED;
-  // |i|^2 beyond which a current sample is a sensor fault [A^2] (ENMPC_CURRENT_PLAUSIBILITY).
-  Real current_bound_sq = Real(0);
-  // Periods since the estimator's last usable sample, and the integral of the voltage applied
-  // over them [V s]: the next usable sample integrates them in one step.
-  std::uint32_t skipped_periods = 0;
-  enmpc::AlphaBeta<Real> skipped_voltage_integral{};
   enmpc::LimEnmpc<Real> controller{};
-  enmpc::VoltageModelFluxEstimator<Real> estimator{};
+  // Eq (15) on the sampled currents; a current beyond ENMPC_CURRENT_PLAUSIBILITY x current_max
+  // is a sensor fault it skips.
+  enmpc::capi::SampledFluxEstimator<Real> estimator{};
   char message[256] = "not configured";  // the longest: the trade-off fields, ~120 bytes
 };
 
 namespace {
 
-void copy_message(char* out, std::size_t size, const char* field, const char* what) {
-  std::size_t n = 0;
-  for (const char* p = field; *p != '\0' && n + 1 < size; ++p) out[n++] = *p;
-  for (const char* p = ": "; *p != '\0' && n + 1 < size; ++p) out[n++] = *p;
-  for (const char* p = what; *p != '\0' && n + 1 < size; ++p) out[n++] = *p;
-  out[n] = '\0';
-}
+using enmpc::capi::copy_message;
 
 // The enmpc_params field an EnmpcParams error is about.
 const char* field_of(enmpc::Error error) {
@@ -227,10 +217,8 @@ enmpc_status enmpc_configure(enmpc_controller* c, const enmpc_params* params) {
   if (c->controller.configure(core, enmpc::LimMachine<Real>(model),
                               enmpc::TwoLevelConverter<Real>(inverter)) != enmpc::Error::kNone)
     return fail("params", "rejected by the controller");
-  c->estimator = enmpc::VoltageModelFluxEstimator<Real>(model, core.Ts);  // eq 15
+  c->estimator.configure(model, core.Ts, Real(ENMPC_CURRENT_PLAUSIBILITY) * core.current_max);
   c->flux_source = static_cast<enmpc_flux_source>(params->flux_source);
-  const Real bound = Real(ENMPC_CURRENT_PLAUSIBILITY) * core.current_max;  // [A]
-  c->current_bound_sq = bound * bound;
   c->configured = true;
   enmpc_reset(c, enmpc::kZeroLow, Real(0));
   copy_message(c->message, sizeof c->message, "params", "ok");
@@ -255,9 +243,7 @@ enmpc_status enmpc_reset(enmpc_controller* c, uint8_t previous, enmpc_real integ
     return ENMPC_ERROR_PARAMS;
   }
   c->controller.reset(previous, integral_error);
-  c->estimator_started = false;
-  c->skipped_periods = 0;
-  c->skipped_voltage_integral = {};
+  c->estimator.reset();
   return ENMPC_OK;
 }
 
@@ -280,36 +266,16 @@ enmpc_status enmpc_step(enmpc_controller* c, const enmpc_measurements* m, enmpc_
     return ENMPC_ERROR_NOT_CONFIGURED;
   }
   const enmpc::AlphaBeta<Real> current{m->i_alpha, m->i_beta};
-  // A current no machine on this drive can carry (non-finite, or beyond the plausibility bound)
-  // is a sensor fault: the step faults and the estimator does not integrate it.
-  const Real current_sq = current.alpha * current.alpha + current.beta * current.beta;
-  const bool usable = current_sq <= c->current_bound_sq;  // false for NaN and infinity
-  if (c->flux_source == ENMPC_FLUX_ESTIMATED && c->estimator_started) {
+  // A current no machine on this drive can carry is a sensor fault: the step faults and the
+  // estimator does not integrate it.
+  const bool usable = c->estimator.usable(current);
+  if (c->flux_source == ENMPC_FLUX_ESTIMATED) {
     // The state applied over the period that just ended, as the simulator's estimator
     // integrates it (its mean voltage over the period, eq 9).
     const Real Ts = c->controller.params().Ts;
     const auto applied = enmpc::SwitchingPattern<Real>::hold(c->controller.applied(), Ts);
-    const enmpc::AlphaBeta<Real> voltage =
-        applied.average_voltage(c->controller.converter().parameters().vdc);
-    if (!usable) {
-      c->skipped_voltage_integral.alpha += Ts * voltage.alpha;
-      c->skipped_voltage_integral.beta += Ts * voltage.beta;
-      ++c->skipped_periods;
-    } else if (c->skipped_periods == 0) {
-      c->estimator.update(voltage, current);
-    } else {
-      // The periods of the unusable samples and this one: their mean voltage over their time.
-      const Real dt = Ts * Real(c->skipped_periods + 1);
-      const enmpc::AlphaBeta<Real> mean{
-          (c->skipped_voltage_integral.alpha + Ts * voltage.alpha) / dt,
-          (c->skipped_voltage_integral.beta + Ts * voltage.beta) / dt};
-      c->estimator.update(mean, current, dt);
-      c->skipped_periods = 0;
-      c->skipped_voltage_integral = {};
-    }
-  } else if (c->flux_source == ENMPC_FLUX_ESTIMATED && usable) {
-    c->estimator.reset(current);  // zero primary flux at the first usable current
-    c->estimator_started = true;
+    c->estimator.sample(applied.average_voltage(c->controller.converter().parameters().vdc),
+                        current);
   }
   enmpc::EnmpcInput<Real> input{};
   // An unusable sample reaches the controller as NaN: its fault path answers (a zero vector).
