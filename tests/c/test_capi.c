@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "enmpc/enmpc.h"
+#include "enmpc/fcs_mpc.h"
 
 static int failures = 0;
 
@@ -23,6 +24,36 @@ static union {
   long long align_long;
   unsigned char bytes[4096];
 } memory;
+
+/* The FCS-MPC's buffer: its lattice (about 11 kB in double) lives in the controller. */
+static union {
+  double align_double;
+  long long align_long;
+  unsigned char bytes[16384];
+} fcs_memory;
+
+/* The FCS-MPC interface: memory, validation with message, a step from rest, a fault. */
+static void check_fcs_mpc(void) {
+  enmpc_fcs_mpc* f = NULL;
+  enmpc_fcs_mpc_params p;
+  enmpc_fcs_mpc_measurements fm;
+  enmpc_fcs_mpc_decision fd;
+  CHECK(enmpc_fcs_mpc_memory_size() + 1 <= sizeof fcs_memory.bytes);
+  CHECK(enmpc_fcs_mpc_init(fcs_memory.bytes + 1, sizeof fcs_memory.bytes - 1, &f) == ENMPC_OK);
+  memset(&fm, 0, sizeof fm);
+  CHECK(enmpc_fcs_mpc_step(f, &fm, &fd) == ENMPC_ERROR_NOT_CONFIGURED && fd.fault == 1);
+  enmpc_fcs_mpc_default_params(&p);
+  p.switching_weight = 0;
+  CHECK(enmpc_fcs_mpc_configure(f, &p) == ENMPC_ERROR_PARAMS);
+  CHECK(strncmp(enmpc_fcs_mpc_message(f), "params.switching_weight: ", 25) == 0);
+  enmpc_fcs_mpc_default_params(&p);
+  CHECK(enmpc_fcs_mpc_configure(f, &p) == ENMPC_OK);
+  fm.w = (enmpc_real)0.1; /* from rest, a speed reference: the current loop must act */
+  CHECK(enmpc_fcs_mpc_step(f, &fm, &fd) == ENMPC_OK);
+  CHECK(fd.fault == 0 && fd.switch_state < 8 && fd.id_reference > 0);
+  fm.i_beta = NAN;
+  CHECK(enmpc_fcs_mpc_step(f, &fm, &fd) == ENMPC_OK && fd.fault == 1 && fd.switch_state == 6);
+}
 
 static void fill_reference(const enmpc_controller* c, enmpc_measurements* m, enmpc_real w) {
   int i;
@@ -178,6 +209,8 @@ int main(void) {
   m.lambda_alpha = 5;
   CHECK(enmpc_step(c, &m, &d) == ENMPC_OK);
   CHECK(d.limits_hit == 1 && d.fault == 0 && d.switch_state < 8);
+
+  check_fcs_mpc();
 
   if (failures == 0)
     printf("test_capi (%u-byte enmpc_real): all checks passed\n", (unsigned)enmpc_real_bytes());
