@@ -33,6 +33,9 @@ add_dependencies(test_reproduce enmpc-reproduce)
 enmpc_add_test(test_search_exact test_search_exact.cpp)
 target_include_directories(test_search_exact PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 enmpc_add_test(test_tradeoff test_tradeoff.cpp)
+# The sphere decoder of the long-horizon current MPC against exhaustive enumeration.
+enmpc_add_test(test_sphere_decoder test_sphere_decoder.cpp)
+enmpc_add_test(test_fcs_mpc test_fcs_mpc.cpp)
 target_include_directories(test_tradeoff PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 
 # Baselines: DTC, FOC with SVPWM, flux estimators.
@@ -70,6 +73,8 @@ endforeach()
 # The C interface's estimator under bad current samples, in a closed loop on the simulated LIM.
 enmpc_add_test(test_capi_estimator test_capi_estimator.cpp)
 target_link_libraries(test_capi_estimator PRIVATE enmpc::c)
+enmpc_add_test(test_capi_fcs_mpc test_capi_fcs_mpc.cpp)
+target_link_libraries(test_capi_fcs_mpc PRIVATE enmpc::c)
 # float32 decisions and closed loop against double.
 enmpc_add_test(test_float_precision test_float_precision.cpp)
 target_include_directories(test_float_precision PRIVATE ${PROJECT_SOURCE_DIR}/bench)
