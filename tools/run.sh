@@ -3,9 +3,10 @@
 # `enmpc` is on PATH, run the default scenario (the paper's Fig. 3 high-speed experiment), put
 # the paper's reported values beside ours and name the next commands. Extra arguments go to
 # `enmpc run`, e.g. `bash tools/run.sh --speed 0.1 --out out/low-speed`.
-# The install prefix (cmake --install build/release): ENMPC_PREFIX if set, else /usr/local as
-# root, else ~/.local. Nothing is downloaded; a second run rebuilds and reinstalls nothing that
-# is up to date.
+# The program alone goes to PREFIX/bin: ENMPC_PREFIX if set, else /usr/local as root, else
+# ~/.local (it needs only system libraries). The library package (headers, CMake config) is
+# `cmake --install build/release --prefix P`, kept apart so that no stale enmpc header lands in
+# a default include path. Nothing is downloaded; a second run rebuilds nothing up to date.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
@@ -19,8 +20,8 @@ elif [ "$(id -u)" -eq 0 ]; then
 else
   prefix=$HOME/.local
 fi
-cmake --install build/release --prefix "$prefix" >/dev/null
 installed=$prefix/bin/enmpc
+install -D -m 755 build/release/apps/enmpc/enmpc "$installed"
 if [ "$(command -v enmpc || true)" = "$installed" ]; then
   enmpc=enmpc
   where="installed $installed (on PATH: \`enmpc\` works from any folder)"
