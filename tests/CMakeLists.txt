@@ -124,6 +124,7 @@ target_compile_definitions(test_sweep_reliability_cli PRIVATE
 target_link_libraries(test_sweep_reliability_cli PRIVATE SQLite::SQLite3)
 add_dependencies(test_sweep_reliability_cli enmpc)
 enmpc_add_test(test_user_text test_user_text.cpp)
+enmpc_add_test(test_figure_style test_figure_style.cpp)
 add_subdirectory(headers)  # core headers stand alone; the umbrella <enmpc/enmpc.hpp>
 # Converters and the generic ENMPC search.
 enmpc_add_test(test_npc3 test_npc3.cpp)

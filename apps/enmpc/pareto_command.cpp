@@ -13,12 +13,15 @@
 #include <nlohmann/json.hpp>
 
 #include "gnuplot_run.hpp"
+#include "sim/figure_style.hpp"
 #include "sim/metric_table.hpp"
 #include "sim/one_line.hpp"
 #include "sim/opp/opp_bound.hpp"
+#include "sim/plot_script.hpp"
 #include "sim/result_folder.hpp"
 #include "sim/sweep_folder.hpp"
 #include "sim/sweep_pareto.hpp"
+#include "sim/sweep_spec.hpp"
 #include "sim/sweep_store.hpp"
 #include "sim/table_text.hpp"
 #include "sim/writers.hpp"
@@ -50,6 +53,7 @@ std::string data_field(const std::string& text) {
 struct Table {
   std::vector<std::string> names;
   std::vector<std::vector<Cell>> rows;
+  std::string title;  // the spec's, or the folder's name
   int col(const std::string& name) const {
     for (std::size_t i = 0; i < names.size(); ++i)
       if (names[i] == name) return static_cast<int>(i);
@@ -59,7 +63,32 @@ struct Table {
     const int i = col(name);
     return i < 0 ? std::string() : sim::cell_text(row[i]);
   }
+  // The colour key of a row: its controller type and formulation (sim/figure_style.hpp).
+  sim::ControllerKind kind(const std::vector<Cell>& row) const {
+    std::string formulation = text(row, "controller.formulation");
+    if (formulation == "paper") formulation.clear();  // ENMPC's default
+    return {text(row, "controller.type"), formulation};
+  }
+  // The machine's words and units: those of the machine every row has (the LIM's if mixed).
+  sim::MachineAxes machine() const {
+    std::string type;
+    for (const auto& row : rows) {
+      const std::string t = text(row, "machine.type");
+      if (!type.empty() && t != type) return sim::machine_axes("lim");
+      type = t;
+    }
+    return sim::machine_axes(type.empty() ? "lim" : type);
+  }
 };
+
+// The head of a Pareto figure: the spec's title over the figure's own, a grid, and room on
+// the right for the last tick's label.
+std::string figure_head(const Table& t, const std::string& subtitle) {
+  return fmt::format(
+      "set datafile separator '\\t'\nset grid\nset rmargin 8\n"
+      "set multiplot layout 1,1 title {} noenhanced\nset title {} noenhanced\n",
+      sim::gnuplot_string(t.title), sim::gnuplot_string(subtitle));
+}
 
 // The axes: the metric columns (between `failure` and `wall_s`) that the metric table says
 // are figures to minimise.
@@ -210,9 +239,9 @@ bool is_metric_name(const std::string& name) {
 
 std::string terminal_lines(const std::string& stem, const std::string& plots) {
   return fmt::format(
-      "set terminal pngcairo size 1100,750 noenhanced\nset output '{0}.png.partial'\n{1}"
-      "set terminal svg size 1100,750 noenhanced\nset output '{0}.svg.partial'\n{1}set output\n",
-      stem, plots);
+      "{}set output '{}.png.partial'\n{}{}set output '{}.svg.partial'\n{}set output\n",
+      sim::terminal_line("png", 1100, 750), stem, plots, sim::terminal_line("svg", 1100, 750), stem,
+      plots);
 }
 
 struct MetricPointRow {
@@ -333,13 +362,24 @@ int pareto_fronts(const ParetoOptions& o, const Table& t, Outputs& out) {
     csv += sim::csv_text(n);
   }
   csv += "\r\n";
-  std::string plots = fmt::format(
-      "set datafile separator '\\t'\nset key outside bottom center horizontal\nset grid\n"
-      "set xlabel '{}'\nset ylabel '{}'\n{}",
-      sim::metric_label(o.x), sim::metric_label(o.y), log ? "set logscale xy\n" : "");
+  const sim::MachineAxes machine = t.machine();
+  const std::string x_label = sim::metric_axis_label(o.x, machine),
+                    y_label = sim::metric_axis_label(o.y, machine);
+  std::string plots = figure_head(t, fmt::format("Pareto front of each controller: {} against {}",
+                                                 sim::metric_title(o.y, machine),
+                                                 sim::metric_title(o.x, machine))) +
+                      fmt::format(
+                          "set key outside bottom center horizontal\nset xlabel {} noenhanced\n"
+                          "set ylabel {} noenhanced\n{}",
+                          sim::gnuplot_string(x_label), sim::gnuplot_string(y_label),
+                          log ? "set logscale xy\n" : "");
   std::string plot_cmd =
       "plot 'pareto_all.dat' using 1:2 with points pt 7 ps 0.5 lc rgb '#c8c8c8' "
       "title 'all points'";
+  // Each family's colour is its controller's (sim/figure_style.hpp), whatever their order.
+  std::vector<sim::ControllerKind> kinds;
+  for (const Family& f : families) kinds.push_back(t.kind(t.rows[f.rows.front()]));
+  const std::vector<int> repeats = sim::kind_repeats(kinds);
   for (std::size_t f = 0; f < families.size(); ++f) {
     const std::vector<std::size_t> front = sim::pareto_front(families[f].points);
     std::string data = data_field(families[f].label) + "\t-\n";
@@ -359,9 +399,9 @@ int pareto_fronts(const ParetoOptions& o, const Table& t, Outputs& out) {
     out.write(fmt::format("pareto_front_{}.dat", f), data);
     // The family's name is the column header of its data file: data, never script text.
     plot_cmd += fmt::format(
-        ", 'pareto_front_{}.dat' using 1:2 with linespoints lw 2 pt 7 ps 0.8 "
-        "title columnheader(1)",
-        f);
+        ", 'pareto_front_{}.dat' using 1:2 with linespoints {} pt 7 ps 0.8 "
+        "title columnheader(1) noenhanced",
+        f, sim::series_style(kinds[f], repeats[f], 2));
   }
   double x_min = 0, x_max = 0;
   for (const Family& f : families)
@@ -388,7 +428,7 @@ int pareto_fronts(const ParetoOptions& o, const Table& t, Outputs& out) {
   out.write("pareto.csv", csv);
   out.write("pareto_all.dat", all);
   out.write("pareto_op.dat", op);
-  out.write("pareto.gp", terminal_lines("pareto", plots + plot_cmd + "\n"));
+  out.write("pareto.gp", terminal_lines("pareto", plots + plot_cmd + "\nunset multiplot\n"));
   if (!o.quiet) {
     // Labels come from the store: no control character of theirs reaches the terminal.
     for (const Family& f : families)
@@ -424,9 +464,21 @@ int montecarlo(const ParetoOptions& o, const Table& t, Outputs& out) {
   std::string csv = "family,metric,n,p5,p50,p95,max\r\n";
   std::string md = fmt::format(
       "| controller | metric | n | p5 | p50 | p95 | max |\n|---|---|---|---|---|---|---|\n");
+  const sim::MachineAxes machine = t.machine();
+  // Each family's colour is its controller's (sim/figure_style.hpp); the legend below each
+  // panel, never over its bars.
+  std::vector<sim::ControllerKind> kinds;
+  for (const std::string& l : labels)
+    for (const auto& row : t.rows)
+      if (sim::cell_text(row[label]) == l) {
+        kinds.push_back(t.kind(row));
+        break;
+      }
+  const std::vector<int> repeats = sim::kind_repeats(kinds);
   std::string plots =
-      "set datafile separator '\\t'\nset style fill transparent solid 0.45\n"
-      "set multiplot layout 2,2\n";
+      "set datafile separator '\\t'\nset grid\nset rmargin 6\nset key outside below horizontal\n" +
+      fmt::format("set multiplot layout 2,2 title {} noenhanced\n",
+                  sim::gnuplot_string(t.title + ": distributions over the plants"));
   int panel = 0;
   for (const sim::MetricRow* row : wanted) {
     const std::string metric(row->key);
@@ -455,11 +507,14 @@ int montecarlo(const ParetoOptions& o, const Table& t, Outputs& out) {
       }
     }
     if (panel < 4 && row->montecarlo_histogram) {
-      plots += fmt::format("set title '{}'\nset xlabel '{}'\nset ylabel 'plants'\nplot ", metric,
-                           sim::metric_label(metric));
+      plots += fmt::format(
+          "set title {} noenhanced\nset xlabel {} noenhanced\nset ylabel 'plants'\nplot ",
+          sim::gnuplot_string(sim::metric_title(metric, machine)),
+          sim::gnuplot_string(sim::metric_axis_label(metric, machine)));
       for (std::size_t l = 0; l < labels.size(); ++l)
-        plots += fmt::format("{}'mc_{}_{}.dat' using 1:2 with boxes title columnheader(1)",
-                             l ? ", " : "", metric, l);
+        plots +=
+            fmt::format("{}'mc_{}_{}.dat' using 1:2 with boxes {} title columnheader(1) noenhanced",
+                        l ? ", " : "", metric, l, sim::box_style(kinds[l], repeats[l]));
       plots += "\n";
       ++panel;
     }
@@ -498,7 +553,17 @@ int pareto_command(const ParetoOptions& o) {
   std::string error;
   std::unique_ptr<sim::SweepStore> store = sim::SweepStore::open_read(folder.store(), error);
   if (!store) return refuse(error);
-  Table t{store->column_names(), {}};
+  Table t{store->column_names(), {}, fs::path(o.dir).lexically_normal().filename().string()};
+  if (t.title.empty()) t.title = o.dir;
+  {
+    // The figures' title: the spec's (its scenario file, if it names one, need not be found).
+    sim::SweepSpec spec;
+    std::string ignored;
+    if (sim::parse_sweep_spec(store->spec_text(), "results.sqlite", spec, ignored,
+                              sim::kMaxSweep) &&
+        !spec.title.empty())
+      t.title = spec.title;
+  }
   if (!store->rows(t.rows, error)) return refuse(error);
   store.reset();
   const std::vector<std::string> metrics = metric_names(t);

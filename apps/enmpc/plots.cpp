@@ -50,7 +50,7 @@ bool gnuplot_available() {
 }
 
 PlotOutcome make_plots(const fs::path& set_dir, const std::string& title,
-                       const std::vector<PlotRun>& runs) {
+                       const std::vector<PlotRun>& runs, const PlotNotes& notes) {
   const fs::path figures = "figures";
   std::error_code error;
   fs::create_directories(set_dir / figures, error);
@@ -63,7 +63,7 @@ PlotOutcome make_plots(const fs::path& set_dir, const std::string& title,
     return PlotOutcome{false, sim::one_line(why)};
   };
   if (std::string e = sim::write_file_atomically(set_dir / figures / "plots.gp",
-                                                 sim::plot_script(figures, title, runs));
+                                                 sim::plot_script(figures, title, runs, notes));
       !e.empty())
     return fail(e);
 

@@ -11,6 +11,7 @@
 
 namespace enmpc::app {
 
+using sim::PlotNotes;
 using sim::PlotRun;
 
 struct PlotOutcome {
@@ -25,6 +26,6 @@ bool gnuplot_available();
 // `set_dir`/figures. A failure (gnuplot's exit status, or a figure it did not draw) is not ok,
 // names gnuplot's first error line, and leaves no figures folder behind.
 PlotOutcome make_plots(const std::filesystem::path& set_dir, const std::string& title,
-                       const std::vector<PlotRun>& runs);
+                       const std::vector<PlotRun>& runs, const PlotNotes& notes = {});
 
 }  // namespace enmpc::app

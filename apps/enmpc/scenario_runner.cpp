@@ -21,8 +21,8 @@ std::vector<PlotRun> FileOutcome::plot_runs() const {
   std::vector<PlotRun> plotted;
   for (const RunOutcome& r : runs)
     if (!r.failed)
-      plotted.push_back(
-          {r.scenario.label, r.relative, r.scenario, r.trace_every, r.metrics.transitions_per_s});
+      plotted.push_back({r.scenario.label, r.relative, r.scenario, r.trace_every,
+                         r.metrics.transitions_per_s, r.metrics.max_flux, r.metrics.max_current});
   return plotted;
 }
 

@@ -21,6 +21,7 @@ add_library(enmpc_sim STATIC
   program_version.cpp
   table_text.cpp
   plot_script.cpp
+  figure_style.cpp
   duration_histogram.cpp
   run_statistics.cpp
   disturbance_metrics.cpp

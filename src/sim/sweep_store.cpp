@@ -184,6 +184,7 @@ std::string SweepStore::check() {
   for (const char* key : {"version", "points", "spec_hash", "spec"})
     if (!meta.count(key)) return damaged(name_, fmt::format("no {} in its meta table", key));
   version_ = meta["version"];
+  spec_ = meta["spec"];
   const std::string& count = meta["points"];
   const auto [end, ec] = std::from_chars(count.data(), count.data() + count.size(), points_);
   if (ec != std::errc() || end != count.data() + count.size() || points_ < 1 || points_ > kMaxSweep)

@@ -62,6 +62,8 @@ class SweepStore {
   const std::vector<std::string>& column_names() const { return names_; }
   long points() const { return points_; }
   const std::string& version() const { return version_; }
+  // The spec the sweep was made from, as its text (its title names the figures).
+  const std::string& spec_text() const { return spec_; }
 
  private:
   SweepStore() = default;
@@ -74,6 +76,7 @@ class SweepStore {
   std::vector<std::string> names_;
   long points_ = 0;
   std::string version_;
+  std::string spec_;
   std::set<long> rerun_;  // ids whose stored rows a new one replaces
 };
 

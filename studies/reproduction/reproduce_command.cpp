@@ -23,6 +23,25 @@ const char* const kPaperScenarios[] = {"fig3_high_speed",       "fig4_low_speed"
                                        "fig5_rs_plus50",        "fig5_rs_minus50",
                                        "fig6_switching_weight", "fig7_constraints"};
 
+// The switching rates the paper prints (Section V), drawn on the switching figure of the
+// scenario beside the run they belong to: Fig. 3's ENMPC 1542/s and DTC 51014/s, Fig. 4's
+// ENMPC 1890/s, Fig. 6's Pj = 10000 919/s (and Pj = 1, the Fig. 3 run). The paper does not
+// say which sampling period its DTC had: its rate is drawn in the colour of our DTC 100 us.
+sim::PlotNotes paper_notes(const std::string& scenario) {
+  const auto rate = [](const char* label, const char* who, double value) {
+    return sim::PaperRate{label, fmt::format("paper, {}: {:g} /s", who, value), value};
+  };
+  sim::PlotNotes notes;
+  if (scenario == "fig3_high_speed")
+    notes.paper_rates = {rate("ENMPC", "ENMPC", 1542), rate("DTC 100 us", "DTC", 51014)};
+  else if (scenario == "fig4_low_speed")
+    notes.paper_rates = {rate("ENMPC", "ENMPC", 1890)};
+  else if (scenario == "fig6_switching_weight")
+    notes.paper_rates = {rate("ENMPC Pj=1", "Pj = 1", 1542),
+                         rate("ENMPC Pj=10000", "Pj = 10000", 919)};
+  return notes;
+}
+
 sim::Scenario experiment(double speed) {
   sim::Scenario s;
   s.controller.set("formulation", "paper");  // the paper's objective (13)
@@ -257,7 +276,8 @@ int reproduce_command(const ReproduceOptions& o) {
       print_error(outcome.error);
       return 1;
     }
-    const app::PlotOutcome plots = app::make_plots(runs.staging(), file.title, outcome.plot_runs());
+    const app::PlotOutcome plots =
+        app::make_plots(runs.staging(), file.title, outcome.plot_runs(), paper_notes(name));
     if (plots.ok) {
       const fs::path figures = page.staging() / "figures" / name;
       std::error_code copied;
