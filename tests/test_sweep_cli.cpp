@@ -18,6 +18,8 @@
 #include <thread>
 #include <vector>
 
+#include "sim/figure_style.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -280,6 +282,20 @@ TEST(ParetoCli, WritesTheFrontOfEachFamilyAndRefusesUnknownMetrics) {
   EXPECT_EQ(std::count(op.begin(), op.end(), '\n'), 1 + 2) << op;
   EXPECT_TRUE(fs::exists(dir / "pareto.png"));
   EXPECT_TRUE(fs::exists(dir / "pareto.svg"));
+  // Each family in its controller's colour, the one a run's figures give it
+  // (sim/figure_style.hpp); the axes in words with units; the spec's title.
+  const std::string script = slurp(dir / "pareto.gp");
+  for (int f = 0; f < 2; ++f) {
+    const std::string header = slurp(dir / ("pareto_front_" + std::to_string(f) + ".dat"));
+    const std::string type = header.rfind("ENMPC\t", 0) == 0 ? "enmpc" : "dtc";
+    const std::string line = "'pareto_front_" + std::to_string(f) +
+                             ".dat' using 1:2 with linespoints lw 2 dt 1 lc rgb '" +
+                             enmpc::sim::controller_colour({type, ""}) + "'";
+    EXPECT_NE(script.find(line), std::string::npos) << line << "\n" << script;
+  }
+  EXPECT_NE(script.find("set xlabel 'leg transitions [1/s]'"), std::string::npos) << script;
+  EXPECT_NE(script.find("set ylabel 'rms speed error [m/s]'"), std::string::npos) << script;
+  EXPECT_NE(script.find("set multiplot layout 1,1 title 'cli'"), std::string::npos) << script;
   r = run("pareto " + dir.string() + " --x no_such_metric");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("no_such_metric"), std::string::npos);
