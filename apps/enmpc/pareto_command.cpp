@@ -401,7 +401,7 @@ int pareto_fronts(const ParetoOptions& o, const Table& t, Outputs& out) {
     plot_cmd += fmt::format(
         ", 'pareto_front_{}.dat' using 1:2 with linespoints {} pt 7 ps 0.8 "
         "title columnheader(1) noenhanced",
-        f, sim::series_style(kinds[f], repeats[f], 2));
+        f, sim::series_style(kinds[f], repeats[f], sim::kFrontWidth));
   }
   double x_min = 0, x_max = 0;
   for (const Family& f : families)

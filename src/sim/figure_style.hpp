@@ -22,6 +22,7 @@ namespace enmpc::sim {
 // The font and line width of every figure.
 inline constexpr const char* kFigureFont = "Sans,10";
 inline constexpr double kSeriesWidth = 1.2;
+inline constexpr double kFrontWidth = 2;  // a Pareto front: points joined by a line
 
 // What picks a run's colour: its controller type and formulation ("" when it has none or
 // the controller's default).
