@@ -163,6 +163,10 @@ add_test(NAME docs_generated_current
   COMMAND bash ${PROJECT_SOURCE_DIR}/tools/update_docs.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(docs_generated_current PROPERTIES ENVIRONMENT CHECK=1 REQUIRED_FILES
   $<TARGET_FILE:enmpc>)
+# The docs' code blocks: every ```toml block accepted verbatim, every path a ```sh block names
+# present and the specs its enmpc lines name accepted (docs/TESTING.md).
+enmpc_add_test(test_doc_examples test_doc_examples.cpp)
+target_compile_definitions(test_doc_examples PRIVATE ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The loss-minimising flux reference: closed form, clamp, lag, closed-loop copper loss, keys.
 enmpc_add_test(test_loss_minimising_flux test_loss_minimising_flux.cpp)
 # Optimal pulse patterns and the ideal-SVPWM curve (docs/opp.md).
