@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Rewrites the generated parts of the docs from the code: the tables of docs/scenarios.md from
-# `enmpc settings --markdown`, and docs/DRIVE_QUALITY.md's from studies/drive_quality/regenerate.sh.
+# `enmpc settings --markdown`, docs/DRIVE_QUALITY.md's from studies/drive_quality/regenerate.sh
+# and studies/sweeps/README.md's from studies/sweeps/regenerate.sh. Figures are redrawn into
+# their folders; tables and CSVs are what the check compares (timings never reach them).
 # The test docs_generated_current fails when a committed page differs from what this writes.
 # Usage: bash tools/update_docs.sh [BUILD_DIR]
 set -euo pipefail
@@ -29,4 +31,8 @@ else:
     open(page, "w", encoding="utf-8").write(new)
 PY
 # docs/DRIVE_QUALITY.md's tables: every operating point and sweep rerun (about 10 s).
-CHECK=${CHECK:-0} bash studies/drive_quality/regenerate.sh "$enmpc"
+status=0
+CHECK=${CHECK:-0} bash studies/drive_quality/regenerate.sh "$enmpc" || status=1
+# studies/sweeps/README.md's tables and figures/*.csv: the three committed sweeps (about 20 s).
+CHECK=${CHECK:-0} bash studies/sweeps/regenerate.sh "$enmpc" || status=1
+exit $status
