@@ -157,12 +157,18 @@ enmpc_add_test(test_continuous_error test_continuous_error.cpp)
 # The plug-in tables enumerated: every allowed machine x converter x controller runs, every other
 # is refused; every key is read by the file reader and --set.
 enmpc_add_test(test_plugin_tables test_plugin_tables.cpp)
-# The generated part of docs/scenarios.md is what this tree's enmpc writes (tools/update_docs.sh;
-# run it without CHECK=1 to rewrite the page).
-add_test(NAME docs_generated_current
-  COMMAND bash ${PROJECT_SOURCE_DIR}/tools/update_docs.sh ${PROJECT_BINARY_DIR})
-set_tests_properties(docs_generated_current PROPERTIES ENVIRONMENT CHECK=1 REQUIRED_FILES
-  $<TARGET_FILE:enmpc>)
+# Every generated table of docs/ and studies/ is what this tree's commands write
+# (tools/update_docs.sh; run it without CHECK=1 to rewrite them): one test per generator, so
+# -j2 runs them side by side. About 10 s (scenarios, drive quality), 20 s (sweeps), 30 s
+# (baselines) and 60 s (reproduction) on two cores.
+foreach(part scenarios drive_quality sweeps baselines reproduction)
+  add_test(NAME docs_generated_${part}
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tools/update_docs.sh ${PROJECT_BINARY_DIR} ${part})
+  set_tests_properties(docs_generated_${part} PROPERTIES ENVIRONMENT CHECK=1 LABELS docs
+    REQUIRED_FILES $<TARGET_FILE:enmpc>)
+endforeach()
+set_tests_properties(docs_generated_reproduction PROPERTIES REQUIRED_FILES
+  "$<TARGET_FILE:enmpc>;$<TARGET_FILE:enmpc-reproduce>")
 # The docs' code blocks: every ```toml block accepted verbatim, every path a ```sh block names
 # present and the specs its enmpc lines name accepted (docs/TESTING.md).
 enmpc_add_test(test_doc_examples test_doc_examples.cpp)

@@ -6,7 +6,7 @@
 #      (tools/package_check.sh);
 #   3. the Cortex-M images under QEMU (tools/embedded.sh);
 #   4. one clang build with AddressSanitizer + UndefinedBehaviorSanitizer (build/asan,
-#      tools/sanitized_build.sh) serving both the suite (soak tests skipped) and the libFuzzer
+#      tools/sanitized_build.sh) serving both the suite (soak and docs tests skipped) and the libFuzzer
 #      targets, then a seeded fuzz pass of 300,000 executions per target, fuzz_sweep 30,000
 #      (tools/fuzz.sh --ci).
 # ENMPC_QUICK_TEST=1 stops before the sanitizers. --long (or ENMPC_LONG=1) also runs the long
@@ -33,7 +33,7 @@ bash tools/embedded.sh
 # Sanitizers (docs/HARDENING.md): any report fails the test that triggers it.
 bash tools/sanitized_build.sh
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir build/asan -j2 -LE soak --output-on-failure
+  ctest --test-dir build/asan -j2 -LE "soak|docs" --output-on-failure
 
 # Fuzzing: a fixed, seeded pass of 300,000 executions per target, from the same build.
 bash tools/fuzz.sh --ci

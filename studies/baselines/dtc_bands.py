@@ -1,7 +1,10 @@
 #!/usr/bin/python3
 """Choose DTC's hysteresis bands from `enmpc sweep studies/baselines/dtc_bands.toml` (studies/baselines/README.md).
 
-  /usr/bin/python3 studies/baselines/dtc_bands.py OUT/dtc_bands/results.csv
+  /usr/bin/python3 studies/baselines/dtc_bands.py OUT/dtc_bands/results.csv [PART]
+
+PART (grid, front or choice) prints only that part: the blocks README.md holds
+(studies/baselines/regenerate.sh); without it, all three.
 
 A pair (flux_band, force_band) is admissible at a sampling period Ts if it starts from rest and
 tracks both experiments: status ok and rms_speed_error <= 0.1 m/s at 2 m/s and at 0.1 m/s.
@@ -23,6 +26,7 @@ from collections import defaultdict
 
 TRACK_RMS = 0.1  # m/s: "tracks"
 NEAR_TIE = 0.02  # relative
+PARTS = ("all", "grid", "front", "choice")
 
 
 def pick(cands, score):
@@ -31,7 +35,11 @@ def pick(cands, score):
     return min(near, key=lambda c: (c["n"], score(c), c["pair"])), len(near)
 
 
-def main(path):
+def main(path, part="all"):
+    def out(section, *text):
+        if part in ("all", section):
+            print(*text)
+
     rows = list(csv.DictReader(open(path, newline="")))
     grid = defaultdict(dict)  # (Ts, flux_band, force_band) -> speed -> row
     for r in rows:
@@ -42,10 +50,10 @@ def main(path):
     def f(r, name):
         return float(r[name]) if r["status"] == "ok" else float("nan")
 
-    print("| Ts [us] | flux band [Wb] | force band [N] | tracks | transitions/s (2 / 0.1 m/s) "
+    out("grid", "| Ts [us] | flux band [Wb] | force band [N] | tracks | transitions/s (2 / 0.1 m/s) "
           "| rms [m/s] (2 / 0.1) | ripple_rms [m/s] (2 / 0.1) | load_dip [m/s] (2 / 0.1) "
           "| r [m/s] | r n [m/s²] |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    out("grid", "|---|---|---|---|---|---|---|---|---|---|")
     by_ts = defaultdict(list)
     for key in sorted(grid):
         hi, lo = grid[key].get(2.0), grid[key].get(0.1)
@@ -55,7 +63,7 @@ def main(path):
                  for r in (hi, lo))
         r_ = max(f(hi, "ripple_rms"), f(lo, "ripple_rms"))
         n = (f(hi, "transitions_per_s") + f(lo, "transitions_per_s")) / 2
-        print(f"| {key[0] * 1e6:g} | {key[1]:g} | {key[2]:g} | {'yes' if ok else 'no'} "
+        out("grid", f"| {key[0] * 1e6:g} | {key[1]:g} | {key[2]:g} | {'yes' if ok else 'no'} "
               f"| {f(hi, 'transitions_per_s'):.0f} / {f(lo, 'transitions_per_s'):.0f} "
               f"| {f(hi, 'rms_speed_error'):.4f} / {f(lo, 'rms_speed_error'):.4f} "
               f"| {f(hi, 'ripple_rms'):.4f} / {f(lo, 'ripple_rms'):.4f} "
@@ -63,9 +71,9 @@ def main(path):
         if ok:
             by_ts[key[0]].append({"pair": key[1:], "r": r_, "n": n})
 
-    print("\nFront per Ts (admissible pairs not beaten in both n and r), fewest transitions first:\n")
-    print("| Ts [us] | front: n [1/s], r [m/s] (flux band Wb / force band N) |")
-    print("|---|---|")
+    out("front", ("\n" if part == "all" else "") + "Front per Ts (admissible pairs not beaten in both n and r), fewest transitions first:\n")
+    out("front", "| Ts [us] | front: n [1/s], r [m/s] (flux band Wb / force band N) |")
+    out("front", "|---|---|")
     for ts in sorted(by_ts):
         front, best = [], float("inf")
         for c in sorted(by_ts[ts], key=lambda c: (c["n"], c["r"])):
@@ -74,18 +82,18 @@ def main(path):
                 best = c["r"]
         cells = "; ".join(f"{c['n']:.0f}, {c['r']:.5f} ({c['pair'][0]:g} / {c['pair'][1]:g})"
                           for c in front)
-        print(f"| {ts * 1e6:g} | {cells} |")
+        out("front", f"| {ts * 1e6:g} | {cells} |")
 
-    print("\n| Ts [us] | rule | flux band [Wb] | force band [N] | r [m/s] | n [1/s] | r n "
+    out("choice", ("\n" if part == "all" else "") + "| Ts [us] | rule | flux band [Wb] | force band [N] | r [m/s] | n [1/s] | r n "
           "| pairs within 2 % |")
-    print("|---|---|---|---|---|---|---|---|")
+    out("choice", "|---|---|---|---|---|---|---|---|")
     knee_min = {}
     for ts in sorted(by_ts):
         for name, score in (("knee", lambda c: c["r"] * c["n"]), ("min-ripple", lambda c: c["r"])):
             c, near = pick(by_ts[ts], score)
             if name == "knee":
                 knee_min[ts] = min(x["r"] * x["n"] for x in by_ts[ts])
-            print(f"| {ts * 1e6:g} | {name} | {c['pair'][0]:g} | {c['pair'][1]:g} | {c['r']:.5f} "
+            out("choice", f"| {ts * 1e6:g} | {name} | {c['pair'][0]:g} | {c['pair'][1]:g} | {c['r']:.5f} "
                   f"| {c['n']:.0f} | {c['r'] * c['n']:.2f} | {near} |")
 
     excess = defaultdict(dict)
@@ -95,11 +103,11 @@ def main(path):
     everywhere = [(max(e.values()), p, e) for p, e in excess.items() if len(e) == len(by_ts)]
     worst, pair, e = min(everywhere)
     cells = ", ".join(f"{ts * 1e6:g} us {e[ts]:.2f}" for ts in sorted(e))
-    print(f"\nTs-independent default: flux band {pair[0]:g} Wb, force band {pair[1]:g} N; "
+    out("choice", f"\nTs-independent default: flux band {pair[0]:g} Wb, force band {pair[1]:g} N; "
           f"r n / per-Ts knee: {cells} (worst {worst:.2f})")
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
+    if len(sys.argv) not in (2, 3) or sys.argv[2:] and sys.argv[2] not in PARTS:
         sys.exit(__doc__)
-    main(sys.argv[1])
+    main(*sys.argv[1:])

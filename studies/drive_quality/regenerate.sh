@@ -4,7 +4,7 @@
 # sweep with `enmpc pareto --x steady_switching_hz --y harmonic_current` (the OPP floor and
 # ideal SVPWM drawn in), copies the figures to docs/figures/drive_quality/ and rewrites the
 # generated blocks of docs/DRIVE_QUALITY.md (tables.py). With CHECK=1 it rewrites nothing and
-# fails when a committed table differs (the ctest docs_generated_current). Deterministic: no
+# fails when a committed table differs (the ctest docs_generated_drive_quality). Deterministic: no
 # timing reaches a table. About 10 s on two cores.
 # Usage: bash studies/drive_quality/regenerate.sh [ENMPC]
 set -euo pipefail

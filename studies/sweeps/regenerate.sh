@@ -4,7 +4,7 @@
 # the Monte-Carlo sweep) copied to figures/<spec>.*, and the generated blocks of README.md
 # rewritten (the fronts by front_table.py, the distributions from montecarlo.md, the
 # robustness counts by robustness_counts.py). With CHECK=1 it copies and rewrites nothing and
-# fails when a committed table or CSV differs (the ctest docs_generated_current). Deterministic:
+# fails when a committed table or CSV differs (the ctest docs_generated_sweeps). Deterministic:
 # no timing reaches a table. Needs a built enmpc (bash tools/run.sh); about 30 s on two cores.
 # Usage: bash studies/sweeps/regenerate.sh [ENMPC]
 set -euo pipefail
