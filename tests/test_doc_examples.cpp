@@ -47,6 +47,16 @@ std::vector<fs::path> pages() {
   return found;
 }
 
+// An indented code line that is a command of the project (the studies quote commands so).
+bool is_indented_command(const std::string& line) {
+  if (line.rfind("    ", 0) != 0) return false;
+  const std::string text = line.substr(line.find_first_not_of(' '));
+  for (const char* start : {"enmpc ", "bash ", "/usr/bin/python3 ", "./build/"})
+    if (text.rfind(start, 0) == 0) return true;
+  return false;
+}
+
+// The fenced blocks of `language` in every page; "sh" also takes the indented command lines.
 std::vector<Block> blocks(const std::string& language) {
   std::vector<Block> found;
   for (const fs::path& page : pages()) {
@@ -63,6 +73,8 @@ std::vector<Block> blocks(const std::string& language) {
         open = nullptr;
       } else if (open) {
         open->text += line + "\n";
+      } else if (is_indented_command(line)) {
+        found.push_back({page, number, "sh", line.substr(4) + "\n"});
       }
     }
   }
