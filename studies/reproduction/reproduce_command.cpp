@@ -108,10 +108,15 @@ void run_probes(Reproduction& r) {
   for (double speed : {2.0, 0.1})
     for (double carrier : {2000.0, 5000.0, 10000.0}) {
       sim::Scenario s = experiment(speed);
-      s.controller = foc_of_then();
+      s.controller = sim::PluginSettings{"foc", {}};  // the product's tuned speed loop
       s.controller.set("carrier_frequency", carrier);
       foc.push_back(probe(fmt::format("{:g} m/s, carrier {:g} kHz", speed, carrier / 1000), s, q));
     }
+  // The speed loop the comparisons once used, for the difference the tuning makes.
+  sim::Scenario foc_then = experiment(2.0);
+  foc_then.controller = foc_of_then();
+  foc_then.controller.set("carrier_frequency", 5000.0);
+  foc.push_back(probe("2 m/s, carrier 5 kHz, Kp = 1076, Ki = 111,200", foc_then, q));
   auto& crossover = r.probes["crossover"];
   for (double scale : {0.5, 1.5})
     for (double wc : {300.0, 1000.0, 3000.0, 10000.0}) {

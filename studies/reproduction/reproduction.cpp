@@ -206,7 +206,8 @@ void set_rs_mismatch(const Reproduction& r, PageValues& v) {
   v.set("rs_minus_true_rms", metrics_of(r, "fig5_rs_minus50", "ENMPC true flux").rms_speed_error);
   double crossover = 0;
   for (const app::RunOutcome& run : r.outcomes.at("fig5_rs_plus50").runs)
-    if (run.scenario.label == "ENMPC drift-safe estimator") crossover = run.scenario.controller.number_or("flux_crossover", 300);
+    if (run.scenario.label == "ENMPC drift-safe estimator")
+      crossover = run.scenario.controller.number_or("flux_crossover", 300);
   v.set("rs_safe_crossover", crossover);
 
   for (const auto& [key, label] :
@@ -252,6 +253,9 @@ void set_causes(const Reproduction& r, PageValues& v) {
         p.metrics.max_speed_error <= foc5.max_speed_error &&
         (!best || p.metrics.transitions_per_s < best->metrics.transitions_per_s))
       best = &p;
+  const sim::Metrics& foc5_then =
+      probe_of(r, "foc", "2 m/s, carrier 5 kHz, Kp = 1076, Ki = 111,200").metrics;
+  v.set("foc5_then_rms", foc5_then.rms_speed_error);
   v.set("foc5_rms", foc5.rms_speed_error);
   v.set("foc5_max", foc5.max_speed_error);
   v.set("foc5_transitions", foc5.transitions_per_s);
