@@ -10,8 +10,8 @@
 # With CHECK=1 nothing is written and the exit code is 1 when a committed table differs from
 # what this tree's build writes (the ctests docs_generated_*). Timings never reach a checked
 # table; the reproduction page's few timings (numbers in µs, the "mean step" columns) are
-# masked before it is compared. The tradeoff study (minutes and GB of traces) is not rerun:
-# studies/tradeoff/README.md says how to regenerate it.
+# masked before it is compared. The part tradeoff (studies/tradeoff/sweep_tables.md,
+# studies/tradeoff/regenerate.sh: minutes and 3 GB of traces) runs only when named.
 # Usage: bash tools/update_docs.sh [BUILD_DIR] [PART...]   (default build/test, every part)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -54,7 +54,10 @@ for part in "${parts[@]}"; do
     baselines)
       CHECK=$check bash studies/baselines/regenerate.sh "$enmpc" || status=1
       ;;
-    *) echo "update_docs: unknown part $part (scenarios, drive_quality, sweeps, reproduction, baselines)" >&2
+    tradeoff)  # not a default part: minutes and GB of traces
+      CHECK=$check bash studies/tradeoff/regenerate.sh "$enmpc" || status=1
+      ;;
+    *) echo "update_docs: unknown part $part (scenarios, drive_quality, sweeps, reproduction, baselines, tradeoff)" >&2
        exit 2 ;;
   esac
 done

@@ -63,8 +63,10 @@ def enmpc_family(nus=NU, pjs=PJ, extra=None):
 
 
 def fmt_m(m):
+    recovery = m["load_recovery_time"]
+    recovery = "never" if recovery != recovery else f"{recovery * 1e3:.1f}"  # NaN: never
     return (f"{m['transitions_per_s']:.0f} | {m['rms_speed_error']:.4f} | {m['ripple_rms']:.4f} | "
-            f"{m['load_dip']:.4f} | {m['load_recovery_time'] * 1e3:.1f}")
+            f"{m['load_dip']:.4f} | {recovery}")
 
 
 def print_baselines(rows):
