@@ -1,5 +1,5 @@
 # Bare-metal Cortex-M build (docs/EMBEDDED.md). On the host: the generator of the recorded-state
-# table and its check. Cross (presets cortex-m7, cortex-m4f): the C interface as a static
+# tables (ENMPC's, the FCS-MPC's) and their checks. Cross (presets cortex-m7, cortex-m4f): the C interface as a static
 # library, double and float, and one replay image per precision for QEMU's MPS2 boards.
 if(NOT ENMPC_EMBEDDED)
   add_executable(enmpc_state_table make_state_table.cpp)
@@ -8,6 +8,13 @@ if(NOT ENMPC_EMBEDDED)
   if(ENMPC_BUILD_TESTS)
     add_test(NAME embedded_state_table_current
              COMMAND enmpc_state_table --check ${CMAKE_CURRENT_SOURCE_DIR}/state_table.h)
+  endif()
+  add_executable(enmpc_fcs_mpc_state_table make_fcs_mpc_state_table.cpp)
+  target_link_libraries(enmpc_fcs_mpc_state_table PRIVATE enmpc::sim enmpc::c)
+  if(ENMPC_BUILD_TESTS)
+    add_test(NAME embedded_fcs_mpc_state_table_current
+             COMMAND enmpc_fcs_mpc_state_table --check
+                     ${CMAKE_CURRENT_SOURCE_DIR}/fcs_mpc_state_table.h)
   endif()
   return()
 endif()
@@ -19,7 +26,8 @@ set(no_heap malloc free calloc realloc _malloc_r _free_r _calloc_r _realloc_r _s
 list(TRANSFORM no_heap PREPEND "-Wl,--wrap=")
 
 foreach(precision double float)
-  add_library(enmpc_c_${precision} STATIC ${PROJECT_SOURCE_DIR}/src/capi/enmpc_c.cpp)
+  add_library(enmpc_c_${precision} STATIC ${PROJECT_SOURCE_DIR}/src/capi/enmpc_c.cpp
+              ${PROJECT_SOURCE_DIR}/src/capi/fcs_mpc_c.cpp)
   target_include_directories(enmpc_c_${precision} PUBLIC ${PROJECT_SOURCE_DIR}/include)
   target_compile_options(enmpc_c_${precision} PRIVATE -O2)
   if(precision STREQUAL "float")
@@ -32,6 +40,11 @@ foreach(precision double float)
   target_compile_options(enmpc_replay_${precision} PRIVATE -O2 -Wall -Wextra -Werror)
   target_include_directories(enmpc_replay_${precision} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(enmpc_replay_${precision} PRIVATE enmpc_c_${precision} m gcc)
+  # The FCS-MPC's replay where the scalar is in hardware (not double on the M4F's
+  # single-precision FPU, where its soft double would take minutes under QEMU).
+  if(NOT (ENMPC_CPU STREQUAL "cortex-m4f" AND precision STREQUAL "double"))
+    target_compile_definitions(enmpc_replay_${precision} PRIVATE ENMPC_REPLAY_FCS_MPC)
+  endif()
   target_link_options(enmpc_replay_${precision} PRIVATE -nostartfiles
     -T${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld -Wl,--gc-sections
     -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/enmpc_replay_${precision}.map ${no_heap})

@@ -4,8 +4,9 @@
 # mps2-an386), runs each under qemu-system-arm -icount, and fails if any decision differs from
 # the host's or the instructions per step rise more than 10 % over embedded/instruction_baseline.txt.
 #   bash tools/embedded.sh                 check (what CI runs)
-#   bash tools/embedded.sh --regenerate    after a deliberate change of the controller: rewrite
-#                                          embedded/state_table.h (host decisions) and the baseline
+#   bash tools/embedded.sh --regenerate    after a deliberate change of a controller: rewrite
+#                                          embedded/state_table.h, fcs_mpc_state_table.h (host
+#                                          decisions) and the baseline
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=${1:-check}
@@ -18,6 +19,9 @@ if [ "$mode" = --regenerate ]; then
   cmake --build "$host_build" -j2 --target enmpc_state_table
   "$host_build/embedded/enmpc_state_table" > embedded/state_table.h.tmp
   mv embedded/state_table.h.tmp embedded/state_table.h
+  cmake --build "$host_build" -j2 --target enmpc_fcs_mpc_state_table
+  "$host_build/embedded/enmpc_fcs_mpc_state_table" > embedded/fcs_mpc_state_table.h.tmp
+  mv embedded/fcs_mpc_state_table.h.tmp embedded/fcs_mpc_state_table.h
 elif [ "$mode" != check ]; then
   echo "usage: bash tools/embedded.sh [--regenerate]" >&2
   exit 2
@@ -55,8 +59,12 @@ for core in cortex-m7 cortex-m4f; do
         steps = field("steps")
         mean = (field("ticks_total") / steps - empty) / per
         max = (field("ticks_max") - empty) / per
-        printf "%s %s %d %.0f %.0f %.1f %d\n", core, precision, field("nu"), mean, max,
-               field("nodes") / steps, memory
+        # ENMPC rows are named by Nu, the FCS-MPC rows fcs-mpc-N<horizon>.
+        name = field("nu")
+        bytes = memory
+        if (field("controller") == "fcs-mpc") { name = "fcs-mpc-N" field("n"); bytes = field("memory_bytes") }
+        printf "%s %s %s %.0f %.0f %.1f %d\n", core, precision, name, mean, max,
+               field("nodes") / steps, bytes
       }' >> "$results"
   done
 done
@@ -70,14 +78,14 @@ for core in cortex-m7 cortex-m4f; do
       awk -v what="$core $precision" 'NR == 2 { printf "  %-18s text %6d  data %d  bss %d\n", what, $1, $2, $3 }'
   done
 done
-printf '%-11s %-7s %3s %12s %12s %8s %13s\n' core scalar Nu "insn/step" "max insn" nodes \
-  "memory [B]"
-awk '{ printf "%-11s %-7s %3d %12d %12d %8.1f %13d\n", $1, $2, $3, $4, $5, $6, $7 }' "$results"
+printf '%-11s %-7s %-12s %12s %12s %8s %13s\n' core scalar "Nu or N" "insn/step" "max insn" \
+  nodes "memory [B]"
+awk '{ printf "%-11s %-7s %-12s %12d %12d %8.1f %13d\n", $1, $2, $3, $4, $5, $6, $7 }' "$results"
 
 if [ "$mode" = --regenerate ]; then
   {
     echo "# Mean instructions per enmpc_step() on the recorded states, under qemu -icount"
-    echo "# (bash tools/embedded.sh --regenerate). core precision Nu instructions"
+    echo "# (bash tools/embedded.sh --regenerate). core precision Nu-or-N instructions"
     awk '{ print $1, $2, $3, $4 }' "$results"
   } > "$baseline"
   echo "wrote $baseline and embedded/state_table.h"

@@ -78,6 +78,12 @@ enmpc_status enmpc_fcs_mpc_configure(enmpc_fcs_mpc* controller, const enmpc_fcs_
 const char* enmpc_fcs_mpc_message(const enmpc_fcs_mpc* controller);
 /** Back to a start: integrators empty, the inverter at 000, the estimator at zero flux. */
 enmpc_status enmpc_fcs_mpc_reset(enmpc_fcs_mpc* controller);
+/** Back to a known running state (a restart, a replay): rotor-flux angle `angle` [rad], speed-PI
+ * integral `force_integral` [N], the inverter holding switch state `applied` (0..7); no previous
+ * solution, the estimator at zero flux. ENMPC_ERROR_PARAMS (and nothing changed) if `applied`
+ * is not 0..7 or a number is not finite. */
+enmpc_status enmpc_fcs_mpc_resume(enmpc_fcs_mpc* controller, enmpc_real angle,
+                                  enmpc_real force_integral, uint8_t applied);
 /** One sampling instant. Always fills `decision` with a valid switch state; unusable
  * measurements (non-finite, a current beyond ENMPC_CURRENT_PLAUSIBILITY x current_max) give
  * the zero vector with fault = 1 for that step. */

@@ -176,6 +176,23 @@ enmpc_status enmpc_fcs_mpc_reset(enmpc_fcs_mpc* c) {
   return ENMPC_OK;
 }
 
+enmpc_status enmpc_fcs_mpc_resume(enmpc_fcs_mpc* c, enmpc_real angle, enmpc_real force_integral,
+                                  uint8_t applied) {
+  if (!live(c)) return ENMPC_ERROR_NULL;
+  if (!c->configured) return ENMPC_ERROR_NOT_CONFIGURED;
+  if (applied >= enmpc::kSwitchStateCount || !std::isfinite(angle) ||
+      !std::isfinite(force_integral)) {
+    copy_message(c->message, sizeof c->message, "resume",
+                 "applied must be a switch state 0..7 (eq 10) and angle and force_integral "
+                 "finite; the controller is unchanged");
+    return ENMPC_ERROR_PARAMS;
+  }
+  c->controller.resume(angle, force_integral, applied);
+  c->estimator.reset();
+  c->held = applied;
+  return ENMPC_OK;
+}
+
 enmpc_status enmpc_fcs_mpc_step(enmpc_fcs_mpc* c, const enmpc_fcs_mpc_measurements* m,
                                 enmpc_fcs_mpc_decision* d) {
   if (d == nullptr) return ENMPC_ERROR_NULL;

@@ -78,13 +78,21 @@ class FcsMpc {
   }
 
   /// Back to a start: integrators empty, the inverter at 000, no previous solution.
-  void reset(Scalar angle = Scalar(0)) {
-    outer_.reset(angle);
-    applied_ = kSwitchStates[kZeroLow];
-    committed_ = kSwitchStates[kZeroLow];
+  void reset() { resume(Scalar(0), Scalar(0), kZeroLow); }
+  /// Back to a known running state (a restart, a replay): orientation `angle` [rad], speed-PI
+  /// integral `force_integral` [N], the inverter holding `applied` (also the committed state
+  /// with a delay); no previous solution. An index outside U means 000.
+  void resume(Scalar angle, Scalar force_integral, SwitchIndex applied) {
+    outer_.reset(angle, force_integral);
+    applied_ = kSwitchStates[applied < kSwitchStateCount ? applied : kZeroLow];
+    committed_ = applied_;
     have_previous_ = false;
     counters_ = {};
   }
+  /// What resume() takes, as it stands before the next step.
+  Scalar angle() const { return outer_.angle(); }
+  Scalar force_integral() const { return outer_.force_integral(); }
+  SwitchIndex applied() const { return index_of(applied_); }
 
   FcsMpcDecision<Scalar> step(const Input& input) {
     FcsMpcDecision<Scalar> decision;

@@ -66,9 +66,11 @@ class RotorFluxOuterLoop {
     reset();
     return Error::kNone;
   }
-  void reset(Scalar angle = Scalar(0)) {
+  /// Back to orientation `angle` [rad] and the speed PI's integral `force_integral` [N]
+  /// (clamped into its limits); the flux rule restarts.
+  void reset(Scalar angle = Scalar(0), Scalar force_integral = Scalar(0)) {
     angle_ = std::isfinite(angle) ? angle : Scalar(0);
-    speed_loop_.reset();
+    speed_loop_.reset(std::isfinite(force_integral) ? force_integral : Scalar(0));
     flux_rule_.reset();
   }
 
@@ -102,6 +104,7 @@ class RotorFluxOuterLoop {
   }
 
   Scalar angle() const { return angle_; }
+  Scalar force_integral() const { return speed_loop_.integral(); }
 
  private:
   RotorFluxOuterLoopParams<Scalar> p_{};
