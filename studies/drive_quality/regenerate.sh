@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Regenerates docs/DRIVE_QUALITY.md's tables and figures: runs the steady-state scenarios of
-# scenarios/drive_quality/ and sweeps the specs of this folder in a temporary folder, draws each
-# sweep with `enmpc pareto --x steady_switching_hz --y harmonic_current` (the OPP floor and
-# ideal SVPWM drawn in), copies the figures to docs/figures/drive_quality/ and rewrites the
+# Regenerates docs/DRIVE_QUALITY.md's tables and figures: runs the steady-state scenarios and
+# the paper's experiments (experiment_*.toml) of scenarios/drive_quality/, sweeps the specs of
+# this folder in a temporary folder, draws each sweep with
+# `enmpc pareto --x steady_switching_hz --y harmonic_current` (the OPP floor and ideal SVPWM
+# drawn in), copies the figures to docs/figures/drive_quality/ and rewrites the
 # generated blocks of docs/DRIVE_QUALITY.md (tables.py). With CHECK=1 it rewrites nothing and
 # fails when a committed table differs (the ctest docs_generated_drive_quality). Deterministic: no
-# timing reaches a table. About 10 s on two cores.
+# timing reaches a table. About 40 s on two cores.
 # Usage: bash studies/drive_quality/regenerate.sh [ENMPC]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -18,6 +19,11 @@ points=()
 for scenario in steady_2ms light_load_2ms steady_0p1ms; do
   "$enmpc" run "scenarios/drive_quality/$scenario.toml" --quiet --out "$work/$scenario"
   points+=("$work/$scenario")
+done
+experiments=()
+for scenario in experiment_2ms experiment_0p1ms; do
+  "$enmpc" run "scenarios/drive_quality/$scenario.toml" --quiet --no-trace --out "$work/$scenario"
+  experiments+=("$work/$scenario")
 done
 sweeps=()
 for spec in drive_quality_2ms drive_quality_light_load drive_quality_0p1ms; do
@@ -33,7 +39,10 @@ for spec in drive_quality_2ms drive_quality_light_load drive_quality_0p1ms; do
 done
 /usr/bin/python3 studies/drive_quality/tables.py points "${points[@]}" >"$work/points.md"
 /usr/bin/python3 studies/drive_quality/tables.py pulse "${sweeps[@]}" >"$work/pulse.md"
-/usr/bin/python3 - docs/DRIVE_QUALITY.md "$check" "$work/points.md" "$work/pulse.md" <<'PY'
+/usr/bin/python3 studies/drive_quality/tables.py versus "${sweeps[@]}" >"$work/versus.md"
+/usr/bin/python3 studies/drive_quality/tables.py experiment "${experiments[@]}" >"$work/experiment.md"
+/usr/bin/python3 - docs/DRIVE_QUALITY.md "$check" "$work/points.md" "$work/pulse.md" \
+  "$work/versus.md" "$work/experiment.md" <<'PY'
 import sys
 page, check, *blocks = sys.argv[1:]
 text = open(page, encoding="utf-8").read()
