@@ -188,3 +188,4 @@ endif()
 # floor (docs/DRIVE_QUALITY.md).
 enmpc_add_test(test_drive_quality_runs test_drive_quality_runs.cpp)
 target_compile_definitions(test_drive_quality_runs PRIVATE ENMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+enmpc_add_test(test_honest_metrics test_honest_metrics.cpp)

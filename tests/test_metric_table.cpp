@@ -41,7 +41,7 @@ std::set<std::string> summary_metric_keys(const nlohmann::json& summary) {
   std::set<std::string> keys;
   for (auto it = summary.begin(); it != summary.end(); ++it)
     if (!settings.contains(it.key()) && it.key() != "status" && it.key() != "failure" &&
-        it.key() != "controller_ns" && it.key() != "null_reasons")
+        it.key() != "controller_ns" && it.key() != "null_reasons" && it.key() != "tracking_reason")
       keys.insert(it.key());
   return keys;
 }
@@ -61,9 +61,13 @@ TEST(MetricTable, RowsAreWellFormed) {
     } else {
       EXPECT_FALSE(row.unit.empty()) << "every quantity has a unit";
     }
-    // Only a real number can be NaN.
+    // A real number is null as NaN, a yes/no when null_reasons names it; a count never is.
     if (row.may_be_null) {
-      EXPECT_TRUE(std::holds_alternative<double Metrics::*>(row.field));
+      EXPECT_FALSE(std::holds_alternative<long Metrics::*>(row.field));
+    }
+    // A unit that follows the machine has the LIM's beside it.
+    if (row.machine_unit != MachineUnit::kNone) {
+      EXPECT_EQ(row.unit, row.machine_unit == MachineUnit::kSpeed ? "m/s" : "m");
     }
     if (!row.markdown_heading.empty()) {
       EXPECT_TRUE(row.in_comparison);
@@ -75,6 +79,7 @@ TEST(MetricTable, RowsAreWellFormed) {
   EXPECT_EQ(find_metric("no_such_metric"), nullptr);
   EXPECT_EQ(metric_label("rms_speed_error"), "rms_speed_error [m/s]");
   EXPECT_EQ(metric_label("no_such_metric"), "no_such_metric");
+  EXPECT_EQ(metric_label("max_reverse_excursion", "induction"), "max_reverse_excursion [rad]");
 }
 
 TEST(MetricTable, EveryKeyIsDocumented) {

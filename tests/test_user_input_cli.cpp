@@ -262,9 +262,9 @@ TEST(Messages, EveryMessageIsOneLineNamingTheFlagAndItsRange) {
   const fs::path dir = scratch("messages");
   expect_refused({"run", "--duration", "1e-300"}, {"--duration", "[0.0001, 3600] s"}, dir);
   expect_refused({"run", "--duration", "abc"}, {"--duration", "(0, 3600] s", "abc"}, dir);
-  expect_refused({"frobnicate"},
-                 {"unknown subcommand 'frobnicate'", "run, sweep, pareto, opp, settings, bench or rt"},
-                 dir);
+  expect_refused(
+      {"frobnicate"},
+      {"unknown subcommand 'frobnicate'", "run, sweep, pareto, opp, settings, bench or rt"}, dir);
   expect_refused({"run", "--out", "/proc/x\ny"}, {"--out /proc/x\\ny"}, dir);
   write(dir / "nl.toml", "[[controller]]\ntype = \"enmpc\"\nlabel = \"two\\nlines\"\n");
   expect_refused({"run", (dir / "nl.toml").string()}, {"controller[0].label", "one line"}, dir);
@@ -345,9 +345,58 @@ TEST(Tracking, ARunWhoseInverterNeverSwitchesIsFlagged) {
     EXPECT_EQ(json::parse(slurp(dir / "out" / "summary.json"))["tracking"], false);
   }
   const Finished good =
-      run_enmpc({"run", "--duration", "0.05", "--out", (dir / "good").string()}, dir / "good");
+      run_enmpc({"run", "--duration", "0.25", "--out", (dir / "good").string()}, dir / "good");
   EXPECT_EQ(good.err, "");
   EXPECT_EQ(json::parse(slurp(dir / "good" / "summary.json"))["tracking"], true);
+  // Ending before the ramp does, the run has nothing to judge: null, "n/a" with the reason.
+  const Finished early =
+      run_enmpc({"run", "--duration", "0.05", "--out", (dir / "early").string()}, dir / "early");
+  EXPECT_EQ(early.err, "");
+  EXPECT_TRUE(json::parse(slurp(dir / "early" / "summary.json"))["tracking"].is_null());
+  EXPECT_NE(early.out.find("tracking                 n/a (the evaluation window is empty"),
+            std::string::npos)
+      << early.out;
+  fs::remove_all(dir);
+}
+
+// The console report: no 0 for a window that held nothing, "never" for a time that never
+// came, the machine's units and words, and the flux limit only where one applies.
+TEST(Report, SaysNaNeverAndTheMachinesUnits) {
+  const fs::path dir = scratch("report");
+  const Finished shorter = run_enmpc({"run", "--machine", "induction", "--duration", "0.3",
+                                      "--no-trace", "--out", (dir / "induction").string()},
+                                     dir / "induction");
+  EXPECT_EQ(shorter.exit_code, 0) << shorter.err;
+  EXPECT_NE(shorter.out.find("speed error after ramp   n/a (the evaluation window is empty"),
+            std::string::npos)
+      << shorter.out;
+  EXPECT_EQ(shorter.out.find("0.00000"), std::string::npos) << shorter.out;
+  EXPECT_NE(shorter.out.find("n/a (the run ends at 0.3 s, before the load step at 0.7 s)"),
+            std::string::npos)
+      << shorter.out;
+  EXPECT_NE(shorter.out.find("peak rotor flux"), std::string::npos) << shorter.out;
+  EXPECT_NE(shorter.out.find("rad/s lowest speed"), std::string::npos) << shorter.out;
+  EXPECT_EQ(shorter.out.find("nan"), std::string::npos) << shorter.out;
+
+  const Finished pmsm = run_enmpc({"run", "--machine", "pmsm", "--duration", "0.3", "--no-trace",
+                                   "--out", (dir / "pmsm").string()},
+                                  dir / "pmsm");
+  EXPECT_EQ(pmsm.exit_code, 0) << pmsm.err;
+  EXPECT_NE(pmsm.out.find("peak stator flux"), std::string::npos) << pmsm.out;
+  EXPECT_NE(pmsm.out.find("(no flux limit applies)"), std::string::npos) << pmsm.out;
+  EXPECT_EQ(pmsm.out.find("limit 0.45"), std::string::npos) << pmsm.out;
+  EXPECT_EQ(pmsm.out.find(" m/s"), std::string::npos) << pmsm.out;
+  EXPECT_NE(pmsm.out.find("never from start"), std::string::npos) << pmsm.out;
+  EXPECT_NE(pmsm.out.find("energy balance residual"), std::string::npos) << pmsm.out;
+
+  // Rolled back at start: not tracking, the travel shown and the reason on both streams.
+  const Finished pj = run_enmpc(
+      {"run", "--pj", "100000", "--duration", "0.3", "--no-trace", "--out", (dir / "pj").string()},
+      dir / "pj");
+  EXPECT_EQ(pj.exit_code, 0) << pj.err;
+  EXPECT_NE(pj.out.find("NOT TRACKING: the mover went"), std::string::npos) << pj.out;
+  EXPECT_NE(pj.out.find("m/s lowest speed"), std::string::npos) << pj.out;
+  EXPECT_NE(pj.err.find("backwards"), std::string::npos) << pj.err;
   fs::remove_all(dir);
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <string_view>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -10,9 +11,11 @@
 #include "plots.hpp"
 #include "scenario_runner.hpp"
 #include "sim/comparison.hpp"
+#include "sim/metric_table.hpp"
 #include "sim/metrics.hpp"
 #include "sim/one_line.hpp"
 #include "sim/output_set.hpp"
+#include "sim/plugin_registry.hpp"
 
 namespace enmpc::app {
 namespace {
@@ -47,27 +50,63 @@ void print_drive_quality(const sim::Metrics& m) {
         m.total_loss, m.harmonic_copper_loss, m.inverter_loss, m.efficiency);
 }
 
+// A figure of the report, or why it has none: "never" for a time that never came, "n/a (why)"
+// for a window that held nothing (docs/metrics.md "Null, with the reason").
+std::string figure(const sim::Metrics& m, std::string_view key, double x, std::string_view spec) {
+  const sim::MetricRow* row = sim::find_metric(key);
+  if (row == nullptr || !sim::is_null(*row, m)) return fmt::format(fmt::runtime(spec), x);
+  if (sim::is_never(*row, m)) return "never";
+  return fmt::format("n/a ({})", sim::one_line(sim::null_reason(*row, m)));
+}
+
+// One line of the report: its label in a column of 26.
+template <class... A>
+void line(std::string_view label, fmt::format_string<A...> text, A&&... args) {
+  fmt::print("  {:<25}{}\n", label, fmt::format(text, std::forward<A>(args)...));
+}
+
 void print_figures(const sim::Scenario& run, const sim::Metrics& m) {
+  const sim::MachineEntry* machine = sim::find_machine(run.machine.type);
+  const std::string speed = machine ? machine->speed_unit : "m/s";
+  const std::string position = machine ? machine->position_unit : "m";
+  const std::string flux_name = machine ? machine->flux_name : "flux";
   fmt::print("{}: Vdc = {} V, {:.3f} s simulated\n", sim::one_line(run.label), run.vdc,
              m.simulated_time);
-  if (!m.tracking)
-    fmt::print("  NOT TRACKING: the inverter never switched; these figures describe no control\n");
-  fmt::print("  transitions              {:10.0f} /s  (all 3 legs; device {:.0f} Hz)\n",
-             m.transitions_per_s, m.device_switching_hz);
-  fmt::print("  speed error after ramp   {:10.5f} m/s rms, {:.5f} m/s max\n", m.rms_speed_error,
-             m.max_speed_error);
-  fmt::print("  settling (+-{} m/s)   {:10.4f} s from start, {:.4f} s after load step\n",
-             m.settle_band, m.settling_time_start, m.settling_time_load);
+  const sim::MetricRow* tracking = sim::find_metric("tracking");
+  if (tracking != nullptr && sim::is_null(*tracking, m))
+    line("tracking", "n/a ({})", sim::one_line(sim::null_reason(*tracking, m)));
+  else if (!m.tracking)
+    fmt::print("  NOT TRACKING: {}; these figures are no tracking result\n",
+               sim::one_line(m.tracking_reason));
+  line("transitions", "{:10.0f} /s  (all 3 legs; device {:.0f} Hz)", m.transitions_per_s,
+       m.device_switching_hz);
+  if (std::isnan(m.rms_speed_error))
+    line("speed error after ramp", "{}", figure(m, "rms_speed_error", m.rms_speed_error, ""));
+  else
+    line("speed error after ramp", "{:10.5f} {} rms, {:.5f} {} max (tracking band +-{:.4g} {})",
+         m.rms_speed_error, speed, m.max_speed_error, speed, m.tracking_band, speed);
+  line(fmt::format("settling (+-{} {})", m.settle_band, speed),
+       "{:>10} from start, {} after load step",
+       figure(m, "settling_time_start", m.settling_time_start, "{:.4f} s"),
+       figure(m, "settling_time_load", m.settling_time_load, "{:.4f} s"));
+  line("travel", "{:10.4f} {} lowest speed, {} {} behind the start (limit {:.4g} {})", m.min_speed,
+       speed, figure(m, "max_reverse_excursion", m.max_reverse_excursion, "{:.4f}"), position,
+       m.reverse_travel_max, position);
   const sim::DriveLimits limits = sim::effective_limits(run);
-  fmt::print("  peak flux / current      {:10.4f} Wb (limit {}), {:.2f} A (limit {})\n", m.max_flux,
-             limits.flux_max, m.max_current, limits.current_max);
-  fmt::print("  constraint violations    {:10d}   infeasible steps {}   fault steps {}\n",
-             m.constraint_violations, m.infeasible_steps, m.fault_steps);
+  const std::string flux_limit = machine == nullptr || machine->flux_limited
+                                     ? fmt::format("limit {}", limits.flux_max)
+                                     : std::string("no flux limit applies");
+  line(fmt::format("peak {}", flux_name), "{:10.4f} Wb ({})", m.max_flux, flux_limit);
+  line("peak current", "{:10.2f} A  (limit {})", m.max_current, limits.current_max);
+  line("constraint violations", "{:10d}   infeasible steps {}   fault steps {}",
+       m.constraint_violations, m.infeasible_steps, m.fault_steps);
   if (const std::optional<double> budget = run.controller.number("node_budget");
       budget && *budget > 0)
     fmt::print("  node budget {} ran out in {} steps\n", *budget, m.budget_exhausted_steps);
-  fmt::print("  controller step          {:10.0f} ns mean, {:.0f} ns p99, {:.0f} ns max\n",
-             m.controller_ns.mean_ns, m.controller_ns.p99_ns, m.controller_ns.max_ns);
+  line("energy balance residual", "{}",
+       figure(m, "energy_balance_residual", m.energy_balance_residual, "{:10.2e}"));
+  line("controller step", "{:10.0f} ns mean, {:.0f} ns p99, {:.0f} ns max", m.controller_ns.mean_ns,
+       m.controller_ns.p99_ns, m.controller_ns.max_ns);
   print_drive_quality(m);
 }
 
@@ -131,7 +170,8 @@ int run_command(const RunOptions& options) {
                               (r.dir / "summary.json").string()));
       continue;
     }
-    if (!r.metrics.tracking) print_warning(not_tracking_warning(r));
+    if (!r.metrics.tracking && !r.metrics.tracking_reason.empty())
+      print_warning(not_tracking_warning(r));
     if (options.quiet) continue;
     print_figures(r.scenario, r.metrics);
     if (options.no_trace)

@@ -99,10 +99,8 @@ std::string check_room(const sim::OutputSet& set, std::uint64_t bytes, const std
 }
 
 std::string not_tracking_warning(const RunOutcome& r) {
-  return fmt::format(
-      "{}: the inverter never switched although the speed error reached {:.4g} m/s: the run "
-      "did not track (\"tracking\": false in {}); check Ts, Vdc and the limits",
-      r.scenario.label, r.metrics.largest_speed_error, (r.dir / "summary.json").string());
+  return fmt::format("{}: {}: the run did not track (\"tracking\": false in {})", r.scenario.label,
+                     r.metrics.tracking_reason, (r.dir / "summary.json").string());
 }
 
 }  // namespace enmpc::app

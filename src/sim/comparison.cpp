@@ -1,10 +1,12 @@
 #include "comparison.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
 #include <variant>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "metric_table.hpp"
 #include "table_text.hpp"
@@ -13,17 +15,15 @@
 namespace enmpc::sim {
 namespace {
 
-// A metric that may be null (a continuous-time figure whose window held no period, a time that
-// never came: NaN) is "–" in Markdown and an empty CSV field (docs/metrics.md).
-bool missing(const MetricRow& row, double x) {
-  return row.may_be_null && !std::isfinite(x);
-}
-
+// A null metric (a time that never came, a window that held no period, a quantity the
+// converter lacks) is "never" (the time) or "–" in Markdown and an empty CSV field
+// (docs/metrics.md).
 std::string markdown_figure(const MetricRow& row, const Metrics& m) {
+  if (is_null(row, m)) return is_never(row, m) ? "never" : "–";
   return std::visit(
       [&](auto x) -> std::string {
         if constexpr (std::is_same_v<decltype(x), double>) {
-          return missing(row, x) ? "–" : fmt::format("{:.{}f}", x, row.markdown_decimals);
+          return fmt::format("{:.{}f}", x, row.markdown_decimals);
         } else {
           return fmt::format("{}", x);
         }
@@ -32,15 +32,44 @@ std::string markdown_figure(const MetricRow& row, const Metrics& m) {
 }
 
 std::string csv_figure(const MetricRow& row, const Metrics& m) {
+  if (is_null(row, m)) return "";
   return std::visit(
       [&](auto x) -> std::string {
         if constexpr (std::is_same_v<decltype(x), double>) {
-          return missing(row, x) ? "" : fmt::format("{:.9g}", x);
+          return fmt::format("{:.9g}", x);
         } else {
           return fmt::format("{}", x);
         }
       },
       metric_value(row, m));
+}
+
+// The runs' one machine, or "" if they differ (then a heading lists each unit and each label
+// names its machine).
+std::string shared_machine(const std::vector<ComparisonRow>& rows) {
+  if (rows.empty()) return "lim";
+  for (const ComparisonRow& r : rows)
+    if (r.metrics.machine != rows.front().metrics.machine) return {};
+  return rows.front().metrics.machine;
+}
+
+std::string heading_of(const MetricRow& row, const std::string& machine,
+                       const std::vector<ComparisonRow>& rows) {
+  if (!machine.empty() || row.machine_unit == MachineUnit::kNone)
+    return metric_heading(row, machine.empty() ? "lim" : machine);
+  std::vector<std::string> units;
+  for (const ComparisonRow& r : rows) {
+    const std::string unit = metric_unit(row, r.metrics.machine);
+    if (std::find(units.begin(), units.end(), unit) == units.end()) units.push_back(unit);
+  }
+  return fmt::format("{} [{}]", row.markdown_heading, fmt::join(units, " or "));
+}
+
+// What comparison.md says beside a label: why the run's figures are not a tracking result.
+std::string tracking_note(const Metrics& m) {
+  if (const MetricRow* row = find_metric("tracking"); row && is_null(*row, m))
+    return " (tracking n/a: empty evaluation window)";
+  return m.tracking ? "" : " (did not track)";
 }
 
 }  // namespace
@@ -51,9 +80,10 @@ std::string comparison_markdown(const ScenarioFile& file, const std::vector<Comp
       fmt::format("# {}\n\n", markdown_cell(file.title.empty() ? file.name : file.title));
   std::string heading = "| controller |", rule = "|---|";
   int columns = 0;
+  const std::string machine = shared_machine(rows);
   for (const MetricRow& row : metric_table())
     if (!row.markdown_heading.empty()) {
-      heading += fmt::format(" {} |", row.markdown_heading);
+      heading += fmt::format(" {} |", heading_of(row, machine, rows));
       rule += "---|";
       ++columns;
     }
@@ -66,7 +96,9 @@ std::string comparison_markdown(const ScenarioFile& file, const std::vector<Comp
       text += "\n";
       continue;
     }
-    text += fmt::format("| {} |", markdown_cell(r.label) + (m.tracking ? "" : " (did not track)"));
+    std::string label = markdown_cell(r.label) + tracking_note(m);
+    if (machine.empty()) label += fmt::format(" ({})", markdown_cell(m.machine));
+    text += fmt::format("| {} |", label);
     for (const MetricRow& row : metric_table())
       if (!row.markdown_heading.empty()) text += fmt::format(" {} |", markdown_figure(row, m));
     text += "\n";

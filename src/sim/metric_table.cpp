@@ -2,6 +2,10 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
+#include "plugin_registry.hpp"
+
 namespace enmpc::sim {
 namespace {
 
@@ -25,20 +29,26 @@ constexpr MetricRow kMetrics[] = {
      .lower_is_better = true},
     {.key = "rms_speed_error",
      .unit = "m/s",
+     .machine_unit = MachineUnit::kSpeed,
      .help = "rms of v - w at the control instants after the reference ramp",
      .field = &Metrics::rms_speed_error,
+     .may_be_null = true,
+     .null_reason = "the evaluation window (from error_evaluation_start) holds no control period",
      .in_comparison = true,
-     .markdown_heading = "rms error [m/s]",
+     .markdown_heading = "rms error",
      .markdown_decimals = 5,
      .lower_is_better = true,
      .montecarlo_rank = 1,
      .montecarlo_histogram = true},
     {.key = "max_speed_error",
      .unit = "m/s",
+     .machine_unit = MachineUnit::kSpeed,
      .help = "largest |v - w| at the control instants after the reference ramp",
      .field = &Metrics::max_speed_error,
+     .may_be_null = true,
+     .null_reason = "the evaluation window (from error_evaluation_start) holds no control period",
      .in_comparison = true,
-     .markdown_heading = "max error [m/s]",
+     .markdown_heading = "max error",
      .markdown_decimals = 5,
      .lower_is_better = true,
      .montecarlo_rank = 2},
@@ -101,23 +111,34 @@ constexpr MetricRow kMetrics[] = {
      .lower_is_better = true},
     // comparison.md shows it beside the label ("did not track").
     {.key = "tracking",
-     .help = "false when the inverter never switched although the error left the settling band",
+     .help = "|v - w| stayed in the tracking band after the ramp, the inverter switched and the "
+             "mover did not roll back further than reverse_travel_max; null: empty window",
      .field = &Metrics::tracking,
+     .may_be_null = true,
      .in_comparison = true},
+    {.key = "inverter_idle",
+     .help = "the inverter never switched although the speed error left the settling band",
+     .field = &Metrics::inverter_idle},
     {.key = "ripple_rms",
      .unit = "m/s",
+     .machine_unit = MachineUnit::kSpeed,
      .help = "rms of v - w after the ramp, 50 ms after each breakpoint and load step left out",
      .field = &Metrics::ripple_rms,
+     .may_be_null = true,
+     .null_reason = "the ripple window holds no control period",
      .in_comparison = true,
-     .markdown_heading = "ripple rms [m/s]",
+     .markdown_heading = "ripple rms",
      .markdown_decimals = 5,
      .lower_is_better = true},
     {.key = "load_dip",
      .unit = "m/s",
+     .machine_unit = MachineUnit::kSpeed,
      .help = "largest |v - w| at the control instants from the first load step (0 without one)",
      .field = &Metrics::load_dip,
+     .may_be_null = true,
+     .null_reason = "the run ends before the first load step",
      .in_comparison = true,
-     .markdown_heading = "load dip [m/s]",
+     .markdown_heading = "load dip",
      .markdown_decimals = 5,
      .lower_is_better = true},
     {.key = "load_recovery_time",
@@ -132,32 +153,35 @@ constexpr MetricRow kMetrics[] = {
      .lower_is_better = true},
     {.key = "rms_speed_error_continuous",
      .unit = "m/s",
+     .machine_unit = MachineUnit::kSpeed,
      .help = "rms_speed_error over the whole trajectory, between the instants too",
      .field = &Metrics::rms_speed_error_continuous,
      .may_be_null = true,
      .null_reason = "the window from error_evaluation_start holds no control period",
      .in_comparison = true,
-     .markdown_heading = "rms error continuous [m/s]",
+     .markdown_heading = "rms error continuous",
      .markdown_decimals = 5,
      .lower_is_better = true},
     {.key = "ripple_rms_continuous",
      .unit = "m/s",
+     .machine_unit = MachineUnit::kSpeed,
      .help = "ripple_rms over the whole trajectory, between the instants too",
      .field = &Metrics::ripple_rms_continuous,
      .may_be_null = true,
      .null_reason = "the ripple window holds no control period",
      .in_comparison = true,
-     .markdown_heading = "ripple rms continuous [m/s]",
+     .markdown_heading = "ripple rms continuous",
      .markdown_decimals = 5,
      .lower_is_better = true},
     {.key = "load_dip_continuous",
      .unit = "m/s",
+     .machine_unit = MachineUnit::kSpeed,
      .help = "load_dip at every plant sub-step point",
      .field = &Metrics::load_dip_continuous,
      .may_be_null = true,
      .null_reason = "no control period from the first load step (or no load step)",
      .in_comparison = true,
-     .markdown_heading = "load dip continuous [m/s]",
+     .markdown_heading = "load dip continuous",
      .markdown_decimals = 5,
      .lower_is_better = true},
     {.key = "rms_current",
@@ -371,17 +395,22 @@ constexpr MetricRow kMetrics[] = {
      .markdown_decimals = 1},
     {.key = "min_speed",
      .unit = "m/s",
+     .machine_unit = MachineUnit::kSpeed,
      .help = "lowest speed at any plant point of the run (negative: reverse travel)",
      .field = &Metrics::min_speed,
      .may_be_null = true,
      .in_comparison = true,
-     .markdown_heading = "min speed [m/s]",
+     .markdown_heading = "min speed",
      .markdown_decimals = 4},
     {.key = "max_reverse_excursion",
      .unit = "m",
+     .machine_unit = MachineUnit::kPosition,
      .help = "furthest the mover got behind its start position, over the run",
      .field = &Metrics::max_reverse_excursion,
      .may_be_null = true,
+     .in_comparison = true,
+     .markdown_heading = "reverse travel",
+     .markdown_decimals = 4,
      .lower_is_better = true},
     {.key = "energy_balance_residual",
      .unit = "-",
@@ -422,19 +451,51 @@ MetricValue metric_value(const MetricRow& row, const Metrics& metrics) {
   return std::visit([&](auto member) { return MetricValue(metrics.*member); }, row.field);
 }
 
-std::string null_reason(const MetricRow& row, const Metrics& metrics) {
-  const MetricValue value = metric_value(row, metrics);
-  const double* x = std::get_if<double>(&value);
-  if (x == nullptr || !std::isnan(*x)) return {};
+namespace {
+
+const NullReason* listed_reason(const MetricRow& row, const Metrics& metrics) {
   for (const NullReason& r : metrics.null_reasons)
-    if (r.key == row.key && r.why) return *r.why;
+    if (r.key == row.key && r.why) return &r;
+  return nullptr;
+}
+
+}  // namespace
+
+bool is_null(const MetricRow& row, const Metrics& metrics) {
+  const MetricValue value = metric_value(row, metrics);
+  if (const double* x = std::get_if<double>(&value)) return std::isnan(*x);
+  return std::holds_alternative<bool>(value) && row.may_be_null &&
+         listed_reason(row, metrics) != nullptr;
+}
+
+bool is_never(const MetricRow& row, const Metrics& metrics) {
+  return is_null(row, metrics) && row.null_reason.starts_with("never") &&
+         listed_reason(row, metrics) == nullptr;
+}
+
+std::string null_reason(const MetricRow& row, const Metrics& metrics) {
+  if (!is_null(row, metrics)) return {};
+  if (const NullReason* r = listed_reason(row, metrics)) return *r->why;
   return row.null_reason.empty() ? std::string("not computed") : std::string(row.null_reason);
 }
 
-std::string metric_label(std::string_view key) {
+std::string metric_unit(const MetricRow& row, std::string_view machine_type) {
+  const MachineEntry* machine = find_machine(std::string(machine_type));
+  if (machine != nullptr && row.machine_unit == MachineUnit::kSpeed) return machine->speed_unit;
+  if (machine != nullptr && row.machine_unit == MachineUnit::kPosition)
+    return machine->position_unit;
+  return std::string(row.unit);
+}
+
+std::string metric_heading(const MetricRow& row, std::string_view machine_type) {
+  if (row.machine_unit == MachineUnit::kNone) return std::string(row.markdown_heading);
+  return fmt::format("{} [{}]", row.markdown_heading, metric_unit(row, machine_type));
+}
+
+std::string metric_label(std::string_view key, std::string_view machine_type) {
   const MetricRow* row = find_metric(key);
   std::string label(key);
-  if (row != nullptr && !row->unit.empty()) label += " [" + std::string(row->unit) + "]";
+  if (row != nullptr && !row->unit.empty()) label += " [" + metric_unit(*row, machine_type) + "]";
   return label;
 }
 

@@ -16,13 +16,18 @@ namespace enmpc::sim {
 using MetricField = std::variant<double Metrics::*, long Metrics::*, bool Metrics::*>;
 using MetricValue = std::variant<double, long, bool>;
 
+// A unit that follows the run's machine (MachineEntry::speed_unit, position_unit).
+enum class MachineUnit { kNone, kSpeed, kPosition };
+
 struct MetricRow {
   std::string_view key{};   // in summary.json, comparison.csv, the sweep store and pareto's --x
-  std::string_view unit{};  // "m/s", "1/s", "periods"; empty for a yes/no
-  std::string_view help{};  // one line
+  std::string_view unit{};  // "m/s", "1/s", "periods"; empty for a yes/no; the LIM's if...
+  MachineUnit machine_unit = MachineUnit::kNone;  // ... it follows the machine (metric_unit())
+  std::string_view help{};                        // one line
   MetricField field{};
   // NaN is a time that never came, an empty window or a quantity the converter lacks: null
-  // in summary.json, "–" in comparison.md and empty in CSV ("Never", "Empty window").
+  // in summary.json, "never" (a time that never came) or "–" in comparison.md and empty in CSV
+  // ("Never", "Empty window"). A yes/no is null when Metrics::null_reasons names it.
   bool may_be_null = false;
   // Why it is null when Metrics::null_reasons does not say (summary.json's null_reasons).
   std::string_view null_reason{};
@@ -45,7 +50,21 @@ MetricValue metric_value(const MetricRow& row, const Metrics& metrics);
 // Why `row` is null in `metrics` ("" when it is not): Metrics::null_reasons, else the row's.
 std::string null_reason(const MetricRow& row, const Metrics& metrics);
 
-// `key [unit]`, or the key alone when it has no unit or no row (an axis label).
-std::string metric_label(std::string_view key);
+// Whether `row` is null in `metrics` (NaN, or a yes/no named in null_reasons).
+bool is_null(const MetricRow& row, const Metrics& metrics);
+
+// A null time that never came (settling, recovery: the row's own reason applies), not an
+// empty window: printed "never".
+bool is_never(const MetricRow& row, const Metrics& metrics);
+
+// The row's unit on the machine `machine_type` ("rad/s" for a rotary machine's speed).
+std::string metric_unit(const MetricRow& row, std::string_view machine_type);
+
+// Its column heading in comparison.md on that machine ("rms error [rad/s]").
+std::string metric_heading(const MetricRow& row, std::string_view machine_type);
+
+// `key [unit]`, or the key alone when it has no unit or no row (an axis label); the unit of
+// `machine_type` (the LIM's by default).
+std::string metric_label(std::string_view key, std::string_view machine_type = "lim");
 
 }  // namespace enmpc::sim

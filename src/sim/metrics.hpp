@@ -86,10 +86,20 @@ struct Metrics {
   // takes its metric row's null_reason (metric_table.hpp).
   std::vector<NullReason> null_reasons;
   double largest_speed_error = 0;  // max |v - w| over the whole run, ramp included [m/s]
-  // False when the inverter never switched although the speed error left the settling band:
-  // the controller did nothing (Ts too short, Vdc or the limits out of reach), so the figures
-  // above describe no control at all (docs/metrics.md).
+  // The run's machine type (machine.type): the units and words of the reports follow it.
+  std::string machine = "lim";
+  // The band and reverse-travel limit `tracking` was judged against [speed unit], [position unit].
+  double tracking_band = 0;
+  double reverse_travel_max = 0;
+  // True when the inverter never switched although the speed error left the settling band:
+  // the controller did nothing (Ts too short, Vdc or the limits out of reach).
+  bool inverter_idle = false;
+  // The run followed its reference (docs/metrics.md "Tracking"): the inverter switched, |v - w|
+  // stayed within +-tracking_band over the evaluation window and the mover got no further than
+  // reverse_travel_max behind its start. False and null in summary.json (an entry in
+  // null_reasons) when the evaluation window is empty; tracking_reason says why it is false.
   bool tracking = true;
+  std::string tracking_reason;
   TimingStats controller_ns;  // mean and max exact, p50 and p99 to 0.1 % (duration_histogram.hpp)
 };
 

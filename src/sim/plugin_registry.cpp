@@ -24,6 +24,7 @@ constexpr MachineEntry machine_entry() {
           P::kUnits.load_name,
           P::kUnits.position,
           P::kFluxName,
+          P::Model::kFluxLimited,
           true,
           P::settings(),
           [](const Scenario& s) -> std::string {

@@ -25,6 +25,7 @@ struct MachineEntry {
   const char* load_name;      // "force" or "torque"
   const char* position_unit;  // "m" or "rad"
   const char* flux_name;      // "secondary flux", "rotor flux", "stator flux"
+  bool flux_limited;          // the drive's flux limit applies (Machine::kFluxLimited)
   bool has_rs_scale;          // [plant] takes rs_scale
   // Its [machine] keys; [plant] takes the same keys (and rs_scale).
   std::span<const Setting> settings;

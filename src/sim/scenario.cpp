@@ -29,6 +29,13 @@ long step_count(const Scenario& scenario) {
   return period > 0 ? std::lround(scenario.duration / period) : 0;
 }
 
+double tracking_band(const Scenario& s) {
+  if (std::isfinite(s.analysis.tracking_band)) return s.analysis.tracking_band;
+  double largest = 0;
+  for (const Breakpoint& b : s.reference.points()) largest = std::max(largest, std::abs(b.value));
+  return std::max(kTrackingBandFraction * largest, kTrackingBandFloor);
+}
+
 SteadyWindow steady_window(const Scenario& s) {
   SteadyWindow w;
   const double end = static_cast<double>(step_count(s)) * control_period(s);

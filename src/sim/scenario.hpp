@@ -27,7 +27,17 @@ struct DriveLimits {
 struct AnalysisSettings {
   double steady_from = std::numeric_limits<double>::quiet_NaN();   // [s]
   double steady_until = std::numeric_limits<double>::quiet_NaN();  // [s]
+  // Tracking (docs/metrics.md): |v - w| stays within +-tracking_band [speed unit] over the
+  // evaluation window (NaN: 20 % of the largest |reference|, at least kTrackingBandFloor),
+  // and the mover gets at most reverse_travel_max [position unit] behind its start.
+  double tracking_band = std::numeric_limits<double>::quiet_NaN();
+  double reverse_travel_max = 0.02;
 };
+
+// The default tracking band: kTrackingBandFraction of the largest |reference|, at least
+// kTrackingBandFloor [m/s or rad/s] (docs/metrics.md "Tracking").
+inline constexpr double kTrackingBandFraction = 0.2;
+inline constexpr double kTrackingBandFloor = 0.2;
 
 // What the mover needs after the last reference change or load step before its figures are
 // steady: 0.1 s, 1.3 mechanical time constants M/D = 77 ms of the paper's LIM (docs/metrics.md).
@@ -70,6 +80,9 @@ struct SteadyWindow {
   bool from_given = false;     // steady_from was given, not derived
 };
 SteadyWindow steady_window(const Scenario& scenario);
+
+// The tracking band of a run [its machine's speed unit], resolved from [analysis] and the default.
+double tracking_band(const Scenario& scenario);
 
 // The limits the run's plant is checked against and its controller constrains.
 DriveLimits effective_limits(const Scenario& scenario);

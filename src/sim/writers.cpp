@@ -33,6 +33,10 @@ nlohmann::json breakpoints_json(const std::vector<Breakpoint>& points) {
 nlohmann::json scenario_json(const Scenario& s) {
   const ControllerEntry* controller = find_controller(s.controller.type);
   const DriveLimits limits = effective_limits(s);
+  // The flux limit does not apply to a machine whose magnet sets its flux (kFluxLimited false).
+  const MachineEntry* machine = find_machine(s.machine.type);
+  const nlohmann::json flux_max =
+      machine == nullptr || machine->flux_limited ? nlohmann::json(limits.flux_max) : nullptr;
   return {
       {"name", s.name},
       {"label", s.label},
@@ -40,7 +44,7 @@ nlohmann::json scenario_json(const Scenario& s) {
       {"vdc", s.vdc},
       {"machine", machine_json(s)},
       {"converter", converter_json(s)},
-      {"limits", {{"flux_max", limits.flux_max}, {"current_max", limits.current_max}}},
+      {"limits", {{"flux_max", flux_max}, {"current_max", limits.current_max}}},
       {"controller", controller ? controller->settings_json(s) : nlohmann::json{}},
       {"reference_breakpoints", breakpoints_json(s.reference.points())},
       {"load", {{"initial", s.load.initial()}, {"steps", breakpoints_json(s.load.steps())}}},
@@ -49,7 +53,10 @@ nlohmann::json scenario_json(const Scenario& s) {
       {"settle_band", s.settle_band},
       {"settle_window", s.settle_window},
       {"analysis",
-       {{"steady_from", steady_window(s).from}, {"steady_until", steady_window(s).until}}},
+       {{"steady_from", steady_window(s).from},
+        {"steady_until", steady_window(s).until},
+        {"tracking_band", tracking_band(s)},
+        {"reverse_travel_max", s.analysis.reverse_travel_max}}},
   };
 }
 
@@ -66,9 +73,13 @@ nlohmann::json summary_json(const Scenario& scenario, const SimulationResult& re
   nlohmann::json reasons = nlohmann::json::object();
   for (const MetricRow& row : metric_table()) {
     std::visit([&](auto value) { j[std::string(row.key)] = value; }, metric_value(row, m));
-    if (std::string why = null_reason(row, m); !why.empty()) reasons[std::string(row.key)] = why;
+    if (std::string why = null_reason(row, m); !why.empty()) {
+      j[std::string(row.key)] = nullptr;
+      reasons[std::string(row.key)] = why;
+    }
   }
   j["null_reasons"] = reasons;  // why each null metric is null
+  if (!m.tracking_reason.empty()) j["tracking_reason"] = m.tracking_reason;
   // The only field that differs between identical runs: the wall time of controller steps.
   j["controller_ns"] = timing_json(m.controller_ns);
   return j;

@@ -94,9 +94,10 @@ std::string probe_table(const std::vector<Probe>& probes) {
   return t;
 }
 
-// Tracking that a drive engineer would accept: rms error after the ramp below 1 cm/s.
+// Tracking that a drive engineer would accept: the run tracks (docs/metrics.md, no roll-back
+// beyond reverse_travel_max) and its rms error after the ramp is below 1 cm/s.
 bool tracks(const sim::Metrics& m) {
-  return m.rms_speed_error < 0.01 && m.max_speed_error < 0.1;
+  return m.tracking && m.rms_speed_error < 0.01 && m.max_speed_error < 0.1;
 }
 
 std::string figure_block(const Reproduction& r, const std::string& name) {
