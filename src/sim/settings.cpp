@@ -41,7 +41,8 @@ const RunNumber kRunNumbers[] = {
        s.reference = ramp_then_hold(x, p.size() == 2 ? p[1].t : 0.2);
      },
      [](const S& s) { return s.reference.points().back().value; }},
-    {"reference.ramp_time", "--ramp-time", 0, 100, false, false, "s", "Time of the 0 -> speed ramp",
+    {"reference.ramp_time", "--ramp-time", 0, 100, false, false, "s",
+     "Time of the 0 -> speed ramp",
      [](S& s, double x) { s.reference = ramp_then_hold(s.reference.points().back().value, x); },
      [](const S& s) { return s.reference.settled_from(); }},
     {"load.initial", "--load", -5000, 5000, false, false, "N", "Load force F_L before the step",
@@ -134,8 +135,7 @@ SettingValue plugin_value(const Scenario& s, SettingTable t, const std::string& 
     const ControllerEntry* e = find_controller(s.controller.type);
     return e ? e->value(s, key) : SettingValue(0.0);
   }
-  const nlohmann::json j = t == SettingTable::kMachine
-                               ? find_machine(s.machine.type)->nominal_json(s)
+  const nlohmann::json j = t == SettingTable::kMachine ? find_machine(s.machine.type)->nominal_json(s)
                            : t == SettingTable::kPlant ? plant_json(s)
                                                        : converter_json(s)["parameters"];
   if (t == SettingTable::kPlant && key == "rs_scale") return s.plant.number_or("rs_scale", 1.0);
@@ -164,16 +164,8 @@ struct Views {
       std::vector<std::string> allowed(row.allowed.begin(), row.allowed.end());
       choices.push_back({key, row.flag, {table, owner}, allowed, row.help, &row});
     } else {
-      numbers.push_back({key,
-                         row.flag,
-                         {table, owner},
-                         row.low,
-                         row.high,
-                         row.low_open,
-                         row.integer,
-                         row.unit,
-                         row.help,
-                         &row});
+      numbers.push_back({key, row.flag, {table, owner}, row.low, row.high, row.low_open,
+                         row.integer, row.unit, row.help, &row});
     }
   }
 };
@@ -182,33 +174,16 @@ const Views& views() {
   static const Views all = [] {
     Views v;
     for (const RunNumber& r : kRunNumbers)
-      v.numbers.push_back({r.key,
-                           r.flag,
-                           {},
-                           r.low,
-                           r.high,
-                           r.low_open,
-                           r.integer,
-                           r.unit,
-                           r.help,
-                           nullptr,
-                           r.set,
-                           r.get});
+      v.numbers.push_back({r.key, r.flag, {}, r.low, r.high, r.low_open, r.integer, r.unit,
+                           r.help, nullptr, r.set, r.get});
     v.choices.push_back(
-        {"machine.type",
-         "--machine",
-         {},
-         machine_types(),
+        {"machine.type", "--machine", {}, machine_types(),
          "Machine of the plant: lim (the paper's LIM, the default) or another of "
          "docs/machines.md; its parameters are the [machine] table, the plant's deviations "
          "from it the [plant] table",
-         nullptr,
-         [](S& s, const std::string& x) { select_machine(s, x); },
+         nullptr, [](S& s, const std::string& x) { select_machine(s, x); },
          [](const S& s) { return s.machine.type; }});
-    v.choices.push_back({"converter.type",
-                         "--converter",
-                         {},
-                         converter_types(),
+    v.choices.push_back({"converter.type", "--converter", {}, converter_types(),
                          "Converter driving it: 2l (the paper's two-level inverter, the default) "
                          "or another of docs/converters.md; its parameters are the [converter] "
                          "table",
