@@ -174,8 +174,9 @@ TEST(CliScenario, FlagsOverrideTheFileAndEachControllerGetsAFolder) {
   EXPECT_EQ(b["controller"]["P"][0], 3.0);  // flag over file
   EXPECT_EQ(a["reference_breakpoints"][1][1], 1.0);
   const std::string table = slurp(out / "comparison.md");
-  EXPECT_NE(table.find("| Nu two |"), std::string::npos) << table;
-  EXPECT_NE(table.find("| Heavy Pj |"), std::string::npos) << table;
+  // 0.02 s ends before the ramp: nothing to judge tracking by, and the label says so.
+  EXPECT_NE(table.find("| Nu two (tracking n/a"), std::string::npos) << table;
+  EXPECT_NE(table.find("| Heavy Pj (tracking n/a"), std::string::npos) << table;
 }
 
 TEST(CliScenario, BadFileIsRefusedWithFileLineAndKeyAndNothingWritten) {

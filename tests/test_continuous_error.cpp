@@ -177,7 +177,9 @@ TEST(ContinuousError, EmptyWindowsAreNaNWrittenAsNull) {
   EXPECT_TRUE(std::isnan(m.ripple_rms_continuous));
   EXPECT_TRUE(std::isnan(m.load_dip_continuous));
   EXPECT_TRUE(std::isnan(m.rms_current));
-  EXPECT_EQ(m.rms_speed_error, 0);  // the sampled keys keep their rule (docs/metrics.md)
+  EXPECT_TRUE(std::isnan(m.rms_speed_error));  // the sampled keys too (docs/metrics.md)
+  EXPECT_TRUE(std::isnan(m.ripple_rms));
+  EXPECT_TRUE(std::isnan(m.load_dip));
   Scenario no_step;
   no_step.load = StepProfile(350, {});
   EXPECT_TRUE(std::isnan(synthetic(no_step, [](double) { return 0.01; }).load_dip_continuous));

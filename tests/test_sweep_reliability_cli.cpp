@@ -663,10 +663,14 @@ TEST(SweepErrors, AreOneLineNamingThePathAndWriteNothing) {
   EXPECT_FALSE(fs::exists(empty / "results.sqlite-wal"));
   EXPECT_FALSE(fs::exists(empty / "results.sqlite-shm"));
 
-  // Metrics all zero (0.02 s: no error window after the 0.2 s ramp): drawn on linear axes,
-  // no *.partial left.
+  // 0.02 s: no error window after the 0.2 s ramp, so rms_speed_error is null for every point
+  // (docs/metrics.md "Empty window"): nothing to draw against it, one line, nothing written.
+  // A metric that is zero everywhere (no violations) is drawn on linear axes, no *.partial left.
   const fs::path zero = finished_sweep(dir, "zero", 2, 0.02);
-  const Finished p = enmpc({"pareto", zero.string()}, dir / "e9");
+  expect_one_line(enmpc({"pareto", zero.string()}, dir / "e9n"), 2, "rms_speed_error",
+                  "empty error window");
+  EXPECT_FALSE(fs::exists(zero / "pareto.png"));
+  const Finished p = enmpc({"pareto", zero.string(), "--y", "constraint_violations"}, dir / "e9");
   EXPECT_EQ(p.exit_code, 0) << p.err;
   EXPECT_NE(p.out.find("linear axes"), std::string::npos) << p.out;
   EXPECT_EQ(partial_files(zero), std::vector<std::string>{});

@@ -43,7 +43,9 @@ def test_mat_file_holds_the_trace_and_the_summary():
         expected = json.load(f)
     assert summary.status == expected["status"] == "ok"
     assert summary.label == expected["label"]
-    assert summary.rms_speed_error == expected["rms_speed_error"]
+    assert summary.max_current == expected["max_current"]
+    # 0.05 s ends before the ramp: the error figures are null, an empty matrix in the .mat file.
+    assert expected["rms_speed_error"] is None and np.size(summary.rms_speed_error) == 0
     assert summary.transitions_per_s == expected["transitions_per_s"]
     assert summary.controller.model.Rs == expected["controller"]["model"]["Rs"]
     assert summary.controller.reference_preview == 1
