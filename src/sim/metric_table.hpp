@@ -20,10 +20,12 @@ using MetricValue = std::variant<double, long, bool>;
 enum class MachineUnit { kNone, kSpeed, kPosition };
 
 struct MetricRow {
-  std::string_view key{};   // in summary.json, comparison.csv, the sweep store and pareto's --x
-  std::string_view unit{};  // "m/s", "1/s", "periods"; empty for a yes/no; the LIM's if...
-  MachineUnit machine_unit = MachineUnit::kNone;  // ... it follows the machine (metric_unit())
-  std::string_view help{};                        // one line
+  std::string_view key{};  // in summary.json, comparison.csv, the sweep store and pareto's --x
+  // "m/s", "1/s", "periods"; empty for a yes/no. For a unit that follows the machine
+  // (machine_unit, resolved by metric_unit()) the LIM's.
+  std::string_view unit{};
+  MachineUnit machine_unit = MachineUnit::kNone;
+  std::string_view help{};  // one line
   MetricField field{};
   // NaN is a time that never came, an empty window or a quantity the converter lacks: null
   // in summary.json, "never" (a time that never came) or "–" in comparison.md and empty in CSV
