@@ -88,6 +88,16 @@ const RunNumber kRunNumbers[] = {
      "End of the steady window of the drive-quality figures; default the end of the run",
      [](S& s, double x) { s.analysis.steady_until = x; },
      [](const S& s) { return steady_window(s).until; }},
+    {"analysis.tracking_band", nullptr, 0, 1e4, true, false, "m/s or rad/s",
+     "Tracking: |v - w| stays within +- this after the reference ramp; default 20 % of the "
+     "largest |reference|, at least 0.2",
+     [](S& s, double x) { s.analysis.tracking_band = x; },
+     [](const S& s) { return tracking_band(s); }},
+    {"analysis.reverse_travel_max", nullptr, 0, 1e4, false, false, "m or rad",
+     "Tracking: the mover gets at most this far behind its start (a reference that never goes "
+     "negative)",
+     [](S& s, double x) { s.analysis.reverse_travel_max = x; },
+     [](const S& s) { return s.analysis.reverse_travel_max; }},
 };
 
 const char* table_name(SettingTable t) {
