@@ -73,8 +73,9 @@ const RunNumber kRunNumbers[] = {
      "Primary-current limit (ENMPC and LMPC constraint; checked for every controller)",
      [](S& s, double x) { s.limits.current_max = x; },
      [](const S& s) { return s.limits.current_max; }},
-    {"metrics.settle_band", nullptr, 0, 10, true, false, "m/s",
-     "Settled: the windowed speed error stays within +- this",
+    {"metrics.settle_band", nullptr, 0, 10, true, false, "m/s or rad/s",
+     "Settled: the windowed speed error stays within +- this (0.003 m/s on the LIM, 0.15 rad/s "
+     "on the rotary machines)",
      [](S& s, double x) { s.settle_band = x; }, [](const S& s) { return s.settle_band; }},
     {"metrics.settle_window", nullptr, 0, 1, false, false, "s",
      "Window over which the speed error is averaged for settling",

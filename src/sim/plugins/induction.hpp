@@ -72,9 +72,11 @@ struct InductionPlugin {
   // The total leakage sigma Ls: the harmonic current's inductance.
   static double harmonic_inductance(const Parameters& p) { return p.sigma() * p.Ls; }
   // scenarios/machines/induction.toml's experiment: 0 -> 100 rad/s in 0.5 s, load 5 -> 10 N m
-  // at 0.7 s, rotor flux limit 0.6 Wb, current limit 30 A (control/induction_tuning.hpp).
+  // at 0.7 s, rotor flux limit 0.6 Wb, current limit 30 A (control/induction_tuning.hpp);
+  // settled within +-0.15 rad/s (0.15 % of the reference, as the LIM's 3 mm/s is of 2 m/s).
   static void experiment(Scenario& s) {
     s.reference = ramp_then_hold(100.0, 0.5);
+    s.settle_band = 0.15;
     s.load = StepProfile(5.0, {{0.7, 10.0}});
     s.limits = {0.6, 30.0};
   }

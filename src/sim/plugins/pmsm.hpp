@@ -86,9 +86,11 @@ struct PmsmPlugin {
     return j;
   }
   // scenarios/machines/pmsm.toml's experiment: 0 -> 100 rad/s in 0.2 s, load 100 -> 200 N m at
-  // 0.5 s, current limit 300 A.
+  // 0.5 s, current limit 300 A; settled within +-0.15 rad/s (0.15 % of the reference, as the
+  // LIM's 3 mm/s is of 2 m/s).
   static void experiment(Scenario& s) {
     s.reference = ramp_then_hold(100.0, 0.2);
+    s.settle_band = 0.15;
     s.load = StepProfile(100.0, {{0.5, 200.0}});
     s.limits.current_max = 300;
   }
