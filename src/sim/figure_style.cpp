@@ -7,7 +7,6 @@
 
 #include "metric_table.hpp"
 #include "plugin_registry.hpp"
-#include "plugins/machine_list.hpp"
 
 namespace enmpc::sim {
 namespace {
@@ -194,8 +193,7 @@ MachineAxes machine_axes(const std::string& machine_type) {
   axes.flux_name = m->flux_name;
   axes.linear = std::string_view(m->position_unit) == "m";
   axes.current_name = axes.linear ? "primary current" : "stator current";
-  axes.flux_limited = MachinePlugins::with_type(
-      machine_type, []<class P>() { return P::Model::kFluxLimited; }, [] { return true; });
+  axes.flux_limited = m->flux_limited;
   return axes;
 }
 
