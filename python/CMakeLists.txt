@@ -17,7 +17,7 @@ endif()
 message(STATUS "enmpc Python module: on, for ${Python3_EXECUTABLE}")
 # The module is a shared object: the simulation library it links is compiled position-independent.
 set_target_properties(enmpc_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
-pybind11_add_module(enmpc_python enmpc_python.cpp)
+pybind11_add_module(enmpc_python enmpc_python.cpp fcs_mpc_python.cpp)
 set_target_properties(enmpc_python PROPERTIES OUTPUT_NAME enmpc
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(enmpc_python PRIVATE enmpc::sim enmpc::c enmpc_toml fmt::fmt)

@@ -46,6 +46,29 @@ class Controller:
     @property
     def control_horizon(self) -> int: ...
 
+class FcsMpcDecision(TypedDict):
+    switch_state: int
+    legs: Tuple[int, int, int]
+    cost: float
+    nodes: int
+    force_reference: float
+    id_reference: float
+    iq_reference: float
+    budget_exhausted: bool
+    fault: bool
+
+class FcsMpc:
+    """The long-horizon current FCS-MPC through its C interface (include/enmpc/fcs_mpc.h);
+    params are enmpc_fcs_mpc_params fields (defaults: docs/fcs_mpc.md)."""
+    def __init__(self, params: Mapping[str, Any] = ...) -> None: ...
+    def step(self, i_alpha: float, i_beta: float, v: float, w: float,
+             lambda_alpha: float = 0.0, lambda_beta: float = 0.0) -> FcsMpcDecision: ...
+    def reset(self) -> None: ...
+    @property
+    def Ts(self) -> float: ...
+    @property
+    def horizon(self) -> int: ...
+
 class Plant:
     """A scenario's own closed loop (its machine, converter, sub-steps, reference, load and
     limits) for a controller written in Python; the same arguments as run(), one controller."""

@@ -461,6 +461,9 @@ class PlantLoop {
 
 }  // namespace
 
+// python/fcs_mpc_python.cpp
+void bind_fcs_mpc(py::module_& m);
+
 PYBIND11_MODULE(enmpc, m) {
   // pybind11 looks NumPy's C API up once, in a function-local static whose initializer imports
   // numpy.core.multiarray (npy_api::get, pybind11/numpy.h). Reached first by two threads of
@@ -473,7 +476,7 @@ PYBIND11_MODULE(enmpc, m) {
   }
   m.doc() =
       "Speed control of linear induction motors by enumerative nonlinear MPC (Thomas & Hansson).\n"
-      "run() simulates a scenario; Controller and Plant build closed loops in Python.";
+      "run() simulates a scenario; Controller, FcsMpc and Plant build closed loops in Python.";
   // The version of CMakeLists.txt's project(), the number `enmpc --version` prints.
   m.attr("__version__") = ENMPC_VERSION;
   m.def("run", &run, py::arg("scenario") = py::none(),
@@ -519,6 +522,8 @@ sensor fault for that step (fault = True); the estimator skips it and bridges th
                              "Periods after k at which step() wants the reference w.")
       .def_property_readonly("Ts", &Controller::Ts, "Sampling period [s].")
       .def_property_readonly("control_horizon", &Controller::control_horizon, "Nu.");
+
+  bind_fcs_mpc(m);
 
   py::class_<PlantLoop>(m, "Plant", R"(A scenario's closed loop (the one `enmpc run` steps: its
 machine, converter, sub-steps, reference, load and limits) for a controller written in Python;

@@ -371,3 +371,32 @@ def test_controller_reset_refuses_non_finite_values():
         with pytest.raises(ValueError, match="integral_error"):
             controller.reset(6, bad)
     controller.reset(6, 12.5)
+
+
+def test_fcs_mpc_from_python_matches_run_step_for_step():
+    # The long-horizon current FCS-MPC through its C interface (its own eq 15 estimator) in a
+    # Python closed loop, against run()'s FCS-MPC on the same scenario (the simulator's
+    # estimator): the same leg positions every step, the same speed bit for bit.
+    duration = 0.05
+    same, = enmpc.run(None, duration=duration, controller="fcs-mpc",
+                      settings={"controller.switching_weight": 10.0})
+    plant = enmpc.Plant(None, duration=duration, controller="fcs-mpc")
+    controller = enmpc.FcsMpc({"switching_weight": 10.0})
+    assert plant.Ts == controller.Ts == 25e-6 and controller.horizon == 5
+    speeds, legs = [], []
+    for k in range(plant.steps):
+        x = plant.state
+        speeds.append(x["v"])
+        d = controller.step(x["i_alpha"], x["i_beta"], x["v"], plant.reference(k * plant.Ts))
+        assert not d["fault"]
+        legs.append(tuple(d["legs"]))
+        assert plant.advance(d["switch_state"])
+    run_legs = list(zip(*(same["trace"][u].astype(int) for u in ("u1", "u2", "u3"))))
+    assert len(legs) == len(run_legs) == 2000
+    first_difference = next((k for k, (a, b) in enumerate(zip(legs, run_legs)) if a != b), None)
+    assert first_difference is None, f"step {first_difference}: {legs[first_difference]} vs run()"
+    np.testing.assert_array_equal(np.array(speeds), same["trace"]["v"])
+    with pytest.raises(ValueError, match="params.horizon"):
+        enmpc.FcsMpc({"horizon": 0})
+    with pytest.raises(ValueError, match="unknown parameter"):
+        enmpc.FcsMpc({"lambda": 3.0})
