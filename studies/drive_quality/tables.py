@@ -153,9 +153,8 @@ def versus(sweep_csvs):
 def experiment(run_dirs):
     rows = [
         "| experiment | controller | device f_sw [Hz] | rms speed error [m/s] "
-        "| load dip [m/s] | recovery [ms] | lowest speed [m/s] | peak current [A] "
-        "| peak flux [Wb] | violations |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| load dip [m/s] | lowest speed [m/s] | peak current [A] | peak flux [Wb] | violations |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for run in run_dirs:
         for name in sorted(os.listdir(run)):
@@ -168,7 +167,6 @@ def experiment(run_dirs):
                 f"| {fmt(num(m.get('device_switching_hz')), 0)} "
                 f"| {fmt(num(m.get('rms_speed_error_continuous')), 4)} "
                 f"| {fmt(num(m.get('load_dip')), 4)} "
-                f"| {fmt(1e3 * num(m.get('load_recovery_time')), 1)} "
                 f"| {fmt(num(m.get('min_speed')), 3)} | {fmt(num(m.get('max_current')), 1)} "
                 f"| {fmt(num(m.get('max_flux')), 3)} | {fmt(num(m.get('constraint_violations')), 0)} |")
     return "\n".join(rows) + "\n"
