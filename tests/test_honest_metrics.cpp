@@ -170,8 +170,9 @@ TEST(HonestMetrics, NeverIsNullAndPrintsNever) {
   EXPECT_EQ(md.find("-1"), std::string::npos) << md;
   const std::string csv = comparison_csv({{"A", never, false}});
   EXPECT_NE(csv.find(",,0.0123,"), std::string::npos) << csv;
-  // The PMSM's ENMPC holds an offset larger than the 3 mrad/s settling band: never settles.
-  const Outcome r = run(on_machine("pmsm"));
+  // The PMSM's ENMPC holds an offset (docs/machines.md) larger than a 3 mrad/s settling band:
+  // it never settles there.
+  const Outcome r = run(with(on_machine("pmsm"), {{"metrics.settle_band", "0.003"}}));
   EXPECT_TRUE(r.summary["settling_time_start"].is_null());
   EXPECT_NE(r.summary["null_reasons"]["settling_time_start"].get<std::string>().find("never"),
             std::string::npos);

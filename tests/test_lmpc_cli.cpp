@@ -68,7 +68,7 @@ TEST(LmpcCli, BadSettingsAreRefusedWithOneLine) {
                  "--set controller.solver must be ipopt or active-set");
   expect_refused("--controller lmpc --carrier nan", "--carrier");
   expect_refused("--controller mpc", "--controller must be enmpc, dtc, foc");
-  expect_refused("--controller mpc", "lmpc (got mpc)");
+  expect_refused("--controller mpc", "lmpc or fcs-mpc (got mpc)");
   expect_refused(scenario("negative", "Q = -1.0\n").string(), "controller[0].Q: must be");
   expect_refused(scenario("nan", "flux_weight = nan\n").string(), "controller[0].flux_weight");
   expect_refused(scenario("zero_r", "R = 0.0\n").string(), "controller[0].R: must be");

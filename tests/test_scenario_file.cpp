@@ -99,7 +99,7 @@ flux_source = "true"
 TEST(ScenarioFile, EchoedStringsKeepTheMessageOnOneLine) {
   // Found by fuzz_scenario_file: a TOML string with an escaped line break, echoed in "got ...".
   EXPECT_EQ(error_of("[[controller]]\ntype = \"a\\nb\"\n"),
-            "bad.toml:2: controller[0].type: must be enmpc, dtc, foc or lmpc (got a\\nb)");
+            "bad.toml:2: controller[0].type: must be enmpc, dtc, foc, lmpc or fcs-mpc (got a\\nb)");
   EXPECT_EQ(error_of("[[controller]]\ntype = \"enmpc\"\nload_knowledge = \"x\\ty\"\n"),
             "bad.toml:3: controller[0].load_knowledge: must be none or measured (got x\\ty)");
 }
@@ -170,7 +170,7 @@ TEST(ScenarioFile, ErrorsNameFileLineAndKey) {
   EXPECT_EQ(error_of("[[controller]]\ntype = \"enmpc\"\nnu = 1.5\n"),
             "bad.toml:3: controller[0].nu: must be an integer");
   EXPECT_EQ(error_of("[[controller]]\ntype = \"mpc\"\n"),
-            "bad.toml:2: controller[0].type: must be enmpc, dtc, foc or lmpc (got mpc)");
+            "bad.toml:2: controller[0].type: must be enmpc, dtc, foc, lmpc or fcs-mpc (got mpc)");
   EXPECT_EQ(error_of("duration = 1\n"),
             "bad.toml:1: controller: a scenario needs at least one [[controller]] table");
   EXPECT_EQ(error_of("[[controller]]\ntype = \"enmpc\"\n[[controller]]\ntype = \"enmpc\"\n"),

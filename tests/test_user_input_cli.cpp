@@ -378,8 +378,10 @@ TEST(Report, SaysNaNeverAndTheMachinesUnits) {
   EXPECT_NE(shorter.out.find("rad/s lowest speed"), std::string::npos) << shorter.out;
   EXPECT_EQ(shorter.out.find("nan"), std::string::npos) << shorter.out;
 
+  // With a 3 mrad/s settling band the PMSM's ENMPC never settles (its offset, docs/machines.md).
   const Finished pmsm = run_enmpc({"run", "--machine", "pmsm", "--duration", "0.3", "--no-trace",
-                                   "--out", (dir / "pmsm").string()},
+                                   "--set", "metrics.settle_band=0.003", "--out",
+                                   (dir / "pmsm").string()},
                                   dir / "pmsm");
   EXPECT_EQ(pmsm.exit_code, 0) << pmsm.err;
   EXPECT_NE(pmsm.out.find("peak stator flux"), std::string::npos) << pmsm.out;

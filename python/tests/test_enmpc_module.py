@@ -377,10 +377,9 @@ def test_fcs_mpc_from_python_matches_run_step_for_step():
     # The long-horizon current FCS-MPC through its C interface (its own eq 15 estimator) in a
     # Python closed loop, against run()'s FCS-MPC on the same scenario (the simulator's
     # estimator): the same leg positions every step, the same speed bit for bit.
-    duration = 0.05
-    same, = enmpc.run(None, duration=duration, controller="fcs-mpc",
-                      settings={"controller.switching_weight": 10.0})
-    plant = enmpc.Plant(None, duration=duration, controller="fcs-mpc")
+    scenario = {"duration": 0.05, "controller": [{"type": "fcs-mpc", "switching_weight": 10.0}]}
+    same, = enmpc.run(scenario)
+    plant = enmpc.Plant(scenario)
     controller = enmpc.FcsMpc({"switching_weight": 10.0})
     assert plant.Ts == controller.Ts == 25e-6 and controller.horizon == 5
     speeds, legs = [], []
