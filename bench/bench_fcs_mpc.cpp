@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sim/fcs_mpc_loop.hpp"
+#include "sim/percentile.hpp"
 #include "sim/profiles.hpp"
 
 namespace enmpc {
@@ -20,10 +21,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(q * static_cast<double>(v.size()));
-  return v[std::min(v.size() - 1, i)];
+double quantile(const std::vector<double>& v, double q) {
+  return sim::nearest_rank_percentile(v, q);
 }
 
 sim::Scenario experiment(double speed, const benchmark::State& state) {

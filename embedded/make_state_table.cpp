@@ -15,6 +15,7 @@
 #include "enmpc/enmpc.h"
 #include "recorded_states.hpp"
 #include "sim/precision.hpp"
+#include "state_table_main.hpp"
 
 namespace {
 
@@ -140,31 +141,6 @@ int check_c_interface() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string text = table_text();
-  if (argc == 3 && std::string(argv[1]) == "--check") {
-    std::ifstream in(argv[2], std::ios::binary);
-    std::stringstream committed;
-    committed << in.rdbuf();
-    if (committed.str() != text) {
-      std::fprintf(stderr,
-                   "%s is not what this controller decides on the recorded states; regenerate it "
-                   "with `bash tools/embedded.sh --regenerate`\n",
-                   argv[2]);
-      return 1;
-    }
-    const int differing = check_c_interface();
-    if (differing != 0) {
-      std::fprintf(stderr, "the C interface decides differently from the core on %d states\n",
-                   differing);
-      return 1;
-    }
-    std::printf("%s is current; the C interface decides as the core on every state\n", argv[2]);
-    return 0;
-  }
-  if (argc != 1) {
-    std::fprintf(stderr, "usage: enmpc_state_table [--check FILE]\n");
-    return 2;
-  }
-  std::fputs(text.c_str(), stdout);
-  return 0;
+  return enmpc::embedded::state_table_main(argc, argv, table_text(), check_c_interface,
+                                           "enmpc_state_table");
 }

@@ -19,6 +19,7 @@
 
 #include "enmpc/enmpc.h"
 #include "enmpc/inverter/switch_state.hpp"
+#include "motor_params.hpp"
 #include "sim/column_trace.hpp"
 #include "sim/external_loop.hpp"
 #include "sim/metrics.hpp"
@@ -291,13 +292,8 @@ class Controller {
       for (const char* k : known) ok |= key == k;
       if (!ok) fail(fmt::format("params.{}: unknown parameter", key));
     }
-    if (given.contains("model")) {
-      const py::dict m = given["model"].cast<py::dict>();
-      p.model = {
-          number(m, "Rs", p.model.Rs), number(m, "Rr", p.model.Rr), number(m, "Ls", p.model.Ls),
-          number(m, "Lr", p.model.Lr), number(m, "Lm", p.model.Lm), number(m, "h", p.model.h),
-          number(m, "M", p.model.M),   number(m, "D", p.model.D),   number(m, "np", p.model.np)};
-    }
+    if (given.contains("model"))
+      p.model = enmpc_python::motor_from(given["model"].cast<py::dict>(), p.model);
     p.vdc = number(given, "vdc", p.vdc);
     p.Ts = number(given, "Ts", p.Ts);
     if (given.contains("control_horizon")) p.control_horizon = given["control_horizon"].cast<int>();

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "enmpc/fcs_mpc.h"
+#include "motor_params.hpp"
 
 namespace py = pybind11;
 
@@ -18,8 +19,9 @@ namespace {
   throw py::value_error(message);
 }
 
+using enmpc_python::dict_number;
 double number(const py::dict& d, const char* key, double fallback) {
-  return d.contains(key) ? d[key].cast<double>() : fallback;
+  return dict_number(d, key, fallback);
 }
 int integer(const py::dict& d, const char* key, int fallback) {
   return d.contains(key) ? d[key].cast<int>() : fallback;
@@ -53,13 +55,8 @@ class FcsMpcController {
       for (const char* k : known) ok |= key == k;
       if (!ok) refuse(fmt::format("params.{}: unknown parameter", key));
     }
-    if (given.contains("model")) {
-      const py::dict m = given["model"].cast<py::dict>();
-      p.model = {
-          number(m, "Rs", p.model.Rs), number(m, "Rr", p.model.Rr), number(m, "Ls", p.model.Ls),
-          number(m, "Lr", p.model.Lr), number(m, "Lm", p.model.Lm), number(m, "h", p.model.h),
-          number(m, "M", p.model.M),   number(m, "D", p.model.D),   number(m, "np", p.model.np)};
-    }
+    if (given.contains("model"))
+      p.model = enmpc_python::motor_from(given["model"].cast<py::dict>(), p.model);
     p.vdc = number(given, "vdc", p.vdc);
     p.Ts = number(given, "Ts", p.Ts);
     p.horizon = integer(given, "horizon", p.horizon);

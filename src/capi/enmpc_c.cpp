@@ -8,11 +8,11 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <new>
 
 #include "enmpc/control/enmpc.hpp"
 #include "enmpc/inverter/switching_pattern.hpp"
 #include "message.hpp"
+#include "placement.hpp"
 #include "sampled_flux_estimator.hpp"
 
 namespace {
@@ -157,7 +157,7 @@ size_t enmpc_real_bytes(void) {
 }
 // The search keeps 16-byte SIMD packs: room to align the controller anywhere in the buffer.
 size_t enmpc_memory_size(void) {
-  return sizeof(enmpc_controller) + alignof(enmpc_controller) - 1;
+  return enmpc::capi::placement_size<enmpc_controller>();
 }
 
 void enmpc_default_params(enmpc_params* params) {
@@ -183,11 +183,7 @@ void enmpc_default_schedule(enmpc_params* params) {
 enmpc_status enmpc_init(void* memory, size_t size, enmpc_controller** controller) {
   if (memory == nullptr || controller == nullptr) return ENMPC_ERROR_NULL;
   if (size < enmpc_memory_size()) return ENMPC_ERROR_MEMORY_SIZE;
-  const std::uintptr_t address = reinterpret_cast<std::uintptr_t>(memory);
-  const std::uintptr_t alignment = alignof(enmpc_controller);
-  void* aligned =
-      static_cast<unsigned char*>(memory) + (alignment - address % alignment) % alignment;
-  *controller = ::new (aligned) enmpc_controller{};  // placement: the caller's buffer
+  *controller = enmpc::capi::place<enmpc_controller>(memory);  // the caller's buffer
   return ENMPC_OK;
 }
 

@@ -7,11 +7,11 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <new>
 
 #include "enmpc/control/fcs_mpc.hpp"
 #include "enmpc/inverter/switching_pattern.hpp"
 #include "message.hpp"
+#include "placement.hpp"
 #include "sampled_flux_estimator.hpp"
 
 namespace {
@@ -103,7 +103,7 @@ void safe_decision(enmpc_fcs_mpc_decision* d) {
 extern "C" {
 
 size_t enmpc_fcs_mpc_memory_size(void) {
-  return sizeof(enmpc_fcs_mpc) + alignof(enmpc_fcs_mpc) - 1;
+  return enmpc::capi::placement_size<enmpc_fcs_mpc>();
 }
 
 void enmpc_fcs_mpc_default_params(enmpc_fcs_mpc_params* params) {
@@ -132,11 +132,7 @@ void enmpc_fcs_mpc_default_params(enmpc_fcs_mpc_params* params) {
 enmpc_status enmpc_fcs_mpc_init(void* memory, size_t size, enmpc_fcs_mpc** controller) {
   if (memory == nullptr || controller == nullptr) return ENMPC_ERROR_NULL;
   if (size < enmpc_fcs_mpc_memory_size()) return ENMPC_ERROR_MEMORY_SIZE;
-  const std::uintptr_t address = reinterpret_cast<std::uintptr_t>(memory);
-  const std::uintptr_t alignment = alignof(enmpc_fcs_mpc);
-  void* aligned =
-      static_cast<unsigned char*>(memory) + (alignment - address % alignment) % alignment;
-  *controller = ::new (aligned) enmpc_fcs_mpc{};  // placement: the caller's buffer
+  *controller = enmpc::capi::place<enmpc_fcs_mpc>(memory);  // the caller's buffer
   return ENMPC_OK;
 }
 
