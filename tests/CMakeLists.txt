@@ -167,8 +167,8 @@ enmpc_add_test(test_plugin_tables test_plugin_tables.cpp)
 # Every generated table of docs/ and studies/ is what this tree's commands write
 # (tools/update_docs.sh; run it without CHECK=1 to rewrite them): one test per generator, so
 # -j2 runs them side by side. About 10 s (scenarios, drive quality), 20 s (sweeps), 30 s
-# (baselines) and 60 s (reproduction) on two cores.
-foreach(part scenarios drive_quality sweeps baselines reproduction)
+# (baselines), 60 s (reproduction), 5 s (lmpc) and 1 s (controller) on two cores.
+foreach(part scenarios drive_quality sweeps baselines reproduction lmpc controller)
   add_test(NAME docs_generated_${part}
     COMMAND bash ${PROJECT_SOURCE_DIR}/tools/update_docs.sh ${PROJECT_BINARY_DIR} ${part})
   set_tests_properties(docs_generated_${part} PROPERTIES ENVIRONMENT CHECK=1 LABELS docs
@@ -176,6 +176,10 @@ foreach(part scenarios drive_quality sweeps baselines reproduction)
 endforeach()
 set_tests_properties(docs_generated_reproduction PROPERTIES REQUIRED_FILES
   "$<TARGET_FILE:enmpc>;$<TARGET_FILE:enmpc-reproduce>")
+set_tests_properties(docs_generated_lmpc PROPERTIES REQUIRED_FILES
+  "$<TARGET_FILE:enmpc>;$<TARGET_FILE:test_lmpc>")
+set_tests_properties(docs_generated_controller PROPERTIES REQUIRED_FILES
+  "$<TARGET_FILE:enmpc>;$<TARGET_FILE:test_loss_minimising_flux>")
 # The docs' code blocks: every ```toml block accepted verbatim, every path a ```sh block names
 # present and the specs its enmpc lines name accepted (docs/TESTING.md).
 enmpc_add_test(test_doc_examples test_doc_examples.cpp)

@@ -6,6 +6,8 @@
 #                  and figures/*.csv
 #   reproduction   studies/reproduction/README.md        enmpc-reproduce --study (~1 min)
 #   baselines      studies/baselines/README.md's tables  studies/baselines/regenerate.sh (~30 s)
+#   lmpc           docs/lmpc.md's tables                 studies/lmpc/regenerate.sh (~15 s)
+#   controller     docs/controller.md's tables           tools/controller_tables.sh (~10 s)
 # Figures are redrawn into their folders too; tables and CSVs are what the check compares.
 # With CHECK=1 nothing is written and the exit code is 1 when a committed table differs from
 # what this tree's build writes (the ctests docs_generated_*). Timings never reach a checked
@@ -18,7 +20,7 @@ cd "$(dirname "$0")/.."
 build=${1:-build/test}
 shift || true
 parts=("$@")
-[ ${#parts[@]} -gt 0 ] || parts=(scenarios drive_quality sweeps reproduction baselines)
+[ ${#parts[@]} -gt 0 ] || parts=(scenarios drive_quality sweeps reproduction baselines lmpc controller)
 enmpc=$build/apps/enmpc/enmpc
 [ -x "$enmpc" ] || { echo "update_docs: build $enmpc first" >&2; exit 2; }
 check=${CHECK:-0}
@@ -54,10 +56,16 @@ for part in "${parts[@]}"; do
     baselines)
       CHECK=$check bash studies/baselines/regenerate.sh "$enmpc" || status=1
       ;;
+    lmpc)
+      CHECK=$check bash studies/lmpc/regenerate.sh "$enmpc" "$build/tests/test_lmpc" || status=1
+      ;;
+    controller)
+      CHECK=$check bash tools/controller_tables.sh "$enmpc" "$build/tests/test_loss_minimising_flux" || status=1
+      ;;
     tradeoff)  # not a default part: minutes and GB of traces
       CHECK=$check bash studies/tradeoff/regenerate.sh "$enmpc" || status=1
       ;;
-    *) echo "update_docs: unknown part $part (scenarios, drive_quality, sweeps, reproduction, baselines, tradeoff)" >&2
+    *) echo "update_docs: unknown part $part (scenarios, drive_quality, sweeps, reproduction, baselines, lmpc, controller, tradeoff)" >&2
        exit 2 ;;
   esac
 done
