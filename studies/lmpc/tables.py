@@ -63,18 +63,21 @@ def carrier(high, low):
     for label, folder in high.items():
         s = summary(folder)
         c = s["controller"]
-        if c["type"] == "lmpc" and (c["N"], c["Nu"]) == (10, 2):
+        if c["type"] == "lmpc" and (c["N"], c["Nu"]) == (10, 2) and (c["R"], c["K"]) != (1e-3, 150):
+            name = f"{c['carrier_frequency'] / 1000:g} kHz, R = {c['R']:g}, K = {c['K']:g}"
+            key = (1, c["carrier_frequency"])
+        elif c["type"] == "lmpc" and (c["N"], c["Nu"]) == (10, 2):
             name = f"{c['carrier_frequency'] / 1000:g} kHz"
             key = (0, c["carrier_frequency"])
         elif c["type"] == "enmpc":
-            name, key = f"ENMPC (Ts = {c['Ts'] * 1e6:g} µs)", (1, 0)
+            name, key = f"ENMPC (Ts = {c['Ts'] * 1e6:g} µs)", (2, 0)
         elif c["type"] == "dtc":
-            name, key = label.replace(" us", " µs"), (2, 0)
+            name, key = label.replace(" us", " µs"), (3, 0)
         else:
             continue
         cells = [name] + errors(s, summary(low[label])) + [
             f"{s['transitions_per_s']:,.0f}", g(force_std(folder))]
-        bold = c["type"] == "lmpc" and c["carrier_frequency"] == 10000
+        bold = c["type"] == "lmpc" and c["carrier_frequency"] == 10000 and c["R"] == 1e-3
         lines.append((key, row(cells, bold)))
     for _, line in sorted(lines):
         print(line)
@@ -87,7 +90,7 @@ def horizons(high, low):
     for label, folder in high.items():
         s = summary(folder)
         c = s["controller"]
-        if c["type"] != "lmpc" or c["carrier_frequency"] != 10000:
+        if c["type"] != "lmpc" or c["carrier_frequency"] != 10000 or c["R"] != 1e-3:
             continue
         cells = [str(c["N"]), str(c["Nu"])] + errors(s, summary(low[label]))
         lines.append(((c["N"], c["Nu"]), row(cells, (c["N"], c["Nu"]) == (10, 2))))
