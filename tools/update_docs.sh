@@ -6,8 +6,10 @@
 #                  and figures/*.csv
 #   reproduction   studies/reproduction/README.md        enmpc-reproduce --study (~1 min)
 #   baselines      studies/baselines/README.md's tables  studies/baselines/regenerate.sh (~30 s)
-#   lmpc           docs/lmpc.md's tables                 studies/lmpc/regenerate.sh (~15 s)
-#   controller     docs/controller.md's tables           tools/controller_tables.sh (~10 s)
+#   lmpc           docs/lmpc.md's tables                 studies/lmpc/regenerate.sh (~5 s; needs
+#                  the test_lmpc target)
+#   controller     docs/controller.md's tables           tools/controller_tables.sh (~1 s; needs
+#                  test_loss_minimising_flux)
 # Figures are redrawn into their folders too; tables and CSVs are what the check compares.
 # With CHECK=1 nothing is written and the exit code is 1 when a committed table differs from
 # what this tree's build writes (the ctests docs_generated_*). Timings never reach a checked
