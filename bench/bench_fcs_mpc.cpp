@@ -3,7 +3,8 @@
 // 2 x 40,000 steps). Each iteration replays them through a fresh controller and times every
 // step; replays are deterministic, so the minimum over iterations of one state's time is its
 // work without preemption (the p99.9 the real-time target reads), the raw percentiles what the
-// shared machine's scheduler adds. Arguments: N, lambda_u [A^2], long steps.
+// shared machine's scheduler adds. Arguments: N, 10 lambda_u [A^2], long steps, node budget
+// (0: exact).
 //   build/release/bench/bench_fcs_mpc --benchmark_min_iters=3
 
 #include <benchmark/benchmark.h>
@@ -32,6 +33,7 @@ sim::Scenario experiment(double speed, const benchmark::State& state) {
   s.controller.set("horizon", static_cast<double>(state.range(0)));
   s.controller.set("switching_weight", static_cast<double>(state.range(1)) / 10.0);
   s.controller.set("long_steps", static_cast<double>(state.range(2)));
+  s.controller.set("node_budget", static_cast<double>(state.range(3)));
   return s;
 }
 
@@ -77,16 +79,18 @@ void BM_FcsMpcStep(benchmark::State& state) {
   state.counters["nodes_max"] = max_nodes;
 }
 
-// N, 10 lambda_u, long steps: the front of scenarios/drive_quality/fcs_mpc_2ms.toml at N = 5,
-// and longer horizons.
+// N, 10 lambda_u, long steps, node budget: the front of scenarios/drive_quality/fcs_mpc_2ms.toml
+// at N = 5, and longer horizons; the exact search at N = 10 grows without bound in the start-up
+// transient (seconds for one step), so N = 10 runs with a budget.
 BENCHMARK(BM_FcsMpcStep)
-    ->Args({5, 10, 0})
-    ->Args({5, 100, 0})
-    ->Args({5, 300, 0})
-    ->Args({5, 1000, 0})
-    ->Args({3, 100, 0})
-    ->Args({8, 100, 0})
-    ->Args({10, 10, 0})
+    ->Args({5, 10, 0, 0})
+    ->Args({5, 100, 0, 0})
+    ->Args({5, 300, 0, 0})
+    ->Args({5, 1000, 0, 0})
+    ->Args({5, 10, 0, 2000})
+    ->Args({3, 100, 0, 0})
+    ->Args({8, 100, 0, 0})
+    ->Args({10, 100, 0, 4000})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 
