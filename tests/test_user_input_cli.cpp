@@ -379,10 +379,10 @@ TEST(Report, SaysNaNeverAndTheMachinesUnits) {
   EXPECT_EQ(shorter.out.find("nan"), std::string::npos) << shorter.out;
 
   // With a 3 mrad/s settling band the PMSM's ENMPC never settles (its offset, docs/machines.md).
-  const Finished pmsm = run_enmpc({"run", "--machine", "pmsm", "--duration", "0.3", "--no-trace",
-                                   "--set", "metrics.settle_band=0.003", "--out",
-                                   (dir / "pmsm").string()},
-                                  dir / "pmsm");
+  const Finished pmsm =
+      run_enmpc({"run", "--machine", "pmsm", "--duration", "0.3", "--no-trace", "--set",
+                 "metrics.settle_band=0.003", "--out", (dir / "pmsm").string()},
+                dir / "pmsm");
   EXPECT_EQ(pmsm.exit_code, 0) << pmsm.err;
   EXPECT_NE(pmsm.out.find("peak stator flux"), std::string::npos) << pmsm.out;
   EXPECT_NE(pmsm.out.find("(no flux limit applies)"), std::string::npos) << pmsm.out;
