@@ -39,6 +39,11 @@ std::string closest_name(std::string_view word, std::span<const std::string> can
   std::string best_name;
   for (const std::string& candidate : candidates) {
     if (candidate == word) continue;
+    // The distance is at least the difference in length: skip what cannot be within `allowed`
+    // (a long nonsense word costs nothing then).
+    const std::size_t gap = word.size() > candidate.size() ? word.size() - candidate.size()
+                                                           : candidate.size() - word.size();
+    if (gap > allowed) continue;
     const std::size_t d = edit_distance(word, candidate);
     if (d < best && d < word.size()) {
       best = d;
