@@ -74,7 +74,7 @@ Next, from the repository root:
     $enmpc run --plot
   Fig. 3 itself, ENMPC beside DTC and the MPC of [10], with figures:
     $enmpc run scenarios/fig3_high_speed.toml --plot --out out/fig3
-  the same experiment with another controller (dtc, foc or lmpc):
+  the same experiment with another controller (dtc, foc, lmpc or fcs-mpc):
     $enmpc run --controller dtc
   the drive-quality yardstick (harmonic current against switching frequency, losses;
   docs/DRIVE_QUALITY.md), every controller at three operating points (rewrites its tables):
